@@ -24,6 +24,7 @@ Tolerances are derived from object sizes where a fixed number would be wrong for
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -301,7 +302,7 @@ def stacked(s: State, names: Sequence[str], ordered: bool = False) -> Check:
     if len(set(names)) != len(names):
         return Check(False, f"an object appears twice in {names}")
     order = names if ordered else sorted(names, key=lambda n: -bottom(s, n))
-    for upper, lower in zip(order, order[1:]):
+    for upper, lower in itertools.pairwise(order):
         c = on(s, upper, lower)
         if not c:
             return Check(False, f"not stacked {' on '.join(order)}: {c.why}")
