@@ -25,6 +25,14 @@ class Param:
     required: bool = False
     enum: tuple[Any, ...] | None = None
     nullable: bool = False  # a default of null (get_info's name) makes None a legal value
+    # Sane ranges for numbers (JSON Schema's minimum / maximum / exclusiveMinimum / exclusiveMaximum).
+    minimum: float | None = None
+    maximum: float | None = None
+    exclusive_minimum: float | None = None
+    exclusive_maximum: float | None = None
+    # What a string names, for the validator: "object" (an exact scene object), "object_or_target" (an object
+    # or an extra target such as "mouth"), "object_query" (a partial, case-insensitive match). JSON: x-refers-to.
+    refers_to: str | None = None
 
     NO_DEFAULT = _NO_DEFAULT
 
@@ -38,6 +46,12 @@ class Param:
             out["default"] = self.default
         if self.enum is not None:
             out["enum"] = list(self.enum)
+        for key, value in (("minimum", self.minimum), ("maximum", self.maximum),
+                           ("exclusiveMinimum", self.exclusive_minimum),
+                           ("exclusiveMaximum", self.exclusive_maximum)):
+            if value is not None:
+                out[key] = value
+        # refers_to stays out of the OpenAI form: strict tool schemas reject unknown keywords.
         return out
 
 
@@ -108,6 +122,11 @@ class FunctionSchema:
                     required=pname in required,
                     enum=tuple(p["enum"]) if "enum" in p else None,
                     nullable=nullable or (default is None),
+                    minimum=p.get("minimum"),
+                    maximum=p.get("maximum"),
+                    exclusive_minimum=p.get("exclusiveMinimum"),
+                    exclusive_maximum=p.get("exclusiveMaximum"),
+                    refers_to=p.get("x-refers-to"),
                 )
             )
         return FunctionSchema(fn["name"], fn.get("description", ""), tuple(params), kind)
