@@ -1,0 +1,49 @@
+"""The LLM coder: prompt from data files, answer constrained to {"program": [...], "question": ...}."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..llm.base import ChatModel
+from ..prompts import load_prompt, render
+from .context import functions_text, history_text, program_json_schema, scene_text
+from .jsonreply import first_json_object
+from .roles import CoderReply, CoderRequest
+
+FEEDBACK_SHOWN = 2  # the latest problems; older ones were already fixed or repeat
+
+
+class LLMCoder:
+    def __init__(self, model: ChatModel, max_attempts: int = 5):
+        self.model = model
+        self.label = model.label
+        self.max_attempts = max_attempts
+        self.prompts = load_prompt("coder")
+
+    def messages(self, req: CoderRequest) -> list[dict[str, Any]]:
+        p = self.prompts
+        msgs = [
+            {"role": "system", "content": render(p["system"], functions=functions_text(req.schemas))},
+            {"role": "user", "content": render(p["user"], scene=scene_text(req.scene_info),
+                                               history=history_text(req.history), prompt=req.prompt)},
+        ]
+        if req.feedback:
+            if req.previous_text:
+                msgs.append({"role": "assistant", "content": req.previous_text})
+            fb = "\n".join(f"- {f}" for f in req.feedback[-FEEDBACK_SHOWN:])
+            msgs.append({"role": "user", "content": render(
+                p["revision"], attempt_prev=req.attempt - 1, max_attempts=self.max_attempts, feedback=fb,
+                prompt=req.prompt)})
+        return msgs
+
+    def write(self, req: CoderRequest) -> CoderReply:
+        msgs = self.messages(req)
+        reply = self.model.chat(msgs, tools=req.schemas.to_openai(), json_schema=program_json_schema(req.schemas))
+        refusal = None
+        obj = first_json_object(reply.text) if not reply.tool_calls else None
+        if obj is not None:
+            q = obj.get("question")
+            if not obj.get("program") and isinstance(q, str) and q.strip():
+                refusal = q.strip()
+        return CoderReply(text=reply.text, tool_calls=reply.tool_calls, refusal=refusal, usage=reply.usage,
+                          llm_seconds=reply.seconds, messages=msgs)

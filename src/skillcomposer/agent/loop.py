@@ -1,0 +1,208 @@
+"""The generate-test loop: coder → evaluator (if on) → static validator → dry run in a fork (if on) → accept,
+else the finding goes back to the coder, up to `max_attempts` tries. Nothing here touches the caller's world:
+the dry run uses `world.fork()`, and execution is the session's job."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from ..config import LoopSettings
+from ..llm.base import LLMError, Usage
+from ..program.model import Call, program_to_json
+from ..program.parse import parse_program
+from ..program.schemas import SchemaStore
+from .events import LoopEvent, OnEvent, no_events
+from .roles import CoderRequest, EvalRequest, Roles, Turn
+
+
+@dataclass
+class Checks:
+    """The program checks the loop runs; real ones by default (imported when first used)."""
+
+    validate: Callable[..., list[Any]] | None = None  # (program, store, facts) -> problems
+    expand: Callable[[list[Call], SchemaStore], list[Call]] | None = None
+
+    def resolved(self) -> "Checks":
+        v, e = self.validate, self.expand
+        if v is None:
+            from ..program.validate import validate as v
+        if e is None:
+            from ..program.expand import expand as e
+        return Checks(v, e)
+
+
+@dataclass
+class AttemptTrace:
+    attempt: int
+    messages: list[dict[str, Any]] = field(default_factory=list)
+    raw_text: str = ""
+    tool_calls: list[dict[str, Any]] | None = None
+    program: list[dict[str, Any]] | None = None
+    parse_error: str | None = None
+    refusal: str | None = None
+    verdict: dict[str, Any] | None = None
+    problems: list[str] = field(default_factory=list)
+    dry_run: dict[str, Any] | None = None
+    feedback: str | None = None  # what went back to the coder; None when accepted
+    accepted: bool = False
+    llm_seconds: float = 0.0
+    own_seconds: float = 0.0
+    usage: Usage = field(default_factory=Usage)
+
+    def to_json(self) -> dict[str, Any]:
+        d = {k: getattr(self, k) for k in (
+            "attempt", "messages", "raw_text", "tool_calls", "program", "parse_error", "refusal", "verdict",
+            "problems", "dry_run", "feedback", "accepted")}
+        d["llm_seconds"] = round(self.llm_seconds, 4)
+        d["own_seconds"] = round(self.own_seconds, 4)
+        d["tokens"] = self.usage.to_json()
+        return d
+
+
+@dataclass
+class LoopOutcome:
+    accepted: bool
+    program: list[Call] | None = None
+    expanded: list[Call] | None = None
+    attempts: list[AttemptTrace] = field(default_factory=list)
+    refusal: str | None = None
+    error: str | None = None
+    llm_error: bool = False  # the model endpoint failed (not the program)
+
+    @property
+    def llm_seconds(self) -> float:
+        return sum(a.llm_seconds for a in self.attempts)
+
+    @property
+    def own_seconds(self) -> float:
+        return sum(a.own_seconds for a in self.attempts)
+
+    @property
+    def usage(self) -> Usage:
+        total = Usage()
+        for a in self.attempts:
+            total = total + a.usage
+        return total
+
+
+class GenerateTestLoop:
+    def __init__(self, roles: Roles, config: LoopSettings, checks: Checks | None = None):
+        self.roles = roles
+        self.config = config
+        self.checks = checks or Checks()
+
+    def run(self, prompt: str, world, store: SchemaStore, history: list[Turn] | None = None,
+            on_event: OnEvent | None = None) -> LoopOutcome:
+        emit = on_event or no_events
+        checks = self.checks.resolved()
+        n = self.config.max_attempts
+        info = world.get_info()
+        facts = world.facts()
+        feedback: list[str] = []
+        previous: str | None = None
+        out = LoopOutcome(accepted=False)
+        for i in range(1, n + 1):
+            tr = AttemptTrace(attempt=i)
+            out.attempts.append(tr)
+            t0 = time.perf_counter()
+            try:
+                ok = self._attempt(tr, prompt, info, facts, world, store, history or [], feedback, previous,
+                                   checks, emit, n)
+            except LLMError as e:
+                tr.own_seconds = max(0.0, time.perf_counter() - t0 - tr.llm_seconds)
+                out.error, out.llm_error = str(e), True
+                emit(LoopEvent("error", i, n, out.error))
+                return out
+            tr.own_seconds = max(0.0, time.perf_counter() - t0 - tr.llm_seconds)
+            if tr.refusal is not None:
+                out.refusal = tr.refusal
+                out.error = f"the coder did not write a program: {tr.refusal}"
+                return out
+            if ok is not None:
+                out.accepted, out.program, out.expanded = True, ok[0], ok[1]
+                return out
+            feedback.append(tr.feedback or "the program was not accepted")
+            previous = tr.raw_text
+        last = feedback[-1] if feedback else "no attempt was made"
+        out.error = f"no acceptable program after {n} tries; last problem: {last}"
+        emit(LoopEvent("error", n, n, out.error))
+        return out
+
+    def _attempt(self, tr, prompt, info, facts, world, store, history, feedback, previous, checks, emit, n):
+        emit(LoopEvent("writing", tr.attempt, n))
+        reply = self.roles.coder.write(CoderRequest(
+            prompt=prompt, scene_info=info, schemas=store, history=list(history), feedback=list(feedback),
+            attempt=tr.attempt, previous_text=previous))
+        tr.messages, tr.raw_text, tr.tool_calls = reply.messages, reply.text, reply.tool_calls
+        tr.llm_seconds += reply.llm_seconds
+        tr.usage = tr.usage + reply.usage
+        if reply.refusal:
+            tr.refusal = reply.refusal
+            return None
+
+        parsed = parse_program(reply.tool_calls if reply.tool_calls else reply.text)
+        if parsed.program is None:
+            tr.parse_error = parsed.error
+            tr.feedback = f"your answer could not be read as a program: {parsed.error}"
+            return None
+        program = parsed.program
+        tr.program = program_to_json(program)
+        if not program:
+            tr.feedback = "the program is empty: write at least one call, or ask a question if unsure"
+            return None
+
+        if self.config.evaluator:
+            emit(LoopEvent("evaluating", tr.attempt, n))
+            verdict = self.roles.evaluator.judge(EvalRequest(prompt, program, info, store))
+            tr.llm_seconds += verdict.llm_seconds
+            tr.usage = tr.usage + verdict.usage
+            tr.verdict = {"ok": verdict.ok, "feedback": verdict.feedback, "raw": verdict.raw}
+            if not verdict.ok:
+                tr.feedback = f"the evaluator rejected it: {verdict.feedback}"
+                return None
+
+        emit(LoopEvent("validating", tr.attempt, n))
+        problems = checks.validate(program, store, facts)
+        tr.problems = [str(p) for p in problems]
+        if problems:
+            tr.feedback = "the validator found: " + "; ".join(tr.problems)
+            return None
+
+        try:
+            expanded = checks.expand(program, store)
+        except Exception as e:  # ExpansionError, or anything a broken macro raises: it goes back as feedback
+            tr.feedback = f"the program could not be expanded into primitives: {e}"
+            return None
+
+        if self.config.dry_run:
+            emit(LoopEvent("dry_run", tr.attempt, n))
+            run = world.fork().run(expanded)
+            tr.dry_run = run_to_json(run, expanded)
+            if not run.ok:
+                tr.feedback = "in a dry run " + describe_failure(run, expanded)
+                return None
+        tr.accepted = True
+        return program, expanded
+
+
+def run_to_json(run, program: list[Call]) -> dict[str, Any]:
+    d: dict[str, Any] = {"ok": bool(run.ok), "failed_index": run.failed_index}
+    if not run.ok and run.failed_index is not None:
+        r = run.results[run.failed_index] if run.failed_index < len(run.results) else None
+        d["function"] = str(program[run.failed_index]) if run.failed_index < len(program) else None
+        d["reason"] = getattr(r, "reason", None)
+        d["kind"] = getattr(r, "kind", None)
+    return d
+
+
+def describe_failure(run, program: list[Call]) -> str:
+    """"step 3, grasp_object(name='Can') failed: the gripper closed on nothing" — one line a coder can act on."""
+    i = run.failed_index
+    if i is None:
+        return "the program failed"
+    call = str(program[i]) if i < len(program) else "?"
+    r = run.results[i] if i < len(run.results) else None
+    reason = getattr(r, "reason", None) or getattr(r, "kind", None) or "it failed"
+    return f"step {i + 1}, {call} failed: {reason}"

@@ -1,0 +1,49 @@
+"""The chat-model interface every backend implements, and the one error type the rest of the system sees."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+
+@dataclass
+class Usage:
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
+
+    def __add__(self, other: "Usage") -> "Usage":
+        return Usage(self.prompt_tokens + other.prompt_tokens, self.completion_tokens + other.completion_tokens)
+
+    def to_json(self) -> dict[str, int]:
+        return {"prompt": self.prompt_tokens, "completion": self.completion_tokens}
+
+
+@dataclass
+class ChatReply:
+    text: str
+    # OpenAI form: [{"id": ..., "type": "function", "function": {"name": ..., "arguments": "<json text>"}}]
+    tool_calls: list[dict[str, Any]] | None = None
+    usage: Usage = field(default_factory=Usage)
+    seconds: float = 0.0  # wall time waiting for the model
+    mode: str = "text"  # how the answer was constrained: tools | json_schema | text
+
+
+class LLMError(RuntimeError):
+    """A model call failed. `str()` is one line naming the endpoint and what to do about it."""
+
+    def __init__(self, message: str, *, endpoint: str = "", kind: str = "error"):
+        super().__init__(message)
+        self.endpoint = endpoint
+        self.kind = kind  # unreachable | timeout | http | auth | bad_reply | missing | error
+
+
+class ChatModel(Protocol):
+    label: str  # e.g. "openai:gpt-4o-mini@http://127.0.0.1:8080/v1"
+
+    def chat(
+        self,
+        messages: list[dict[str, Any]],
+        *,
+        tools: list[dict[str, Any]] | None = None,
+        json_schema: dict[str, Any] | None = None,
+    ) -> ChatReply: ...

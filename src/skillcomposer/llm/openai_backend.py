@@ -1,0 +1,160 @@
+"""Any OpenAI-compatible chat endpoint (OpenAI, Ollama, vLLM, llama.cpp server, LM Studio) through the openai SDK.
+
+Structured output is asked for where the server takes it (response_format json_schema, or tool calls); a server
+that rejects the request shape is asked again in plain text, and remembered, so the parser gets whatever it can.
+Retries with backoff are the SDK's own (max_retries); every failure becomes one `LLMError` line.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import openai
+
+from ..config import LLMSettings
+from .base import ChatReply, LLMError, Usage
+
+_FIX = "or use --llm offline"
+
+
+class OpenAIChatModel:
+    def __init__(self, settings: LLMSettings, client: Any | None = None):
+        self.settings = settings
+        self.endpoint = (settings.base_url or "https://api.openai.com/v1").rstrip("/")
+        self._model = settings.model
+        # A local server needs no key, but the SDK insists on one.
+        self._client = client or openai.OpenAI(
+            base_url=settings.base_url or None,
+            api_key=settings.api_key or "not-needed",
+            timeout=settings.timeout,
+            max_retries=settings.max_retries,
+        )
+        self._rejected: set[str] = set()  # structured modes this server refused
+
+    @property
+    def label(self) -> str:
+        return f"openai:{self._model or '?'}@{self.endpoint}"
+
+    @property
+    def model(self) -> str:
+        if self._model is None:
+            self._model = self._first_model()
+        return self._model
+
+    def chat(self, messages, *, tools=None, json_schema=None) -> ChatReply:
+        mode = self._pick_mode(tools, json_schema)
+        t0 = time.perf_counter()
+        while True:
+            kwargs = self._request(messages, mode, tools, json_schema)
+            try:
+                resp = self._call(lambda: self._client.chat.completions.create(**kwargs))
+            except _Rejected as rej:
+                if mode == "text":
+                    raise LLMError(rej.message, endpoint=self.endpoint, kind="http") from None
+                self._rejected.add(mode)
+                mode = "text"
+                continue
+            break
+        seconds = time.perf_counter() - t0
+        if not getattr(resp, "choices", None):
+            raise LLMError(f"LLM endpoint {self.endpoint} sent a reply with no choices: check the server {_FIX}",
+                           endpoint=self.endpoint, kind="bad_reply")
+        msg = resp.choices[0].message
+        calls = None
+        if getattr(msg, "tool_calls", None):
+            calls = [
+                {"id": tc.id, "type": "function",
+                 "function": {"name": tc.function.name, "arguments": tc.function.arguments or "{}"}}
+                for tc in msg.tool_calls
+                if getattr(tc, "function", None) is not None
+            ]
+        u = getattr(resp, "usage", None)
+        usage = Usage(getattr(u, "prompt_tokens", 0) or 0, getattr(u, "completion_tokens", 0) or 0)
+        return ChatReply(text=msg.content or "", tool_calls=calls or None, usage=usage, seconds=seconds, mode=mode)
+
+    # ---- internals ---------------------------------------------------------------------------------------
+
+    def _pick_mode(self, tools, json_schema) -> str:
+        want = self.settings.structured
+        if want == "text":
+            return "text"
+        if json_schema is not None and want in ("auto", "json_schema") and "json_schema" not in self._rejected:
+            return "json_schema"
+        if tools and want in ("auto", "tools") and "tools" not in self._rejected:
+            return "tools"
+        return "text"
+
+    def _request(self, messages, mode, tools, json_schema) -> dict[str, Any]:
+        kw: dict[str, Any] = {
+            "model": self.model,
+            "messages": messages,
+            "temperature": self.settings.temperature,
+            "seed": self.settings.seed,
+            "max_tokens": self.settings.max_tokens,
+        }
+        if mode == "json_schema":
+            kw["response_format"] = {
+                "type": "json_schema",
+                "json_schema": {"name": "answer", "schema": json_schema, "strict": False},
+            }
+        elif mode == "tools":
+            kw["tools"] = tools
+        return kw
+
+    def _first_model(self) -> str:
+        page = self._call(lambda: self._client.models.list())
+        data = list(getattr(page, "data", None) or [])
+        if not data:
+            raise LLMError(f"LLM endpoint {self.endpoint} lists no models: pass --model", endpoint=self.endpoint,
+                           kind="missing")
+        return data[0].id
+
+    def _call(self, fn):
+        s, url = self.settings, self.endpoint
+        try:
+            return fn()
+        except openai.APITimeoutError:
+            raise LLMError(
+                f"LLM endpoint {url} did not answer within {s.timeout:g} s ({s.max_retries} retries): check the "
+                f"server or raise --timeout, {_FIX}", endpoint=url, kind="timeout") from None
+        except openai.APIConnectionError as e:
+            raise LLMError(
+                f"cannot reach LLM endpoint {url} ({_cause(e)}): start the server or fix --base-url / "
+                f"SKILLCOMPOSER_BASE_URL, {_FIX}", endpoint=url, kind="unreachable") from None
+        except openai.AuthenticationError:
+            raise LLMError(
+                f"LLM endpoint {url} refused the API key (HTTP 401): set SKILLCOMPOSER_API_KEY or OPENAI_API_KEY, "
+                f"{_FIX}", endpoint=url, kind="auth") from None
+        except openai.NotFoundError:
+            raise LLMError(
+                f"LLM endpoint {url} has no model {self._model!r} (HTTP 404): pass --model with a name from "
+                f"{url}/models, {_FIX}", endpoint=url, kind="missing") from None
+        except (openai.BadRequestError, openai.UnprocessableEntityError) as e:
+            raise _Rejected(
+                f"LLM endpoint {url} rejected the request (HTTP {e.status_code}: {_short(e)}): check --model and "
+                f"the server's options, {_FIX}") from None
+        except openai.APIStatusError as e:
+            raise LLMError(
+                f"LLM endpoint {url} answered HTTP {e.status_code} ({_short(e)}) after {s.max_retries} retries: "
+                f"check the server log, {_FIX}", endpoint=url, kind="http") from None
+        except openai.OpenAIError as e:
+            raise LLMError(f"LLM endpoint {url} failed ({_short(e)}): {_FIX.removeprefix('or ')}",
+                           endpoint=url, kind="error") from None
+
+
+class _Rejected(Exception):
+    def __init__(self, message: str):
+        super().__init__(message)
+        self.message = message
+
+
+def _short(e: Exception, limit: int = 120) -> str:
+    text = getattr(e, "message", None) or str(e) or type(e).__name__
+    line = " ".join(str(text).split())
+    return line if len(line) <= limit else line[: limit - 1] + "…"
+
+
+def _cause(e: Exception) -> str:
+    c = e.__cause__ or e.__context__
+    return _short(c, 80) if c is not None else "connection failed"

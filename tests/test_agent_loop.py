@@ -1,0 +1,146 @@
+from skillcomposer.agent.coder import LLMCoder
+from skillcomposer.agent.evaluator import LLMEvaluator
+from skillcomposer.agent.loop import Checks, GenerateTestLoop
+from skillcomposer.agent.roles import Roles, Turn
+from skillcomposer.agent.summarizer import LLMSummarizer
+from skillcomposer.agent.documenter import LLMDocumenter
+from skillcomposer.config import LoopSettings, apply_variant
+from skillcomposer.llm.base import LLMError
+from skillcomposer.llm.fake import FakeChatModel
+from skillcomposer.program.schemas import SchemaStore
+
+from agent_fakes import GOOD, FakeWorld, fake_expand, fake_validate, prog
+
+CHECKS = Checks(validate=fake_validate, expand=fake_expand)
+OK = {"ok": True, "feedback": ""}
+
+
+def make(coder_script, eval_script=(), **loop):
+    coder_model = FakeChatModel(list(coder_script))
+    eval_model = FakeChatModel(list(eval_script))
+    roles = Roles(LLMCoder(coder_model), LLMEvaluator(eval_model), LLMDocumenter(eval_model),
+                  LLMSummarizer(eval_model))
+    settings = LoopSettings(**{"evaluator": True, "dry_run": True, **loop})
+    return GenerateTestLoop(roles, settings, CHECKS), coder_model, eval_model
+
+
+def run(loop, world=None, events=None, history=None):
+    world = world or FakeWorld()
+    return loop.run("stack Cube1 on Cube2", world, SchemaStore(), history or [],
+                    (events.append if events is not None else None)), world
+
+
+def last_user(model_call):
+    return model_call["messages"][-1]["content"]
+
+
+def test_accepts_first_good_program_and_runs_nothing_in_the_real_world():
+    loop, coder, ev = make([GOOD], [OK])
+    events = []
+    out, world = run(loop, events=events)
+    assert out.accepted and len(out.attempts) == 1
+    assert [c.function for c in out.program] == ["grasp_object", "move_to_object", "release_object"]
+    assert out.expanded == out.program
+    assert world.executed == [] and world.forks == 1  # the dry run used a fork
+    assert [e.stage for e in events] == ["writing", "evaluating", "validating", "dry_run"]
+    assert str(events[1]) == "evaluating (try 1 of 5)"
+    assert out.usage.prompt_tokens == 20  # coder + evaluator, 10 each
+
+
+def test_revises_on_evaluator_feedback():
+    bad = prog(("grasp_object", {"name": "Cube2"}), ("move_to_object", {"name": "Cube1"}), ("release_object", {}))
+    loop, coder, ev = make([bad, GOOD], [{"ok": False, "feedback": "you stacked them the wrong way round"}, OK])
+    out, _ = run(loop)
+    assert out.accepted and len(out.attempts) == 2
+    assert out.attempts[0].verdict["ok"] is False
+    second = coder.calls[1]["messages"]
+    assert second[-2]["role"] == "assistant"  # the previous answer is shown back
+    assert "wrong way round" in second[-1]["content"] and "attempt 1 of 5" in second[-1]["content"]
+
+
+def test_revises_on_validator_findings():
+    bad = prog(("grasp_object", {"name": "Cube9"}))
+    loop, coder, _ = make([bad, GOOD], [OK, OK])
+    out, _ = run(loop)
+    assert out.accepted and len(out.attempts) == 2
+    assert out.attempts[0].problems == ["call 1 (grasp_object): unknown object 'Cube9'"]
+    assert "unknown object 'Cube9'" in last_user(coder.calls[1])
+
+
+def test_revises_on_dry_run_failure():
+    world = FakeWorld(fails={"Cube1": "the gripper closed on nothing"})
+    other = prog(("grasp_object", {"name": "Sphere1"}), ("release_object", {}))
+    loop, coder, _ = make([GOOD, other], [OK, OK])
+    out, _ = run(loop, world=world)
+    assert out.accepted and len(out.attempts) == 2
+    dr = out.attempts[0].dry_run
+    assert dr["ok"] is False and dr["failed_index"] == 0 and dr["kind"] == "grasp_missed"
+    fb = last_user(coder.calls[1])
+    assert "step 1, grasp_object(name='Cube1') failed: the gripper closed on nothing" in fb
+    assert world.executed == []
+
+
+def test_revises_on_unreadable_answer():
+    loop, coder, _ = make(["I would pick up the cube", GOOD], [OK])
+    out, _ = run(loop)
+    assert out.accepted and out.attempts[0].parse_error
+    assert "could not be read as a program" in out.attempts[0].feedback
+
+
+def test_gives_up_after_five_and_nothing_executes():
+    bad = prog(("grasp_object", {"name": "Ghost"}))
+    loop, coder, _ = make([bad] * 5, [OK] * 5)
+    world = FakeWorld()
+    out, _ = run(loop, world=world)
+    assert not out.accepted and out.program is None and len(out.attempts) == 5
+    assert "no acceptable program after 5 tries" in out.error and "Ghost" in out.error
+    assert world.executed == [] and len(coder.calls) == 5
+
+
+def test_refusal_stops_at_once():
+    loop, coder, ev = make([{"program": [], "question": "Which cube do you mean?"}])
+    out, _ = run(loop)
+    assert not out.accepted and out.refusal == "Which cube do you mean?"
+    assert len(out.attempts) == 1 and len(coder.calls) == 1 and ev.calls == []
+
+
+def test_llm_error_stops_with_its_message():
+    err = LLMError("cannot reach LLM endpoint http://x/v1: start the server", endpoint="http://x/v1")
+    loop, coder, _ = make([err])
+    events = []
+    out, world = run(loop, events=events)
+    assert not out.accepted and out.llm_error and out.error.startswith("cannot reach")
+    assert events[-1].stage == "error" and world.forks == 0
+
+
+def test_variants_switch_stages():
+    stages = {}
+    for variant in ("coder", "coder+eval", "coder+stitch", "full"):
+        settings = apply_variant(LoopSettings(), variant)
+        loop, coder, ev = make([GOOD], [OK] if settings.evaluator else [], evaluator=settings.evaluator)
+        events = []
+        out, _ = run(loop, events=events)
+        assert out.accepted
+        stages[variant] = [e.stage for e in events]
+        assert (len(ev.calls) == 1) == settings.evaluator
+    assert stages["coder"] == stages["coder+stitch"] == ["writing", "validating", "dry_run"]
+    assert stages["coder+eval"] == stages["full"] == ["writing", "evaluating", "validating", "dry_run"]
+
+
+def test_dry_run_off_skips_the_fork():
+    world = FakeWorld(fails={"Cube1": "missed"})
+    loop, _, _ = make([GOOD], [OK], dry_run=False)
+    out, _ = run(loop, world=world)
+    assert out.accepted and world.forks == 0 and out.attempts[0].dry_run is None
+
+
+def test_trace_has_messages_text_and_timings():
+    loop, coder, _ = make([GOOD], [OK])
+    out, _ = run(loop, history=[Turn("pick up the sphere", None, "nothing ran")])
+    t = out.attempts[0].to_json()
+    assert t["raw_text"] and t["program"][0]["function"] == "grasp_object"
+    assert t["tokens"] == {"prompt": 20, "completion": 10}
+    assert t["llm_seconds"] >= 0 and t["own_seconds"] >= 0
+    user = t["messages"][1]["content"]
+    assert "pick up the sphere" in user and "Cube1" in user  # history and scene reach the coder
+    assert "grasp_object(" in t["messages"][0]["content"]  # function schemas too

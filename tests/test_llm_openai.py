@@ -1,0 +1,102 @@
+import json
+
+import pytest
+
+from skillcomposer.config import LLMSettings
+from skillcomposer.llm import make_chat_model
+from skillcomposer.llm.base import LLMError
+from skillcomposer.llm.openai_backend import OpenAIChatModel
+
+from http_fakes import FakeOpenAIServer, completion, free_port
+
+SCHEMA = {"type": "object", "properties": {"ok": {"type": "boolean"}}, "required": ["ok"]}
+MSGS = [{"role": "user", "content": "hi"}]
+
+
+def model(url, **kw):
+    return OpenAIChatModel(LLMSettings(backend="openai", base_url=url, **{"max_retries": 0, "timeout": 5, **kw}))
+
+
+def test_json_schema_request_text_and_usage():
+    with FakeOpenAIServer(lambda b: (200, completion('{"ok": true}', prompt_tokens=21, completion_tokens=3))) as srv:
+        m = model(srv.url)
+        r = m.chat(MSGS, json_schema=SCHEMA)
+    assert r.text == '{"ok": true}' and r.mode == "json_schema"
+    assert (r.usage.prompt_tokens, r.usage.completion_tokens) == (21, 3) and r.seconds > 0
+    req = srv.requests[0]
+    assert req["model"] == "fake-model"  # no --model: the server's first listed model
+    assert req["response_format"]["type"] == "json_schema"
+    assert req["response_format"]["json_schema"]["schema"] == SCHEMA
+    assert req["temperature"] == 0.0 and req["seed"] == 0
+    assert m.label == f"openai:fake-model@{srv.url}"
+
+
+def test_falls_back_to_plain_text_when_server_rejects_structured_output_and_remembers():
+    def handler(body):
+        if "response_format" in body or "tools" in body:
+            return 400, {"error": {"message": "response_format is not supported", "type": "invalid_request_error"}}
+        return 200, completion("[]")
+
+    with FakeOpenAIServer(handler) as srv:
+        m = model(srv.url, model="m")
+        r1 = m.chat(MSGS, json_schema=SCHEMA)
+        r2 = m.chat(MSGS, json_schema=SCHEMA)
+    assert (r1.text, r1.mode, r2.mode) == ("[]", "text", "text")
+    assert len(srv.requests) == 3  # one rejected structured request, then plain text twice
+
+
+def test_tool_calls_are_returned_as_openai_dicts():
+    tc = [{"id": "t1", "type": "function", "function": {"name": "grasp_object", "arguments": '{"name": "Cube1"}'}}]
+    with FakeOpenAIServer(lambda b: (200, completion(None, tool_calls=tc))) as srv:
+        r = model(srv.url, model="m").chat(MSGS, tools=[{"type": "function", "function": {"name": "grasp_object"}}])
+    assert srv.requests[0]["tools"][0]["function"]["name"] == "grasp_object"
+    assert r.mode == "tools" and r.text == ""
+    assert r.tool_calls == tc
+
+
+def _one_line(e: LLMError, url: str):
+    msg = str(e)
+    assert "\n" not in msg and url in msg and "--llm offline" in msg
+    return msg
+
+
+def test_endpoint_down_is_one_line_naming_endpoint_and_fix():
+    url = f"http://127.0.0.1:{free_port()}/v1"
+    with pytest.raises(LLMError) as ei:
+        model(url, model="m").chat(MSGS)
+    msg = _one_line(ei.value, url)
+    assert msg.startswith("cannot reach LLM endpoint") and "--base-url" in msg and ei.value.kind == "unreachable"
+
+
+def test_server_error_500_after_bounded_retries():
+    with FakeOpenAIServer(lambda b: (500, {"error": {"message": "model crashed"}})) as srv:
+        with pytest.raises(LLMError) as ei:
+            model(srv.url, model="m", max_retries=1).chat(MSGS)
+    msg = _one_line(ei.value, srv.url)
+    assert "HTTP 500" in msg and "model crashed" in msg
+    assert len(srv.requests) == 2  # the SDK retried once
+
+
+def test_slow_server_times_out():
+    with FakeOpenAIServer(delay=1.5) as srv:
+        with pytest.raises(LLMError) as ei:
+            model(srv.url, model="m", timeout=0.3).chat(MSGS)
+    msg = _one_line(ei.value, srv.url)
+    assert "did not answer within 0.3 s" in msg and ei.value.kind == "timeout"
+
+
+def test_wrong_model_and_bad_key():
+    with FakeOpenAIServer(lambda b: (404, {"error": {"message": "model x not found"}})) as srv:
+        with pytest.raises(LLMError, match="has no model 'x'"):
+            model(srv.url, model="x").chat(MSGS)
+    with FakeOpenAIServer(lambda b: (401, {"error": {"message": "bad key"}})) as srv:
+        with pytest.raises(LLMError, match="refused the API key"):
+            model(srv.url, model="x").chat(MSGS)
+
+
+def test_factory_and_key_not_leaked():
+    m = make_chat_model(LLMSettings(backend="openai", base_url="http://127.0.0.1:9/v1", model="m",
+                                    api_key="sk-very-secret"))
+    assert isinstance(m, OpenAIChatModel) and "sk-very-secret" not in m.label + repr(m.settings)
+    with pytest.raises(LLMError, match="offline planner needs none"):
+        make_chat_model(LLMSettings())
