@@ -1,0 +1,33 @@
+"""Programs in the readable form users see: grasp_object(name='Cube1', lift_height=0.15)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .model import Call, ParamRef
+
+
+def describe_value(v: Any) -> str:
+    if isinstance(v, ParamRef):
+        return f"<{v.name}>"
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if v is None:
+        return "null"
+    if isinstance(v, list):
+        return "[" + ", ".join(describe_value(x) for x in v) + "]"
+    if isinstance(v, dict):
+        return "{" + ", ".join(f"{k!r}: {describe_value(x)}" for k, x in v.items()) + "}"
+    return repr(v)  # strings quoted, floats exact (0.15, 1e-05)
+
+
+def describe_call(call: Call) -> str:
+    inner = ", ".join(f"{k}={describe_value(v)}" for k, v in call.args.items())
+    return f"{call.function}({inner})"
+
+
+def describe_program(program: list[Call], numbered: bool = True) -> str:
+    lines = [describe_call(c) for c in program]
+    if numbered:
+        lines = [f"{i + 1}. {line}" for i, line in enumerate(lines)]
+    return "\n".join(lines) if lines else "(empty program)"
