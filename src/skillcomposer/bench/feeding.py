@@ -100,9 +100,13 @@ def swap_fork_knife(c: Ctx) -> Check:
 
 @task(28)
 def glass_left_of_plate(c: Ctx) -> Check:
-    """The glass (the cup, the only drinking vessel) ends left of the plate, on the table."""
+    """The glass (the cup, the only drinking vessel) is moved (at least 5 cm) to the plate's left: it ends
+    left of the plate, within 15 cm of its rim, on the table. (In the seed's layout the cup already stands left
+    of the plate, so where it ends alone cannot show that it was moved.)"""
     cup = one(c.select(category=DRINK) or P.matching(c.s0, "cup"), "glass")
-    return all_of(P.left_of(c.s1, cup, P.PLATE), P.on_table(c.s1, cup))
+    moved = xy_dist(c.s0["objects"][cup]["position"], c.s1["objects"][cup]["position"])
+    return all_of(P.left_of(c.s1, cup, P.PLATE), P.near(c.s1, cup, P.PLATE, tol=0.15), P.on_table(c.s1, cup),
+                  Check(moved >= 0.05, f"{cup} moved {moved * 100:.1f} cm"))
 
 
 @task(29)
