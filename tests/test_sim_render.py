@@ -1,0 +1,282 @@
+"""Renderer, OrbitCamera and FrameStreamer against a real (small) MuJoCo model and real EGL/OSMesa rendering."""
+
+from __future__ import annotations
+
+import io
+import os
+import threading
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported; CI sets it too
+
+import mujoco
+import numpy as np
+import pytest
+from PIL import Image
+
+from skillcomposer.sim import render as R
+
+XML = """
+<mujoco>
+  <visual><global offwidth="320" offheight="240"/></visual>
+  <worldbody>
+    <light pos="0 -0.5 2.5" dir="0 0.2 -1" castshadow="true"/>
+    <geom name="floor" type="plane" size="2 2 0.1" rgba="0.4 0.4 0.45 1"/>
+    <geom name="table" type="box" pos="0 0 0.37" size="0.6 0.4 0.375" rgba="0.6 0.45 0.3 1"/>
+    <body name="cube" pos="0.1 0 0.8">
+      <freejoint/>
+      <geom type="box" size="0.04 0.04 0.04" rgba="0.9 0.1 0.1 1"/>
+    </body>
+    <camera name="main" pos="0 -1.4 1.5" xyaxes="1 0 0 0 0.6 0.8"/>
+  </worldbody>
+</mujoco>
+"""
+
+
+class FakeWorld:
+    """Stand-in for sim.world.World: only the three attributes the renderer uses."""
+
+    def __init__(self) -> None:
+        self.model = mujoco.MjModel.from_xml_string(XML)
+        self.data = mujoco.MjData(self.model)
+        self.lock = threading.RLock()
+        mujoco.mj_forward(self.model, self.data)
+
+    def move_cube(self, dx: float) -> None:
+        with self.lock:
+            self.data.qpos[0] += dx
+            mujoco.mj_forward(self.model, self.data)
+
+    def step(self, n: int = 5) -> None:
+        with self.lock:
+            for _ in range(n):
+                mujoco.mj_step(self.model, self.data)
+
+
+@pytest.fixture
+def world():
+    return FakeWorld()
+
+
+@pytest.fixture
+def renderer(world):
+    with R.Renderer(world, width=160, height=120) as r:
+        yield r
+
+
+def differs(a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction of pixels that changed."""
+    return float(np.mean(np.any(a != b, axis=-1)))
+
+
+# ------------------------------------------------------------------- OrbitCamera (pure)
+
+
+def test_orbit_wraps_azimuth_and_clamps_elevation():
+    cam = R.OrbitCamera(azimuth=350.0, elevation=-80.0)
+    moved = cam.orbit(20.0, -30.0)
+    assert moved.azimuth == pytest.approx(10.0)
+    assert moved.elevation == pytest.approx(-89.9)
+    assert cam.azimuth == 350.0  # immutable
+
+
+def test_zoom_divides_distance_and_rejects_nonsense():
+    cam = R.OrbitCamera(distance=2.0)
+    assert cam.zoom(2.0).distance == pytest.approx(1.0)
+    assert cam.zoom(1e6).distance == R.OrbitCamera.MIN_DISTANCE
+    with pytest.raises(ValueError):
+        cam.zoom(0)
+
+
+def test_user_view_sits_on_the_users_side():
+    # azimuth 90 looks along +y, so the camera is at -y (the user's side of the table).
+    x, y, z = R.OrbitCamera(90.0, 0.0, 2.0, (0.0, 0.0, 1.0)).position()
+    assert (x, y, z) == pytest.approx((0.0, -2.0, 1.0))
+    assert R.preset("user").position()[1] < 0 and R.preset("side").position()[0] > 0
+
+
+def test_unknown_preset():
+    with pytest.raises(ValueError, match="front"):
+        R.preset("diagonal")
+
+
+# ------------------------------------------------------------------- Renderer
+
+
+def test_render_named_camera_shape_and_content(renderer):
+    img = renderer.render("main")
+    assert img.shape == (120, 160, 3) and img.dtype == np.uint8
+    assert img.std() > 5  # not a blank frame
+    assert renderer.backend in ("egl", "osmesa")
+    assert renderer.camera_names == ["main"]
+
+
+def test_pixels_change_when_the_camera_orbits(renderer):
+    cam = renderer.default_view("front")
+    a = renderer.render(cam)
+    b = renderer.render(cam.orbit(30.0, 0.0))
+    assert differs(a, b) > 0.05
+    assert differs(a, renderer.render(cam)) == 0.0  # same camera, same state: same picture
+
+
+def test_pixels_change_when_a_body_moves(world, renderer):
+    a = renderer.render("main")
+    world.move_cube(0.2)
+    b = renderer.render("main")
+    assert 0.0 < differs(a, b) < 0.5
+
+
+def test_presets_and_orbit_cameras_render(renderer):
+    images = [renderer.render(name) for name in R.PRESET_NAMES]
+    assert all(i.shape == (120, 160, 3) for i in images)
+    assert differs(images[0], images[1]) > 0.05
+
+
+def test_orbit_from_model_camera_sees_what_the_camera_sees(world, renderer):
+    cam = R.orbit_from_model_camera(world.model, world.data, "main")
+    assert cam.azimuth == pytest.approx(90.0) and cam.elevation < 0
+    assert differs(renderer.render("main"), renderer.render(cam)) < 0.02
+
+
+def test_unknown_camera_names_the_choices(renderer):
+    with pytest.raises(R.RenderError, match="main.*front"):
+        renderer.render("ceiling")
+
+
+def test_model_visual_settings_are_left_as_they_were(world):
+    before = (world.model.vis.global_.offwidth, world.model.vis.quality.offsamples)
+    with R.Renderer(world, width=640, height=480) as r:
+        assert r.render("main").shape == (480, 640, 3)  # larger than the model's 320x240 buffer
+    assert (world.model.vis.global_.offwidth, world.model.vis.quality.offsamples) == before
+
+
+def test_render_from_another_thread_is_refused_clearly(renderer):
+    errors: list[Exception] = []
+
+    def use() -> None:
+        try:
+            renderer.render("main")
+        except Exception as e:  # noqa: BLE001 - collected for the assertion in the main thread
+            errors.append(e)
+
+    t = threading.Thread(target=use)
+    t.start()
+    t.join()
+    assert len(errors) == 1 and isinstance(errors[0], R.RenderThreadError)
+    assert "FrameStreamer" in str(errors[0])
+    assert renderer.render("main").shape == (120, 160, 3)  # still fine in its own thread
+
+
+def test_closed_renderer_says_so(world):
+    r = R.Renderer(world, width=64, height=48)
+    r.close()
+    r.close()  # idempotent
+    with pytest.raises(R.RenderError, match="closed"):
+        r.render("main")
+
+
+def test_jpeg_encoding_round_trips(renderer):
+    jpeg = R.encode_jpeg(renderer.render("main"))
+    assert Image.open(io.BytesIO(jpeg)).size == (160, 120)
+
+
+# ------------------------------------------------------------------- FrameStreamer
+
+
+def jpeg_size(data: bytes) -> tuple[int, int]:
+    return Image.open(io.BytesIO(data)).size
+
+
+def test_streamer_delivers_new_frames_while_the_world_moves(world):
+    with R.FrameStreamer(world, "main", fps=50, width=160, height=120) as s:
+        n, jpeg = s.wait_for_frame(0, timeout=30)
+        assert n >= 1 and jpeg_size(jpeg) == (160, 120)
+        counts = [n]
+        for _ in range(3):
+            world.move_cube(0.02)  # from this (non-render) thread, under world.lock
+            n, jpeg = s.wait_for_frame(counts[-1], timeout=30)
+            counts.append(n)
+        assert counts == sorted(set(counts))  # strictly increasing
+        assert s.backend in ("egl", "osmesa")
+        assert s.stats()["frames"] == counts[-1]
+
+
+def test_streamer_does_not_redraw_an_unchanged_world(world):
+    with R.FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        assert s.wait_for_frame(n, timeout=0.3)[0] == n
+        s.notify()
+        assert s.wait_for_frame(n, timeout=30)[0] == n + 1
+
+
+def test_streamer_camera_controls_make_new_frames(world):
+    with R.FrameStreamer(world, "main", fps=50, width=160, height=120) as s:
+        n, first = s.wait_for_frame(0, timeout=30)
+        s.orbit(40.0, 0.0)
+        assert isinstance(s.camera, R.OrbitCamera)
+        n, orbited = s.wait_for_frame(n, timeout=30)
+        assert orbited != first
+        s.zoom(2.0)
+        n, _ = s.wait_for_frame(n, timeout=30)
+        s.reset_camera()
+        assert s.camera == "main"
+        n, _ = s.wait_for_frame(n, timeout=30)
+        assert n >= 4
+
+
+def test_streamer_with_physics_stepping_in_another_thread(world):
+    stop = threading.Event()
+
+    def physics() -> None:
+        while not stop.is_set():
+            world.step(5)
+
+    stepper = threading.Thread(target=physics)
+    stepper.start()
+    try:
+        with R.FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
+            n = 0
+            for _ in range(5):
+                n, _ = s.wait_for_frame(n, timeout=30)
+            assert n >= 5 and s.error is None
+    finally:
+        stop.set()
+        stepper.join()
+
+
+def test_streamer_close_stops_the_thread_and_wakes_waiters(world):
+    s = R.FrameStreamer(world, "main", fps=50, width=64, height=48)
+    s.wait_for_frame(0, timeout=30)
+    s.close()
+    assert not any(t.name == "FrameStreamer" and t.is_alive() for t in threading.enumerate())
+    n = s.frame_count
+    assert s.wait_for_frame(n, timeout=30)[0] == n  # returns at once: the streamer is stopped
+
+
+def test_streamer_reports_a_renderer_that_cannot_start():
+    class Broken:
+        model = None
+        data = None
+        lock = threading.RLock()
+
+    with pytest.raises(R.RenderError):
+        R.FrameStreamer(Broken(), fps=10)
+
+
+def test_streamer_rejects_bad_fps(world):
+    with pytest.raises(ValueError, match="fps"):
+        R.FrameStreamer(world, fps=0)
+
+
+# ------------------------------------------------------------------- backend selection
+
+
+def test_backend_is_reported_and_fixed_once_mujoco_is_imported():
+    env: dict[str, str] = {}
+    backend, why = R.select_gl_backend(env)
+    assert backend == R.gl_backend() and "already imported" in why
+    assert env == {}
+
+
+def test_probe_reports_a_backend_that_cannot_work():
+    why = R.probe_gl_backend("nonsense")
+    assert why is not None and why.startswith("nonsense:")
