@@ -17,9 +17,9 @@ import time
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported
 
-import mujoco  # noqa: E402
+import mujoco
 
-from skillcomposer.sim.render import FrameStreamer, Renderer, encode_jpeg, gl_backend  # noqa: E402
+from skillcomposer.sim.render import FrameStreamer, Renderer, encode_jpeg, gl_backend
 
 
 def load_world(scene: str):
