@@ -151,7 +151,8 @@ def _scan_json_values(text: str) -> tuple[list[Any], str | None]:
         if problem == "unclosed":
             if _json_like_opening(text, start):
                 # The model stopped mid-program; a shorter salvaged program would do the wrong thing.
-                raise _Fail(f"JSON truncated at {_where(text, len(text))} (the {text[start]!r} opened at "
+                last = max(len(text.rstrip()) - 1, start)  # the last character the model wrote
+                raise _Fail(f"JSON truncated at {_where(text, last)} (the {text[start]!r} opened at "
                             f"{_where(text, start)} is never closed)")
             pos = start + 1  # prose bracket such as "1) pick [the red one"
             continue
@@ -298,7 +299,8 @@ def _looks_like_single_call(value: Any) -> bool:
     for key in FUNCTION_KEYS[1:]:
         if isinstance(value.get(key), str):
             others = set(value) - {key} - META_KEYS
-            return others <= set(ARG_KEYS) and (bool(others) or key != "name" or len(value) == 1)
+            # {"name": "Cup"} alone is an argument object, not a call (the seed's runs hold such lines)
+            return others <= set(ARG_KEYS) and (bool(others) or key != "name")
     return _single_key_call(value) is not None
 
 
