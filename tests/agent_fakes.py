@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from skillcomposer.program.model import Call
+from skillcomposer.program.validate import SceneFacts
 
 
 @dataclass
@@ -26,85 +27,101 @@ class FakeRunResult:
 
 
 class FakeWorld:
-    """Objects with positions; grasp/move "succeed" unless the object is in `fails` (reason given)."""
+    """Objects with positions and a gripper. grasp_object holds an object, move_to_object/move_to_position move
+    the gripper (and what it holds), release_object drops it there; a grasp of an object in `fails` fails."""
 
     def __init__(self, objects=("Cube1", "Cube2", "Sphere1"), fails: dict[str, str] | None = None):
         self.objects = {n: [0.1 * i, 0.5, 0.8] for i, n in enumerate(objects)}
         self.fails = dict(fails or {})
+        self.gripper = [0.0, 0.4, 1.0]
+        self.holding = None
         self.executed: list[Call] = []
         self.forks = 0
+        self._initial = self.snapshot()
 
     def get_info(self, name=None):
         return {"scene": "fake", "objects": [{"name": n, "position": p, "size": [0.05] * 3, "color": "red",
                                               "shape": "cube"} for n, p in self.objects.items()],
-                "gripper": {"position": [0, 0.4, 1.0], "open": True, "holding": None}}
+                "gripper": {"position": self.gripper, "open": self.holding is None, "holding": self.holding}}
 
     def facts(self):
-        return {"object_names": tuple(self.objects)}
+        return SceneFacts(tuple(self.objects))
+
+    def snapshot(self):
+        return copy.deepcopy((self.objects, self.gripper, self.holding))
+
+    def restore(self, snap):
+        self.objects, self.gripper, self.holding = copy.deepcopy(snap)
+
+    def reset(self):
+        self.restore(self._initial)
 
     def fork(self):
         self.forks += 1
-        w = FakeWorld.__new__(FakeWorld)
-        w.objects = copy.deepcopy(self.objects)
-        w.fails = dict(self.fails)
-        w.executed = []
-        w.forks = 0
+        w = FakeWorld(tuple(self.objects), self.fails)
+        w.restore(self.snapshot())
         return w
 
     def run(self, program, on_step=None):
         results = []
         for i, c in enumerate(program):
             name = c.args.get("name")
-            if name in self.fails and c.function == "grasp_object":
-                results.append(FakeCallResult(False, c.function, self.fails[name], "grasp_missed"))
-                return FakeRunResult(False, results, i)
+            if c.function == "grasp_object":
+                if name in self.fails:
+                    results.append(FakeCallResult(False, c.function, self.fails[name], "grasp_missed"))
+                    return FakeRunResult(False, results, i)
+                self.holding = name
+            elif c.function == "move_to_object":
+                self.gripper = list(self.objects[name]) if name in self.objects else self.gripper
+            elif c.function == "move_to_position":
+                self.gripper = [c.args.get("x", 0), c.args.get("y", 0), c.args.get("z", 0)]
+            elif c.function == "release_object" and self.holding:
+                self.objects[self.holding] = [self.gripper[0], self.gripper[1], self.gripper[2] + 0.05]
+                self.holding = None
             self.executed.append(c)
-            if c.function == "move_to_position" and "held" in self.__dict__:
-                pass
             results.append(FakeCallResult(True, c.function))
             if on_step:
                 on_step()
         return FakeRunResult(True, results, None)
 
     def state(self):
-        return {"objects": {n: {"position": p, "held": False} for n, p in self.objects.items()},
-                "gripper": {"position": [0, 0.4, 1.0], "open": True, "holding": None}}
+        return {"objects": {n: {"position": p, "held": n == self.holding} for n, p in self.objects.items()},
+                "gripper": {"position": self.gripper, "open": self.holding is None, "holding": self.holding}}
 
 
-@dataclass
-class FakeProblem:
-    index: int
-    function: str
-    message: str
+class FakeLibrary:
+    """The SkillLibrary calls the session makes; `relearn` turns the second identical corpus program into a
+    macro named by the documenter's draft."""
 
-    def __str__(self):
-        return f"call {self.index + 1} ({self.function}): {self.message}"
+    def __init__(self):
+        self.entries: list[tuple[str, list[Call], str]] = []
+        self._macros: list = []
+        self.uses: list[list[str]] = []
+        self.relearned = 0
 
+    def add_accepted(self, prompt, expanded, scene):
+        self.entries.append((prompt, list(expanded), scene))
 
-def fake_validate(program, store, facts=None):
-    """Unknown functions and unknown object names, like the real validator's two commonest findings."""
-    names = set((facts or {}).get("object_names", ()))
-    out = []
-    for i, c in enumerate(program):
-        if c.function not in store:
-            out.append(FakeProblem(i, c.function, f"unknown function {c.function!r}"))
-        elif "name" in c.args and names and c.args["name"] not in names and c.args["name"] != "mouth":
-            out.append(FakeProblem(i, c.function, f"unknown object {c.args['name']!r}"))
-    return out
+    def corpus(self):
+        return list(self.entries)
 
+    def macros(self):
+        return list(self._macros)
 
-def fake_expand(program, store):
-    out = []
-    for c in program:
-        s = store.get(c.function)
-        if s is not None and s.kind == "macro":
-            for b in s.macro.body:
-                args = {k: (c.args.get(v.name) if hasattr(v, "name") and not isinstance(v, str) else v)
-                        for k, v in b.args.items()}
-                out.append(Call(b.function, args))
-        else:
-            out.append(c)
-    return out
+    def record_use(self, names):
+        self.uses.append(list(names))
+
+    def relearn(self, primitives, documenter, mode="sequence"):
+        from skillcomposer.program.model import ParamRef
+        from skillcomposer.program.schemas import FunctionSchema, MacroDef, Param
+
+        self.relearned += 1
+        bodies = [tuple(p) for _, p, _ in self.entries]
+        if len(bodies) >= 2 and bodies[-1] == bodies[-2] and not self._macros:
+            body = tuple(Call(c.function, {k: (ParamRef("obj") if k == "name" and v == bodies[-1][0].args.get(
+                "name") else v) for k, v in c.args.items()}) for c in bodies[-1])
+            self._macros.append(FunctionSchema("fake_pick_and_place", "learned", (
+                Param("obj", "string", required=True),), "macro", MacroDef(body)))
 
 
 def prog(*calls: tuple[str, dict[str, Any]]) -> dict:

@@ -9,9 +9,9 @@ from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.program.schemas import SchemaStore
 
-from agent_fakes import GOOD, FakeWorld, fake_expand, fake_validate, prog
+from agent_fakes import GOOD, FakeWorld, prog
 
-CHECKS = Checks(validate=fake_validate, expand=fake_expand)
+CHECKS = Checks()  # the real validator and expander
 OK = {"ok": True, "feedback": ""}
 
 
@@ -40,7 +40,8 @@ def test_accepts_first_good_program_and_runs_nothing_in_the_real_world():
     out, world = run(loop, events=events)
     assert out.accepted and len(out.attempts) == 1
     assert [c.function for c in out.program] == ["grasp_object", "move_to_object", "release_object"]
-    assert out.expanded == out.program
+    assert [c.function for c in out.expanded] == [c.function for c in out.program]
+    assert out.expanded[0].args["lift_height"] is not None  # defaults filled by the real expander
     assert world.executed == [] and world.forks == 1  # the dry run used a fork
     assert [e.stage for e in events] == ["writing", "evaluating", "validating", "dry_run"]
     assert str(events[1]) == "evaluating (try 1 of 5)"
@@ -63,8 +64,8 @@ def test_revises_on_validator_findings():
     loop, coder, _ = make([bad, GOOD], [OK, OK])
     out, _ = run(loop)
     assert out.accepted and len(out.attempts) == 2
-    assert out.attempts[0].problems == ["call 1 (grasp_object): unknown object 'Cube9'"]
-    assert "unknown object 'Cube9'" in last_user(coder.calls[1])
+    assert len(out.attempts[0].problems) == 1 and out.attempts[0].problems[0].startswith("call 1 (grasp_object)")
+    assert "Cube9" in out.attempts[0].problems[0] and "Cube9" in last_user(coder.calls[1])
 
 
 def test_revises_on_dry_run_failure():
@@ -76,7 +77,7 @@ def test_revises_on_dry_run_failure():
     dr = out.attempts[0].dry_run
     assert dr["ok"] is False and dr["failed_index"] == 0 and dr["kind"] == "grasp_missed"
     fb = last_user(coder.calls[1])
-    assert "step 1, grasp_object(name='Cube1') failed: the gripper closed on nothing" in fb
+    assert "step 1, grasp_object(name='Cube1'" in fb and "failed: the gripper closed on nothing" in fb
     assert world.executed == []
 
 

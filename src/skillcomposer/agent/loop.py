@@ -119,6 +119,7 @@ class GenerateTestLoop:
             if tr.refusal is not None:
                 out.refusal = tr.refusal
                 out.error = f"the coder did not write a program: {tr.refusal}"
+                emit(LoopEvent("error", i, n, out.error))
                 return out
             if ok is not None:
                 out.accepted, out.program, out.expanded = True, ok[0], ok[1]
