@@ -174,6 +174,13 @@ def test_closed_renderer_says_so(world):
         r.render("main")
 
 
+def test_a_replaced_model_is_refused_not_read(world, renderer):
+    world.model = mujoco.MjModel.from_xml_string(XML)
+    world.data = mujoco.MjData(world.model)
+    with pytest.raises(R.RenderError, match="replaced"):
+        renderer.render("main")
+
+
 def test_jpeg_encoding_round_trips(renderer):
     jpeg = R.encode_jpeg(renderer.render("main"))
     assert Image.open(io.BytesIO(jpeg)).size == (160, 120)
@@ -250,6 +257,18 @@ def test_streamer_close_stops_the_thread_and_wakes_waiters(world):
     assert not any(t.name == "FrameStreamer" and t.is_alive() for t in threading.enumerate())
     n = s.frame_count
     assert s.wait_for_frame(n, timeout=30)[0] == n  # returns at once: the streamer is stopped
+
+
+def test_streamer_follows_a_new_world(world):
+    with R.FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        other = FakeWorld()
+        other.move_cube(0.3)
+        s.set_world(other)
+        n, _ = s.wait_for_frame(n, timeout=30)
+        other.move_cube(0.05)  # changes in the new world are what is drawn now
+        n2, _ = s.wait_for_frame(n, timeout=30)
+        assert n2 > n and s.error is None
 
 
 def test_streamer_reports_a_renderer_that_cannot_start():

@@ -248,6 +248,14 @@ class Renderer:
             vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples = saved
 
     @property
+    def world(self) -> Any:
+        return self._world
+
+    def is_current_for(self, world: Any) -> bool:
+        """Whether this renderer can draw `world` as it is now (same world object, same model)."""
+        return world is self._world and world.model is self._model
+
+    @property
     def camera_names(self) -> list[str]:
         """Cameras the scene defines (presets are always available too)."""
         return sorted(self._camera_names)
@@ -282,6 +290,9 @@ class Renderer:
         self._check_thread()
         cam = self._mjv_camera(camera)
         with self._world.lock:
+            if self._world.model is not self._model:
+                # A scene built for another model would read past the ends of this one's arrays.
+                raise RenderError("the world's model was replaced; make a new Renderer for it")
             self._renderer.update_scene(self._world.data, cam, self._option)
 
     def draw(self) -> np.ndarray:
@@ -439,6 +450,13 @@ class FrameStreamer:
         lookat = tuple(float(c) for c in model.stat.center)
         return preset(name, lookat, max(0.5, float(model.stat.extent) / 2.0))  # type: ignore[arg-type]
 
+    def set_world(self, world: Any) -> None:
+        """Stream another world from now on (e.g. after a scene change); the render thread makes a new Renderer."""
+        with self._cond:
+            self._world = world
+            self._dirty = True
+        self._wake.set()
+
     def notify(self) -> None:
         """Ask for a new frame even if the state looks unchanged (e.g. colours changed)."""
         with self._cond:
@@ -447,11 +465,15 @@ class FrameStreamer:
 
     # --- the render thread
 
+    def _make_renderer(self, world: Any) -> Renderer:
+        renderer = Renderer(world, *self._size, **self._renderer_options)
+        self.backend = renderer.backend
+        return renderer
+
     def _run(self) -> None:
         renderer = None
         try:
-            renderer = Renderer(self._world, *self._size, **self._renderer_options)
-            self.backend = renderer.backend
+            renderer = self._make_renderer(self._world)
         except Exception as e:  # noqa: BLE001 - any failure is reported to the constructor's caller
             with self._cond:
                 self._error = str(e)
@@ -467,10 +489,14 @@ class FrameStreamer:
                 with self._cond:
                     if self._stop:
                         break
-                    camera, version, dirty = self._camera, self._camera_version, self._dirty
+                    world, camera, version, dirty = self._world, self._camera, self._camera_version, self._dirty
                     self._dirty = False
-                with self._world.lock:
-                    fp = _fingerprint(self._world.data)
+                with world.lock:
+                    if not renderer.is_current_for(world):
+                        renderer.close()
+                        renderer = self._make_renderer(world)
+                        dirty = True
+                    fp = _fingerprint(world.data)
                     changed = dirty or fp != last_print or version != last_camera
                     if changed:
                         renderer.update_scene(camera)
@@ -485,7 +511,8 @@ class FrameStreamer:
                 self._stop = True
                 self._cond.notify_all()
         finally:
-            renderer.close()
+            if renderer is not None:
+                renderer.close()
 
     def _publish(self, renderer: Renderer, started: float) -> None:
         t0 = time.monotonic()
