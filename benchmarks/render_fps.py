@@ -54,16 +54,9 @@ class StandIn:
         self.lock = threading.RLock()
         mujoco.mj_forward(self.model, self.data)
 
-    def step(self, n: int) -> None:
-        with self.lock:
-            for _ in range(n):
-                mujoco.mj_step(self.model, self.data)
-
 
 def step_world(world, n: int = 10) -> None:
-    if hasattr(world, "step"):
-        world.step(n)
-        return
+    # Raw physics steps under the world's lock, as the World's own stepping does: the scene keeps changing.
     with world.lock:
         for _ in range(n):
             mujoco.mj_step(world.model, world.data)
