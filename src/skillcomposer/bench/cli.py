@@ -1,0 +1,142 @@
+"""`skillcomposer bench ...`: run the ablation benchmark, or set the seed's released runs beside ours."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+
+from ..config import VARIANTS, ConfigError, add_llm_arguments, load_config
+from .suite import SCENES
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser(
+        "bench", help="run the paper's ablation benchmark (40 prompts, 4 systems) with automatic success checks",
+        description="Run the seed's 40 prompts in order per scene (learning accumulates), for each variant in a "
+                    "fresh skill library, score each episode with its success check, and write episodes.jsonl, "
+                    "traces, table.md and macros.png to --out.")
+    p.add_argument("--variants", default=",".join(VARIANTS), help="comma-separated: coder,coder+eval,"
+                   "coder+stitch,full (default: all four)")
+    p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated: objects,feeding (default both)")
+    p.add_argument("--runs", type=int, default=1, help="runs per variant and scene (the paper: 5)")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes; one per (variant, scene, run)")
+    p.add_argument("--out", default="bench-out", help="output directory (default ./bench-out)")
+    p.add_argument("--resume", action="store_true", help="continue an interrupted run in --out, skipping "
+                   "recorded episodes")
+    p.add_argument("--prompts", default=None, help="only these prompt ids, e.g. 1,2,21 (smoke runs)")
+    p.add_argument("--single-shot-baselines", action="store_true",
+                   help="evaluator-off variants get one attempt and no dry run (the paper's Coder baselines "
+                        "had no generate-test loop)")
+    p.add_argument("--compare-reference", action="store_true",
+                   help="report the seed's released runs beside ours (with --out holding a finished run, or "
+                        "alone) instead of running")
+    p.add_argument("--reference", default=None, help="the seed's reference folder (default ../shared/reference)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_llm_arguments(p)
+    p.set_defaults(func=cmd_bench)
+
+
+def _csv(text: str, allowed: tuple[str, ...], what: str) -> tuple[str, ...]:
+    items = tuple(x.strip() for x in text.split(",") if x.strip())
+    bad = [x for x in items if x not in allowed]
+    if bad or not items:
+        raise ConfigError(f"--{what}: unknown {', '.join(bad) or 'empty list'}; choose from {', '.join(allowed)}")
+    return items
+
+
+def _flags(args: argparse.Namespace) -> dict:
+    return {k: getattr(args, k, None) for k in (
+        "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run")}
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from .episodes import EpisodeLog
+    from .reference import default_reference_dir, load_reference
+    from .report import compare_table, write_results
+    from .runner import BenchPlan, run_plan
+    from .suite import load_suite
+
+    suite = load_suite()
+    out = Path(args.out)
+    ref_dir = Path(args.reference) if args.reference else default_reference_dir()
+    if args.compare_reference:
+        if not (ref_dir / "runs").is_dir():
+            print(f"skipped: the seed's reference runs are not at {ref_dir / 'runs'} (pass --reference DIR)",
+                  file=sys.stderr)
+            return 0
+        ref = load_reference(ref_dir, suite)
+        log = EpisodeLog(out / "episodes.jsonl")
+        episodes = log.load() if log.path.exists() else []
+        sys.stdout.write(compare_table(suite, ref, episodes or None))
+        used = "; ".join(f"{k}: {len(v)} runs" for k, v in ref.files.items())
+        print(f"\nseed runs read from {ref_dir / 'runs'} ({used}); ours: "
+              f"{f'{len(episodes)} episodes from {log.path}' if episodes else 'none (no --out run found)'}",
+              file=sys.stderr)
+        if ref.unmatched_prompts:
+            print(f"seed rows with prompts not in the suite, left out: {ref.unmatched_prompts}", file=sys.stderr)
+        return 0
+
+    variants = _csv(args.variants, tuple(VARIANTS), "variants")
+    scenes = _csv(args.scenes, SCENES, "scenes")
+    if args.runs < 1 or args.jobs < 1:
+        raise ConfigError("--runs and --jobs must be at least 1")
+    ids = None
+    if args.prompts:
+        try:
+            ids = tuple(int(x) for x in args.prompts.split(",") if x.strip())
+        except ValueError:
+            raise ConfigError(f"--prompts must be comma-separated prompt numbers, got {args.prompts!r}") from None
+        known = {p.id for p in suite.prompts}
+        if not ids or set(ids) - known:
+            raise ConfigError(f"--prompts: unknown prompt ids {sorted(set(ids) - known)}; they run 1-40")
+    flags = _flags(args)
+    config = load_config(flags, config_path=args.config_path)  # fail fast on bad settings, before any worker
+    plan = BenchPlan(out=out, variants=variants, scenes=scenes, runs=args.runs, flags=flags,
+                     config_path=args.config_path, prompt_ids=ids, single_shot_baselines=args.single_shot_baselines)
+    total = sum(len(plan.prompts(s.scene)) for s in plan.sequences())
+    command = "skillcomposer " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:2] == ["bench"] \
+        else "skillcomposer bench ..."
+    print(f"bench: {len(plan.sequences())} sequences, {total} episodes, coder {config.llm.label}, "
+          f"{args.jobs} job(s) -> {out}", file=sys.stderr)
+    try:
+        stats = _run_with_progress(plan, args, total)
+    except FileExistsError as e:
+        raise ConfigError(str(e)) from None
+    episodes = [e for e in EpisodeLog(out / "episodes.jsonl").load()
+                if e.variant in variants and e.scene in scenes and e.run <= args.runs
+                and (ids is None or e.prompt_id in ids)]
+    ref = load_reference(ref_dir, suite) if (ref_dir / "runs").is_dir() else None
+    written = write_results(out, suite, episodes, command, ref=ref)
+    ok = sum(e.success for e in episodes)
+    print(f"bench: {stats['recorded']} episodes run, {stats['skipped']} skipped as done, "
+          f"{stats['wall_s']:.1f} s wall; success {ok}/{len(episodes)}; wrote "
+          f"{', '.join(str(w) for w in written)}", file=sys.stderr)
+    return 0
+
+
+def _run_with_progress(plan, args, total: int) -> dict:
+    from .runner import run_plan
+
+    if args.no_progress:
+        return run_plan(plan, jobs=args.jobs, resume=args.resume)
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
+        TimeRemainingColumn
+
+    columns = (TextColumn("[bold]bench[/bold]"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[ok]}"),
+               TimeElapsedColumn(), TimeRemainingColumn(), TextColumn("{task.description}"))
+    with Progress(*columns, transient=False) as progress:
+        from .episodes import EpisodeLog
+
+        done = len(EpisodeLog(plan.out / "episodes.jsonl").done()) if args.resume else 0
+        bar = progress.add_task("", total=total, completed=min(done, total), ok="")
+        wins = [0, 0]
+
+        def on_episode(msg: dict) -> None:
+            wins[0] += bool(msg.get("success"))
+            wins[1] += 1
+            progress.update(bar, advance=1, ok=f"{wins[0]}/{wins[1]} ok",
+                            description=f"{msg.get('sequence')} p{msg.get('prompt_id')}")
+
+        return run_plan(plan, jobs=args.jobs, resume=args.resume, on_episode=on_episode)

@@ -1,0 +1,316 @@
+"""Run the benchmark: one sequence per (variant, scene, run), the scene's prompts in order in one session, so
+macro learning accumulates as in the paper; each sequence starts from a fresh, empty skill library.
+
+Before every prompt the world (and the conversation) is reset to the scene's start, so each prompt is scored
+from the same initial state; only the skill library carries over. Sequences run in parallel worker processes.
+
+Resuming: each episode is appended to episodes.jsonl only after its trace and a snapshot of the sequence's
+library (as it stands after that episode) are on disk. `--resume` skips recorded episodes and continues a
+half-done sequence from the snapshot of its last recorded episode, so learning state and records agree.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sqlite3
+import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any, Callable
+
+from ..program.model import Call
+from .episodes import Episode, EpisodeLog
+from .suite import BenchPrompt, load_suite
+from .tasks import score
+
+
+@dataclass(frozen=True)
+class SequenceSpec:
+    variant: str
+    scene: str
+    run: int  # 1-based
+
+    @property
+    def name(self) -> str:
+        return f"{self.variant.replace('+', '-')}_{self.scene}_run{self.run}"
+
+
+@dataclass(frozen=True)
+class BenchPlan:
+    out: Path
+    variants: tuple[str, ...]
+    scenes: tuple[str, ...]
+    runs: int
+    flags: dict[str, Any] = field(default_factory=dict)  # config flags (config.load_config's names)
+    config_path: str | None = None
+    prompt_ids: tuple[int, ...] | None = None  # a subset, for smoke runs; None: all of each scene's prompts
+    single_shot_baselines: bool = False  # evaluator-off variants get one attempt and no dry run, as in the paper
+
+    def sequences(self) -> list[SequenceSpec]:
+        return [SequenceSpec(v, s, r) for r in range(1, self.runs + 1) for v in self.variants for s in self.scenes]
+
+    def prompts(self, scene: str) -> list[BenchPrompt]:
+        ps = load_suite().for_scene(scene)
+        return [p for p in ps if self.prompt_ids is None or p.id in self.prompt_ids]
+
+
+# ------------------------------------------------------------------------------------------ one sequence
+
+
+SessionFactory = Callable[[Any], Any]  # Config -> Session
+
+
+def default_session_factory(config) -> Any:
+    from ..session import Session
+
+    return Session(config)
+
+
+def make_config(plan: BenchPlan, spec: SequenceSpec, db_path: Path):
+    from ..config import LoopSettings, load_config
+
+    flags = dict(plan.flags)
+    flags.update(variant=spec.variant, scene=spec.scene, seed=spec.run - 1, db=str(db_path))
+    cfg = load_config(flags, config_path=plan.config_path)
+    if plan.single_shot_baselines and not cfg.loop.evaluator:
+        cfg = replace(cfg, loop=replace(cfg.loop, max_attempts=1, dry_run=False))
+    assert isinstance(cfg.loop, LoopSettings)
+    return cfg
+
+
+def run_sequence(plan: BenchPlan, spec: SequenceSpec, done: set[int], report: Callable[[dict], None] | None = None,
+                 factory: SessionFactory = default_session_factory) -> int:
+    """Run the sequence's prompts not in `done` (ids); returns how many episodes it recorded."""
+    out = plan.out
+    log = EpisodeLog(out / "episodes.jsonl")
+    lib_dir = out / "libraries"
+    lib_dir.mkdir(parents=True, exist_ok=True)
+    live = lib_dir / f"{spec.name}.db"
+    prompts = plan.prompts(spec.scene)
+    last_done = max((p.id for p in prompts if p.id in done), default=None)
+    _prepare_library(live, lib_dir / f"{spec.name}.after{last_done}.db" if last_done is not None else None)
+    session = factory(make_config(plan, spec, live))
+    recorded = 0
+    for p in prompts:
+        if p.id in done:
+            continue
+        episode, trace = run_episode(session, spec, p)
+        trace_rel = Path("traces") / spec.name / f"p{p.id:02d}.json"
+        episode.trace = str(trace_rel)
+        _write_json_atomic(out / trace_rel, trace)
+        _snapshot(session, live, lib_dir / f"{spec.name}.after{p.id}.db")
+        log.append(episode)
+        _drop_old_snapshots(lib_dir, spec.name, keep=p.id)
+        recorded += 1
+        if report is not None:
+            report({"sequence": spec.name, "prompt_id": p.id, "success": episode.success})
+    _close(session)
+    return recorded
+
+
+def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, dict[str, Any]]:
+    session.reset()
+    world = session.world
+    s0, info = world.state(), world.get_info()
+    before = _macro_count(session)
+    t0 = time.perf_counter()
+    result = session.handle(p.text)
+    wall = time.perf_counter() - t0
+    turn = _turn_json(result)
+    s1 = turn.get("world") or world.state()
+    expanded = [Call.from_json(c) for c in (turn.get("expanded") or []) if isinstance(c, dict)]
+    executed = expanded if turn.get("accepted") else []
+    verdict = score(p.id, s0, s1, info, executed)
+    program = [c for c in (turn.get("program") or []) if isinstance(c, dict)]
+    macro_calls = sum(1 for c in program if c.get("function") not in _primitive_names())
+    timings = turn.get("timings") or {}
+    llm_s = float(timings.get("llm_wait_s", 0.0) or 0.0)
+    # The paper's runtime: the time to an accepted program (all generate-test iterations), not execution.
+    runtime = float(timings.get("to_accept_s", timings.get("total_s", wall)) or 0.0)
+    tokens = _tokens(turn)
+    episode = Episode(
+        variant=spec.variant, scene=spec.scene, run=spec.run, prompt_id=p.id, prompt=p.text, category=p.category,
+        # The world decides: a rejected program executes nothing, and doing nothing passes no prompt's check.
+        success=bool(verdict), reason=verdict.why,
+        accepted=bool(turn.get("accepted")), attempts=int(turn.get("attempts") or 0),
+        program_length=len(program), macro_calls=macro_calls, runtime_s=runtime, llm_s=min(llm_s, runtime),
+        prompt_tokens=tokens[0], completion_tokens=tokens[1], macros_available=before,
+        macros_after=_macro_count(session), error=turn.get("error"), llm=_llm_label(session),
+        extra={k: round(float(v), 4) for k, v in timings.items() if isinstance(v, (int, float))},
+    )
+    attempts = [a.to_json() for a in getattr(result, "trace", []) or [] if hasattr(a, "to_json")]
+    trace = {"episode": episode.to_json(), "check": {"ok": verdict.ok, "why": verdict.why},
+             "initial_state": s0, "initial_info": info, "turn": turn, "attempts": attempts,
+             "notes": list(getattr(result, "notes", []) or []), "failed_step": getattr(result, "failed_step", None)}
+    return episode, trace
+
+
+# ------------------------------------------------------------------------------------------ session adapters
+# The Session's TurnResult carries the CLI JSON contract's fields; these read them without depending on more.
+
+
+def _turn_json(result) -> dict[str, Any]:
+    if isinstance(result, dict):
+        return result
+    to_json = getattr(result, "to_json", None)
+    if callable(to_json):
+        return to_json()
+    return dict(vars(result))
+
+
+@lru_cache(maxsize=1)
+def _primitive_names() -> frozenset[str]:
+    from ..program.schemas import load_primitives
+
+    return frozenset(s.name for s in load_primitives())
+
+
+def _macros(session) -> list[Any]:
+    lib = getattr(session, "library", None)
+    if lib is None:
+        return []
+    try:
+        return list(lib.macros())
+    except Exception:  # a library that cannot list its macros counts none; the episode still records
+        return []
+
+
+def _macro_count(session) -> int:
+    return len(_macros(session))
+
+
+def _tokens(turn: dict[str, Any]) -> tuple[int, int]:
+    t = turn.get("tokens") or {}
+    if not isinstance(t, dict):
+        return 0, 0
+    return int(t.get("prompt", 0) or 0), int(t.get("completion", 0) or 0)
+
+
+def _llm_label(session) -> str:
+    label = getattr(session, "label", None)
+    if isinstance(label, str) and label:
+        return label
+    llm = getattr(getattr(session, "config", None), "llm", None)
+    return str(getattr(llm, "label", "")) if llm is not None else ""
+
+
+def _close(session) -> None:
+    close = getattr(session, "close", None)
+    if callable(close):
+        close()
+
+
+# ------------------------------------------------------------------------------------------ files
+
+
+def _write_json_atomic(path: Path, obj: Any) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(obj, ensure_ascii=False, indent=1, default=str), encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def _prepare_library(live: Path, snapshot: Path | None) -> None:
+    """Start the sequence's library: empty for a new sequence, the last recorded episode's snapshot on resume."""
+    for suffix in ("", "-wal", "-shm"):
+        Path(str(live) + suffix).unlink(missing_ok=True)
+    if snapshot is None:
+        return
+    if not snapshot.exists():
+        raise FileNotFoundError(f"cannot resume {live.stem}: its library snapshot {snapshot} is missing")
+    _sqlite_copy(snapshot, live)
+
+
+def _snapshot(session, live: Path, dest: Path) -> None:
+    """Copy the live library to `dest` atomically (SQLite's backup API: consistent even with a WAL pending).
+    A library that keeps no file leaves an empty snapshot: resuming then starts from an empty library."""
+    tmp = dest.with_name(dest.name + ".tmp")
+    tmp.unlink(missing_ok=True)
+    if live.exists():
+        _sqlite_copy(live, tmp)
+    else:
+        tmp.write_bytes(b"")
+    os.replace(tmp, dest)
+
+
+def _sqlite_copy(src: Path, dest: Path) -> None:
+    if src.stat().st_size == 0:
+        dest.write_bytes(b"")
+        return
+    a, b = sqlite3.connect(src), sqlite3.connect(dest)
+    try:
+        a.backup(b)
+    finally:
+        a.close()
+        b.close()
+
+
+def _drop_old_snapshots(lib_dir: Path, name: str, keep: int) -> None:
+    for f in lib_dir.glob(f"{name}.after*.db"):
+        if f.name != f"{name}.after{keep}.db":
+            f.unlink(missing_ok=True)
+
+
+# ------------------------------------------------------------------------------------------ the whole plan
+
+
+def _worker(plan: BenchPlan, spec: SequenceSpec, done: set[int], queue) -> int:
+    return run_sequence(plan, spec, done, report=queue.put if queue is not None else None)
+
+
+def run_plan(plan: BenchPlan, jobs: int = 1, resume: bool = False, on_episode: Callable[[dict], None] | None = None,
+             factory: SessionFactory = default_session_factory) -> dict[str, Any]:
+    """Run every sequence of the plan (skipping recorded episodes on resume); returns counts and wall time."""
+    log = EpisodeLog(plan.out / "episodes.jsonl")
+    if log.path.exists() and not resume:
+        raise FileExistsError(f"{plan.out} already holds episodes.jsonl: pass --resume to continue it, or choose "
+                              f"another --out")
+    plan.out.mkdir(parents=True, exist_ok=True)
+    done = log.done()
+    todo: list[tuple[SequenceSpec, set[int]]] = []
+    skipped = 0
+    for spec in plan.sequences():
+        ids = {p.id for p in plan.prompts(spec.scene)}
+        have = {k[3] for k in done if k[:3] == (spec.variant, spec.scene, spec.run)} & ids
+        skipped += len(have)
+        if have != ids:
+            todo.append((spec, have))
+    t0 = time.perf_counter()
+    recorded = 0
+    if jobs <= 1 or len(todo) <= 1:
+        for spec, have in todo:
+            recorded += run_sequence(plan, spec, have, on_episode, factory)
+    else:
+        recorded = _run_parallel(plan, todo, jobs, on_episode)
+    return {"recorded": recorded, "skipped": skipped, "sequences": len(todo), "wall_s": time.perf_counter() - t0}
+
+
+def _run_parallel(plan: BenchPlan, todo, jobs: int, on_episode) -> int:
+    ctx = get_context("spawn")  # no fork: the parent has threads (the progress bar), MuJoCo/EGL state
+    with ctx.Manager() as manager:
+        queue = manager.Queue()
+        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
+            futures = {pool.submit(_worker, plan, spec, have, queue) for spec, have in todo}
+            recorded = 0
+            pending = set(futures)
+            while pending:
+                finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                _drain(queue, on_episode)
+                for f in finished:
+                    recorded += f.result()  # a worker's exception surfaces here with its traceback
+            _drain(queue, on_episode)
+    return recorded
+
+
+def _drain(queue, on_episode) -> None:
+    while True:
+        try:
+            msg = queue.get_nowait()
+        except Exception:  # queue.Empty from the manager proxy
+            return
+        if on_episode is not None:
+            on_episode(msg)
