@@ -1,0 +1,136 @@
+"""The runner with a fake session (named so): sequences, episode fields, traces, and resuming after a crash."""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+
+import pytest
+
+from bench_states import Edit, objects_scene
+from skillcomposer.bench.episodes import EpisodeLog
+from skillcomposer.bench.runner import BenchPlan, run_plan
+
+
+class FakeLibrary:
+    """Counts accepted programs in a real SQLite file at the session's db path (so snapshots have content)."""
+
+    def __init__(self, path):
+        self.db = sqlite3.connect(path)
+        self.db.execute("create table if not exists corpus (prompt text)")
+        self.db.commit()
+
+    def add(self, prompt):
+        self.db.execute("insert into corpus values (?)", (prompt,))
+        self.db.commit()
+
+    def macros(self):
+        n = self.db.execute("select count(*) from corpus").fetchone()[0]
+        return [type("M", (), {"name": f"macro_{i}"})() for i in range(n // 2)]  # one macro per two programs
+
+
+class FakeWorld:
+    def __init__(self):
+        self.s0, self.info = objects_scene()
+        self.s = self.s0
+
+    def reset(self):
+        self.s = self.s0
+
+    def state(self):
+        return self.s
+
+    def get_info(self):
+        return self.info
+
+
+class FakeSession:
+    """Grabs the green cube for every prompt; prompt 2 is 'answered' with a macro call. Can crash on cue."""
+
+    crash_at: int | None = None
+    handled: list[str] = []
+
+    def __init__(self, config):
+        self.config = config
+        self.world = FakeWorld()
+        self.library = FakeLibrary(config.db_path)
+        self.label = "fake session"
+
+    def reset(self):
+        self.world.reset()
+
+    def handle(self, prompt):
+        FakeSession.handled.append(prompt)
+        if FakeSession.crash_at is not None and len(FakeSession.handled) == FakeSession.crash_at:
+            raise KeyboardInterrupt("simulated crash")
+        self.world.s = Edit(self.world.s0).hold("Cube3").state
+        program = [{"function": "move_to_object", "args": {"name": "Cube3"}},
+                   {"function": "grasp_object", "args": {"name": "Cube3"}}]
+        if prompt.startswith("Move 20cm"):
+            program = [{"function": "pick_up_object", "args": {"name": "Cube3"}}]
+        self.library.add(prompt)
+        return {"prompt": prompt, "accepted": True, "attempts": 2, "program": program, "expanded": program,
+                "skills_used": [], "summary": "", "error": None,
+                "timings": {"to_accept_s": 0.5, "llm_wait_s": 0.2, "total_s": 0.9},
+                "tokens": {"prompt": 100, "completion": 20}, "world": self.world.s}
+
+
+@pytest.fixture(autouse=True)
+def _fresh_fake():
+    FakeSession.crash_at, FakeSession.handled = None, []
+    yield
+
+
+def plan(tmp_path, **kw):
+    kw.setdefault("prompt_ids", (1, 2, 3, 4))
+    return BenchPlan(out=tmp_path, variants=("coder", "full"), scenes=("objects",), runs=1, **kw)
+
+
+def test_runs_each_sequence_in_order_and_records_every_episode(tmp_path):
+    stats = run_plan(plan(tmp_path), factory=FakeSession)
+    eps = EpisodeLog(tmp_path / "episodes.jsonl").load()
+    assert stats["recorded"] == 8 and len(eps) == 8
+    assert [e.prompt_id for e in eps if e.variant == "coder"] == [1, 2, 3, 4]
+    e1 = next(e for e in eps if e.variant == "full" and e.prompt_id == 1)
+    assert e1.success and "Cube3 is held" in e1.reason
+    e3 = next(e for e in eps if e.variant == "full" and e.prompt_id == 3)
+    assert not e3.success and "Cube2" in e3.reason  # grabbed the wrong cube for "medium-sized"
+    e2 = next(e for e in eps if e.variant == "full" and e.prompt_id == 2)
+    assert e2.macro_calls == 1 and e2.macro_usage_pct == 100.0
+    assert (e1.runtime_s, e1.llm_s, e1.own_s, e1.attempts) == (0.5, 0.2, 0.3, 2)
+    assert (e1.prompt_tokens, e1.completion_tokens) == (100, 20)
+    assert [e.macros_after for e in eps if e.variant == "full"] == [0, 1, 1, 2]
+    trace = json.loads((tmp_path / e1.trace).read_text())
+    assert trace["check"]["ok"] and trace["turn"]["prompt"] == "Grab the green cube"
+    assert trace["initial_state"]["objects"]["Cube3"]["held"] is False
+
+
+def test_refuses_to_overwrite_an_existing_run_without_resume(tmp_path):
+    run_plan(plan(tmp_path, prompt_ids=(1,)), factory=FakeSession)
+    before = (tmp_path / "episodes.jsonl").read_bytes()
+    with pytest.raises(FileExistsError, match="--resume"):
+        run_plan(plan(tmp_path, prompt_ids=(1,)), factory=FakeSession)
+    assert (tmp_path / "episodes.jsonl").read_bytes() == before
+
+
+def test_resume_skips_done_episodes_and_continues_the_library(tmp_path):
+    FakeSession.crash_at = 3  # dies inside the coder sequence's third prompt
+    with pytest.raises(KeyboardInterrupt):
+        run_plan(plan(tmp_path), factory=FakeSession)
+    done = EpisodeLog(tmp_path / "episodes.jsonl").load()
+    assert [(e.variant, e.prompt_id) for e in done] == [("coder", 1), ("coder", 2)]
+
+    FakeSession.crash_at, FakeSession.handled = None, []
+    stats = run_plan(plan(tmp_path), resume=True, factory=FakeSession)
+    assert stats["skipped"] == 2 and stats["recorded"] == 6
+    assert FakeSession.handled[:2] == ["Grab the medium-sized cube", "Grab a yellow fruit"]
+    eps = EpisodeLog(tmp_path / "episodes.jsonl").load()
+    keys = [e.key for e in eps]
+    assert len(keys) == len(set(keys)) == 8
+    # The library came back from the snapshot after prompt 2 (two programs), not empty and not with the
+    # crashed prompt's program in it: after prompts 3 and 4 it holds four programs -> two macros.
+    coder = [e for e in eps if e.variant == "coder"]
+    assert [e.macros_after for e in coder] == [0, 1, 1, 2]
+
+    again = run_plan(plan(tmp_path), resume=True, factory=FakeSession)
+    assert again["recorded"] == 0 and again["skipped"] == 8
