@@ -1,0 +1,48 @@
+"""`skillcomposer ui`: serve the web page (binds 127.0.0.1 unless told otherwise)."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..config import SCENES, VARIANTS, add_llm_arguments
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("ui", help="open the web page: chat beside a live camera of the robot",
+                              description="Serve the SkillComposer page. Each browser tab gets its own world; "
+                              "all tabs share the skill library (--db).")
+    p.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
+    p.add_argument("--port", type=int, default=7860, help="port (default 7860)")
+    p.add_argument("--scene", choices=SCENES, default=None, help="scene a new tab starts in (default objects)")
+    p.add_argument("--variant", choices=tuple(VARIANTS), default=None, help="ablation system (default full)")
+    p.add_argument("--db", default=None, help="skill library SQLite file (default: in memory, lost on exit)")
+    p.add_argument("--seed", type=int, default=None, help="scene seed (default 0)")
+    p.add_argument("--max-sessions", dest="max_sessions", type=int, default=8,
+                   help="most browser tabs served at once, each with its own world (default 8)")
+    p.add_argument("--speed", type=float, default=1.0, help="playback speed of the arm in the camera "
+                   "(1 = real time)")
+    add_llm_arguments(p)
+    p.set_defaults(func=cmd_ui)
+
+
+def cmd_ui(args: argparse.Namespace) -> int:
+    from ..cli import UsageError
+    from ..config import config_from_args
+
+    if not 0 < args.port < 65536:
+        raise UsageError(f"--port {args.port} is not a TCP port (1-65535)")
+    if args.max_sessions < 1:
+        raise UsageError("--max-sessions must be at least 1")
+    if not args.speed > 0:
+        raise UsageError("--speed must be positive (1 = real time)")
+    config = config_from_args(args)
+    from ..sim.render import select_gl_backend
+
+    select_gl_backend()  # before anything imports mujoco: EGL if it works here, else OSMesa
+    from .app import launch  # gradio is slow to import; only the ui command pays for it
+
+    where = "this machine only" if args.host in ("127.0.0.1", "localhost", "::1") else "the network"
+    print(f"SkillComposer on http://{args.host}:{args.port} ({where}); "
+          f"{'offline planner (no LLM configured)' if config.llm.backend == 'offline' else config.llm.label}")
+    launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed)
+    return 0

@@ -1,0 +1,142 @@
+"""One Session (world, history, camera) per browser tab, keyed by Gradio's session hash; shared library.
+
+Gradio calls `close()` from demo.unload when a tab goes away. Sessions are capped, so a crowd of tabs cannot
+exhaust memory or GL contexts: the next tab gets a clear message instead of a world.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+log = logging.getLogger(__name__)
+
+MAX_SESSIONS = 8
+
+
+class TooManySessions(RuntimeError):
+    pass
+
+
+class Busy(RuntimeError):
+    """The session is running a program; a second action would fight over the same arm."""
+
+
+@dataclass
+class UserSession:
+    key: str
+    session: Any  # skillcomposer.session.Session
+    make_streamer: Callable[[Any], Any]  # world -> FrameStreamer
+    streamer: Any = None
+    closed: bool = False
+    created: float = field(default_factory=time.monotonic)
+    _busy: threading.Lock = field(default_factory=threading.Lock)
+    _streamer_world: Any = None
+    _guard: threading.Lock = field(default_factory=threading.Lock)
+
+    def ensure_streamer(self) -> Any:
+        """The streamer for the session's current world: made on first use (blocking: it starts a render
+        thread, so call it from a worker thread), pointed at the new world after a reset to another scene."""
+        with self._guard:
+            if self.closed:
+                return None
+            world = self.session.world
+            if self.streamer is None:
+                self.streamer = self.make_streamer(world)
+            elif self._streamer_world is not world:
+                self.streamer.set_world(world)
+                self.streamer.reset_camera()
+            self._streamer_world = world
+            return self.streamer
+
+    def action(self):
+        """Context manager: hold the session for one program or manual action, or raise Busy."""
+        session = self
+
+        class _Hold:
+            def __enter__(self_inner):
+                if not session._busy.acquire(blocking=False):
+                    raise Busy("the robot is still busy with the last request; wait until it finishes")
+                return session
+
+            def __exit__(self_inner, *exc):
+                session._busy.release()
+
+        return _Hold()
+
+    @property
+    def busy(self) -> bool:
+        return self._busy.locked()
+
+    def close(self) -> None:
+        with self._guard:
+            self.closed = True
+            streamer, self.streamer = self.streamer, None
+        if streamer is not None:
+            try:
+                streamer.close()
+            except Exception:  # a stuck render thread must not keep the tab's cleanup from finishing
+                log.exception("closing the frame streamer of session %s", self.key)
+
+
+class SessionRegistry:
+    def __init__(self, make_session: Callable[[], Any], make_streamer: Callable[[Any], Any],
+                 max_sessions: int = MAX_SESSIONS):
+        self._make_session = make_session
+        self._make_streamer = make_streamer
+        self._max = max_sessions
+        self._sessions: dict[str, UserSession] = {}
+        self._lock = threading.Lock()
+        self._creating: dict[str, threading.Event] = {}
+
+    def get(self, key: str) -> UserSession:
+        """The tab's session, made on first use (outside the registry lock: a world takes a while to build)."""
+        while True:
+            with self._lock:
+                if key in self._sessions:
+                    return self._sessions[key]
+                pending = self._creating.get(key)
+                if pending is None:
+                    if len(self._sessions) + len(self._creating) >= self._max:
+                        raise TooManySessions(f"this server already runs {self._max} sessions, its limit; "
+                                              "close another tab or try again later")
+                    pending = self._creating[key] = threading.Event()
+                    mine = True
+                else:
+                    mine = False
+            if not mine:
+                pending.wait()
+                continue
+            try:
+                user = UserSession(key, self._make_session(), self._make_streamer)
+                with self._lock:
+                    self._sessions[key] = user
+                return user
+            finally:
+                with self._lock:
+                    self._creating.pop(key, None)
+                pending.set()
+
+    def peek(self, key: str) -> UserSession | None:
+        with self._lock:
+            return self._sessions.get(key)
+
+    def close(self, key: str) -> None:
+        with self._lock:
+            user = self._sessions.pop(key, None)
+        if user is not None:
+            user.close()
+            log.info("closed session %s", key)
+
+    def close_all(self) -> None:
+        with self._lock:
+            users, self._sessions = list(self._sessions.values()), {}
+        for u in users:
+            u.close()
+
+    def __len__(self) -> int:
+        with self._lock:
+            return len(self._sessions)

@@ -1,0 +1,71 @@
+"""The live camera in the page: the latest JPEG of a session's FrameStreamer, pushed into a gr.HTML as a data URI.
+
+Measured with Gradio 6.33 and headless Chromium on 2 cores: an async generator yielding a base64 JPEG into
+gr.HTML draws 40-50 fps at low CPU, where gr.Image re-encodes to webp (15 fps) and writes every frame to the
+cache. The generator runs on the event loop (no worker thread per viewer) and only yields when the streamer has
+a new frame, so an idle arm costs nothing. The HTML component diffs the template, so the same <img> element
+gets a new src each frame: no flicker, and the page counts `load` events to show the fps it actually draws.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import base64
+from importlib import resources
+from typing import AsyncIterator, Callable, Protocol
+
+POLL_SECONDS = 0.004  # how often the generator looks for a new frame; far below one frame time at 30 fps
+PLACEHOLDER = ("data:image/svg+xml;utf8,<svg xmlns='http://www.w3.org/2000/svg' width='640' height='480'>"
+               "<rect width='100%25' height='100%25' fill='%23223'/></svg>")
+TEMPLATE = ('<div class="sc-cam"><img class="sc-camimg" alt="live camera view of the robot" width="640" '
+            'height="480" src="${value}"><div class="sc-fps"></div></div>')
+
+
+class FrameSource(Protocol):
+    @property
+    def frame_count(self) -> int: ...
+
+    def latest_jpeg(self) -> bytes | None: ...
+
+
+def data_uri(jpeg: bytes | None) -> str:
+    if not jpeg:
+        return PLACEHOLDER
+    return "data:image/jpeg;base64," + base64.b64encode(jpeg).decode("ascii")
+
+
+async def frames(current: Callable[[], FrameSource | None], alive: Callable[[], bool],
+                 poll: float = POLL_SECONDS) -> AsyncIterator[str]:
+    """Yield a data URI each time the current source has a new frame, until `alive()` is false.
+
+    `current()` is asked every time, because resetting to another scene replaces the world and its streamer.
+    """
+    last: tuple[int, int] | None = None
+    while alive():
+        source = current()
+        if source is not None:
+            key = (id(source), source.frame_count)
+            if key != last:
+                jpeg = source.latest_jpeg()
+                if jpeg is not None:
+                    last = key
+                    yield data_uri(jpeg)
+        await asyncio.sleep(poll)
+
+
+def camera_js() -> str:
+    """The js_on_load of the camera: counts drawn frames and shows the fps over the image."""
+    return resources.files("skillcomposer.ui").joinpath("assets/camera.js").read_text(encoding="utf-8")
+
+
+def message_uri(text: str) -> str:
+    """An image-sized SVG saying `text`, shown where the camera would be (e.g. why it could not start)."""
+    from html import escape
+    from urllib.parse import quote
+
+    lines = [text[i:i + 70] for i in range(0, min(len(text), 420), 70)]
+    tspans = "".join(f'<tspan x="20" dy="28">{escape(line)}</tspan>' for line in lines)
+    svg = ("<svg xmlns='http://www.w3.org/2000/svg' width='640' height='480'><rect width='100%' height='100%' "
+           f"fill='#223'/><text x='20' y='60' fill='#fdd' font-family='sans-serif' font-size='18'>{tspans}"
+           "</text></svg>")
+    return "data:image/svg+xml;utf8," + quote(svg)
