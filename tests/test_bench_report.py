@@ -53,7 +53,7 @@ def test_main_table_has_the_seed_layout_and_marks_the_best():
     assert "**1.000 ± 0.000**" in om  # the fastest
     hri = lines.index([ln for ln in lines if ln.startswith("| Human-Robot Interaction")][0])
     assert "| Coder | n/a |" in lines[hri]  # no coder episodes in Feeding
-    assert "| SkillComposer | **0.50 ± 0.00** | 4.00 ± 0.00 | **50.00 ± 0.00** |" in lines[hri + 1]
+    assert "| SkillComposer | 0.50 ± 0.00 | 4.00 ± 0.00 | 50.00 ± 0.00 |" in lines[hri + 1]  # alone: no bold
 
 
 def test_write_results_writes_table_and_figure(tmp_path):
