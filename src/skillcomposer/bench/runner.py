@@ -71,14 +71,13 @@ def default_session_factory(config) -> Any:
 
 
 def make_config(plan: BenchPlan, spec: SequenceSpec, db_path: Path):
-    from ..config import LoopSettings, load_config
+    from ..config import load_config
 
     flags = dict(plan.flags)
     flags.update(variant=spec.variant, scene=spec.scene, seed=spec.run - 1, db=str(db_path))
     cfg = load_config(flags, config_path=plan.config_path)
     if plan.single_shot_baselines and not cfg.loop.evaluator:
         cfg = replace(cfg, loop=replace(cfg.loop, max_attempts=1, dry_run=False))
-    assert isinstance(cfg.loop, LoopSettings)
     return cfg
 
 
