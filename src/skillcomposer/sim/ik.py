@@ -1,0 +1,101 @@
+"""Damped least-squares inverse kinematics for the Panda's tool point, on MuJoCo Jacobians.
+
+The solver works on its own scratch MjData so that solving never disturbs the simulated state. Targets are a
+tool-point position plus a top-down orientation with a yaw angle (the gripper always points down here: every
+primitive approaches from above).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+
+def top_down_rotation(yaw: float) -> np.ndarray:
+    """Tool frame pointing straight down (tool z = world -z), rotated by `yaw` about world z.
+
+    The fingers close along the tool y axis, which is (sin yaw, -cos yaw, 0) in the world.
+    """
+    c, s = np.cos(yaw), np.sin(yaw)
+    rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    return rz @ np.diag([1.0, -1.0, -1.0])
+
+
+def closing_direction(yaw: float) -> np.ndarray:
+    return np.array([np.sin(yaw), -np.cos(yaw), 0.0])
+
+
+@dataclass(frozen=True)
+class IKResult:
+    q: np.ndarray
+    pos_error: float
+    rot_error: float
+
+    def ok(self, pos_tol: float = 0.005, rot_tol: float = 0.05) -> bool:
+        return self.pos_error <= pos_tol and self.rot_error <= rot_tol
+
+
+class ArmIK:
+    """IK over the 7 arm joints (`qpos_ids`, `dof_ids`) for the site `site_id`."""
+
+    def __init__(self, model: mujoco.MjModel, qpos_ids: np.ndarray, dof_ids: np.ndarray, site_id: int,
+                 q_rest: np.ndarray):
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.qpos_ids = np.asarray(qpos_ids)
+        self.dof_ids = np.asarray(dof_ids)
+        self.site_id = site_id
+        self.q_rest = np.asarray(q_rest, dtype=float)
+        jnt = [int(np.nonzero(model.jnt_qposadr == a)[0][0]) for a in self.qpos_ids]
+        margin = 0.02
+        self.lo = model.jnt_range[jnt, 0] + margin
+        self.hi = model.jnt_range[jnt, 1] - margin
+        self._jacp = np.zeros((3, model.nv))
+        self._jacr = np.zeros((3, model.nv))
+
+    def forward(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Site position and rotation matrix at arm configuration q (other joints at their scratch values)."""
+        self.data.qpos[self.qpos_ids] = q
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_comPos(self.model, self.data)  # the Jacobian needs cdof from here
+        return self.data.site_xpos[self.site_id].copy(), self.data.site_xmat[self.site_id].reshape(3, 3).copy()
+
+    def solve(self, q_init: np.ndarray, pos: np.ndarray, rot: np.ndarray, iterations: int = 60,
+              damping: float = 0.03, rest_gain: float = 0.02) -> IKResult:
+        q = np.clip(np.asarray(q_init, dtype=float).copy(), self.lo, self.hi)
+        pos = np.asarray(pos, dtype=float)
+        err = np.zeros(6)
+        for _ in range(iterations):
+            p, r = self.forward(q)
+            err[:3] = pos - p
+            err[3:] = _rotation_error(rot, r)
+            if np.linalg.norm(err[:3]) < 1e-4 and np.linalg.norm(err[3:]) < 1e-3:
+                break
+            mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self.site_id)
+            jac = np.vstack([self._jacp[:, self.dof_ids], self._jacr[:, self.dof_ids]])
+            jjt = jac @ jac.T + (damping ** 2) * np.eye(6)
+            dq = jac.T @ np.linalg.solve(jjt, err)
+            # A weak pull toward the rest posture in the Jacobian's null space keeps the elbow up and away from
+            # joint limits, so consecutive solutions along a path stay on one smooth branch.
+            null = np.eye(len(q)) - np.linalg.pinv(jac) @ jac
+            dq += null @ (rest_gain * (self.q_rest - q))
+            step = np.linalg.norm(dq)
+            if step > 0.3:
+                dq *= 0.3 / step
+            q = np.clip(q + dq, self.lo, self.hi)
+        p, r = self.forward(q)
+        return IKResult(q, float(np.linalg.norm(pos - p)), float(np.linalg.norm(_rotation_error(rot, r))))
+
+
+def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Axis-angle vector (world frame) that rotates `current` onto `target`."""
+    rel = target @ current.T
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, rel.reshape(-1))
+    if quat[0] < 0:
+        quat = -quat
+    vec = np.zeros(3)
+    mujoco.mju_quat2Vel(vec, quat, 1.0)
+    return vec

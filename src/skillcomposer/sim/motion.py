@@ -1,0 +1,103 @@
+"""Smooth straight-line tool motions planned through IK before anything moves.
+
+A motion is planned completely (IK at every centimetre of the path) before the simulation steps, so an
+unreachable target fails up front and leaves the world untouched. Timing follows a minimum-jerk profile over the
+requested duration, stretched wherever a joint would exceed `MAX_JOINT_SPEED` or the tool would exceed a local
+speed cap (near the person's face).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from skillcomposer.sim.ik import ArmIK, top_down_rotation
+
+MAX_JOINT_SPEED = 1.5  # rad/s
+STEP = 0.01  # metres between IK waypoints
+_TAU = np.linspace(0.0, 1.0, 401)
+_S = 10 * _TAU ** 3 - 15 * _TAU ** 4 + 6 * _TAU ** 5
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    times: np.ndarray   # (K,) seconds from the start, increasing
+    qs: np.ndarray      # (K, 7) arm joint targets
+    points: np.ndarray  # (K, 3) tool-point targets
+
+    @property
+    def duration(self) -> float:
+        return float(self.times[-1])
+
+    def q_at(self, t: float) -> np.ndarray:
+        if t >= self.times[-1]:
+            return self.qs[-1]
+        k = int(np.searchsorted(self.times, t, side="right"))
+        k = min(max(k, 1), len(self.times) - 1)
+        t0, t1 = self.times[k - 1], self.times[k]
+        a = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
+        return self.qs[k - 1] + a * (self.qs[k] - self.qs[k - 1])
+
+
+@dataclass(frozen=True)
+class PlanFailure:
+    point: np.ndarray
+    miss: float  # how far the closest IK solution stays from the point, metres
+
+
+def plan_line(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray, yaw1: float,
+              duration: float, speed_cap: Callable[[np.ndarray], float | None] | None = None
+              ) -> Trajectory | PlanFailure:
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    dyaw = _wrap(yaw1 - yaw0)
+    dist = float(np.linalg.norm(p1 - p0))
+    n = int(min(400, max(4, math.ceil(dist / STEP), math.ceil(abs(dyaw) / 0.05))))
+    # Check the goal on its own first: a failure there is the clearest message.
+    goal = ik.solve(q0, p1, top_down_rotation(yaw0 + dyaw), iterations=200)
+    if not goal.ok():
+        return PlanFailure(p1, goal.pos_error)
+    s = np.linspace(0.0, 1.0, n + 1)
+    qs = np.zeros((n + 1, len(q0)))
+    pts = p0 + s[:, None] * (p1 - p0)
+    qs[0] = q0
+    q = np.asarray(q0, float)
+    for k in range(1, n + 1):
+        res = ik.solve(q, pts[k], top_down_rotation(yaw0 + s[k] * dyaw), iterations=40)
+        if not res.ok(pos_tol=0.008, rot_tol=0.08):
+            res = ik.solve(q, pts[k], top_down_rotation(yaw0 + s[k] * dyaw), iterations=200)
+            if not res.ok(pos_tol=0.008, rot_tol=0.08):
+                return PlanFailure(pts[k], res.pos_error)
+        q = res.q
+        qs[k] = q
+    times = max(duration, 0.05) * np.interp(s, _S, _TAU)
+    dt = np.diff(times)
+    dq = np.abs(np.diff(qs, axis=0)).max(axis=1)
+    dt = np.maximum(dt, dq / MAX_JOINT_SPEED)
+    if speed_cap is not None:
+        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        for k in range(n):
+            cap = speed_cap((pts[k] + pts[k + 1]) / 2)
+            if cap:
+                dt[k] = max(dt[k], seg[k] / cap)
+    times = np.concatenate([[0.0], np.cumsum(dt)])
+    return Trajectory(times, qs, pts)
+
+
+def plan_joints(q0: np.ndarray, q1: np.ndarray, duration: float, points: Callable[[np.ndarray], np.ndarray]
+                ) -> Trajectory:
+    """Joint-space minimum-jerk motion (used by home())."""
+    q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
+    n = 50
+    s = np.interp(np.linspace(0, 1, n + 1), _TAU, _S)
+    qs = q0 + s[:, None] * (q1 - q0)
+    span = float(np.abs(q1 - q0).max())
+    duration = max(duration, 1.875 * span / MAX_JOINT_SPEED)
+    times = np.linspace(0.0, duration, n + 1)
+    return Trajectory(times, qs, np.array([points(q) for q in qs]))
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi

@@ -1,0 +1,205 @@
+"""Reading the simulated scene: object poses and extents, what rests on what, the state() and get_info() dicts."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from typing import TYPE_CHECKING, Any
+
+import mujoco
+import numpy as np
+
+if TYPE_CHECKING:
+    from skillcomposer.sim.world import World
+
+FRAME = "x: user's right, y: away from user, z: up; metres"
+_SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+
+
+def r(v: Any, nd: int = 4) -> list[float]:
+    return [round(float(x), nd) for x in v]
+
+
+def corners(world: "World", name: str) -> np.ndarray:
+    """The 8 world-frame corners of the object's body-frame bounding box."""
+    rig = world.rig
+    b = rig.object_bodies[name]
+    lo, hi = rig.extent_lo[name], rig.extent_hi[name]
+    c, h = (lo + hi) / 2, (hi - lo) / 2
+    local = c + _SIGNS * h
+    return local @ world.data.xmat[b].reshape(3, 3).T + world.data.xpos[b]
+
+
+def center(world: "World", name: str) -> np.ndarray:
+    rig = world.rig
+    b = rig.object_bodies[name]
+    c = (rig.extent_lo[name] + rig.extent_hi[name]) / 2
+    return world.data.xmat[b].reshape(3, 3) @ c + world.data.xpos[b]
+
+
+def size(world: "World", name: str) -> np.ndarray:
+    return world.rig.extent_hi[name] - world.rig.extent_lo[name]
+
+
+def yaw_deg(world: "World", name: str) -> float:
+    m = world.data.xmat[world.rig.object_bodies[name]].reshape(3, 3)
+    return math.degrees(math.atan2(m[1, 0], m[0, 0]))
+
+
+def tcp(world: "World") -> np.ndarray:
+    return world.data.site_xpos[world.rig.tcp_site].copy()
+
+
+def tcp_yaw(world: "World") -> float:
+    m = world.data.site_xmat[world.rig.tcp_site].reshape(3, 3)
+    return math.atan2(m[1, 0], m[0, 0])
+
+
+def gripper_opening(world: "World") -> float:
+    """Distance between the finger pads, metres (0.08 fully open)."""
+    return float(world.data.qpos[world.rig.finger_qpos].sum())
+
+
+def body_label(world: "World", body: int) -> str | None:
+    rig = world.rig
+    if body in rig.body_object:
+        return rig.body_object[body]
+    if body == rig.table_body:
+        return "Table"
+    if body == 0:
+        return "floor"
+    if rig.person_body is not None and body == rig.person_body:
+        return "Person"
+    return None
+
+
+def resting_on(world: "World", name: str) -> str | None:
+    """What the object rests on: the supporting body touching it from below (highest contact wins)."""
+    if world.held == name:
+        return None
+    model, data, rig = world.model, world.data, world.rig
+    me = rig.object_bodies[name]
+    best, best_z = None, -np.inf
+    for i in range(data.ncon):
+        con = data.contact[i]
+        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
+        if me not in (b1, b2):
+            continue
+        other = b2 if b1 == me else b1
+        if other in rig.robot_bodies:
+            continue
+        # The contact normal points from geom1 to geom2; a support pushes the object upward.
+        n = con.frame[:3] if b2 == me else -con.frame[:3]
+        if n[2] < 0.5 or con.dist > 0.002:
+            continue
+        label = body_label(world, other)
+        if label is not None and con.pos[2] > best_z:
+            best, best_z = label, con.pos[2]
+    return best
+
+
+def object_record(world: "World", name: str, full: bool) -> dict[str, Any]:
+    rec: dict[str, Any] = {}
+    if full:
+        rec["name"] = name
+    rec["position"] = r(center(world, name))
+    rec["size"] = r(size(world, name), 3)
+    rec["yaw_deg"] = round(yaw_deg(world, name), 1)
+    if full:
+        spec = world.info.object(name)
+        rec.update(color=spec.color, shape=spec.shape, size_class=spec.size_class,
+                   categories=list(spec.categories), graspable=spec.graspable, surface=spec.surface)
+    rec["resting_on"] = resting_on(world, name)
+    rec["held"] = world.held == name
+    return rec
+
+
+def table_record(world: "World") -> dict[str, Any]:
+    info = world.info
+    return {"height": info.table_height, "x_range": list(info.table_x), "y_range": list(info.table_y)}
+
+
+def gripper_record(world: "World") -> dict[str, Any]:
+    return {"position": r(tcp(world)), "open": gripper_opening(world) > 0.075 or world.gripper_open,
+            "holding": world.held}
+
+
+def state(world: "World") -> dict[str, Any]:
+    s: dict[str, Any] = {
+        "objects": {o.name: object_record(world, o.name, full=False) for o in world.info.objects},
+        "gripper": gripper_record(world),
+        "table": table_record(world),
+    }
+    if world.rig.mouth_site is not None:
+        s["person"] = {"mouth": mouth(world)}
+    return s
+
+
+def mouth(world: "World") -> list[float]:
+    return r(world.data.site_xpos[world.rig.mouth_site])
+
+
+def get_info(world: "World", name: str | None = None) -> dict[str, Any]:
+    names = [o.name for o in world.info.objects]
+    if name is None or (isinstance(name, str) and not name.strip()):
+        out: dict[str, Any] = {"scene": world.scene, "frame": FRAME,
+                               "objects": [object_record(world, n, full=True) for n in names],
+                               "gripper": gripper_record(world), "table": table_record(world)}
+        if world.rig.mouth_site is not None:
+            out["person"] = {"mouth": mouth(world)}
+        return out
+    if not isinstance(name, str):
+        return {"error": f"get_info: 'name' must be a string, got {type(name).__name__}"}
+    key = _norm(name)
+    if key == "mouth" and world.rig.mouth_site is not None:
+        return {"objects": [], "person": {"mouth": mouth(world)}}
+    hits = [n for n in names if key in _norm(n)]
+    if not hits:
+        return {"error": f"no object matches {name!r}{suggest(name, names)}"}
+    return {"objects": [object_record(world, n, full=True) for n in hits]}
+
+
+def _norm(s: str) -> str:
+    return "".join(s.lower().split())
+
+
+def suggest(name: str, names: list[str]) -> str:
+    """A ' (did you mean ...?)' tail naming the closest objects, or the whole list."""
+    lowered = {n.lower(): n for n in names}
+    close = difflib.get_close_matches(str(name).lower(), list(lowered), n=3, cutoff=0.5)
+    key = _norm(str(name))
+    close += [n.lower() for n in names if key and (key in _norm(n) or _norm(n) in key) and n.lower() not in close]
+    if close:
+        return "; did you mean " + " or ".join(repr(lowered[c]) for c in close[:3]) + "?"
+    return "; objects here: " + ", ".join(names)
+
+
+def contacts_between(world: "World", bodies_a: set[int] | frozenset[int], bodies_b: set[int] | frozenset[int]
+                     ) -> float:
+    """Total normal force (N) of contacts between the two body sets; 0 if none."""
+    model, data = world.model, world.data
+    total = 0.0
+    f = np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
+        if (b1 in bodies_a and b2 in bodies_b) or (b2 in bodies_a and b1 in bodies_b):
+            mujoco.mj_contactForce(model, data, i, f)
+            total += abs(f[0])
+    return total
+
+
+def finger_contacts(world: "World", name: str) -> tuple[bool, bool]:
+    """Whether the left and the right finger touch the object."""
+    model, data, rig = world.model, world.data, world.rig
+    me = rig.object_bodies[name]
+    left = right = False
+    for i in range(data.ncon):
+        con = data.contact[i]
+        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
+        if me not in (b1, b2) or con.dist > 0.001:
+            continue
+        other = b2 if b1 == me else b1
+        left |= other == rig.finger_bodies[0]
+        right |= other == rig.finger_bodies[1]
+    return left, right

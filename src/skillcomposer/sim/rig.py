@@ -1,0 +1,82 @@
+"""Name-to-id lookups for one compiled scene model, computed once per model."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from skillcomposer.sim.scenes.builder import (ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR, MOUTH_SITE, PERSON_BODY,
+                                              ROBOT_PREFIX, TABLE_BODY, TCP_SITE, SceneInfo)
+
+
+@dataclass(frozen=True)
+class Rig:
+    arm_qpos: np.ndarray
+    arm_dof: np.ndarray
+    arm_act: np.ndarray
+    finger_qpos: np.ndarray
+    gripper_act: int
+    tcp_site: int
+    hand_body: int
+    finger_bodies: tuple[int, int]
+    robot_bodies: frozenset[int]
+    object_bodies: dict[str, int]
+    object_geoms: dict[str, tuple[int, ...]]
+    body_object: dict[int, str]
+    extent_lo: dict[str, np.ndarray]
+    extent_hi: dict[str, np.ndarray]
+    assist_eq: dict[str, int]
+    table_body: int
+    floor_geom: int
+    person_body: int | None
+    person_geoms: frozenset[int]
+    head_geom: int | None
+    mouth_site: int | None
+
+    @staticmethod
+    def of(model: mujoco.MjModel, info: SceneInfo) -> "Rig":
+        def jq(name: str) -> int:
+            return int(model.jnt_qposadr[model.joint(name).id])
+
+        def jd(name: str) -> int:
+            return int(model.jnt_dofadr[model.joint(name).id])
+
+        robot = frozenset(b for b in range(model.nbody) if model.body(b).name.startswith(ROBOT_PREFIX))
+        objects = {o.name: model.body(o.name).id for o in info.objects}
+        geoms = {n: tuple(int(g) for g in np.nonzero(model.geom_bodyid == b)[0]) for n, b in objects.items()}
+        lo, hi = {}, {}
+        for n, gs in geoms.items():
+            lo[n], hi[n] = _body_frame_extent(model, gs)
+        assist = {}
+        for o in info.objects:
+            if o.grasp_assist == "weld":
+                assist[o.name] = model.equality(f"assist_{o.name}").id
+        person = model.body(PERSON_BODY).id if info.person is not None else None
+        pgeoms = frozenset(int(g) for g in np.nonzero(model.geom_bodyid == person)[0]) if person is not None else frozenset()
+        return Rig(
+            arm_qpos=np.array([jq(j) for j in ARM_JOINTS]), arm_dof=np.array([jd(j) for j in ARM_JOINTS]),
+            arm_act=np.array([model.actuator(f"{ROBOT_PREFIX}actuator{i}").id for i in range(1, 8)]),
+            finger_qpos=np.array([jq(j) for j in FINGER_JOINTS]), gripper_act=model.actuator(GRIPPER_ACTUATOR).id,
+            tcp_site=model.site(TCP_SITE).id, hand_body=model.body(ROBOT_PREFIX + "hand").id,
+            finger_bodies=(model.body(ROBOT_PREFIX + "left_finger").id, model.body(ROBOT_PREFIX + "right_finger").id),
+            robot_bodies=robot, object_bodies=objects, object_geoms=geoms,
+            body_object={b: n for n, b in objects.items()}, extent_lo=lo, extent_hi=hi, assist_eq=assist,
+            table_body=model.body(TABLE_BODY).id, floor_geom=model.geom("floor").id, person_body=person,
+            person_geoms=pgeoms, head_geom=model.geom("person_head").id if person is not None else None,
+            mouth_site=model.site(MOUTH_SITE).id if person is not None else None)
+
+
+def _body_frame_extent(model: mujoco.MjModel, geoms: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Axis-aligned bounds of a body's geoms in the body frame."""
+    pts = []
+    signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+    for g in geoms:
+        aabb = model.geom_aabb[g]
+        corners = aabb[:3] + signs * aabb[3:]
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, model.geom_quat[g])
+        pts.append(corners @ rot.reshape(3, 3).T + model.geom_pos[g])
+    allp = np.vstack(pts)
+    return allp.min(0), allp.max(0)

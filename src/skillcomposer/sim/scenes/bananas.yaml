@@ -1,0 +1,61 @@
+# The seed's early practice scene with three bananas (reference: scenes/get_info.json, first snapshot; the
+# reference names them "Banana 1".."Banana 3", here Banana1..Banana3 as in the Objects scene).
+# Mapping and scale as in objects.yaml: x = scale * (X - X0), y = scale * (Z - Z0).
+scene: bananas
+scale: 0.6
+origin_unity: [-1.19, -0.43]
+table: {height: 0.75, x_range: [-0.5, 0.45], y_range: [-0.32, 0.35]}
+# The Panda at the table's left end, as the seed's Kinova was, facing +x.
+robot:
+  base: [-0.546, 0.094]
+  yaw_deg: 0
+  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
+workspace: {lo: [-0.3, -0.2, 0.755], hi: [0.2, 0.3, 1.15]}
+cameras:
+  - {name: main, pos: [0.0, -0.85, 1.3], look_at: [-0.1, 0.1, 0.78], fovy: 50}
+  - {name: top, pos: [-0.1, 0.05, 2.1], look_at: [-0.1, 0.051, 0.75], fovy: 45}
+  - {name: side, pos: [1.2, 0.05, 1.15], look_at: [-0.1, 0.05, 0.8], fovy: 45}
+free_camera: {azimuth: 90, elevation: -30}
+objects:
+  - name: Banana1
+    unity: [-1.3349930047988892, -0.23399996757507324]
+    unity_yaw_deg: 270.0
+    color: yellow
+    shape: banana
+    size_class: medium
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.06
+    friction: 1.0
+    grip_squeeze: 0.015
+    geoms: &banana
+      - {type: capsule, size: [0.012], fromto: [-0.03, 0, 0, 0.03, 0, 0]}
+      - {type: capsule, size: [0.010], fromto: [0.03, 0, 0, 0.055, 0.008, 0.006]}
+      - {type: capsule, size: [0.010], fromto: [-0.03, 0, 0, -0.055, 0.008, 0.006]}
+  - name: Banana2
+    unity: [-1.2869986295700073, -0.5209968090057373]
+    unity_yaw_deg: 217.3490753173828
+    color: yellow
+    shape: banana
+    size_class: medium
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.06
+    friction: 1.0
+    grip_squeeze: 0.015
+    geoms: *banana
+  - name: Banana3
+    unity: [-1.623000144958496, -0.39599308371543884]
+    unity_yaw_deg: 356.3
+    color: yellow
+    shape: banana
+    size_class: medium
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.06
+    friction: 1.0
+    grip_squeeze: 0.015
+    geoms: *banana

@@ -1,0 +1,351 @@
+"""Shared scene construction with MjSpec: table, lights, cameras, the Panda, object bodies, the person.
+
+Each scene is described by a YAML data file next to its module. Object positions are kept in the seed's Unity
+coordinates (X, Z ground plane, Y up) and converted here: ours = scale * (X - X0, Z - Z0) with the scene's
+`origin_unity` (X0, Z0); heights come from our own geometry (every object is placed resting on the table).
+The seed's layout is scaled by `scale` (object sizes in the YAML are already scaled by the same factor) so that
+everything is within the Panda's top-down reach and fits its 8 cm finger opening.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+import yaml
+
+from skillcomposer.sim.assets import panda_spec
+
+ROBOT_PREFIX = "panda/"
+TCP_SITE = ROBOT_PREFIX + "tcp"
+MOUTH_SITE = "mouth"
+TABLE_BODY = "Table"
+PERSON_BODY = "Person"
+ARM_JOINTS = tuple(f"{ROBOT_PREFIX}joint{i}" for i in range(1, 8))
+FINGER_JOINTS = (ROBOT_PREFIX + "finger_joint1", ROBOT_PREFIX + "finger_joint2")
+GRIPPER_ACTUATOR = ROBOT_PREFIX + "actuator8"
+# Tool point between the finger pads, in the hand frame (pads span z 0.094..0.111 there).
+TCP_IN_HAND = (0.0, 0.0, 0.1034)
+# Gripper position servo on the finger tendon (metres of opening per finger). A stiff servo with a force clamp
+# lets the grasp command a squeeze: the commanded opening lies below the object's half width.
+GRIPPER_KP = 1500.0
+GRIPPER_KV = 40.0
+GRIPPER_FORCE = 80.0
+GRIPPER_CTRL = (-0.03, 0.04)
+
+COLORS = {
+    "red": (0.85, 0.12, 0.1, 1), "blue": (0.12, 0.3, 0.85, 1), "green": (0.15, 0.7, 0.2, 1),
+    "yellow": (0.95, 0.85, 0.2, 1), "orange": (1.0, 0.55, 0.05, 1), "white": (0.93, 0.93, 0.92, 1),
+    "pink": (0.95, 0.6, 0.65, 1), "brown": (0.7, 0.5, 0.28, 1), "silver": (0.75, 0.76, 0.78, 1),
+}
+_GEOM_TYPES = {
+    "box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
+    "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
+    "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+}
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    """One movable object as the scene data file describes it."""
+
+    name: str
+    color: str
+    shape: str
+    size_class: str
+    categories: tuple[str, ...]
+    graspable: bool
+    surface: bool
+    mass: float
+    friction: float
+    geoms: tuple[dict[str, Any], ...]
+    unity: tuple[float, float]
+    unity_yaw_deg: float
+    grasp_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    grip_squeeze: float = 0.01
+    grasp_assist: str | None = None
+    grasp_assist_reason: str | None = None
+
+
+@dataclass(frozen=True)
+class PersonSpec:
+    position: tuple[float, float]
+    head_radius: float
+    head_height: float
+    mouth_offset: tuple[float, float, float]
+    serve_offset: tuple[float, float, float]
+    slow_zone: float
+    slow_speed: float
+
+
+@dataclass(frozen=True)
+class SceneInfo:
+    """Everything about a built scene that is not in the MjModel itself."""
+
+    name: str
+    table_height: float
+    table_x: tuple[float, float]
+    table_y: tuple[float, float]
+    objects: tuple[ObjectSpec, ...]
+    workspace_lo: tuple[float, float, float]
+    workspace_hi: tuple[float, float, float]
+    robot_base: tuple[float, float, float]
+    home_q: tuple[float, ...]
+    person: PersonSpec | None = None
+    scale: float = 1.0
+    initial_positions: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+
+    def object(self, name: str) -> ObjectSpec:
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+
+@dataclass
+class BuiltScene:
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    info: SceneInfo
+
+
+def load_scene_data(path: Path) -> dict[str, Any]:
+    with open(path, encoding="utf-8") as f:
+        return yaml.safe_load(f)
+
+
+def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
+    """Build the spec and model for one scene description (see objects.yaml for the format).
+
+    seed 0 is the reference layout; another seed jitters object positions by up to 5 mm and yaws by up to 3
+    degrees, deterministically.
+    """
+    rng = np.random.default_rng(seed)
+    table = data["table"]
+    th = float(table["height"])
+    spec = mujoco.MjSpec()
+    spec.modelname = data["scene"]
+    _options(spec)
+    _world(spec, data, th)
+    base = _robot(spec, data["robot"], th)
+    objects = tuple(_object_spec(o) for o in data["objects"])
+    scale = float(data["scale"])
+    x0, z0 = data["origin_unity"]
+    initial: dict[str, tuple[float, float, float]] = {}
+    for obj in objects:
+        x = scale * (obj.unity[0] - x0)
+        y = scale * (obj.unity[1] - z0)
+        yaw = -obj.unity_yaw_deg  # Unity yaw turns clockwise seen from above (left-handed, y up)
+        if seed:
+            x += rng.uniform(-0.005, 0.005)
+            y += rng.uniform(-0.005, 0.005)
+            yaw += rng.uniform(-3.0, 3.0)
+        z = th + _bottom_clearance(obj) + 0.0005
+        _add_object(spec, obj, (x, y, z), math.radians(yaw))
+        initial[obj.name] = (x, y, z)
+    person = None
+    if "person" in data:
+        person = _person(spec, data["person"], th)
+    model = spec.compile()
+    ws = data["workspace"]
+    info = SceneInfo(
+        name=data["scene"], table_height=th, table_x=tuple(table["x_range"]), table_y=tuple(table["y_range"]),
+        objects=objects, workspace_lo=tuple(ws["lo"]), workspace_hi=tuple(ws["hi"]), robot_base=base,
+        home_q=tuple(data["robot"]["home_q"]), person=person, scale=scale, initial_positions=initial)
+    return BuiltScene(spec, model, info)
+
+
+def _options(spec: mujoco.MjSpec) -> None:
+    spec.option.timestep = 0.002
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    # Elliptic cones with a raised impedance ratio make friction grasps stick instead of creeping.
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = 10
+    spec.visual.global_.offwidth = 1280
+    spec.visual.global_.offheight = 960
+    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
+    spec.visual.headlight.diffuse = [0.5, 0.5, 0.5]
+    spec.stat.center = [0.0, 0.05, 0.8]
+    spec.stat.extent = 1.2
+
+
+def _world(spec: mujoco.MjSpec, data: dict[str, Any], th: float) -> None:
+    wb = spec.worldbody
+    floor = wb.add_geom(name="floor", type=mujoco.mjtGeom.mjGEOM_PLANE, size=[3, 3, 0.05],
+                        rgba=[0.55, 0.57, 0.6, 1])
+    floor.contype = 1
+    x_lo, x_hi = data["table"]["x_range"]
+    y_lo, y_hi = data["table"]["y_range"]
+    table = wb.add_body(name=TABLE_BODY, pos=[(x_lo + x_hi) / 2, (y_lo + y_hi) / 2, th])
+    hx, hy = (x_hi - x_lo) / 2, (y_hi - y_lo) / 2
+    table.add_geom(name="table_top", type=mujoco.mjtGeom.mjGEOM_BOX, size=[hx, hy, 0.02], pos=[0, 0, -0.02],
+                   rgba=[0.62, 0.45, 0.3, 1], friction=[0.8, 0.005, 0.0001])
+    for sx in (-1, 1):
+        for sy in (-1, 1):
+            leg = table.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.025, 0.025, (th - 0.04) / 2],
+                                 pos=[sx * (hx - 0.05), sy * (hy - 0.05), -0.04 - (th - 0.04) / 2],
+                                 rgba=[0.45, 0.32, 0.2, 1])
+            leg.contype = 0
+            leg.conaffinity = 0
+    wb.add_light(name="key", pos=[0.4, -0.6, 2.4], dir=[-0.2, 0.3, -1], diffuse=[0.6, 0.6, 0.6],
+                 specular=[0.2, 0.2, 0.2])
+    fill = wb.add_light(name="fill", pos=[-0.8, 0.8, 2.0], dir=[0.3, -0.3, -1], diffuse=[0.3, 0.3, 0.3],
+                        specular=[0, 0, 0])
+    fill.castshadow = False
+    for cam in data["cameras"]:
+        wb.add_camera(name=cam["name"], pos=cam["pos"], xyaxes=_look_at_xyaxes(cam["pos"], cam["look_at"]),
+                      fovy=cam.get("fovy", 45.0))
+    free = data.get("free_camera", {})
+    spec.visual.global_.azimuth = free.get("azimuth", 90.0)
+    spec.visual.global_.elevation = free.get("elevation", -30.0)
+
+
+def _look_at_xyaxes(pos: list[float], target: list[float]) -> list[float]:
+    f = np.asarray(target, float) - np.asarray(pos, float)
+    f /= np.linalg.norm(f)
+    right = np.cross(f, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, f)
+    return [*right.tolist(), *up.tolist()]
+
+
+def _robot(spec: mujoco.MjSpec, robot: dict[str, Any], th: float) -> tuple[float, float, float]:
+    panda = panda_spec()
+    for body in panda.bodies:
+        body.gravcomp = 1.0  # gravity compensation: the position servos only fight motion, not weight
+    hand = panda.body("hand")
+    hand.add_site(name="tcp", pos=list(TCP_IN_HAND), size=[0.006, 0.006, 0.006], rgba=[1, 0, 0, 0.0], group=4)
+    for geom in panda.geoms:
+        if geom.classname.name.startswith("fingertip_pad"):
+            geom.friction = [1.5, 0.02, 0.0005]
+            geom.condim = 4  # torsional friction keeps elongated objects from pivoting between the pads
+    grip = panda.actuator("actuator8")
+    grip.gainprm[:3] = [GRIPPER_KP, 0, 0]
+    grip.biasprm[:3] = [0, -GRIPPER_KP, -GRIPPER_KV]
+    grip.ctrlrange = list(GRIPPER_CTRL)
+    grip.forcerange = [-GRIPPER_FORCE, GRIPPER_FORCE]
+    x, y = robot["base"]
+    base_z = th + float(robot.get("mount_height", 0.0))
+    pedestal = spec.worldbody.add_body(name="pedestal", pos=[x, y, 0])
+    pedestal.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.1, base_z / 2], pos=[0, 0, base_z / 2],
+                      rgba=[0.3, 0.3, 0.32, 1])
+    frame = spec.worldbody.add_frame(pos=[x, y, base_z], euler=[0, 0, float(robot["yaw_deg"])])
+    spec.attach(panda, prefix=ROBOT_PREFIX, frame=frame)
+    spec.add_exclude(bodyname1="pedestal", bodyname2=ROBOT_PREFIX + "link0")
+    spec.add_exclude(bodyname1=TABLE_BODY, bodyname2=ROBOT_PREFIX + "link0")
+    spec.add_exclude(bodyname1="pedestal", bodyname2=ROBOT_PREFIX + "link1")
+    return (float(x), float(y), base_z)
+
+
+def _object_spec(raw: dict[str, Any]) -> ObjectSpec:
+    return ObjectSpec(
+        name=raw["name"], color=raw["color"], shape=raw["shape"], size_class=raw["size_class"],
+        categories=tuple(raw.get("categories", ())), graspable=bool(raw.get("graspable", True)),
+        surface=bool(raw.get("surface", False)), mass=float(raw["mass"]), friction=float(raw.get("friction", 1.0)),
+        geoms=tuple(raw["geoms"]), unity=tuple(raw["unity"]), unity_yaw_deg=float(raw.get("unity_yaw_deg", 0.0)),
+        grasp_point=tuple(raw.get("grasp_point", (0.0, 0.0, 0.0))), grip_squeeze=float(raw.get("grip_squeeze", 0.01)),
+        grasp_assist=raw.get("grasp_assist"), grasp_assist_reason=raw.get("grasp_assist_reason"))
+
+
+def _bottom_clearance(obj: ObjectSpec) -> float:
+    """Distance from the body origin down to the lowest point of its geoms (upright, yaw only)."""
+    low = 0.0
+    for g in obj.geoms:
+        size = g["size"]
+        if "fromto" in g:
+            low = max(low, size[0] - min(g["fromto"][2], g["fromto"][5]))
+            continue
+        half = {"sphere": size[0], "cylinder": size[1] if len(size) > 1 else 0.0,
+                "capsule": size[0] + (size[1] if len(size) > 1 else 0.0)}.get(g["type"], size[-1])
+        low = max(low, half - g.get("pos", [0, 0, 0])[2])
+    return low
+
+
+def _add_object(spec: mujoco.MjSpec, obj: ObjectSpec, pos: tuple[float, float, float], yaw: float) -> None:
+    body = spec.worldbody.add_body(name=obj.name, pos=list(pos), quat=[math.cos(yaw / 2), 0, 0, math.sin(yaw / 2)])
+    body.add_freejoint(name=obj.name + "_free")
+    rgba = list(COLORS.get(obj.color, (0.7, 0.7, 0.7, 1)))
+    volumes = [_volume(g) for g in obj.geoms]
+    total = sum(volumes)
+    for i, (g, vol) in enumerate(zip(obj.geoms, volumes)):
+        kw: dict[str, Any] = dict(name=f"{obj.name}_geom{i}", type=_GEOM_TYPES[g["type"]],
+                                  rgba=list(COLORS[g["color"]]) if "color" in g else rgba,
+                                  friction=[obj.friction, 0.02, 0.0005], mass=obj.mass * vol / total)
+        if "fromto" in g:
+            kw["fromto"] = g["fromto"]
+            kw["size"] = [g["size"][0], 0, 0]
+        else:
+            kw["size"] = list(g["size"]) + [0] * (3 - len(g["size"]))
+            kw["pos"] = g.get("pos", [0, 0, 0])
+            if "euler" in g:
+                kw["quat"] = _euler_quat(g["euler"])
+        geom = body.add_geom(**kw)
+        geom.condim = 4
+    if obj.grasp_assist == "weld":
+        # Inactive until a grasp closes on this object; the relative pose is written at grasp time.
+        eq = spec.add_equality(name=f"assist_{obj.name}", type=mujoco.mjtEq.mjEQ_WELD,
+                               objtype=mujoco.mjtObj.mjOBJ_BODY, name1=ROBOT_PREFIX + "hand", name2=obj.name)
+        eq.active = False
+
+
+def _volume(g: dict[str, Any]) -> float:
+    s = g["size"]
+    t = g["type"]
+    if t == "box":
+        return 8 * s[0] * s[1] * s[2]
+    if t == "sphere":
+        return 4 / 3 * math.pi * s[0] ** 3
+    if t == "ellipsoid":
+        return 4 / 3 * math.pi * s[0] * s[1] * s[2]
+    if t == "cylinder":
+        return math.pi * s[0] ** 2 * 2 * s[1]
+    if t == "capsule":
+        if "fromto" in g:
+            ft = np.asarray(g["fromto"], float)
+            length = float(np.linalg.norm(ft[3:] - ft[:3]))
+        else:
+            length = 2 * s[1]
+        return math.pi * s[0] ** 2 * length + 4 / 3 * math.pi * s[0] ** 3
+    raise ValueError(f"unknown geom type {t!r}")
+
+
+def _euler_quat(euler_deg: list[float]) -> list[float]:
+    quat = np.zeros(4)
+    mujoco.mju_euler2Quat(quat, np.radians(euler_deg), "xyz")
+    return quat.tolist()
+
+
+def _person(spec: mujoco.MjSpec, raw: dict[str, Any], th: float) -> PersonSpec:
+    """A seated care recipient on the far side of the table, facing the user (-y): static geoms only."""
+    px, py = raw["position"]
+    head_r = float(raw["head_radius"])
+    head_z = th + float(raw["head_height"])
+    skin = [0.87, 0.7, 0.58, 1]
+    shirt = [0.3, 0.45, 0.6, 1]
+    body = spec.worldbody.add_body(name=PERSON_BODY, pos=[px, py, 0])
+    seat_z = th - 0.30
+    body.add_geom(name="chair_seat", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.22, 0.2, 0.03],
+                  pos=[0, 0.05, seat_z - 0.03], rgba=[0.35, 0.25, 0.2, 1])
+    body.add_geom(name="chair_back", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.22, 0.03, 0.3],
+                  pos=[0, 0.25, seat_z + 0.3], rgba=[0.35, 0.25, 0.2, 1])
+    body.add_geom(name="person_torso", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[0.13, 0.17],
+                  pos=[0, 0.1, seat_z + 0.3], rgba=shirt)
+    body.add_geom(name="person_neck", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.045, 0.04],
+                  pos=[0, 0.06, head_z - head_r - 0.02], rgba=skin)
+    body.add_geom(name="person_head", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[head_r, 0, 0],
+                  pos=[0, 0, head_z], rgba=skin)
+    for sx in (-1, 1):
+        body.add_geom(name=f"person_arm{'L' if sx > 0 else 'R'}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+                      size=[0.04, 0], fromto=[sx * 0.17, 0.1, seat_z + 0.45, sx * 0.2, 0.05, seat_z + 0.15],
+                      rgba=shirt)
+    mo = raw["mouth_offset"]
+    body.add_geom(name="person_lips", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[0.022, 0.006, 0.008],
+                  pos=[mo[0], mo[1] + 0.004, head_z + mo[2]], rgba=[0.75, 0.35, 0.35, 1])
+    body.add_site(name=MOUTH_SITE, pos=[mo[0], mo[1], head_z + mo[2]], size=[0.01, 0, 0], rgba=[1, 0, 0, 0.0])
+    return PersonSpec(position=(float(px), float(py)), head_radius=head_r, head_height=float(raw["head_height"]),
+                      mouth_offset=tuple(mo), serve_offset=tuple(raw["serve_offset"]),
+                      slow_zone=float(raw.get("slow_zone", 0.15)), slow_speed=float(raw.get("slow_speed", 0.1)))

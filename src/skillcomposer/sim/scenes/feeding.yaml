@@ -1,0 +1,235 @@
+# The seed's assistive Feeding scene (reference: scenes/get_info_feeding.json, RCareWorld/Unity).
+# Positions are the reference's Unity (X, Z) ground-plane coordinates, mapped by the builder with
+#   x = scale * (X - X0), y = scale * (Z - Z0)   (x: user's right, y: away from the user, z: up; metres).
+# `scale` 0.5 shrinks the seed's table setting and the objects uniformly: with the Panda at the table's left end
+# (as the seed's Kinova was) the whole 1.04 m wide setting must fit the Panda's top-down reach band
+# (about 0.28 to 0.80 m from its base). Object half-sizes below are real sizes times 0.5. The utensils have
+# built-up (1 cm) handles, like adaptive feeding utensils, so the fingers can close across them.
+# The care recipient (not in the reference snapshot) sits across the table, facing the user.
+scene: feeding
+scale: 0.5
+origin_unity: [-1.19, -0.43]
+table: {height: 0.75, x_range: [-0.45, 0.45], y_range: [-0.3, 0.22]}
+# Left end of the table, facing +x along the table.
+robot:
+  base: [-0.56, 0.0]
+  yaw_deg: 0
+  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
+workspace: {lo: [-0.3, -0.1, 0.755], hi: [0.2, 0.12, 1.15]}
+person:
+  position: [0.07, 0.44]
+  head_radius: 0.085
+  head_height: 0.40          # head centre above the table top
+  mouth_offset: [0.0, -0.078, -0.03]   # from the head centre: front (toward the user, -y) and a little low
+  # move_to_object("mouth") aims at mouth + serve_offset + (offset_x, offset_y, offset_z): 9 cm in front of the
+  # lips, so with the default offset_z 0.1 the tool stops level with the mouth, never at the face itself.
+  serve_offset: [0.0, -0.09, -0.10]
+  slow_zone: 0.15            # within 15 cm of the head surface the tool point moves at most slow_speed
+  slow_speed: 0.08
+cameras:
+  - {name: main, pos: [0.0, -0.8, 1.25], look_at: [0.0, 0.12, 0.82], fovy: 50}
+  - {name: top, pos: [0.0, 0.05, 2.1], look_at: [0.0, 0.051, 0.75], fovy: 50}
+  - {name: side, pos: [1.2, 0.05, 1.1], look_at: [0.0, 0.1, 0.85], fovy: 45}
+free_camera: {azimuth: 90, elevation: -30}
+objects:
+  - name: Banana
+    unity: [-1.6490000486373901, -0.5860000252723694]
+    unity_yaw_deg: 270.0
+    color: yellow
+    shape: banana
+    size_class: medium
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.05
+    friction: 1.0
+    grip_squeeze: 0.015
+    geoms:
+      - {type: capsule, size: [0.0095], fromto: [-0.025, 0, 0, 0.025, 0, 0]}
+      - {type: capsule, size: [0.008], fromto: [0.025, 0, 0, 0.046, 0.007, 0.005]}
+      - {type: capsule, size: [0.008], fromto: [-0.025, 0, 0, -0.046, 0.007, 0.005]}
+  - name: Plate
+    unity: [-1.0509999990463257, -0.36841946840286255]
+    unity_yaw_deg: 0.0
+    color: white
+    shape: plate
+    size_class: large
+    categories: [dish, container]
+    graspable: false
+    surface: true
+    mass: 0.3
+    friction: 0.9
+    geoms:
+      - {type: cylinder, size: [0.065, 0.004]}
+      - {type: cylinder, size: [0.04, 0.002], pos: [0, 0, -0.005]}
+  - name: Spoon
+    unity: [-1.2940003871917725, -0.3110000491142273]
+    unity_yaw_deg: 0.0
+    color: silver
+    shape: spoon
+    size_class: small
+    categories: [utensil, cutlery]
+    graspable: true
+    surface: false
+    mass: 0.03
+    friction: 1.0
+    grip_squeeze: 0.015
+    grasp_point: [0.0, 0.02, 0.0]
+    geoms:
+      - {type: box, size: [0.005, 0.028, 0.005], pos: [0, 0.014, 0]}
+      - {type: ellipsoid, size: [0.011, 0.015, 0.004], pos: [0, -0.028, -0.001]}
+  - name: Fork
+    unity: [-0.8310003280639648, -0.30500006675720215]
+    unity_yaw_deg: 0.0
+    color: silver
+    shape: fork
+    size_class: small
+    categories: [utensil, cutlery, sharp]
+    graspable: true
+    surface: false
+    mass: 0.03
+    friction: 1.0
+    grip_squeeze: 0.015
+    grasp_point: [0.0, 0.02, 0.0]
+    geoms:
+      - {type: box, size: [0.005, 0.026, 0.005], pos: [0, 0.016, 0]}
+      - {type: box, size: [0.01, 0.017, 0.002], pos: [0, -0.027, -0.003]}
+  - name: Knife
+    unity: [-1.3640000820159912, -0.3199999928474426]
+    unity_yaw_deg: 0.0
+    color: silver
+    shape: knife
+    size_class: small
+    categories: [utensil, cutlery, sharp, dangerous]
+    graspable: true
+    surface: false
+    mass: 0.03
+    friction: 1.0
+    grip_squeeze: 0.015
+    grasp_point: [0.0, 0.02, 0.0]
+    geoms:
+      - {type: box, size: [0.005, 0.022, 0.005], pos: [0, 0.02, 0]}
+      - {type: box, size: [0.006, 0.022, 0.0015], pos: [0, -0.023, -0.0035]}
+  - name: Cup
+    unity: [-1.2799129486083984, -0.5406481027603149]
+    unity_yaw_deg: 0.0
+    color: white
+    shape: cup
+    size_class: small
+    categories: [drink, container]
+    graspable: true
+    surface: false
+    mass: 0.06
+    friction: 1.0
+    geoms:
+      - {type: cylinder, size: [0.02, 0.025]}
+  - name: Strawberry1
+    unity: [-1.5951917171478271, -0.4586092233657837]
+    unity_yaw_deg: 90.0
+    color: red
+    shape: strawberry
+    size_class: small
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.012
+    friction: 1.0
+    geoms:
+      - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
+  - name: Strawberry2
+    unity: [-1.5326000452041626, -0.4153999984264374]
+    unity_yaw_deg: 90.0
+    color: red
+    shape: strawberry
+    size_class: small
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.012
+    friction: 1.0
+    geoms:
+      - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
+  - name: Strawberry3
+    unity: [-1.7373976707458496, -0.27730000019073486]
+    unity_yaw_deg: 90.0
+    color: red
+    shape: strawberry
+    size_class: small
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.012
+    friction: 1.0
+    geoms:
+      - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
+  - name: Peach
+    unity: [-1.502347707748413, -0.4925999939441681]
+    unity_yaw_deg: 90.0
+    color: yellow
+    shape: sphere
+    size_class: small
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.04
+    friction: 1.0
+    geoms:
+      - {type: sphere, size: [0.018]}
+  - name: Ham
+    unity: [-1.6274000406265259, -0.3075999915599823]
+    unity_yaw_deg: 90.0
+    color: pink
+    shape: slice
+    size_class: small
+    categories: [food, meat]
+    graspable: true
+    surface: false
+    mass: 0.015
+    friction: 1.0
+    grasp_assist: weld
+    grasp_assist_reason: "a 4 mm slice lying flat: the fingertips cannot get under or around it, so once the
+      fingers close on it the hand holds it with a weld at the pose measured at grasp time"
+    geoms:
+      - {type: cylinder, size: [0.03, 0.002]}
+  - name: Bread1
+    unity: [-1.7381298542022705, -0.4330716133117676]
+    unity_yaw_deg: 359.4282531738281
+    color: brown
+    shape: slice
+    size_class: small
+    categories: [food, bread]
+    graspable: true
+    surface: false
+    mass: 0.02
+    friction: 1.1
+    geoms:
+      - {type: box, size: [0.026, 0.026, 0.0065]}
+  - name: Bread2
+    unity: [-1.5034598112106323, -0.2804259955883026]
+    unity_yaw_deg: 359.4012756347656
+    color: brown
+    shape: slice
+    size_class: small
+    categories: [food, bread]
+    graspable: true
+    surface: false
+    mass: 0.02
+    friction: 1.1
+    geoms:
+      - {type: box, size: [0.026, 0.026, 0.0065]}
+  - name: Napkin
+    unity: [-0.6999999284744263, -0.3300000727176666]
+    unity_yaw_deg: 90.0
+    color: white
+    shape: cloth
+    size_class: small
+    categories: [cloth]
+    graspable: true
+    surface: false
+    mass: 0.01
+    friction: 1.0
+    grasp_assist: weld
+    grasp_assist_reason: "a folded napkin is 4 mm thick and soft: rigid fingertips cannot pinch it off the table,
+      so once the fingers close on it the hand holds it with a weld at the pose measured at grasp time"
+    geoms:
+      - {type: box, size: [0.028, 0.032, 0.002]}

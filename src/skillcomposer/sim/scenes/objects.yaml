@@ -1,0 +1,163 @@
+# The seed's tabletop Objects scene (reference: scenes/get_info_objects.json, RCareWorld/Unity).
+# Positions are the reference's Unity (X, Z) ground-plane coordinates; the builder maps them to ours with
+#   x = scale * (X - X0), y = scale * (Z - Z0)   (x: user's right, y: away from the user, z: up; metres)
+# and rests every object on the table. `scale` 0.6 shrinks the seed's layout and object sizes uniformly so the
+# Panda reaches everything from above and its fingers (8 cm opening) fit across every graspable object: the
+# seed's 10 cm red cube becomes 6 cm, its 10 cm sphere 6 cm. Geometry sizes below are already scaled (MuJoCo
+# half-sizes, metres); other objects use real-world sizes of the YCB-like models times 0.6.
+scene: objects
+scale: 0.6
+origin_unity: [-1.19, -0.43]
+table: {height: 0.75, x_range: [-0.6, 0.6], y_range: [-0.32, 0.56]}
+# The Panda stands on the far side (+y), facing the user (its base x axis points to -y).
+robot:
+  base: [0.0, 0.42]
+  yaw_deg: -90
+  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
+# Tool-point box the Panda reaches pointing down (checked by tests/test_sim_scenes.py).
+workspace: {lo: [-0.45, -0.2, 0.755], hi: [0.45, 0.2, 1.2]}
+cameras:
+  - {name: main, pos: [0.0, -0.85, 1.3], look_at: [0.0, 0.1, 0.78], fovy: 50}
+  - {name: top, pos: [0.0, 0.08, 2.1], look_at: [0.0, 0.081, 0.75], fovy: 45}
+  - {name: side, pos: [1.25, 0.05, 1.15], look_at: [0.0, 0.05, 0.8], fovy: 45}
+free_camera: {azimuth: 90, elevation: -30}
+objects:
+  - name: Banana1
+    unity: [-1.1290000677108765, -0.26899999380111694]
+    unity_yaw_deg: 270.0
+    color: yellow
+    shape: banana
+    size_class: medium
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.06
+    friction: 1.0
+    grip_squeeze: 0.015
+    geoms:
+      - {type: capsule, size: [0.012], fromto: [-0.03, 0, 0, 0.03, 0, 0]}
+      - {type: capsule, size: [0.010], fromto: [0.03, 0, 0, 0.055, 0.008, 0.006]}
+      - {type: capsule, size: [0.010], fromto: [-0.03, 0, 0, -0.055, 0.008, 0.006]}
+  - name: Banana2
+    unity: [-1.6709991693496704, -0.5180003643035889]
+    unity_yaw_deg: 217.34518432617188
+    color: yellow
+    shape: banana
+    size_class: medium
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.06
+    friction: 1.0
+    grip_squeeze: 0.015
+    geoms:
+      - {type: capsule, size: [0.012], fromto: [-0.03, 0, 0, 0.03, 0, 0]}
+      - {type: capsule, size: [0.010], fromto: [0.03, 0, 0, 0.055, 0.008, 0.006]}
+      - {type: capsule, size: [0.010], fromto: [-0.03, 0, 0, -0.055, 0.008, 0.006]}
+  - name: Cube1
+    unity: [-1.1269986629486084, -0.5480003356933594]
+    unity_yaw_deg: 45.0
+    color: red
+    shape: cube
+    size_class: large
+    categories: [toy, block]
+    graspable: true
+    surface: true
+    mass: 0.12
+    friction: 1.0
+    geoms:
+      - {type: box, size: [0.03, 0.03, 0.03]}
+  - name: Cube2
+    unity: [-0.6689990162849426, -0.5279984474182129]
+    unity_yaw_deg: 340.0
+    color: blue
+    shape: cube
+    size_class: medium
+    categories: [toy, block]
+    graspable: true
+    surface: true
+    mass: 0.06
+    friction: 1.0
+    geoms:
+      - {type: box, size: [0.0225, 0.0225, 0.0225]}
+  - name: Cube3
+    unity: [-0.8109991550445557, -0.27899813652038574]
+    unity_yaw_deg: 0.0
+    color: green
+    shape: cube
+    size_class: small
+    categories: [toy, block]
+    graspable: true
+    surface: true
+    mass: 0.025
+    friction: 1.0
+    geoms:
+      - {type: box, size: [0.015, 0.015, 0.015]}
+  - name: Crackers
+    unity: [-0.6110001802444458, -0.3349992632865906]
+    unity_yaw_deg: 270.0
+    color: red
+    shape: box
+    size_class: large
+    categories: [food, snack]
+    graspable: true
+    surface: false
+    mass: 0.1
+    friction: 1.0
+    grip_squeeze: 0.015
+    # Standing upright, 9.6 cm wide, 3.6 cm deep, 12.6 cm tall; the fingers close across its depth.
+    geoms:
+      - {type: box, size: [0.048, 0.018, 0.063]}
+  - name: Orange
+    unity: [-1.7690000534057617, -0.32180601358413696]
+    unity_yaw_deg: 90.0
+    color: orange
+    shape: sphere
+    size_class: small
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.05
+    friction: 1.0
+    geoms:
+      - {type: sphere, size: [0.0225]}
+  - name: Can
+    unity: [-1.4209998846054077, -0.3490000069141388]
+    unity_yaw_deg: 90.0
+    color: blue
+    shape: cylinder
+    size_class: small
+    categories: [drink, container]
+    graspable: true
+    surface: false
+    mass: 0.08
+    friction: 1.0
+    geoms:
+      - {type: cylinder, size: [0.0205, 0.0305]}
+  - name: Apple
+    unity: [-0.9403208494186401, -0.4129999876022339]
+    unity_yaw_deg: 90.0
+    color: red
+    shape: sphere
+    size_class: small
+    categories: [fruit, food]
+    graspable: true
+    surface: false
+    mass: 0.05
+    friction: 1.0
+    geoms:
+      - {type: ellipsoid, size: [0.023, 0.023, 0.021]}
+      - {type: cylinder, size: [0.002, 0.005], pos: [0, 0, 0.024], color: brown}
+  - name: Sphere
+    unity: [-1.4119999408721924, -0.5770000219345093]
+    unity_yaw_deg: 0.0
+    color: green
+    shape: sphere
+    size_class: large
+    categories: [toy, ball]
+    graspable: true
+    surface: false
+    mass: 0.06
+    friction: 1.0
+    geoms:
+      - {type: sphere, size: [0.03]}
