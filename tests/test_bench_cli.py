@@ -16,8 +16,10 @@ REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
 
 
 def _world_ready() -> bool:
-    return all(importlib.util.find_spec(m) is not None for m in (
-        "skillcomposer.sim.world", "skillcomposer.skills.library", "skillcomposer.planner.coder"))
+    if not all(importlib.util.find_spec(m) is not None for m in ("skillcomposer.sim.world",
+                                                                 "skillcomposer.skills.library")):
+        return False
+    return callable(getattr(importlib.import_module("skillcomposer.planner"), "make_roles", None))
 
 
 needs_world = pytest.mark.skipif(not _world_ready(), reason="the simulator world / library / planner are not built")
