@@ -1,0 +1,434 @@
+"""Our outer loop around Stitch: at each step take the ranked candidates, keep the valid ones, pick the best valid.
+
+Per step (at most `iterations`, arity <= `max_arity`): Stitch ranks candidate abstractions of the current
+(already rewritten) corpus; each candidate is judged in OUR representation after inlining the abstractions chosen
+earlier (recursively; missing arguments of a partial application get fresh variables), with variables renamed
+consistently so that duplicates of an earlier macro are dropped; the highest-ranked valid candidate rewrites the
+corpus (Stitch's own body goes to `rewrite`, never our inlined one); repeat until `max_macros` valid macros or no
+valid candidate.
+
+Validity modes:
+  - "paper": >= 2 primitive calls, `then` only as the right-nested binary sequencer, only known primitives,
+    variables only in primitive argument positions. Such a macro can only ever end a program.
+  - "sequence": the same, but the last `then` slot may be a continuation variable: the macro is the prefix, and
+    a call site `(fn args REST)` is the macro call followed by REST.
+Parameters are per position: one Stitch variable that fills arguments of different primitive parameters (Stitch
+ties `relative=false` and `lift_before_release=false` because they are equal) becomes one macro parameter per
+parameter name; constants stay constants.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+from ..program.model import Call, ParamRef
+from ..program.schemas import SchemaStore
+from . import stitch_backend
+from .terms import (
+    TERMINATOR,
+    THEN,
+    EncodingError,
+    Term,
+    decode_token,
+    encode_program,
+    format_term,
+    is_var,
+    parse_term,
+    var_index,
+)
+
+Mode = Literal["paper", "sequence"]
+MODES: tuple[str, ...] = ("paper", "sequence")
+
+
+class LearnError(RuntimeError):
+    """Learning could not run (Stitch failed, or a result did not decode); the corpus itself is untouched."""
+
+
+@dataclass(frozen=True)
+class ParamTrace:
+    """A macro parameter: which Stitch variable feeds it and which primitive argument positions it fills."""
+
+    name: str
+    var: int
+    slots: tuple[tuple[int, str], ...]  # (index of the call in the body, primitive parameter name)
+
+
+@dataclass(frozen=True)
+class LearnedMacro:
+    stitch_name: str  # "fn_k": also the function name used in `LearnResult.programs`
+    stitch_body: str
+    arity: int
+    body: tuple[Call, ...]  # primitives only; arguments are constants or ParamRef(param.name)
+    params: tuple[ParamTrace, ...]
+    continuation: int | None  # Stitch variable of the rest of the program (sequence mode), else None
+    rank: int  # Stitch's rank of the candidate when it was chosen
+    uses: int = 0
+    used_in: tuple[int, ...] = ()  # corpus indices of programs that call it
+
+    @property
+    def key(self) -> str:
+        return body_key(self.body, self.continuation is not None)
+
+
+@dataclass(frozen=True)
+class StepLog:
+    iteration: int
+    candidates: int
+    chosen_rank: int | None
+    rejected: dict[str, int]
+
+
+@dataclass
+class LearnResult:
+    mode: str
+    terminator: str | None
+    macros: list[LearnedMacro]
+    programs: list[list[Call] | None]  # rewritten corpus: macro calls by stitch_name; None where skipped
+    originals: list[list[Call] | None]  # the corpus with defaults filled; None where skipped
+    skipped: list[tuple[int, str]]
+    cost_before: int
+    cost_after: int
+    steps: list[StepLog] = field(default_factory=list)
+    seconds: float = 0.0
+
+    @property
+    def ratio(self) -> float:
+        """Stitch's compression ratio: corpus cost before / after (1.0 when nothing was learned)."""
+        return self.cost_before / self.cost_after if self.cost_after else 1.0
+
+    @property
+    def calls_before(self) -> int:
+        return sum(len(p) for p in self.originals if p is not None)
+
+    @property
+    def calls_after(self) -> int:
+        return sum(len(p) for p in self.programs if p is not None)
+
+    @property
+    def call_ratio(self) -> float:
+        return self.calls_before / self.calls_after if self.calls_after else 1.0
+
+    def macro(self, stitch_name: str) -> LearnedMacro | None:
+        return next((m for m in self.macros if m.stitch_name == stitch_name), None)
+
+
+def body_key(body: tuple[Call, ...] | list[Call], continuation: bool) -> str:
+    """Canonical form of a macro body; parameter names are derived from the body, so equal bodies give equal keys."""
+    return json.dumps([[c.to_json() for c in body], continuation], sort_keys=True, separators=(",", ":"))
+
+
+def learn(
+    corpus: list[list[Call]],
+    store: SchemaStore,
+    mode: Mode = "sequence",
+    max_macros: int = 10,
+    *,
+    iterations: int = 20,
+    max_arity: int = 5,
+    candidates: int = 25,
+    max_candidates: int = 1600,
+    terminator: str | bool | None = None,
+    on_step: Any = None,
+) -> LearnResult:
+    """Learn up to `max_macros` valid macros from `corpus` (primitive programs) over the primitives in `store`.
+
+    `terminator=True` ends every program in the terminator symbol (one whole pick-and-place abstraction instead
+    of a middle and a tail version); False writes the last call as the last `then` slot, as the paper did.
+    None (the default) means True in sequence mode and False in paper mode (faithful to the paper).
+    When none of the top `candidates` is valid the list is widened (x8) up to `max_candidates`: under the
+    paper's filter the first valid candidate was measured at rank 218-485.
+    """
+    if mode not in MODES:
+        raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
+    started = time.perf_counter()
+    if terminator is None:
+        terminator = mode == "sequence"
+    term_sym = TERMINATOR if terminator is True else (terminator or None)
+    originals: list[list[Call] | None] = []
+    skipped: list[tuple[int, str]] = []
+    texts: list[str] = []
+    index_of: list[int] = []  # position in `texts` -> corpus index
+    for i, program in enumerate(corpus):
+        try:
+            term, filled = encode_program(program, store, term_sym)
+        except EncodingError as exc:
+            originals.append(None)
+            skipped.append((i, str(exc)))
+            continue
+        originals.append(filled)
+        texts.append(format_term(term))
+        index_of.append(i)
+
+    prim_arity = {s.name: len(s.params) for s in store.primitives()}
+    prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
+    chosen: list[LearnedMacro] = []
+    inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
+    steps: list[StepLog] = []
+    cost_before = cost_after = 0
+    for it in range(iterations):
+        if len(chosen) >= max_macros or not texts:
+            break
+        k = candidates
+        while True:
+            step = stitch_backend.candidates(
+                texts, max_arity=max_arity, k=k, previous_abstractions=len(chosen)
+            )
+            if it == 0:
+                cost_before = cost_after = step.original_cost
+            rejected: dict[str, int] = {}
+            pick = None
+            for cand in step.candidates:
+                macro, reason = _judge(cand, inlined, mode, term_sym, prim_arity, prim_params, chosen)
+                if macro is not None:
+                    pick = (cand, macro)
+                    break
+                rejected[reason] = rejected.get(reason, 0) + 1
+            if pick is not None or len(step.candidates) < k or k >= max_candidates:
+                break
+            k = min(k * 8, max_candidates)
+        steps.append(StepLog(it, len(step.candidates), pick[0].rank if pick else None, rejected))
+        if on_step is not None:
+            on_step(steps[-1])
+        if pick is None:
+            break
+        cand, macro = pick
+        rewritten = stitch_backend.rewrite(texts, cand)
+        if rewritten.final_cost >= rewritten.original_cost:
+            break  # Stitch would not use it after all; nothing more to gain
+        texts = rewritten.programs
+        cost_after = rewritten.final_cost
+        chosen.append(macro)
+        inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), inlined, [cand.arity]))
+
+    programs: list[list[Call] | None] = [None] * len(corpus)
+    by_name = {m.stitch_name: m for m in chosen}
+    for pos, text in enumerate(texts):
+        try:
+            programs[index_of[pos]] = _decode_program(parse_term(text), by_name, term_sym, prim_params)
+        except (ValueError, KeyError, IndexError) as exc:
+            raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
+    chosen = _with_uses(chosen, programs)
+    return LearnResult(
+        mode=mode,
+        terminator=term_sym,
+        macros=chosen,
+        programs=programs,
+        originals=originals,
+        skipped=skipped,
+        cost_before=cost_before,
+        cost_after=cost_after,
+        steps=steps,
+        seconds=time.perf_counter() - started,
+    )
+
+
+def expand_learned(program: list[Call], macros: dict[str, LearnedMacro]) -> list[Call]:
+    """Macro calls replaced by their bodies (parameters substituted); primitives unchanged."""
+    out: list[Call] = []
+    for call in program:
+        m = macros.get(call.function)
+        if m is None:
+            out.append(call)
+            continue
+        for c in m.body:
+            out.append(Call(c.function, {k: (call.args[v.name] if isinstance(v, ParamRef) else v)
+                                         for k, v in c.args.items()}))
+    return out
+
+
+def verify(result: LearnResult) -> list[str]:
+    """Every rewritten program must expand back to exactly the primitives it replaced; returns the mismatches."""
+    by_name = {m.stitch_name: m for m in result.macros}
+    problems = []
+    for i, (orig, prog) in enumerate(zip(result.originals, result.programs)):
+        if orig is None:
+            continue
+        if prog is None:
+            problems.append(f"program {i}: missing after rewriting")
+            continue
+        expanded = expand_learned(prog, by_name)
+        if expanded != orig:
+            problems.append(f"program {i}: expands to {len(expanded)} calls that differ from the original")
+    return problems
+
+
+# --- judging a candidate -------------------------------------------------------------------------------------
+
+
+def _judge(
+    cand: stitch_backend.Candidate,
+    inlined: dict[str, tuple[int, Term]],
+    mode: str,
+    term_sym: str | None,
+    prim_arity: dict[str, int],
+    prim_params: dict[str, list[str]],
+    chosen: list[LearnedMacro],
+) -> tuple[LearnedMacro | None, str]:
+    try:
+        body = _inline(parse_term(cand.body), inlined, [cand.arity])
+    except ValueError:
+        return None, "unreadable body"
+    calls: list[Term] = []
+    t = body
+    continuation: int | None = None
+    while True:
+        if isinstance(t, list) and t and t[0] == THEN:
+            if len(t) != 3:
+                return None, "then with other than two parts"
+            calls.append(t[1])
+            t = t[2]
+            continue
+        if term_sym is not None and t == term_sym:
+            break
+        if is_var(t):
+            if mode != "sequence":
+                return None, "variable in a sequence position"
+            continuation = var_index(t)
+            break
+        calls.append(t)  # the last call of a chain without a terminator
+        break
+    if len(calls) < 2:
+        return None, "fewer than two calls"
+    value_vars: dict[int, list[tuple[int, str]]] = {}
+    for ci, c in enumerate(calls):
+        head = c[0] if isinstance(c, list) else c
+        args = c[1:] if isinstance(c, list) else []
+        if not isinstance(head, str) or head not in prim_arity:
+            return None, "calls something other than a primitive"
+        if len(args) != prim_arity[head]:
+            return None, "wrong number of arguments"
+        for pname, a in zip(prim_params[head], args):
+            if not isinstance(a, str):
+                return None, "non-value in an argument position"
+            if is_var(a):
+                value_vars.setdefault(var_index(a), []).append((ci, pname))
+    if continuation is not None and continuation in value_vars:
+        return None, "continuation variable also used as an argument"
+    macro = _build_macro(cand, calls, continuation, prim_params)
+    if any(m.key == macro.key for m in chosen):
+        return None, "duplicate of an earlier macro"
+    return macro, ""
+
+
+def _build_macro(
+    cand: stitch_backend.Candidate,
+    calls: list[Term],
+    continuation: int | None,
+    prim_params: dict[str, list[str]],
+) -> LearnedMacro:
+    # One parameter per (variable, primitive parameter name), named in source order: name, name_2, offset_z, ...
+    names: dict[tuple[int, str], str] = {}
+    slots: dict[tuple[int, str], list[tuple[int, str]]] = {}
+    body: list[Call] = []
+    for ci, c in enumerate(calls):
+        head = c[0] if isinstance(c, list) else c
+        args = c[1:] if isinstance(c, list) else []
+        values: dict[str, Any] = {}
+        for pname, a in zip(prim_params[head], args):
+            if not is_var(a):
+                values[pname] = decode_token(a)
+                continue
+            group = (var_index(a), pname)
+            if group not in names:
+                name, n = pname, 2
+                while name in names.values():
+                    name, n = f"{pname}_{n}", n + 1
+                names[group] = name
+            slots.setdefault(group, []).append((ci, pname))
+            values[pname] = ParamRef(names[group])
+        body.append(Call(head, values))
+    params = tuple(ParamTrace(names[g], g[0], tuple(slots[g])) for g in names)
+    return LearnedMacro(cand.name, cand.body, cand.arity, tuple(body), params, continuation, cand.rank)
+
+
+def _inline(t: Term, inlined: dict[str, tuple[int, Term]], fresh: list[int]) -> Term:
+    """Replace calls of earlier abstractions by their (already inlined) bodies.
+
+    `fresh[0]` is the next unused variable number: a partial application gets fresh variables for the arguments
+    it lacks, so it is judged as the function of them it denotes.
+    """
+    if isinstance(t, str):
+        if t in inlined:
+            return _inline([t], inlined, fresh)
+        return t
+    if not t:
+        raise ValueError("empty application")
+    head = t[0]
+    args = [_inline(a, inlined, fresh) for a in t[1:]]
+    if isinstance(head, str) and head in inlined:
+        arity, body = inlined[head]
+        while len(args) < arity:
+            args.append(f"#{fresh[0]}")
+            fresh[0] += 1
+        out = _substitute(body, args[:arity])
+        return [out, *args[arity:]] if len(args) > arity else out
+    return [_inline(head, inlined, fresh), *args] if isinstance(head, list) else [head, *args]
+
+
+def _substitute(body: Term, args: list[Term]) -> Term:
+    if isinstance(body, str):
+        return args[var_index(body)] if is_var(body) else body
+    return [_substitute(x, args) for x in body]
+
+
+# --- reading the rewritten corpus back ----------------------------------------------------------------------
+
+
+def _decode_program(
+    term: Term,
+    macros: dict[str, LearnedMacro],
+    term_sym: str | None,
+    prim_params: dict[str, list[str]],
+) -> list[Call]:
+    out: list[Call] = []
+    t = term
+    while True:
+        if term_sym is not None and t == term_sym:
+            return out
+        if isinstance(t, list) and t and t[0] == THEN:
+            out.append(_decode_primitive(t[1], prim_params))
+            t = t[2]
+            continue
+        head = t[0] if isinstance(t, list) else t
+        args = t[1:] if isinstance(t, list) else []
+        m = macros.get(head) if isinstance(head, str) else None
+        if m is None:
+            out.append(_decode_primitive(t, prim_params))
+            return out
+        values: dict[str, Any] = {}
+        for p in m.params:
+            token = args[p.var]
+            if not isinstance(token, str):
+                raise ValueError(f"{head}: argument {p.var} is not a value")
+            values[p.name] = decode_token(token)
+        out.append(Call(m.stitch_name, values))
+        if m.continuation is None:
+            return out
+        t = args[m.continuation]
+
+
+def _decode_primitive(t: Term, prim_params: dict[str, list[str]]) -> Call:
+    head = t[0] if isinstance(t, list) else t
+    args = t[1:] if isinstance(t, list) else []
+    if not isinstance(head, str) or head not in prim_params or len(args) != len(prim_params[head]):
+        raise ValueError(f"expected a primitive call, got {format_term(t)[:80]}")
+    values = {}
+    for pname, a in zip(prim_params[head], args):
+        if not isinstance(a, str):
+            raise ValueError(f"{head}: argument {pname} is not a value")
+        values[pname] = decode_token(a)
+    return Call(head, values)
+
+
+def _with_uses(macros: list[LearnedMacro], programs: list[list[Call] | None]) -> list[LearnedMacro]:
+    out = []
+    for m in macros:
+        used_in = tuple(i for i, p in enumerate(programs) if p and any(c.function == m.stitch_name for c in p))
+        uses = sum(1 for p in programs if p for c in p if c.function == m.stitch_name)
+        out.append(LearnedMacro(m.stitch_name, m.stitch_body, m.arity, m.body, m.params, m.continuation,
+                                m.rank, uses, used_in))
+    return out

@@ -1,0 +1,136 @@
+"""The one module that talks to stitch_core: ranked candidates for one compression step, and rewriting.
+
+How the ranked candidates are obtained, and why this way. stitch-core 0.1.29's `compress(inv_candidates=K)` computes
+the top K candidates of a step but hands only the best one back to Python; the whole list exists only as lines the
+Rust side prints to the process's standard output (file descriptor 1, bypassing `sys.stdout`) when `silent=False`:
+``i: utility: U | final_cost: C | R.RRx | uses: N | body: [fn_k arity=A: BODY]``. The alternatives were worse:
+Stitch has no flag to exclude a candidate (so "ask again without the best one" cannot be done), a TDFA restricting
+metavariable positions is undocumented and would replace our own validity filter rather than feed it, and running
+Stitch in a child process per step costs more start-up time than a whole step at 40 programs. So we redirect fd 1
+into an anonymous temporary file for the duration of one `compress` call (under a lock, because fd 1 is shared by
+the whole process), restore it, and read back only lines of exactly that shape. Everything else Stitch prints is
+discarded. The bodies are Stitch's own text, so they can be handed straight back to `rewrite` (which panics on
+bodies whose variables are not numbered in Stitch's discovery order).
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import threading
+from dataclasses import dataclass
+
+import stitch_core
+
+# The process has one fd 1; two threads swapping it at once would lose or mix each other's candidate lists.
+_FD1_LOCK = threading.Lock()
+
+# Removes most higher-order junk (abstractions over partial applications) and made one measured run 75x faster.
+DEFAULT_FLAGS: dict[str, bool | int | str] = {"no_curried_metavars": True, "no_curried_bodies": True}
+
+
+class StitchError(RuntimeError):
+    """Stitch rejected its input or panicked; the message says which call and why."""
+
+
+@dataclass(frozen=True)
+class Candidate:
+    rank: int
+    name: str  # e.g. "fn_3"
+    arity: int
+    body: str  # Stitch's own s-expression, variables #0..#arity-1
+    utility: int
+    final_cost: int
+    uses: int
+
+
+@dataclass(frozen=True)
+class Step:
+    """One compression step: the ranked candidates, and the corpus rewritten with the best one (Stitch's choice)."""
+
+    candidates: list[Candidate]
+    best_rewritten: list[str] | None  # None when Stitch found no compressive abstraction
+    original_cost: int
+
+
+@dataclass(frozen=True)
+class Rewrite:
+    programs: list[str]
+    original_cost: int
+    final_cost: int
+
+
+def candidates(
+    programs: list[str],
+    *,
+    max_arity: int,
+    k: int,
+    previous_abstractions: int,
+    flags: dict[str, bool | int | str] | None = None,
+) -> Step:
+    """Run one Stitch step over `programs` and return its top `k` candidates, best first."""
+    if not programs:
+        return Step([], None, 0)
+    kwargs = dict(DEFAULT_FLAGS if flags is None else flags)
+    kwargs.update(inv_candidates=int(k), previous_abstractions=int(previous_abstractions))
+    with _FD1_LOCK, tempfile.TemporaryFile(mode="w+b") as sink:
+        sys.stdout.flush()
+        saved = os.dup(1)
+        try:
+            os.dup2(sink.fileno(), 1)
+            try:
+                result = stitch_core.compress(programs, iterations=1, max_arity=max_arity, silent=False, **kwargs)
+            finally:
+                os.dup2(saved, 1)
+        except (KeyboardInterrupt, SystemExit):
+            raise
+        except BaseException as exc:  # the Rust side raises a BaseException subclass on panics
+            raise StitchError(f"stitch compress failed: {_short(exc)}") from None
+        finally:
+            os.close(saved)
+        sink.seek(0)
+        text = sink.read().decode("utf-8", errors="replace")
+    found = [c for c in (_parse_line(line) for line in text.splitlines()) if c is not None]
+    best = result.rewritten if result.abstractions else None
+    return Step(found[:k], best, int(result.json.get("original_cost", 0)))
+
+
+def rewrite(programs: list[str], candidate: Candidate) -> Rewrite:
+    """Rewrite `programs` with one abstraction (Stitch's own body, as found by `candidates`)."""
+    abstraction = stitch_core.Abstraction(candidate.name, candidate.body, candidate.arity)
+    try:
+        result = stitch_core.rewrite(programs, [abstraction])
+    except (KeyboardInterrupt, SystemExit):
+        raise
+    except BaseException as exc:
+        raise StitchError(f"stitch rewrite with {candidate.name} failed: {_short(exc)}") from None
+    return Rewrite(list(result.rewritten), int(result.json["original_cost"]), int(result.json["final_cost"]))
+
+
+def _parse_line(line: str) -> Candidate | None:
+    """One candidate line, or None for any other output. Stitch prints `[fn_k arity=A: BODY]` last on the line."""
+    head, sep, rest = line.partition(": utility: ")
+    if not sep or not head.strip().isdigit():
+        return None
+    fields = rest.split(" | ")
+    if len(fields) < 5 or not fields[4].startswith("body: [") or not line.endswith("]"):
+        return None
+    try:
+        utility = int(fields[0])
+        final_cost = int(fields[1].removeprefix("final_cost: "))
+        uses = int(fields[3].removeprefix("uses: "))
+    except ValueError:
+        return None
+    body_field = rest.split(" | body: [", 1)[1][:-1]
+    name_arity, sep, body = body_field.partition(": ")
+    name, _, arity_text = name_arity.partition(" arity=")
+    if not sep or not arity_text.isdigit():
+        return None
+    return Candidate(int(head.strip()), name, int(arity_text), body, utility, final_cost, uses)
+
+
+def _short(exc: BaseException) -> str:
+    text = str(exc).strip().splitlines()
+    first = text[0] if text else type(exc).__name__
+    return first[:300]

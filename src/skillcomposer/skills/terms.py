@@ -1,0 +1,67 @@
+"""Programs as Stitch terms (nested lists of tokens) in the shared s-expression format of `program.sexpr`.
+
+That format (schema-ordered positional arguments, defaults filled, right-nested `then`, one canonical token per
+value, bare names for nullary calls as Stitch prints them) is used as is; this module only names the pieces the
+learner needs and turns the format's errors into "this program cannot be learned from, because ...".
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from ..program.model import Call
+from ..program.schemas import SchemaStore
+from ..program.sexpr import (
+    THEN,
+    SExpr,
+    SexprError,
+    decode_value,
+    format_sexpr,
+    parse_sexpr,
+    program_to_sexpr_tree,
+    sexpr_to_program,
+)
+
+Term = SExpr
+TERMINATOR = "END"
+
+__all__ = ["THEN", "TERMINATOR", "Term", "EncodingError", "is_var", "var_index", "format_term", "parse_term",
+           "decode_token", "encode_program"]
+
+
+class EncodingError(ValueError):
+    """A program that cannot be written as a Stitch term (unknown function, missing argument, ...)."""
+
+
+def is_var(t: Term) -> bool:
+    return isinstance(t, str) and len(t) > 1 and t[0] == "#" and t[1:].isdigit()
+
+
+def var_index(t: str) -> int:
+    return int(t[1:])
+
+
+def format_term(t: Term) -> str:
+    return format_sexpr(t)
+
+
+def parse_term(text: str) -> Term:
+    return parse_sexpr(text)
+
+
+def decode_token(token: str) -> Any:
+    return decode_value(token)
+
+
+def encode_program(program: list[Call], store: SchemaStore, terminator: str | None) -> tuple[Term, list[Call]]:
+    """The program as a term, and the same program as primitive calls with every default filled in."""
+    for call in program:
+        schema = store.get(call.function)
+        if schema is not None and schema.kind != "primitive":
+            raise EncodingError(f"{call.function!r} is a macro; learning needs programs with macros expanded")
+    try:
+        tree = program_to_sexpr_tree(program, store, terminator)
+        filled = sexpr_to_program(tree, store, terminator)
+    except SexprError as exc:
+        raise EncodingError(str(exc)) from None
+    return tree, filled
