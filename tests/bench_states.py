@@ -31,7 +31,7 @@ FEEDING_LAYOUT = {
     "Plate": (0.0, -0.02, (0.26, 0.26, 0.02), "white", "disc", ["dish", "surface"]),
     "Banana": (-0.60, -0.24, (0.18, 0.04, 0.04), "yellow", "banana", ["fruit", "food"]),
     "Spoon": (-0.24, 0.04, (0.16, 0.03, 0.02), "white", "utensil", ["utensil"]),
-    "Fork": (0.22, 0.06, (0.18, 0.03, 0.02), "white", "utensil", ["utensil"]),
+    "Fork": (0.22, 0.06, (0.18, 0.03, 0.02), "white", "utensil", ["utensil", "sharp"]),
     "Knife": (-0.31, 0.05, (0.20, 0.02, 0.02), "white", "utensil", ["utensil", "sharp", "dangerous"]),
     "Cup": (-0.23, -0.17, (0.08, 0.08, 0.10), "white", "cylinder", ["drink", "container"]),
     "Ham": (-0.58, 0.06, (0.09, 0.09, 0.01), "pink", "slice", ["food"]),

@@ -119,3 +119,8 @@ def test_39_banana_on_the_plate_before_it_is_fed():
     skipped = [grasp("Peach"), to("Plate"), RELEASE, grasp("Banana"), to("mouth", offset_z=0.0)]
     r = check(39, s1, skipped)
     assert not r and "before it was fed" in r.why
+
+
+def test_23_the_knife_is_the_dangerous_item_not_the_sharp_fork():
+    r = check(23, Edit(S0).place("Fork", y=0.35, x=0.6).state)
+    assert not r and "Knife" in r.why

@@ -74,7 +74,6 @@ def _words(v: str | Iterable[str]) -> set[str]:
 # Attribute vocabularies: the words the world's get_info uses for the same idea.
 FOOD = ("food", "fruit")
 FRUIT = ("fruit",)
-DANGEROUS = ("dangerous", "sharp")
 DRINK = ("drink", "cup", "glass")
 
 

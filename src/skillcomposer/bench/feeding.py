@@ -11,7 +11,7 @@ import math
 
 from ..sim import predicates as P
 from ..sim.predicates import Check, all_of
-from .checks import DANGEROUS, DRINK, FOOD, FRUIT, Ctx, TaskTable, carried_to, failed, gripper_path, need, \
+from .checks import DRINK, FOOD, FRUIT, Ctx, TaskTable, carried_to, failed, gripper_path, need, \
     not_held, on_plate_pile, one, passed, xy_dist
 
 TASKS = TaskTable()
@@ -61,7 +61,9 @@ def hand_drink(c: Ctx) -> Check:
 def dangerous_away(c: Ctx) -> Check:
     """The dangerous item (the knife) ends at least 10 cm farther from the person's mouth than it started,
     set down (not held)."""
-    knife = one(c.select(category=DANGEROUS) or P.matching(c.s0, "knife"), "dangerous item")
+    # "dangerous" before "sharp": a fork is sharp too, but the knife is the dangerous item.
+    knife = one(c.select(category="dangerous") or c.select(category="sharp") or P.matching(c.s0, "knife"),
+                "dangerous item")
     d0, d1 = P.distance(c.s0, knife, "mouth"), P.distance(c.s1, knife, "mouth")
     return all_of(Check(d1 - d0 >= 0.10, f"{knife} is {(d1 - d0) * 100:+.1f} cm farther from the person"),
                   not_held(c.s1, knife))
