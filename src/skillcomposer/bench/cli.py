@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import shlex
 import sys
+import time
 from pathlib import Path
 
 from ..config import VARIANTS, ConfigError, add_llm_arguments, load_config
@@ -100,6 +103,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         else "skillcomposer bench ..."
     print(f"bench: {len(plan.sequences())} sequences, {total} episodes, coder {config.llm.label}, "
           f"{args.jobs} job(s) -> {out}", file=sys.stderr)
+    load0, started = os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
     try:
         stats = _run_with_progress(plan, args, total)
     except FileExistsError as e:
@@ -110,8 +114,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
     ref = load_reference(ref_dir, suite) if (ref_dir / "runs").is_dir() else None
     written = write_results(out, suite, episodes, command, ref=ref)
     ok = sum(e.success for e in episodes)
+    cpu = sum(float(e.extra.get("cpu_s", 0.0)) for e in episodes)
+    _append_run_record(out, {"command": command, "started": started, "jobs": args.jobs, **stats,
+                             "episodes_cpu_s": round(cpu, 2), "loadavg_start": load0, "loadavg_end": os.getloadavg(),
+                             "cpus": os.cpu_count()})
     print(f"bench: {stats['recorded']} episodes run, {stats['skipped']} skipped as done, "
-          f"{stats['wall_s']:.1f} s wall; success {ok}/{len(episodes)}; wrote "
+          f"{stats['wall_s']:.1f} s wall ({cpu:.1f} s CPU in turns, all episodes); success {ok}/{len(episodes)}; wrote "
           f"{', '.join(str(w) for w in written)}", file=sys.stderr)
     return 0
 
@@ -140,3 +148,9 @@ def _run_with_progress(plan, args, total: int) -> dict:
                             description=f"{msg.get('sequence')} p{msg.get('prompt_id')}")
 
         return run_plan(plan, jobs=args.jobs, resume=args.resume, on_episode=on_episode)
+
+
+def _append_run_record(out: Path, record: dict) -> None:
+    """runs.jsonl: one line per invocation (wall time, load), so a resumed run's timings stay visible."""
+    with (out / "runs.jsonl").open("a", encoding="utf-8") as fh:
+        fh.write(json.dumps(record) + "\n")

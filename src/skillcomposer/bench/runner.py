@@ -116,9 +116,9 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
     world = session.world
     s0, info = world.state(), world.get_info()
     before = _macro_count(session)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = session.handle(p.text)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     turn = _turn_json(result)
     s1 = turn.get("world") or world.state()
     expanded = [Call.from_json(c) for c in (turn.get("expanded") or []) if isinstance(c, dict)]
@@ -139,7 +139,9 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
         program_length=len(program), macro_calls=macro_calls, runtime_s=runtime, llm_s=min(llm_s, runtime),
         prompt_tokens=tokens[0], completion_tokens=tokens[1], macros_available=before,
         macros_after=_macro_count(session), error=turn.get("error"), llm=_llm_label(session),
-        extra={k: round(float(v), 4) for k, v in timings.items() if isinstance(v, (int, float))},
+        # This process's CPU time for the turn: with other load on the machine, wall time overstates our cost.
+        extra={**{k: round(float(v), 4) for k, v in timings.items() if isinstance(v, (int, float))},
+               "cpu_s": round(cpu, 4), "wall_s": round(wall, 4)},
     )
     attempts = [a.to_json() for a in getattr(result, "trace", []) or [] if hasattr(a, "to_json")]
     trace = {"episode": episode.to_json(), "check": {"ok": verdict.ok, "why": verdict.why},
