@@ -42,7 +42,24 @@ def test_falls_back_to_plain_text_when_server_rejects_structured_output_and_reme
         r1 = m.chat(MSGS, json_schema=SCHEMA)
         r2 = m.chat(MSGS, json_schema=SCHEMA)
     assert (r1.text, r1.mode, r2.mode) == ("[]", "text", "text")
-    assert len(srv.requests) == 3  # one rejected structured request, then plain text twice
+    # json_schema and json_object refused once each, then plain text twice
+    assert [r.get("response_format", {}).get("type") for r in srv.requests] == [
+        "json_schema", "json_object", None, None]
+
+
+def test_llama_cpp_style_500_on_response_format_falls_back_to_json_object():
+    def handler(body):
+        if body.get("response_format", {}).get("type") == "json_schema":
+            return 500, {"error": {"message": "1 validation error: ('body', 'response_format', 'type')"}}
+        return 200, completion('{"ok": false}')
+
+    with FakeOpenAIServer(handler) as srv:
+        m = model(srv.url, model="m")
+        r = m.chat(MSGS, json_schema=SCHEMA)
+        r2 = m.chat(MSGS, json_schema=SCHEMA)
+    assert (r.mode, r2.mode, r.text) == ("json_object", "json_object", '{"ok": false}')
+    assert srv.requests[-1]["response_format"] == {"type": "json_object", "schema": SCHEMA}
+    assert sum(1 for q in srv.requests if q["response_format"]["type"] == "json_schema") == 1  # remembered
 
 
 def test_tool_calls_are_returned_as_openai_dicts():

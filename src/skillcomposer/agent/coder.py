@@ -38,7 +38,8 @@ class LLMCoder:
 
     def write(self, req: CoderRequest) -> CoderReply:
         msgs = self.messages(req)
-        reply = self.model.chat(msgs, tools=req.schemas.to_openai(), json_schema=program_json_schema(req.schemas))
+        schema = program_json_schema(req.schemas, req.scene_info)
+        reply = self.model.chat(msgs, tools=req.schemas.to_openai(), json_schema=schema)
         refusal = None
         obj = first_json_object(reply.text) if not reply.tool_calls else None
         if obj is not None:

@@ -78,15 +78,29 @@ def macro_body_text(body: tuple[Call, ...] | list[Call]) -> str:
     return "\n".join(f"{c.function}({', '.join(f'{k}={val(v)}' for k, v in c.args.items())})" for c in body)
 
 
-def program_json_schema(store: SchemaStore) -> dict[str, Any]:
-    """{"program": [call, ...], "question": str}; each call is one of the known functions with its own args."""
+def scene_names(info: dict[str, Any]) -> tuple[list[str], list[str]]:
+    """(object names, extra targets such as 'mouth') from get_info()."""
+    objects = [o["name"] for o in info.get("objects", []) if isinstance(o, dict) and isinstance(o.get("name"), str)]
+    targets = ["mouth"] if (info.get("person") or {}).get("mouth") is not None else []
+    return objects, targets
+
+
+def program_json_schema(store: SchemaStore, info: dict[str, Any] | None = None) -> dict[str, Any]:
+    """{"program": [call, ...], "question": str}; each call is one of the known functions with its own args.
+
+    With the scene, arguments that name an object are limited to the scene's names: a grammar-constrained small
+    model then cannot invent objects (the validator would only send it round again)."""
+    objects, targets = scene_names(info or {})
     variants = []
     for s in store:
         props = {}
         for p in s.params:
             ps: dict[str, Any] = {"type": [p.type, "null"] if p.nullable else p.type}
+            refers = getattr(p, "refers_to", None)
             if p.enum:
                 ps["enum"] = list(p.enum)
+            elif objects and p.type == "string" and refers in ("object", "object_or_target"):
+                ps = {"enum": objects + (targets if refers == "object_or_target" else [])}
             props[p.name] = ps
         variants.append({
             "type": "object",

@@ -43,17 +43,16 @@ class OpenAIChatModel:
         return self._model
 
     def chat(self, messages, *, tools=None, json_schema=None) -> ChatReply:
-        mode = self._pick_mode(tools, json_schema)
+        modes = self._modes(tools, json_schema)
         t0 = time.perf_counter()
-        while True:
+        for mode in modes:
             kwargs = self._request(messages, mode, tools, json_schema)
             try:
-                resp = self._call(lambda: self._client.chat.completions.create(**kwargs))
+                resp = self._call(lambda: self._client.chat.completions.create(**kwargs), mode)
             except _Rejected as rej:
                 if mode == "text":
                     raise LLMError(rej.message, endpoint=self.endpoint, kind="http") from None
                 self._rejected.add(mode)
-                mode = "text"
                 continue
             break
         seconds = time.perf_counter() - t0
@@ -75,15 +74,16 @@ class OpenAIChatModel:
 
     # ---- internals ---------------------------------------------------------------------------------------
 
-    def _pick_mode(self, tools, json_schema) -> str:
+    def _modes(self, tools, json_schema) -> list[str]:
+        """Structured modes to try in order, ending in plain text. json_object+schema is llama-cpp-python's
+        spelling of schema-constrained output (its server refuses the json_schema type)."""
         want = self.settings.structured
-        if want == "text":
-            return "text"
-        if json_schema is not None and want in ("auto", "json_schema") and "json_schema" not in self._rejected:
-            return "json_schema"
-        if tools and want in ("auto", "tools") and "tools" not in self._rejected:
-            return "tools"
-        return "text"
+        modes: list[str] = []
+        if json_schema is not None and want in ("auto", "json_schema"):
+            modes += ["json_schema", "json_object"]
+        if tools and want in ("auto", "tools") and json_schema is None:
+            modes.append("tools")
+        return [m for m in modes if m not in self._rejected] + ["text"]
 
     def _request(self, messages, mode, tools, json_schema) -> dict[str, Any]:
         kw: dict[str, Any] = {
@@ -98,19 +98,21 @@ class OpenAIChatModel:
                 "type": "json_schema",
                 "json_schema": {"name": "answer", "schema": json_schema, "strict": False},
             }
+        elif mode == "json_object":
+            kw["response_format"] = {"type": "json_object", "schema": json_schema}
         elif mode == "tools":
             kw["tools"] = tools
         return kw
 
     def _first_model(self) -> str:
-        page = self._call(lambda: self._client.models.list())
+        page = self._call(lambda: self._client.models.list(), "text")
         data = list(getattr(page, "data", None) or [])
         if not data:
             raise LLMError(f"LLM endpoint {self.endpoint} lists no models: pass --model", endpoint=self.endpoint,
                            kind="missing")
         return data[0].id
 
-    def _call(self, fn):
+    def _call(self, fn, mode: str):
         s, url = self.settings, self.endpoint
         try:
             return fn()
@@ -135,12 +137,18 @@ class OpenAIChatModel:
                 f"LLM endpoint {url} rejected the request (HTTP {e.status_code}: {_short(e)}): check --model and "
                 f"the server's options, {_FIX}") from None
         except openai.APIStatusError as e:
+            # Some servers (llama-cpp-python) answer an unsupported request shape with a 500 naming the field.
+            if mode != "text" and _MODE_FIELD[mode] in str(getattr(e, "message", "") or e):
+                raise _Rejected(f"HTTP {e.status_code}: {_short(e)}") from None
             raise LLMError(
                 f"LLM endpoint {url} answered HTTP {e.status_code} ({_short(e)}) after {s.max_retries} retries: "
                 f"check the server log, {_FIX}", endpoint=url, kind="http") from None
         except openai.OpenAIError as e:
             raise LLMError(f"LLM endpoint {url} failed ({_short(e)}): {_FIX.removeprefix('or ')}",
                            endpoint=url, kind="error") from None
+
+
+_MODE_FIELD = {"json_schema": "response_format", "json_object": "response_format", "tools": "tools"}
 
 
 class _Rejected(Exception):

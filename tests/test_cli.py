@@ -1,0 +1,139 @@
+"""The `skillcomposer` command as users and scripts run it: a subprocess, exit codes, JSON lines, no tracebacks."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from http_fakes import FakeOpenAIServer, completion, free_port
+
+
+def sc(*args, env_extra=None, home=None):
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("SKILLCOMPOSER_", "OPENAI_"))}
+    env["HOME"] = str(home) if home else env.get("HOME", "/tmp")
+    env.setdefault("MUJOCO_GL", "egl")
+    env.update(env_extra or {})
+    p = subprocess.run([sys.executable, "-m", "skillcomposer.cli", *args], capture_output=True, text=True,
+                       env=env, timeout=600)
+    assert "Traceback" not in p.stderr and "Traceback" not in p.stdout, p.stderr
+    return p
+
+
+def json_lines(p):
+    return [json.loads(line) for line in p.stdout.splitlines() if line.strip()]
+
+
+def needs_world():
+    pytest.importorskip("skillcomposer.sim.world", reason="sim.world (World) has not landed yet")
+
+
+# ---- usage and configuration: exit 2 with a message naming the fix --------------------------------------------
+
+def test_no_command_prints_help_and_exits_2():
+    p = sc()
+    assert p.returncode == 2 and "run" in p.stderr
+
+
+def test_bad_scene_is_usage_error():
+    p = sc("run", "--scene", "kitchen", "x")
+    assert p.returncode == 2 and "invalid choice: 'kitchen'" in p.stderr
+
+
+def test_openai_without_endpoint_names_the_fix(tmp_path):
+    p = sc("run", "--llm", "openai", "--json", "Grab the green cube", home=tmp_path)
+    assert p.returncode == 2 and p.stdout == ""
+    assert "no LLM configured: set SKILLCOMPOSER_BASE_URL" in p.stderr and "--llm offline" in p.stderr
+    assert len(p.stderr.strip().splitlines()) == 1
+
+
+def test_bad_config_file(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("llm: {backend: openai, base_url: 'ftp://x'}\n")
+    p = sc("run", "--config", str(cfg), "x", home=tmp_path)
+    assert p.returncode == 2 and "must start with http" in p.stderr
+
+
+def test_help_lists_room_commands_even_when_missing():
+    p = sc("--help")
+    assert p.returncode == 0
+    for room in ("run", "skills", "ui", "bench"):
+        assert room in p.stdout
+
+
+# ---- against a real HTTP endpoint on 127.0.0.1 ------------------------------------------------------------------
+
+def scripted(body):
+    """Coder: grasp the first object the schema allows; evaluator: ok; summarizer/documenter: short answers."""
+    props = body.get("response_format", {}).get("json_schema", {}).get("schema", {}).get("properties", {})
+    if "program" in props:
+        for variant in props["program"]["items"]["anyOf"]:
+            if variant["properties"]["function"]["const"] == "grasp_object":
+                name = variant["properties"]["args"]["properties"]["name"]["enum"][0]
+                return 200, completion(json.dumps({"program": [
+                    {"function": "grasp_object", "args": {"name": name}}]}))
+    if "ok" in props:
+        return 200, completion('{"ok": true, "feedback": ""}')
+    if "summary" in props:
+        return 200, completion('{"summary": "Picked it up."}')
+    return 200, completion('{"name": "pick_up", "description": "Pick something up.", "params": {}}')
+
+
+def test_scripted_endpoint_end_to_end_json_contract(tmp_path):
+    needs_world()
+    with FakeOpenAIServer(scripted) as srv:
+        p = sc("run", "--llm", "openai", "--base-url", srv.url, "--json", "--scene", "objects",
+               "--variant", "coder+eval", "Grab the first object", home=tmp_path)
+    assert p.returncode == 0, p.stderr
+    (line,) = json_lines(p)
+    assert set(line) >= {"prompt", "accepted", "attempts", "program", "expanded", "skills_used", "summary",
+                         "error", "timings", "world"}
+    assert line["accepted"] is True and line["attempts"] == 1 and line["error"] is None
+    assert line["program"][0]["function"] == "grasp_object" and line["summary"] == "Picked it up."
+    held = line["program"][0]["args"]["name"]
+    assert line["world"]["objects"][held]["held"] is True
+    assert "person" not in line["world"]
+    assert line["tokens"]["prompt"] > 0
+    assert any("response_format" in r for r in srv.requests)
+
+
+def _world_initial(scene="objects"):
+    from skillcomposer.sim.world import World
+
+    return json.loads(json.dumps(World(scene).state()))
+
+
+@pytest.mark.parametrize("case", ["down", "500", "slow"])
+def test_endpoint_failures_one_line_exit_1_world_unchanged(tmp_path, case):
+    needs_world()
+    extra = ["--timeout", "0.5"]
+    if case == "down":
+        url = f"http://127.0.0.1:{free_port()}/v1"
+        p = sc("run", "--llm", "openai", "--base-url", url, "--model", "m", "--json", *extra,
+               "Grab the green cube", "Stack all the cubes", home=tmp_path)
+    else:
+        handler = (lambda b: (500, {"error": {"message": "boom"}})) if case == "500" else None
+        with FakeOpenAIServer(handler, delay=2.0 if case == "slow" else 0.0) as srv:
+            url = srv.url
+            p = sc("run", "--llm", "openai", "--base-url", url, "--model", "m", "--json", *extra,
+                   "Grab the green cube", "Stack all the cubes", home=tmp_path,
+                   env_extra={})
+    assert p.returncode == 1, p.stderr
+    first, second = json_lines(p)
+    assert first["accepted"] is False and first["program"] is None
+    msg = first["error"]
+    assert "\n" not in msg and url.rstrip("/") in msg and "--llm offline" in msg
+    expected = {"down": "cannot reach LLM endpoint", "500": "HTTP 500", "slow": "did not answer within 0.5 s"}
+    assert expected[case] in msg
+    assert second["error"].startswith("skipped: the LLM endpoint failed")  # no second wait on a dead endpoint
+    assert first["world"] == _world_initial()
+
+
+def test_human_output_and_offline_default(tmp_path):
+    needs_world()
+    p = sc("run", "--scene", "objects", "Stack all the cubes", home=tmp_path)
+    assert "offline planner" in p.stderr
+    assert p.returncode in (0, 1, 2)
+    if p.returncode == 2:
+        assert "offline planner" in p.stderr  # the planner room is not there yet: the message says so

@@ -1,0 +1,104 @@
+"""End to end through a real llama.cpp server (llama_cpp.server) serving the bundled SmolLM2-135M GGUF:
+`skillcomposer run --llm openai --base-url http://127.0.0.1:PORT/v1`. Whatever the tiny model writes, the
+system either executes a valid program or reports a clear error; it never crashes or executes an invalid one."""
+
+import json
+import os
+import subprocess
+import sys
+import time
+import urllib.request
+
+import pytest
+
+pytestmark = pytest.mark.integration
+
+llama_cpp = pytest.importorskip("llama_cpp", reason="llama-cpp-python (the [local] extra) is not installed")
+pytest.importorskip("llama_cpp.server", reason="llama-cpp-python was installed without its [server] extra")
+
+from http_fakes import free_port  # noqa: E402
+
+STARTUP_S = 180  # bound on waiting for the server, not a speed assertion
+
+
+def _gguf():
+    from skillcomposer.llm.base import LLMError
+    from skillcomposer.llm.local_backend import default_gguf
+
+    try:
+        return default_gguf()
+    except LLMError as e:
+        pytest.skip(f"the SmolLM2 GGUF is not available: {e}")
+
+
+@pytest.fixture(scope="module")
+def llama_server(tmp_path_factory):
+    pytest.importorskip("skillcomposer.sim.world", reason="sim.world (World) has not landed yet")
+    port = free_port()
+    log = tmp_path_factory.mktemp("llama") / "server.log"
+    fh = open(log, "w")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "llama_cpp.server", "--model", str(_gguf()), "--host", "127.0.0.1",
+         "--port", str(port), "--n_ctx", "4096", "--seed", "0"],
+        stdout=fh, stderr=subprocess.STDOUT)
+    url = f"http://127.0.0.1:{port}/v1"
+    deadline = time.monotonic() + STARTUP_S
+    try:
+        while True:
+            if proc.poll() is not None:
+                pytest.fail(f"llama_cpp.server exited with {proc.returncode}: {log.read_text()[-800:]}")
+            try:
+                with urllib.request.urlopen(f"{url}/models", timeout=2) as r:
+                    if r.status == 200 and json.load(r).get("data"):
+                        break
+            except OSError:
+                pass
+            if time.monotonic() > deadline:
+                pytest.fail(f"llama_cpp.server did not come up in {STARTUP_S} s: {log.read_text()[-800:]}")
+            time.sleep(0.5)
+        yield url
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        fh.close()
+
+
+def test_tiny_model_through_openai_backend_end_to_end(llama_server, tmp_path):
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("SKILLCOMPOSER_", "OPENAI_"))}
+    env["HOME"] = str(tmp_path)
+    trace = tmp_path / "trace.jsonl"
+    p = subprocess.run(
+        [sys.executable, "-m", "skillcomposer.cli", "run", "--llm", "openai", "--base-url", llama_server,
+         "--json", "--scene", "objects", "--variant", "coder+eval", "--max-attempts", "2", "--max-tokens", "160",
+         "--timeout", "600", "--trace", str(trace), "Grab the green cube"],
+        capture_output=True, text=True, env=env, timeout=1800)
+    assert "Traceback" not in p.stderr + p.stdout, p.stderr[-2000:]
+    assert p.returncode in (0, 1), p.stderr[-2000:]
+    lines = [json.loads(x) for x in p.stdout.splitlines() if x.strip()]
+    assert len(lines) == 1
+    line = lines[0]
+    assert line["prompt"] == "Grab the green cube" and 1 <= line["attempts"] <= 2
+    assert (p.returncode == 0) == line["accepted"]
+    assert line["tokens"]["prompt"] > 0  # the server was really asked
+
+    from skillcomposer.program.model import program_from_json
+    from skillcomposer.program.schemas import SchemaStore
+    from skillcomposer.program.validate import validate
+    from skillcomposer.sim.world import World
+
+    if line["accepted"]:
+        program = program_from_json(line["program"])
+        assert validate(program, SchemaStore(), World("objects").facts()) == []
+        assert line["error"] is None
+    else:
+        assert line["error"] and "\n" not in line["error"]
+        # nothing invalid ran: the world is as it started
+        assert line["world"] == json.loads(json.dumps(World("objects").state()))
+    attempts = json.loads(trace.read_text().splitlines()[0])["attempts"]
+    assert attempts and all(a["raw_text"] is not None for a in attempts)
+    print(f"\naccepted={line['accepted']} attempts={line['attempts']} timings={line['timings']} "
+          f"tokens={line['tokens']} error={line['error']}")
