@@ -1,4 +1,4 @@
-"""Renderer, OrbitCamera and FrameStreamer against a real (small) MuJoCo model and real EGL/OSMesa rendering."""
+"""Renderer, OrbitCamera and FrameStreamer on the real objects scene, with real EGL/OSMesa rendering."""
 
 from __future__ import annotations
 
@@ -14,53 +14,45 @@ import pytest
 from PIL import Image
 
 from skillcomposer.sim import render as R
+from skillcomposer.sim.world import World
 
-XML = """
-<mujoco>
-  <visual><global offwidth="320" offheight="240"/></visual>
-  <worldbody>
-    <light pos="0 -0.5 2.5" dir="0 0.2 -1" castshadow="true"/>
-    <geom name="floor" type="plane" size="2 2 0.1" rgba="0.4 0.4 0.45 1"/>
-    <geom name="table" type="box" pos="0 0 0.37" size="0.6 0.4 0.375" rgba="0.6 0.45 0.3 1"/>
-    <body name="cube" pos="0.1 0 0.8">
-      <freejoint/>
-      <geom type="box" size="0.04 0.04 0.04" rgba="0.9 0.1 0.1 1"/>
-    </body>
-    <camera name="main" pos="0 -1.4 1.5" xyaxes="1 0 0 0 0.6 0.8"/>
-  </worldbody>
-</mujoco>
+TINY = """
+<mujoco><worldbody><geom type="box" size="0.1 0.1 0.1"/></worldbody></mujoco>
 """
 
 
-class FakeWorld:
-    """Stand-in for sim.world.World: only the three attributes the renderer uses."""
-
-    def __init__(self) -> None:
-        self.model = mujoco.MjModel.from_xml_string(XML)
-        self.data = mujoco.MjData(self.model)
-        self.lock = threading.RLock()
-        mujoco.mj_forward(self.model, self.data)
-
-    def move_cube(self, dx: float) -> None:
-        with self.lock:
-            self.data.qpos[0] += dx
-            mujoco.mj_forward(self.model, self.data)
-
-    def step(self, n: int = 5) -> None:
-        with self.lock:
-            for _ in range(n):
-                mujoco.mj_step(self.model, self.data)
+@pytest.fixture(scope="module")
+def scene_world():
+    return World("objects")
 
 
 @pytest.fixture
-def world():
-    return FakeWorld()
+def world(scene_world):
+    """The objects scene, put back as it was after each test."""
+    snap = scene_world.snapshot()
+    yield scene_world
+    scene_world.restore(snap)
 
 
-@pytest.fixture
-def renderer(world):
-    with R.Renderer(world, width=160, height=120) as r:
+def teleport(world, name: str, dx: float, dy: float = 0.0, dz: float = 0.0) -> None:
+    """Move an object's free joint directly (a body moving between two frames, without a program)."""
+    with world.lock:
+        body = world.model.body(name)
+        adr = int(world.model.jnt_qposadr[body.jntadr[0]])
+        world.data.qpos[adr:adr + 3] += (dx, dy, dz)
+        mujoco.mj_forward(world.model, world.data)
+
+
+@pytest.fixture(scope="module")
+def shared_renderer(scene_world):
+    # One GL context for the module: making one uploads the Panda's meshes, the slow part on llvmpipe.
+    with R.Renderer(scene_world, width=160, height=120) as r:
         yield r
+
+
+@pytest.fixture
+def renderer(world, shared_renderer):
+    return shared_renderer
 
 
 def differs(a: np.ndarray, b: np.ndarray) -> float:
@@ -107,7 +99,7 @@ def test_render_named_camera_shape_and_content(renderer):
     assert img.shape == (120, 160, 3) and img.dtype == np.uint8
     assert img.std() > 5  # not a blank frame
     assert renderer.backend in ("egl", "osmesa")
-    assert renderer.camera_names == ["main"]
+    assert renderer.camera_names == ["main", "side", "top"]
 
 
 def test_pixels_change_when_the_camera_orbits(renderer):
@@ -119,16 +111,17 @@ def test_pixels_change_when_the_camera_orbits(renderer):
 
 
 def test_pixels_change_when_a_body_moves(world, renderer):
-    a = renderer.render("main")
-    world.move_cube(0.2)
-    b = renderer.render("main")
-    assert 0.0 < differs(a, b) < 0.5
+    a = renderer.render("top")
+    teleport(world, "Cube1", 0.15)
+    b = renderer.render("top")
+    assert 0.0 < differs(a, b) < 0.3
 
 
 def test_presets_and_orbit_cameras_render(renderer):
-    images = [renderer.render(name) for name in R.PRESET_NAMES]
+    images = [renderer.render(name) for name in ("front", "user")]  # the scene defines top and side itself
+    images.append(renderer.render(renderer.default_view("top")))
     assert all(i.shape == (120, 160, 3) for i in images)
-    assert differs(images[0], images[1]) > 0.05
+    assert differs(images[0], images[1]) > 0.05 and differs(images[0], images[2]) > 0.05
 
 
 def test_orbit_from_model_camera_sees_what_the_camera_sees(world, renderer):
@@ -138,15 +131,16 @@ def test_orbit_from_model_camera_sees_what_the_camera_sees(world, renderer):
 
 
 def test_unknown_camera_names_the_choices(renderer):
-    with pytest.raises(R.RenderError, match="main.*front"):
+    with pytest.raises(R.RenderError, match="main.*top.*front"):
         renderer.render("ceiling")
 
 
 def test_model_visual_settings_are_left_as_they_were(world):
-    before = (world.model.vis.global_.offwidth, world.model.vis.quality.offsamples)
-    with R.Renderer(world, width=640, height=480) as r:
-        assert r.render("main").shape == (480, 640, 3)  # larger than the model's 320x240 buffer
-    assert (world.model.vis.global_.offwidth, world.model.vis.quality.offsamples) == before
+    vis = world.model.vis
+    before = (vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples)
+    with R.Renderer(world, width=vis.global_.offwidth + 8, height=48) as r:
+        assert r.render("main").shape == (48, before[0] + 8, 3)  # wider than the model's offscreen buffer
+    assert (vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples) == before
 
 
 def test_render_from_another_thread_is_refused_clearly(renderer):
@@ -174,11 +168,18 @@ def test_closed_renderer_says_so(world):
         r.render("main")
 
 
-def test_a_replaced_model_is_refused_not_read(world, renderer):
-    world.model = mujoco.MjModel.from_xml_string(XML)
-    world.data = mujoco.MjData(world.model)
-    with pytest.raises(R.RenderError, match="replaced"):
-        renderer.render("main")
+def test_a_replaced_model_is_refused_not_read(scene_world):
+    class Swappable:
+        model = scene_world.model
+        data = scene_world.data
+        lock = scene_world.lock
+
+    w = Swappable()
+    with R.Renderer(w, width=64, height=48) as r:
+        w.model = mujoco.MjModel.from_xml_string(TINY)
+        w.data = mujoco.MjData(w.model)
+        with pytest.raises(R.RenderError, match="replaced"):
+            r.render("main")
 
 
 def test_jpeg_encoding_round_trips(renderer):
@@ -199,7 +200,7 @@ def test_streamer_delivers_new_frames_while_the_world_moves(world):
         assert n >= 1 and jpeg_size(jpeg) == (160, 120)
         counts = [n]
         for _ in range(3):
-            world.move_cube(0.02)  # from this (non-render) thread, under world.lock
+            teleport(world, "Cube1", 0.02)  # from this (non-render) thread, under world.lock
             n, jpeg = s.wait_for_frame(counts[-1], timeout=30)
             counts.append(n)
         assert counts == sorted(set(counts))  # strictly increasing
@@ -230,24 +231,16 @@ def test_streamer_camera_controls_make_new_frames(world):
         assert n >= 4
 
 
-def test_streamer_with_physics_stepping_in_another_thread(world):
-    stop = threading.Event()
-
-    def physics() -> None:
-        while not stop.is_set():
-            world.step(5)
-
-    stepper = threading.Thread(target=physics)
-    stepper.start()
-    try:
-        with R.FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
-            n = 0
-            for _ in range(5):
-                n, _ = s.wait_for_frame(n, timeout=30)
-            assert n >= 5 and s.error is None
-    finally:
-        stop.set()
-        stepper.join()
+def test_streamer_while_a_primitive_runs_in_another_thread(world):
+    results = []
+    with R.FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
+        n0, _ = s.wait_for_frame(0, timeout=30)
+        mover = threading.Thread(target=lambda: results.append(world.jog(0.0, 0.0, 0.05)))
+        mover.start()
+        mover.join()
+        n1, _ = s.wait_for_frame(n0, timeout=30)
+        assert n1 > n0 and s.error is None
+    assert results and results[0].ok, results
 
 
 def test_streamer_close_stops_the_thread_and_wakes_waiters(world):
@@ -262,11 +255,10 @@ def test_streamer_close_stops_the_thread_and_wakes_waiters(world):
 def test_streamer_follows_a_new_world(world):
     with R.FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
         n, _ = s.wait_for_frame(0, timeout=30)
-        other = FakeWorld()
-        other.move_cube(0.3)
+        other = world.fork()  # its own model copy, so the streamer must make a new renderer
         s.set_world(other)
         n, _ = s.wait_for_frame(n, timeout=30)
-        other.move_cube(0.05)  # changes in the new world are what is drawn now
+        teleport(other, "Cube1", 0.05)  # changes in the new world are what is drawn now
         n2, _ = s.wait_for_frame(n, timeout=30)
         assert n2 > n and s.error is None
 

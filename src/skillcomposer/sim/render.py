@@ -118,6 +118,7 @@ class OrbitCamera:
     elevation: float = -30.0
     distance: float = 1.8
     lookat: Vec3 = (0.0, 0.0, 0.75)
+    fovy: float | None = None  # vertical field of view, degrees; None: the model's free-camera fovy
 
     MIN_DISTANCE = 0.1
     MAX_DISTANCE = 20.0
@@ -190,7 +191,8 @@ def orbit_from_model_camera(model: Any, data: Any, name: str, distance: float | 
     lookat = pos + distance * forward
     elevation = math.degrees(math.asin(max(-1.0, min(1.0, forward[2]))))
     azimuth = math.degrees(math.atan2(forward[1], forward[0])) % 360.0
-    return OrbitCamera(azimuth, elevation, float(distance), (float(lookat[0]), float(lookat[1]), float(lookat[2])))
+    return OrbitCamera(azimuth, elevation, float(distance), (float(lookat[0]), float(lookat[1]), float(lookat[2])),
+                       fovy=float(model.cam_fovy[cid]))
 
 
 Camera = str | OrbitCamera
@@ -294,6 +296,16 @@ class Renderer:
                 # A scene built for another model would read past the ends of this one's arrays.
                 raise RenderError("the world's model was replaced; make a new Renderer for it")
             self._renderer.update_scene(self._world.data, cam, self._option)
+        if isinstance(camera, OrbitCamera) and camera.fovy is not None:
+            self._set_fovy(camera.fovy)
+
+    def _set_fovy(self, fovy: float) -> None:
+        # MuJoCo's free camera always uses the model's global fovy; widen or narrow the frustum it computed so an
+        # orbit camera started from a scene camera keeps that camera's field of view.
+        k = math.tan(math.radians(fovy) / 2) / math.tan(math.radians(float(self._model.vis.global_.fovy)) / 2)
+        for eye in self._renderer.scene.camera:
+            eye.frustum_top *= k
+            eye.frustum_bottom *= k
 
     def draw(self) -> np.ndarray:
         """Draw the last updated scene: (height, width, 3) uint8. No lock: the scene is our own copy."""
