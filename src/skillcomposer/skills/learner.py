@@ -71,7 +71,7 @@ class LearnedMacro:
 
     @property
     def key(self) -> str:
-        return body_key(self.body, self.continuation is not None)
+        return body_key(self.body)
 
 
 @dataclass(frozen=True)
@@ -116,9 +116,12 @@ class LearnResult:
         return next((m for m in self.macros if m.stitch_name == stitch_name), None)
 
 
-def body_key(body: tuple[Call, ...] | list[Call], continuation: bool) -> str:
-    """Canonical form of a macro body; parameter names are derived from the body, so equal bodies give equal keys."""
-    return json.dumps([[c.to_json() for c in body], continuation], sort_keys=True, separators=(",", ":"))
+def body_key(body: tuple[Call, ...] | list[Call]) -> str:
+    """Canonical form of a macro body; parameter names are derived from the body, so equal bodies give equal keys.
+
+    Whether the macro was found with a continuation does not matter: to a caller the same body is the same skill.
+    """
+    return json.dumps([c.to_json() for c in body], sort_keys=True, separators=(",", ":"))
 
 
 def learn(
@@ -132,6 +135,7 @@ def learn(
     candidates: int = 25,
     max_candidates: int = 1600,
     terminator: str | bool | None = None,
+    exclude: frozenset[str] | set[str] = frozenset(),
     on_step: Any = None,
 ) -> LearnResult:
     """Learn up to `max_macros` valid macros from `corpus` (primitive programs) over the primitives in `store`.
@@ -182,7 +186,7 @@ def learn(
             rejected: dict[str, int] = {}
             pick = None
             for cand in step.candidates:
-                macro, reason = _judge(cand, inlined, mode, term_sym, prim_arity, prim_params, chosen)
+                macro, reason = _judge(cand, inlined, mode, term_sym, prim_arity, prim_params, chosen, exclude)
                 if macro is not None:
                     pick = (cand, macro)
                     break
@@ -267,6 +271,7 @@ def _judge(
     prim_arity: dict[str, int],
     prim_params: dict[str, list[str]],
     chosen: list[LearnedMacro],
+    exclude: frozenset[str] | set[str],
 ) -> tuple[LearnedMacro | None, str]:
     try:
         body = _inline(parse_term(cand.body), inlined, [cand.arity])
@@ -311,6 +316,8 @@ def _judge(
     macro = _build_macro(cand, calls, continuation, prim_params)
     if any(m.key == macro.key for m in chosen):
         return None, "duplicate of an earlier macro"
+    if macro.key in exclude:
+        return None, "excluded (deleted by the user)"
     return macro, ""
 
 
