@@ -7,9 +7,10 @@ skills marked, any newly learned skill, or an error that says what went wrong an
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from html import escape
-from typing import Any, Iterable
+from typing import Any
 
 from ..program.model import Call, ParamRef
 from ..program.schemas import FunctionSchema

@@ -39,7 +39,7 @@ def cmd_ui(args: argparse.Namespace) -> int:
     from ..sim.render import select_gl_backend
 
     select_gl_backend()  # before anything imports mujoco: EGL if it works here, else OSMesa
-    from .app import launch  # gradio is slow to import; only the ui command pays for it
+    from .page import launch  # gradio is slow to import; only the ui command pays for it
 
     where = "this machine only" if args.host in ("127.0.0.1", "localhost", "::1") else "the network"
     print(f"SkillComposer on http://{args.host}:{args.port} ({where}); "

@@ -3,8 +3,8 @@ primitives and how often it was used. Rendering only; edits go through `skills.l
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from html import escape
-from typing import Mapping, Sequence
 
 from ..program.schemas import FunctionSchema, Param
 from .chat import call_text

@@ -5,7 +5,7 @@ clock to catch up with simulated time. Benchmarks and the CLI pass no callback a
 from __future__ import annotations
 
 import time
-from typing import Callable
+from collections.abc import Callable
 
 MAX_LAG_S = 0.25  # when rendering or the machine falls behind, let the clock slip rather than rush to catch up
 

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import asyncio
 import base64
+from collections.abc import AsyncIterator, Callable
 from importlib import resources
-from typing import AsyncIterator, Callable, Protocol
+from typing import Protocol
 
 POLL_SECONDS = 0.004  # how often the generator looks for a new frame; far below one frame time at 30 fps
 PLACEHOLDER = ("data:image/svg+xml;utf8,<svg xmlns='http://www.w3.org/2000/svg' width='640' height='480'>"

@@ -1,0 +1,256 @@
+"""The page layout and its wiring to `App` (Gradio Blocks). Handlers here only translate between Gradio and App.
+
+Every listener has concurrency_limit=None: Gradio's default of one run per listener across *all* tabs would make
+one tab's long program hold up every other tab's prompt. Each tab is still one action at a time (App refuses a
+second), and the camera stream is an async generator, so it holds no worker thread.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import os
+from importlib import resources
+from typing import Any
+
+os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")  # before gradio is imported: no phoning home
+
+import gradio as gr
+
+from ..config import BACKENDS, SCENES, VARIANTS, Config
+from . import library_panel, stream
+from .app import DEFAULT_STEP, DEFAULT_VIEW, STEP_CHOICES, App, LibraryView, backend_banner, status_html
+from .sessions import TooManySessions
+
+log = logging.getLogger(__name__)
+
+ORBIT_DEG = 15.0
+ZOOM = 1.25
+VIEWS = ("front", "user", "top", "side")
+EXAMPLES = ("Stack all the cubes", "Put the red cube on the blue cube", "Move the sphere 20 cm to the right")
+JOGS = (("x −", (-1, 0, 0)), ("x +", (1, 0, 0)), ("y − (toward me)", (0, -1, 0)), ("y + (away)", (0, 1, 0)),
+        ("z −", (0, 0, -1)), ("z +", (0, 0, 1)))
+QUICK = {"concurrency_limit": None, "show_progress": "hidden"}
+
+
+def css() -> str:
+    return resources.files("skillcomposer.ui").joinpath("assets/style.css").read_text(encoding="utf-8")
+
+
+def _key(request: gr.Request | None) -> str:
+    key = getattr(request, "session_hash", None)
+    if not key:
+        raise gr.Error("this request has no browser session; reload the page")
+    return key
+
+
+def keyed(fn, n_inputs: int = 0):
+    """A handler Gradio can call: `fn(session_key, *inputs)`. Gradio injects gr.Request by annotation, which a
+    lambda cannot carry, hence the explicit signatures."""
+    if n_inputs == 0:
+        def handler(request: gr.Request):
+            return fn(_key(request))
+    elif n_inputs == 1:
+        def handler(a, request: gr.Request):
+            return fn(_key(request), a)
+    else:
+        raise ValueError("keyed() supports 0 or 1 inputs")
+    return handler
+
+
+def _library_updates(view: LibraryView, keep: str | None = None) -> tuple[str, Any]:
+    value = keep if keep in view.names else (view.names[0] if view.names else None)
+    return view.html, gr.update(choices=view.names, value=value)
+
+
+def build(app: App) -> gr.Blocks:
+    cfg = app.config
+    with gr.Blocks(title="SkillComposer") as demo:
+        with gr.Row(elem_classes="sc-top"):
+            gr.HTML('<div class="sc-title">SkillComposer <span>plain-language robot programming</span></div>')
+            banner = gr.HTML(backend_banner(cfg), elem_id="sc-banner")
+        with gr.Row(equal_height=False):
+            with gr.Column(scale=5, min_width=660):
+                camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE, js_on_load=stream.camera_js(),
+                                 elem_id="sc-camera", padding=False)
+                with gr.Row(elem_classes="sc-camctl"):
+                    cam_buttons = [
+                        (gr.Button("⟲ orbit left", size="sm", elem_id="sc-orbit-left"), ("orbit", -ORBIT_DEG, 0.0)),
+                        (gr.Button("orbit right ⟳", size="sm", elem_id="sc-orbit-right"), ("orbit", ORBIT_DEG, 0.0)),
+                        (gr.Button("▲ higher", size="sm"), ("orbit", 0.0, -ORBIT_DEG)),
+                        (gr.Button("▼ lower", size="sm"), ("orbit", 0.0, ORBIT_DEG)),
+                        (gr.Button("+ zoom in", size="sm", elem_id="sc-zoom-in"), ("zoom", ZOOM)),
+                        (gr.Button("− zoom out", size="sm"), ("zoom", 1.0 / ZOOM)),
+                    ]
+                with gr.Row(elem_classes="sc-camctl"):
+                    view = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Preset view", scale=3,
+                                    elem_id="sc-view")
+                    view_reset = gr.Button("Reset view", size="sm", scale=1, elem_id="sc-view-reset")
+                    cam_buttons.append((view_reset, ("reset",)))
+                with gr.Column(variant="panel", elem_classes="sc-manual"):
+                    gr.HTML('<div class="sc-h">Manual control <span>x: your right · y: away from you · '
+                            'z: up</span></div>')
+                    step = gr.Radio(list(STEP_CHOICES), value=DEFAULT_STEP, label="Step", elem_id="sc-step")
+                    with gr.Row():
+                        jogs = [(gr.Button(label, size="sm", elem_classes="sc-jog"), d) for label, d in JOGS]
+                    with gr.Row():
+                        open_b = gr.Button("Open gripper", size="sm", elem_id="sc-open")
+                        close_b = gr.Button("Close gripper", size="sm", elem_id="sc-close")
+                        home_b = gr.Button("Home", size="sm", elem_id="sc-home")
+                    with gr.Row(equal_height=True):
+                        scene = gr.Dropdown(list(SCENES), value=cfg.scene, label="Scene", scale=2,
+                                            elem_id="sc-scene")
+                        reset_b = gr.Button("Reset scene", size="sm", scale=1, elem_id="sc-reset")
+                        undo_b = gr.Button("Undo last program", size="sm", scale=1, elem_id="sc-undo")
+                    manual_status = gr.HTML("", elem_id="sc-manual-status")
+            with gr.Column(scale=4, min_width=420):
+                chatbot = gr.Chatbot(value=[], height=470, elem_id="sc-chat", show_label=False,
+                                     render_markdown=False, feedback_options=None, buttons=["copy"],
+                                     placeholder="Tell the robot what to do, e.g. <b>Stack all the cubes</b>.")
+                with gr.Row():
+                    prompt = gr.Textbox(placeholder="e.g. Stack all the cubes", show_label=False, scale=5,
+                                        elem_id="sc-prompt", max_lines=4)
+                    send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
+                gr.Examples([[e] for e in EXAMPLES], inputs=[prompt], label="Try")
+                with gr.Tabs():
+                    with gr.Tab("Skill library", elem_id="sc-tab-library"):
+                        library = gr.HTML(library_panel.library_html([], {}), elem_id="sc-library")
+                        with gr.Row(equal_height=True):
+                            pick = gr.Dropdown([], label="Skill", scale=2, elem_id="sc-pick")
+                            refresh_b = gr.Button("Refresh", size="sm", scale=1, elem_id="sc-lib-refresh")
+                        with gr.Row(equal_height=True):
+                            new_name = gr.Textbox(label="Name", scale=2, elem_id="sc-newname")
+                            rename_b = gr.Button("Rename", size="sm", scale=1, elem_id="sc-rename")
+                        desc = gr.Textbox(label="Description", lines=2, elem_id="sc-desc")
+                        with gr.Row():
+                            desc_b = gr.Button("Save description", size="sm", elem_id="sc-save-desc")
+                            delete_b = gr.Button("Delete skill", size="sm", variant="stop", elem_id="sc-delete")
+                        lib_status = gr.HTML("", elem_id="sc-lib-status")
+                    with gr.Tab("Settings", elem_id="sc-tab-settings"):
+                        llm = cfg.llm
+                        backend = gr.Dropdown(list(BACKENDS), value=llm.backend, label="LLM backend",
+                                              info="offline = the built-in planner, no model")
+                        model = gr.Textbox(value=llm.model or "", label="Model", placeholder="e.g. gpt-4o-mini")
+                        base_url = gr.Textbox(value=llm.base_url or "", label="Base URL",
+                                              placeholder="e.g. http://127.0.0.1:8080/v1")
+                        api_key = gr.Textbox(value="", type="password", label="API key",
+                                             placeholder=("set (hidden); type to replace" if llm.api_key
+                                                          else "not needed for a local server"))
+                        variant = gr.Dropdown(list(VARIANTS), value=cfg.loop.variant, label="Variant",
+                                              info="coder · coder+eval · coder+stitch · full (the paper's systems)")
+                        dry_run = gr.Checkbox(value=cfg.loop.dry_run, label="Dry run in a copy of the world first")
+                        apply_b = gr.Button("Apply settings", variant="primary", size="sm", elem_id="sc-apply")
+                        settings_status = gr.HTML("", elem_id="sc-settings-status")
+
+        # ---- camera
+
+        async def camera_stream(request: gr.Request):
+            key = _key(request)
+            try:
+                await asyncio.to_thread(app.start_camera, key)
+                user = await asyncio.to_thread(app.user, key)
+            except TooManySessions as e:
+                yield stream.message_uri(str(e))
+                return
+            except Exception as e:  # no GL backend, a broken scene: say so where the picture would be
+                log.exception("camera could not start")
+                yield stream.message_uri(f"The camera could not start: {e}")
+                return
+            async for uri in stream.frames(lambda: user.streamer, lambda: not user.closed):
+                yield uri
+
+        demo.load(camera_stream, None, camera, **QUICK)
+
+        for btn, (op, *args) in cam_buttons:
+            btn.click(keyed(lambda k, _op=op, _args=tuple(args): app.camera(k, _op, *_args)), None, None, **QUICK)
+        view.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view], None, **QUICK)
+
+        # ---- chat
+
+        def on_submit(text: str, keep: str | None, request: gr.Request):
+            for history, lib in app.turn(_key(request), text):
+                if lib is None:
+                    yield history, "", gr.update(), gr.update()
+                else:
+                    yield (history, "", *_library_updates(lib, keep))
+
+        for trigger in (prompt.submit, send.click):
+            trigger(on_submit, [prompt, pick], [chatbot, prompt, library, pick], **QUICK)
+
+        # ---- manual control
+
+        for btn, d in jogs:
+            btn.click(keyed(lambda k, s, _d=d: app.jog(k, _d, s), 1), [step], [manual_status], **QUICK)
+        open_b.click(keyed(lambda k: app.grip(k, True)), None, [manual_status], **QUICK)
+        close_b.click(keyed(lambda k: app.grip(k, False)), None, [manual_status], **QUICK)
+        home_b.click(keyed(app.home), None, [manual_status], **QUICK)
+        undo_b.click(keyed(app.undo), None, [manual_status], **QUICK)
+        reset_b.click(keyed(app.reset, 1), [scene], [manual_status, chatbot], **QUICK)
+
+        # ---- skill library
+
+        def lib_action(fn):
+            def handler(*args: Any):
+                keep = args[0] if args else None
+                try:
+                    msg, ok = fn(*args), True
+                except (ValueError, KeyError, LookupError) as e:
+                    msg, ok = str(e), False
+                view_ = app.library_view()
+                if ok and fn is app.rename:
+                    keep = (args[1] or "").strip()
+                return (*_library_updates(view_, keep), status_html(msg, ok))
+            return handler
+
+        lib_outputs = [library, pick, lib_status]
+        rename_b.click(lib_action(app.rename), [pick, new_name], lib_outputs, **QUICK)
+        desc_b.click(lib_action(app.describe), [pick, desc], lib_outputs, **QUICK)
+        delete_b.click(lib_action(app.delete), [pick], lib_outputs, **QUICK)
+        refresh_b.click(lib_action(lambda keep: "Library reloaded."), [pick], lib_outputs, **QUICK)
+
+        def on_pick(name: str | None):
+            m = app.macro(name) if name else None
+            return (m.description if m else ""), (name or "")
+
+        pick.change(on_pick, [pick], [desc, new_name], **QUICK)
+
+        # ---- settings
+
+        def on_apply(b, m, url, key, var, dry, request: gr.Request):
+            status, new_banner = app.apply_settings(_key(request), b, m, url, key, var, dry)
+            return status, (new_banner if new_banner is not None else gr.update()), ""
+
+        apply_b.click(on_apply, [backend, model, base_url, api_key, variant, dry_run],
+                      [settings_status, banner, api_key], **QUICK)
+
+        # ---- load / unload
+
+        def on_load(request: gr.Request):
+            key = _key(request)
+            try:
+                user = app.user(key)
+            except TooManySessions as e:
+                return ([{"role": "assistant", "content": status_html(str(e), ok=False)}], gr.update(),
+                        gr.update(), gr.update(), gr.update())
+            return (app.chat_of(key), *_library_updates(app.library_view()), backend_banner(user.session.config),
+                    gr.update(value=user.session.scene))
+
+        demo.load(on_load, None, [chatbot, library, pick, banner, scene], **QUICK)
+        demo.unload(keyed(app.close))
+    return demo
+
+
+def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library: Any = None,
+           **app_options: Any) -> None:
+    if library is None:
+        from ..skills.library import SkillLibrary
+
+        library = SkillLibrary(config.db_path)
+    app = App(config, library, **app_options)
+    demo = build(app)
+    demo.queue(default_concurrency_limit=None)
+    try:
+        demo.launch(server_name=host, server_port=port, css=css(), theme=gr.themes.Soft(), quiet=True,
+                    show_error=False)
+    finally:
+        app.registry.close_all()

@@ -1,0 +1,171 @@
+import copy
+import threading
+
+import pytest
+from ui_fakes import FakeLibrary, FakeSession, FakeStreamer, fake_macro
+
+from skillcomposer.config import Config, LLMSettings
+from skillcomposer.ui.app import App, backend_banner
+
+
+def make_app(**kw):
+    lib = FakeLibrary()
+    made = []
+
+    def make_session(cfg, world):
+        s = FakeSession(cfg, lib, world=world)
+        made.append(s)
+        return s
+
+    app = App(Config(), lib, make_session=make_session, make_streamer=FakeStreamer, **kw)
+    return app, lib, made
+
+
+def run_turn(app, key, text):
+    """Every yield as the page would show it then (the generator keeps updating one history list)."""
+    return [(copy.deepcopy(h), lib) for h, lib in app.turn(key, text)]
+
+
+def test_turn_streams_stages_then_calls_and_learns_on_second_prompt():
+    app, _, _ = make_app()
+    out = run_turn(app, "k", "Stack all the cubes")
+    titles = [h[1].get("metadata", {}).get("title", "") for h, _ in out[:-1] if len(h) > 1]
+    assert any("writing the program (try 1 of 5)" in t for t in titles)
+    assert any("executing" in t for t in titles)
+    history, lib_view = out[-1]
+    reply = history[-1]["content"]
+    assert "grasp_object(name=&#x27;Cube2&#x27;)" in reply and "I stacked Cube2" in reply
+    assert lib_view is not None and lib_view.names == []
+    history, lib_view = run_turn(app, "k", "Stack the cubes again")[-1]
+    assert "New skill learned" in history[-1]["content"] and lib_view.names == ["stack_on"]
+    assert "sc-new" in lib_view.html
+    history, _ = run_turn(app, "k", "and once more")[-1]
+    assert "★ skill" in history[-1]["content"]
+
+
+def test_empty_prompt_does_nothing():
+    app, _, _ = make_app()
+    (history, lib), = run_turn(app, "k", "   ")
+    assert history == [] and lib is None
+
+
+def test_failed_turn_says_what_to_try():
+    app, _, _ = make_app()
+    history, _ = run_turn(app, "k", "please fail")[-1]
+    assert "Something went wrong" in history[-1]["content"] and "What to try" in history[-1]["content"]
+
+
+def test_second_prompt_while_busy_is_refused_and_first_finishes():
+    app, _, _ = make_app()
+    user = app.user("k")
+    gate = threading.Event()
+    user.session.gate = gate
+    gen = app.turn("k", "Stack all the cubes")
+    history, _ = next(gen)
+    while "executing" not in history[-1]["metadata"]["title"]:
+        history, _ = next(gen)
+    busy, _ = run_turn(app, "k", "another")[-1]
+    assert "still busy" in busy[-1]["content"]
+    assert "still busy" in app.jog("k", (1, 0, 0), "1 cm")
+    gate.set()
+    last = list(gen)[-1][0]
+    assert "I stacked" in last[-1]["content"]
+
+
+def test_tabs_have_separate_worlds_and_chats():
+    app, _, _ = make_app()
+    run_turn(app, "a", "Stack all the cubes")
+    assert app.user("a").session.world is not app.user("b").session.world
+    assert app.chat_of("b") == [] and app.chat_of("a")
+    assert app.user("b").session.world.cubes["Cube2"] == [0.1, 0.3, 0.8]
+
+
+def test_undo_restores_and_says_when_there_is_nothing():
+    app, _, _ = make_app()
+    assert "Nothing to undo" in app.undo("k")
+    before = app.user("k").session.world.snapshot()
+    run_turn(app, "k", "Stack all the cubes")
+    assert app.user("k").session.world.snapshot() != before
+    assert "Undone" in app.undo("k")
+    assert app.user("k").session.world.snapshot() == before
+
+
+def test_manual_control():
+    app, _, _ = make_app()
+    w = app.user("k").session.world
+    assert "done" in app.jog("k", (0, 0, 1), "10 cm") and w.gripper[2] == pytest.approx(1.1)
+    assert "unknown step" in app.jog("k", (0, 0, 1), "bogus")
+    app.grip("k", False)
+    assert w.open is False
+    app.home("k")
+    assert w.gripper == [0.0, 0.3, 1.0]
+    for _ in range(10):
+        msg = app.jog("k", (0, 0, 1), "10 cm")
+    assert "unreachable" in msg and "sc-bad" in msg
+
+
+def test_reset_to_another_scene_moves_the_camera_and_notes_it():
+    app, _, _ = make_app()
+    s = app.start_camera("k")
+    status, history = app.reset("k", "feeding")
+    assert "feeding" in status and "start over" in history[-1]["content"]
+    assert s.world.scene == "feeding"
+    status, _ = app.reset("k", "mars")
+    assert "sc-bad" in status and "mars" in status
+
+
+def test_camera_operations_reach_the_streamer():
+    app, _, _ = make_app()
+    s = app.start_camera("k")
+    app.camera("k", "orbit", 15.0, 0.0)
+    app.camera("k", "zoom", 1.25)
+    app.camera("k", "view", "top")
+    app.camera("k", "reset")
+    assert s.ops == [("orbit", 15.0, 0.0), ("zoom", 1.25), ("set", "top"), ("reset",)]
+    with pytest.raises(ValueError):
+        app.camera("k", "spin")
+
+
+def test_library_edits_and_messages():
+    app, lib, _ = make_app()
+    lib.add(fake_macro())
+    with pytest.raises(ValueError, match="usable name"):
+        app.rename("stack_on", "has space")
+    assert "Renamed" in app.rename("stack_on", "put_on")
+    assert app.library_view().names == ["put_on"]
+    with pytest.raises(ValueError, match="empty"):
+        app.describe("put_on", "  ")
+    app.describe("put_on", "Places one thing on another.")
+    assert app.macro("put_on").description == "Places one thing on another."
+    app.delete("put_on")
+    assert app.library_view().names == []
+    with pytest.raises(ValueError):
+        app.delete("")
+
+
+def test_settings_switch_keeps_world_and_never_echoes_the_key():
+    app, _, _ = make_app()
+    world = app.user("k").session.world
+    status, banner = app.apply_settings("k", "openai", "gpt-x", "http://127.0.0.1:9/v1", "sk-secret-123",
+                                        "coder+eval", False)
+    assert "Settings applied" in status and "sk-secret" not in status + banner
+    assert "API key set (hidden)" in banner and "dry run off" in banner
+    s = app.user("k").session
+    assert s.world is world and s.config.llm.api_key == "sk-secret-123" and s.config.loop.learning is False
+    status, banner = app.apply_settings("k", "openai", "", "not-a-url", "", "full", True)
+    assert banner is None and "http://" in status and app.user("k").session is s
+    status, banner = app.apply_settings("k", "offline", "", "", "", "full", True)
+    assert "offline planner" in status and "offline planner" in banner
+
+
+def test_banner_says_offline_plainly():
+    assert "offline planner" in backend_banner(Config())
+    b = backend_banner(Config(llm=LLMSettings(backend="openai", model="m", api_key="sk-zzz")))
+    assert "sk-zzz" not in b and "hidden" in b
+
+
+def test_close_frees_the_tab():
+    app, _, _ = make_app()
+    s = app.start_camera("k")
+    app.close("k")
+    assert s.closed and len(app.registry) == 0

@@ -1,0 +1,42 @@
+import argparse
+
+import pytest
+
+from skillcomposer.ui import cli
+
+
+def parse(*argv):
+    p = argparse.ArgumentParser()
+    sub = p.add_subparsers(dest="command")
+    cli.register(sub)
+    return p.parse_args(["ui", *argv])
+
+
+def test_defaults_bind_localhost():
+    a = parse()
+    assert (a.host, a.port, a.scene, a.db, a.llm) == ("127.0.0.1", 7860, None, None, None)
+    assert a.func is cli.cmd_ui
+
+
+def test_flags():
+    a = parse("--port", "8000", "--scene", "feeding", "--db", "x.db", "--llm", "offline", "--variant", "coder")
+    assert (a.port, a.scene, a.db, a.llm, a.variant) == (8000, "feeding", "x.db", "offline", "coder")
+
+
+def test_bad_scene_is_a_usage_error():
+    with pytest.raises(SystemExit):
+        parse("--scene", "mars")
+
+
+def test_bad_port_says_so_before_starting_anything():
+    from skillcomposer.cli import UsageError
+
+    with pytest.raises(UsageError, match="not a TCP port"):
+        cli.cmd_ui(parse("--port", "70000"))
+
+
+def test_top_level_cli_has_the_ui_command():
+    from skillcomposer.cli import build_parser
+
+    a = build_parser().parse_args(["ui", "--port", "7999"])
+    assert a.func is cli.cmd_ui and a.port == 7999
