@@ -10,11 +10,10 @@ from types import SimpleNamespace
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from program_strategies import json_values, programs, strict_program
 
 from skillcomposer.program.model import Call
 from skillcomposer.program.parse import MAX_DEPTH, MAX_TEXT_CHARS, parse_program, program_to_text
-
-from program_strategies import json_values, programs, strict_program
 
 REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
 GRASP = Call("grasp_object", {"name": "Cube1", "lift_height": 0.2})
@@ -115,7 +114,7 @@ def test_double_encoded_program_string():
 
 
 def test_bytes_are_read_as_utf8():
-    assert ok('[{"function": "grasp_object", "args": {"name": "Cube1", "lift_height": 0.2}}]'.encode()) == [GRASP]
+    assert ok(b'[{"function": "grasp_object", "args": {"name": "Cube1", "lift_height": 0.2}}]') == [GRASP]
 
 
 def test_empty_list_is_an_empty_program_for_the_validator_to_reject():
@@ -185,11 +184,11 @@ def test_json_that_is_not_a_program():
 def test_too_long_and_too_deep_inputs_are_refused_quickly():
     assert "too long" in err(" " * (MAX_TEXT_CHARS + 1))
     assert f"deeper than {MAX_DEPTH}" in err("[" * 200_000)
-    assert f"deeper than {MAX_DEPTH}" in err("{" + '"a":[' * 50_000)
+    assert f"deeper than {MAX_DEPTH}" in err("{" + '"a":[' * 30_000)
 
 
 def test_many_prose_brackets_stay_linear_and_still_find_the_program():
-    text = "[a " * 10_000 + '[{"function": "get_info"}]'
+    text = "[a " * 50_000 + '[{"function": "get_info"}]'
     assert ok(text) == [INFO]
 
 

@@ -21,7 +21,7 @@ from typing import Any
 
 from .model import Call
 
-MAX_TEXT_CHARS = 500_000
+MAX_TEXT_CHARS = 200_000  # a 60-call program in indented JSON is about 10k characters
 MAX_DEPTH = 40  # nesting of brackets / containers; programs need about 4
 MAX_CALLS = 10_000  # the validator enforces the real program-length limit; this only bounds work
 _SCAN_BUDGET_FACTOR = 50  # bracket-matching steps allowed per input character (guards against O(n^2) prose)
@@ -135,33 +135,36 @@ def _scan_json_values(text: str) -> tuple[list[Any], str | None]:
     budget = [_SCAN_BUDGET_FACTOR * len(text) + 10_000]
     pos = 0
     n = len(text)
+    next_open = {"[": -1, "{": -1}  # cached next positions: re-finding both from every pos is quadratic
     while pos < n:
-        starts = [i for i in (text.find("[", pos), text.find("{", pos)) if i >= 0]
-        if not starts:
+        for ch in next_open:
+            if next_open[ch] < pos and next_open[ch] != n:
+                found = text.find(ch, pos)
+                next_open[ch] = n if found < 0 else found
+        start = min(next_open.values())
+        if start >= n:
             break
-        start = min(starts)
+        if not _json_like_opening(text, start):  # "[x, y, z]", "{the cube}": cannot start a JSON value
+            pos = start + 1
+            continue
         end, problem = _match_brackets(text, start, budget)
         if problem == "budget":
             raise _Fail("could not find the program: too many unbalanced brackets in the output")
-        if problem == "depth" and _json_like_opening(text, start):
-            raise _Fail(f"JSON nested deeper than {MAX_DEPTH} levels at {_where(text, start)}")
         if problem == "depth":
-            pos = start + 1
-            continue
+            raise _Fail(f"JSON nested deeper than {MAX_DEPTH} levels at {_where(text, start)}")
         if problem == "unclosed":
-            if _json_like_opening(text, start):
-                # The model stopped mid-program; a shorter salvaged program would do the wrong thing.
-                last = max(len(text.rstrip()) - 1, start)  # the last character the model wrote
-                raise _Fail(f"JSON truncated at {_where(text, last)} (the {text[start]!r} opened at "
-                            f"{_where(text, start)} is never closed)")
-            pos = start + 1  # prose bracket such as "1) pick [the red one"
-            continue
+            # The model stopped mid-program; a shorter salvaged program would do the wrong thing.
+            last = max(len(text.rstrip()) - 1, start)  # the last character the model wrote
+            raise _Fail(f"JSON truncated at {_where(text, last)} (the {text[start]!r} opened at "
+                        f"{_where(text, start)} is never closed)")
         try:
-            value, stop = _DECODER.raw_decode(text, start)
+            # Decode just the region: a failed decode of the whole text costs O(len) to locate its error.
+            value, stop = _DECODER.raw_decode(text[start:end])
         except json.JSONDecodeError as e:
-            if first_error is None and _json_like_opening(text, start):
-                first_error = f"invalid JSON at line {e.lineno} column {e.colno}: {e.msg}{_hint(text, e.pos)}"
-            pos = end if problem is None else start + 1
+            if first_error is None:
+                at = start + e.pos
+                first_error = f"invalid JSON at {_where(text, at)}: {e.msg}{_hint(text, at)}"
+            pos = end  # nothing inside a broken value is trusted either (it may be half a program)
             continue
         except ValueError as e:  # e.g. an integer with too many digits
             if first_error is None:
@@ -169,7 +172,7 @@ def _scan_json_values(text: str) -> tuple[list[Any], str | None]:
             pos = end
             continue
         values.append(value)
-        pos = stop
+        pos = start + stop
     return values, first_error
 
 
@@ -223,7 +226,7 @@ def _json_like_opening(text: str, start: int) -> bool:
     nxt = text[j]
     if text[start] == "{":
         return nxt in "\"}'"
-    return nxt in "[{\"]-0123456789'" or text.startswith(("true", "false", "null"), j)
+    return nxt in "[{\"]-0123456789'NI" or text.startswith(("true", "false", "null"), j)
 
 
 def _hint(text: str, pos: int) -> str:
