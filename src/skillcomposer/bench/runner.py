@@ -200,9 +200,11 @@ def _llm_label(session) -> str:
 
 
 def _close(session) -> None:
-    close = getattr(session, "close", None)
-    if callable(close):
-        close()
+    for owner in (session, getattr(session, "library", None)):
+        close = getattr(owner, "close", None)
+        if callable(close):
+            close()
+            return
 
 
 # ------------------------------------------------------------------------------------------ files
