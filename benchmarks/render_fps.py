@@ -67,22 +67,64 @@ def ms(samples: list[float]) -> str:
 
 
 def time_renderer(world, camera: str, frames: int, quality: int, **options) -> dict[str, list[float]]:
-    t = {"update": [], "draw": [], "encode": []}
+    t: dict[str, list[float]] = {"update": [], "draw": [], "encode": [], "cpu": []}
     with Renderer(world, 640, 480, **options) as r:
         r.render(camera)  # warm-up: first frame uploads meshes and textures
         for _ in range(frames):
             step_world(world, 2)
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             r.update_scene(camera)
             t1 = time.perf_counter()
             img = r.draw()
-            t2 = time.perf_counter()
+            t2, c2 = time.perf_counter(), time.process_time()
             encode_jpeg(img, quality)
             t3 = time.perf_counter()
             t["update"].append(t1 - t0)
             t["draw"].append(t2 - t1)
             t["encode"].append(t3 - t2)
+            t["cpu"].append(c2 - c0)  # this process's CPU, llvmpipe's raster threads included
     return t
+
+
+def breakdown(world, camera: str, frames: int = 15) -> None:
+    """Where the draw time goes on llvmpipe: CPU per frame with parts of the scene left out (raw mujoco)."""
+    m, d = world.model, world.data
+    saved = m.vis.quality.offsamples
+    m.vis.quality.offsamples = 0
+    try:
+        r = mujoco.Renderer(m, 480, 640)
+    finally:
+        m.vis.quality.offsamples = saved
+    r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+    r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
+    every = mujoco.MjvOption()
+    no_visual_meshes = mujoco.MjvOption()
+    no_visual_meshes.geomgroup[2] = 0
+
+    def cpu_ms(option, lights: int | None) -> float:
+        def once() -> None:
+            with world.lock:
+                r.update_scene(d, camera, option)
+            if lights is not None:
+                r.scene.nlight = min(lights, r.scene.nlight)
+            r.render()
+
+        once()
+        c = time.process_time()
+        for _ in range(frames):
+            once()
+        return (time.process_time() - c) / frames * 1000
+
+    with world.lock:
+        r.update_scene(d, camera, every)
+    nlight = r.scene.nlight
+    faces = int(m.mesh_facenum.sum()) if m.nmesh else 0
+    print(f"breakdown (CPU ms per frame, all threads; {m.ngeom} geoms, {m.nmesh} meshes with {faces} faces, "
+          f"{nlight} lights incl. headlight):")
+    print(f"  as rendered:                     {cpu_ms(every, None):6.1f}")
+    print(f"  without geom group 2 meshes:     {cpu_ms(no_visual_meshes, None):6.1f}")
+    print(f"  with 1 light:                    {cpu_ms(every, 1):6.1f}")
+    r.close()
 
 
 def report(label: str, t: dict[str, list[float]]) -> None:
@@ -92,6 +134,7 @@ def report(label: str, t: dict[str, list[float]]) -> None:
     print(f"  update_scene (under world.lock): {ms(t['update'])}")
     print(f"  draw + readback:                 {ms(t['draw'])}")
     print(f"  JPEG encode:                     {ms(t['encode'])}")
+    print(f"  CPU per frame (all threads):     {ms(t['cpu'])}")
     print(f"  render fps (update+draw):        {len(render) / sum(render):6.1f}")
     print(f"  fps incl. JPEG encode:           {len(total) / sum(total):6.1f}")
 
@@ -128,6 +171,7 @@ def main() -> None:
     ap.add_argument("--quality", type=int, default=80)
     ap.add_argument("--stream-seconds", type=float, default=5.0)
     ap.add_argument("--skip-slow", action="store_true", help="skip the shadows+MSAA comparison")
+    ap.add_argument("--breakdown", action="store_true", help="also time the scene without meshes / lights")
     args = ap.parse_args()
 
     world, what = load_world(args.scene)
@@ -141,6 +185,9 @@ def main() -> None:
         report("shadows + reflections + MSAA on, 10 frames",
                time_renderer(world, args.camera, 10, args.quality, shadows=True, reflections=True, msaa=True))
     streamer_fps(world, args.camera, args.stream_seconds, 30.0, args.quality)
+    if args.breakdown:
+        breakdown(world, args.camera)
+    print(f"load average at the end: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":
