@@ -144,6 +144,10 @@ def test_truncated_output_is_not_salvaged_into_a_shorter_program():
     assert "truncated" in err(text)
 
 
+def test_truncated_output_after_a_comment_is_not_salvaged_either():
+    assert "truncated" in err('[ // the plan\n {"function": "get_info"}, {"function": "get_info"}, {"function": "gr')
+
+
 def test_call_without_function_name_is_named():
     assert err('[{"function": "get_info"}, {"args": {"name": "Cube1"}}]').startswith("call 2 has no 'function' name")
 
@@ -162,13 +166,30 @@ def test_arguments_string_not_json():
 
 
 @pytest.mark.parametrize("text, hint", [
-    ('[{"function": "get_info", "args": {},}]', "trailing comma"),
     ("[{'function': 'get_info'}]", "double quotes"),
-    ('[{"function": "release_object", "args": {"lift_before_release": True}}]', "true, false, null"),
+    ('[{"function": "get_info", "args": {"name": "Cube1"}}, {"function": "get_info" "args": {}}]', "delimiter"),
+    ('Plan: [{"function": "get_info"}, {"function": grasp_object}]', "Expecting value"),
 ])
 def test_invalid_json_gets_position_and_hint(text, hint):
     message = err(text)
     assert message.startswith("invalid JSON at line 1 column") and hint in message, message
+
+
+@pytest.mark.parametrize("text, mended", [
+    ('[{"function": "get_info", "args": {},},]', "trailing comma"),
+    ('[{"function": "release_object", "args": {"lift_before_release": True, "lift_height": 0.1}}]',
+     "True written as true"),
+    ('[\n  // look first\n  {"function": "get_info"}, /* then */ {"function": "get_info"}\n]', "comment"),
+])
+def test_unambiguous_json_slips_are_mended(text, mended):
+    result = parse_program(text)
+    assert result.error is None and mended in result.form, result
+    assert all(c.function in ("get_info", "release_object") for c in result.program)
+
+
+def test_mending_never_touches_strings():
+    text = '[{"function": "get_info", "args": {"name": "a,] // True /* x */"},}]'
+    assert ok(text) == [Call("get_info", {"name": "a,] // True /* x */"})]
 
 
 def test_two_programs_are_refused_not_guessed():

@@ -19,6 +19,7 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
+from .jsonrepair import repair
 from .model import Call
 
 MAX_TEXT_CHARS = 200_000  # a 60-call program in indented JSON is about 10k characters
@@ -95,13 +96,15 @@ def _parse_text(text: str) -> ParseResult:
         if isinstance(inner, str) and inner.strip() != stripped:
             return _parse_text(inner)
 
-    values, first_error = _scan_json_values(text)
+    repairs: list[str] = []
+    values, first_error = _scan_json_values(text, repairs)
+    mended = f" (mended: {', '.join(repairs)})" if repairs else ""
     whole = len(values) == 1 and first_error is None and stripped[0] in "[{" and _spans_all(stripped)
     if whole and not _looks_like_single_call(values[0]):
         program = _calls_from_value(values[0], depth=0)  # the whole answer is JSON: be strict about it
         if program is None:
             raise _Fail(f"expected a list of calls; got {_describe_value(values[0])}")
-        return ParseResult(program, None, "json")
+        return ParseResult(program, None, "json" + mended)
     programs: list[tuple[str, list[Call]]] = []  # (form, calls) per candidate
     singles: list[Call] = []
     for value in values:
@@ -116,11 +119,11 @@ def _parse_text(text: str) -> ParseResult:
     if len(programs) > 1:
         raise _Fail(f"found {len(programs)} separate programs; answer with exactly one JSON list of calls")
     if programs:
-        return ParseResult(programs[0][1], None, programs[0][0])
+        return ParseResult(programs[0][1], None, programs[0][0] + mended)
     if singles:
         if len(singles) > MAX_CALLS:
             raise _Fail(f"too many calls ({len(singles)}; limit {MAX_CALLS})")
-        return ParseResult(singles, None, "json-lines" if len(singles) > 1 else "json")
+        return ParseResult(singles, None, ("json-lines" if len(singles) > 1 else "json") + mended)
     if first_error is not None:
         raise _Fail(first_error)
     if values:
@@ -128,8 +131,11 @@ def _parse_text(text: str) -> ParseResult:
     raise _Fail("expected a list of calls; found prose with no JSON")
 
 
-def _scan_json_values(text: str) -> tuple[list[Any], str | None]:
-    """Every top-level JSON array/object in `text`, in order, plus the first error worth reporting."""
+def _scan_json_values(text: str, repairs: list[str]) -> tuple[list[Any], str | None]:
+    """Every top-level JSON array/object in `text`, in order, plus the first error worth reporting.
+
+    What had to be mended to read a value is added to `repairs`.
+    """
     values: list[Any] = []
     first_error: str | None = None
     budget = [_SCAN_BUDGET_FACTOR * len(text) + 10_000]
@@ -161,6 +167,12 @@ def _scan_json_values(text: str) -> tuple[list[Any], str | None]:
             # Decode just the region: a failed decode of the whole text costs O(len) to locate its error.
             value, stop = _DECODER.raw_decode(text[start:end])
         except json.JSONDecodeError as e:
+            mended = _mended(text[start:end])
+            if mended is not None:
+                values.append(mended[0])
+                repairs.extend(x for x in mended[1] if x not in repairs)
+                pos = end
+                continue
             if first_error is None:
                 at = start + e.pos
                 first_error = f"invalid JSON at {_where(text, at)}: {e.msg}{_hint(text, at)}"
@@ -174,6 +186,18 @@ def _scan_json_values(text: str) -> tuple[list[Any], str | None]:
         values.append(value)
         pos = start + stop
     return values, first_error
+
+
+def _mended(region: str) -> tuple[Any, list[str]] | None:
+    """The value of a region after mending trailing commas, comments and Python literals, if that suffices."""
+    fixed, notes = repair(region)
+    if not notes:
+        return None
+    try:
+        value, stop = _DECODER.raw_decode(fixed)
+    except ValueError:
+        return None
+    return (value, notes) if not fixed[stop:].strip() else None
 
 
 def _match_brackets(text: str, start: int, budget: list[int]) -> tuple[int, str | None]:
@@ -225,8 +249,8 @@ def _json_like_opening(text: str, start: int) -> bool:
         return True
     nxt = text[j]
     if text[start] == "{":
-        return nxt in "\"}'"
-    return nxt in "[{\"]-0123456789'NI" or text.startswith(("true", "false", "null"), j)
+        return nxt in "\"}'/"
+    return nxt in "[{\"]-0123456789'NI/" or text.startswith(("true", "false", "null", "True", "False", "None"), j)
 
 
 def _hint(text: str, pos: int) -> str:
