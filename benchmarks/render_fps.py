@@ -181,6 +181,8 @@ def main() -> None:
           f"load average {load[0]:.2f}; mujoco {mujoco.__version__}")
     report(f"default (shadows, reflections, MSAA off), {args.frames} frames",
            time_renderer(world, args.camera, args.frames, args.quality))
+    report(f"detail='fast' (robot drawn from its collision shapes), {args.frames} frames",
+           time_renderer(world, args.camera, args.frames, args.quality, detail="fast"))
     if not args.skip_slow:
         report("shadows + reflections + MSAA on, 10 frames",
                time_renderer(world, args.camera, 10, args.quality, shadows=True, reflections=True, msaa=True))

@@ -130,6 +130,14 @@ def test_orbit_from_model_camera_sees_what_the_camera_sees(world, renderer):
     assert differs(renderer.render("main"), renderer.render(cam)) < 0.02
 
 
+def test_fast_detail_draws_the_robot_from_its_collision_shapes(world, renderer):
+    with R.Renderer(world, width=160, height=120, detail="fast") as fast:
+        a, b = renderer.render("main"), fast.render("main")
+    assert a.shape == b.shape and 0.0 < differs(a, b) < 0.3  # only the robot looks different
+    with pytest.raises(ValueError, match="full"):
+        R.Renderer(world, detail="ultra")
+
+
 def test_unknown_camera_names_the_choices(renderer):
     with pytest.raises(R.RenderError, match="main.*top.*front"):
         renderer.render("ceiling")

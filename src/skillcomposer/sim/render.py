@@ -164,7 +164,7 @@ def preset(name: str, lookat: Vec3 = (0.0, 0.0, 0.75), scale: float = 1.0) -> Or
     views = {
         "front": OrbitCamera(90.0, -40.0, 1.9 * scale, lookat),
         "user": OrbitCamera(90.0, -25.0, 1.3 * scale, lookat),
-        "top": OrbitCamera(90.0, -89.9, 1.8 * scale, lookat),
+        "top": OrbitCamera(90.0, -89.9, 2.3 * scale, lookat),
         "side": OrbitCamera(180.0, -25.0, 1.7 * scale, lookat),
     }
     if name not in views:
@@ -196,6 +196,7 @@ def orbit_from_model_camera(model: Any, data: Any, name: str, distance: float | 
 
 
 Camera = str | OrbitCamera
+DETAILS = ("full", "fast")  # fast: the robot drawn with its collision shapes, about 3x less CPU per frame
 
 
 # ---------------------------------------------------------------- renderer
@@ -209,8 +210,11 @@ class Renderer:
     """
 
     def __init__(self, world: Any, width: int = 640, height: int = 480, *, shadows: bool = False,
-                 reflections: bool = False, msaa: bool = False) -> None:
+                 reflections: bool = False, msaa: bool = False, detail: str = "full") -> None:
         import mujoco
+
+        if detail not in DETAILS:
+            raise ValueError(f"detail must be one of {', '.join(DETAILS)}, got {detail!r}")
 
         self._mj = mujoco
         self._world = world
@@ -225,13 +229,19 @@ class Renderer:
         flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
         flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = reflections
         self._option = mujoco.MjvOption()
+        if detail == "fast":
+            # Menagerie's convention: group 2 holds the detailed visual meshes (the Panda's are ~135k faces, most
+            # of llvmpipe's per-frame work), group 3 the convex collision shapes (~3k faces).
+            self._option.geomgroup[2] = 0
+            self._option.geomgroup[3] = 1
+        self.detail = detail
         self._camera_names = {mujoco.mj_id2name(self._model, mujoco.mjtObj.mjOBJ_CAMERA, i)
                               for i in range(self._model.ncam)} - {None}
         stat = self._model.stat
         self._preset_lookat: Vec3 = tuple(float(c) for c in stat.center)  # type: ignore[assignment]
         self._preset_scale = max(0.5, float(stat.extent) / 2.0)
-        log.info("renderer %dx%d on %s (shadows=%s, msaa=%s)", self.width, self.height, self.backend,
-                 shadows, msaa)
+        log.info("renderer %dx%d on %s (shadows=%s, msaa=%s, detail=%s)", self.width, self.height, self.backend,
+                 shadows, msaa, detail)
 
     def _make_renderer(self, msaa: bool) -> Any:
         # The offscreen buffer size and MSAA sample count are read from the model when the GL context is made;
