@@ -55,6 +55,8 @@ def decode_token(token: str) -> Any:
 
 def encode_program(program: list[Call], store: SchemaStore, terminator: str | None) -> tuple[Term, list[Call]]:
     """The program as a term, and the same program as primitive calls with every default filled in."""
+    if not program:
+        raise EncodingError("an empty program has nothing to learn from")
     for call in program:
         schema = store.get(call.function)
         if schema is not None and schema.kind != "primitive":

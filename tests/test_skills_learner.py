@@ -1,0 +1,132 @@
+"""Golden tests for the outer learning loop: exact macro bodies on small hand-made corpora."""
+
+import pytest
+
+from skillcomposer.program.model import Call, ParamRef
+from skillcomposer.program.schemas import FunctionSchema, Param, SchemaStore
+from skillcomposer.skills.learner import _inline, body_key, learn, verify
+
+P = ParamRef
+STORE = SchemaStore()
+
+
+def mto(name, **kw):
+    return Call("move_to_object", {"name": name, **kw})
+
+
+def pick_place(obj, dest):
+    return [mto(obj), Call("grasp_object", {"name": obj}), mto(dest), Call("release_object", {})]
+
+
+def full_mto(name):
+    return Call("move_to_object", {"name": name, "offset_x": 0.0, "offset_y": 0.0, "offset_z": 0.1, "duration": 2.0})
+
+
+GRASP = lambda n: Call("grasp_object", {"name": n, "lift_height": 0.15})  # noqa: E731
+RELEASE = Call("release_object", {"lift_before_release": False, "lift_height": 0.1})
+
+CORPUS = [
+    pick_place("Cube1", "Plate"),
+    pick_place("Cube2", "Bowl"),
+    [Call("get_info")] + pick_place("Cube3", "Plate") + [Call("move_to_position", {"x": 0, "y": 0, "z": 0.2,
+                                                                                   "relative": True})],
+    pick_place("Banana1", "Plate"),
+]
+
+
+def test_sequence_mode_golden_bodies():
+    r = learn(CORPUS, STORE, "sequence")
+    assert [m.body for m in r.macros] == [
+        (full_mto(P("name")), GRASP(P("name")), full_mto(P("name_2")), RELEASE),
+        (full_mto(P("name")), GRASP(P("name")), full_mto("Plate"), RELEASE),
+    ]
+    first, second = r.macros
+    assert first.continuation is not None and second.continuation is None  # the second ends in the terminator
+    assert [p.name for p in first.params] == ["name", "name_2"]
+    assert first.params[0].slots == ((0, "name"), (1, "name"))
+    names = [[c.function for c in p] for p in r.programs]
+    assert names == [["fn_1"], ["fn_0"], ["get_info", "fn_0", "move_to_position"], ["fn_1"]]
+    assert r.programs[2][1].args == {"name": "Cube3", "name_2": "Plate"}
+    assert verify(r) == []
+    assert r.ratio > 2.0 and r.calls_before == 18 and r.calls_after == 6
+
+
+def test_paper_mode_only_admits_macros_that_end_a_program():
+    r = learn(CORPUS, STORE, "paper")
+    assert [m.body for m in r.macros] == [(full_mto(P("name")), GRASP(P("name")), full_mto(P("name_2")), RELEASE)]
+    assert r.macros[0].continuation is None
+    assert r.steps[0].chosen_rank > 0 and r.steps[0].rejected.get("variable in a sequence position", 0) >= 1
+    assert [len(p) for p in r.programs] == [1, 1, 6, 1]  # the mid-program pick-and-place stays primitive
+    assert verify(r) == []
+
+
+def test_one_variable_tying_unrelated_arguments_becomes_one_parameter_per_position():
+    # relative and lift_before_release are equal in every program, so Stitch ties them into one variable.
+    corpus = []
+    for i, flag in enumerate([True, False, True, False]):
+        corpus.append([Call("grasp_object", {"name": f"Cube{i}"}),
+                       Call("move_to_position", {"x": 0.1 * i, "y": 0.2, "z": 0.3, "relative": flag}),
+                       Call("release_object", {"lift_before_release": flag})])
+    r = learn(corpus, STORE, "sequence")
+    m = r.macros[0]
+    assert m.body[1].args["relative"] == P("relative")
+    assert m.body[2].args["lift_before_release"] == P("lift_before_release")
+    by_name = {p.name: p for p in m.params}
+    assert by_name["relative"].var == by_name["lift_before_release"].var  # one Stitch variable ...
+    assert by_name["relative"].slots == ((1, "relative"),)  # ... two parameters, one position each
+    assert by_name["lift_before_release"].slots == ((2, "lift_before_release"),)
+    assert m.body[1].args["y"] == 0.2 and m.body[1].args["duration"] == 2.0  # constants stay constants
+    assert verify(r) == []
+
+
+def test_nullary_primitives_over_a_foreign_schema_set():
+    store = SchemaStore([
+        FunctionSchema("home", "", ()),
+        FunctionSchema("pick", "", (Param("obj", "string", required=True),)),
+        FunctionSchema("drop", "", ()),
+    ])
+    corpus = [[Call("home"), Call("pick", {"obj": o}), Call("drop")] for o in ("a", "b", "c")]
+    r = learn(corpus, store, "sequence")
+    assert [m.body for m in r.macros] == [(Call("home", {}), Call("pick", {"obj": P("obj")}), Call("drop", {}))]
+    assert all(p == [Call(r.macros[0].stitch_name, {"obj": o})] for p, o in zip(r.programs, "abc"))
+    assert verify(r) == []
+
+
+def test_excluded_bodies_are_not_learned_and_the_next_valid_candidate_is_taken():
+    first = learn(CORPUS, STORE, "sequence")
+    r = learn(CORPUS, STORE, "sequence", exclude={first.macros[0].key})
+    assert first.macros[0].key not in {m.key for m in r.macros}
+    assert r.macros and verify(r) == []
+
+
+def test_programs_that_cannot_be_encoded_are_skipped_with_a_reason():
+    bad = [[Call("fly", {})], [], [Call("grasp_object", {})]]
+    r = learn(bad + CORPUS, STORE, "sequence")
+    reasons = dict(r.skipped)
+    assert set(reasons) == {0, 1, 2}
+    assert "fly" in reasons[0] and "empty" in reasons[1] and "name" in reasons[2]
+    assert r.programs[:3] == [None, None, None] and verify(r) == []
+
+
+def test_max_macros_and_unknown_mode():
+    assert len(learn(CORPUS, STORE, "sequence", max_macros=1).macros) == 1
+    with pytest.raises(ValueError, match="validity mode"):
+        learn(CORPUS, STORE, "greedy")
+
+
+def test_inlining_is_recursive_and_partial_applications_get_fresh_variables():
+    inlined = {"fn_0": (2, ["then", ["f", "#1"], "#0"])}
+    # fn_1 is defined through fn_0; the learner stores it inlined, so a later body using fn_1 sees primitives.
+    inlined["fn_1"] = (1, _inline(["fn_0", "#0", "s:x"], inlined, [1]))
+    assert inlined["fn_1"][1] == ["then", ["f", "s:x"], "#0"]
+    assert _inline(["then", ["g"], ["fn_1", "END"]], inlined, [0]) == ["then", ["g"], ["then", ["f", "s:x"], "END"]]
+    fresh = [1]
+    assert _inline(["fn_0", "#0"], inlined, fresh) == ["then", ["f", "#1"], "#0"]
+    assert fresh == [2]
+
+
+def test_body_key_ignores_nothing_but_is_stable():
+    a = (Call("grasp_object", {"name": P("name"), "lift_height": 0.15}),)
+    b = (Call("grasp_object", {"lift_height": 0.15, "name": P("name")}),)
+    assert body_key(a) == body_key(b)
+    assert body_key(a) != body_key((Call("grasp_object", {"name": P("name"), "lift_height": 0.2}),))

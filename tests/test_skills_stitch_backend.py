@@ -1,0 +1,61 @@
+"""The Stitch wrapper: ranked candidates read from Stitch's own printout, rewriting, errors as StitchError."""
+
+import pytest
+
+from skillcomposer.skills import stitch_backend as sb
+
+PROGS = [
+    "(then (move_to_object s:Cube1 n:0.1) (then (grasp_object s:Cube1) (then (release_object b:false) END)))",
+    "(then (move_to_object s:Cube2 n:0.1) (then (grasp_object s:Cube2) (then (release_object b:false) END)))",
+    "(then (move_to_object s:Cube3 n:0.1) (then (grasp_object s:Cube3) (then (get_info null) END)))",
+]
+
+
+def test_parse_line_reads_a_candidate_and_ignores_everything_else():
+    line = "3: utility: 2927 | final_cost: 4340 | 1.84x | uses: 6 | body: [fn_4 arity=3: (then (f #2) (then #1 #0))]"
+    c = sb._parse_line(line)
+    assert c == sb.Candidate(3, "fn_4", 3, "(then (f #2) (then #1 #0))", 2927, 4340, 6)
+    assert sb._parse_line("Chose Invention fn_0: utility: 3835 | final_cost: 2219 | 3.59x | uses: 3 | body: [x]") is None
+    assert sb._parse_line("Cost before: 7976") is None
+    assert sb._parse_line("0: utility: x | final_cost: 1 | 1x | uses: 1 | body: [fn_0 arity=0: a]") is None
+
+
+def test_candidates_are_ranked_best_first_and_named_after_previous_abstractions():
+    step = sb.candidates(PROGS, max_arity=3, k=5, previous_abstractions=4)
+    assert 1 < len(step.candidates) <= 5
+    assert [c.rank for c in step.candidates] == list(range(len(step.candidates)))
+    assert all(c.name == "fn_4" for c in step.candidates)
+    utilities = [c.utility for c in step.candidates]
+    assert utilities == sorted(utilities, reverse=True)
+    best = step.candidates[0]
+    assert best.body.startswith("(then (move_to_object #")
+    assert step.best_rewritten is not None and step.best_rewritten[0].startswith("(fn_4 ")
+    assert step.original_cost > 0
+
+
+def test_rewrite_with_a_lower_ranked_candidate_uses_stitchs_own_body():
+    step = sb.candidates(PROGS, max_arity=3, k=10, previous_abstractions=0)
+    cand = step.candidates[-1]
+    out = sb.rewrite(PROGS, cand)
+    assert len(out.programs) == len(PROGS)
+    assert out.original_cost == step.original_cost
+    assert out.final_cost <= out.original_cost
+
+
+def test_candidates_leave_stdout_usable(capfd):
+    sb.candidates(PROGS, max_arity=2, k=3, previous_abstractions=0)
+    print("after")
+    out = capfd.readouterr().out
+    assert "utility" not in out and "after" in out
+
+
+def test_bad_input_raises_stitch_error_with_the_reason():
+    with pytest.raises(sb.StitchError, match="compress failed.*paren"):
+        sb.candidates(["(a b"], max_arity=2, k=3, previous_abstractions=0)
+    bad = sb.Candidate(0, "fn_0", 1, "(then #0", 0, 0, 0)
+    with pytest.raises(sb.StitchError, match="rewrite with fn_0 failed"):
+        sb.rewrite(PROGS, bad)
+
+
+def test_empty_corpus_has_no_candidates():
+    assert sb.candidates([], max_arity=2, k=3, previous_abstractions=0).candidates == []
