@@ -278,3 +278,66 @@ def test_distance_and_gap():
     assert P.gap(s, "A", "B") == pytest.approx(0.05)
     assert P.gap(s, "A", [0.0, 0.0, TABLE_H + 0.01]) == 0.0
     assert P.distance(s, "gripper", "A") > 0.3
+
+
+# ------------------------------------------------------------------- against real physics
+
+
+@pytest.fixture(scope="module")
+def real_worlds():
+    from skillcomposer.sim.world import World
+
+    return {"objects": World("objects"), "feeding": World("feeding")}
+
+
+def drop_onto(world, name: str, support: str, dz: float = 0.02, settle_s: float = 0.8) -> None:
+    """Put `name` just above `support`'s top centre and let physics settle it (no robot involved)."""
+    import mujoco
+
+    with world.lock:
+        m, d = world.model, world.data
+        s = world.state()["objects"]
+        top_z = s[support]["position"][2] + s[support]["size"][2] / 2
+        centre = s[support]["position"]
+        body = m.body(name)
+        adr = int(m.jnt_qposadr[body.jntadr[0]])
+        offset = d.qpos[adr + 2] - s[name]["position"][2]  # body origin vs box centre
+        d.qpos[adr:adr + 3] = (centre[0], centre[1], top_z + s[name]["size"][2] / 2 + dz + offset)
+        d.qvel[int(m.jnt_dofadr[body.jntadr[0]]):][:6] = 0
+        mujoco.mj_forward(m, d)
+        mujoco.mj_step(m, d, nstep=int(settle_s / m.opt.timestep))
+
+
+def test_initial_scenes_agree_with_the_worlds_own_contacts(real_worlds):
+    for w in real_worlds.values():
+        s = w.state()
+        for name, o in s["objects"].items():
+            assert P.on(s, name, o["resting_on"]), (name, P.on(s, name, o["resting_on"]).why)
+            assert not P.off_table(s, name) and not P.held(s, name)
+
+
+def test_a_cube_settled_on_another_is_on_it(real_worlds):
+    w = real_worlds["objects"]
+    snap = w.snapshot()
+    try:
+        drop_onto(w, "Cube3", "Cube1")  # Cube1 is turned 45 degrees: the footprint test must follow its yaw
+        s = w.state()
+        assert s["objects"]["Cube3"]["resting_on"] == "Cube1"
+        c = P.on(s, "Cube3", "Cube1")
+        assert c, c.why
+        assert not P.on_table(s, "Cube3") and P.stacked(s, ["Cube3", "Cube1"], ordered=True)
+    finally:
+        w.restore(snap)
+
+
+def test_food_settled_on_the_plate_is_on_the_plate(real_worlds):
+    w = real_worlds["feeding"]
+    snap = w.snapshot()
+    try:
+        drop_onto(w, "Strawberry1", "Plate")
+        s = w.state()
+        assert s["objects"]["Strawberry1"]["resting_on"] == "Plate"
+        c = P.on_plate(s, "Strawberry1")
+        assert c, c.why
+    finally:
+        w.restore(snap)

@@ -138,7 +138,7 @@ def _is_held(s: State, name: str) -> bool:
 
 
 def _cm(metres: float) -> str:
-    return f"{metres * 100:.1f} cm"
+    return f"{round(metres * 100, 1) + 0.0:.1f} cm"  # + 0.0 turns -0.0 into 0.0
 
 
 # ---------------------------------------------------------------- distances and selection helpers
