@@ -7,6 +7,7 @@ shaped like calls make the program:
   - one JSON array of calls, or a wrapper {"steps" | "program" | "calls" | ...: [...]}, or
   - one or more single call objects (JSON lines, as in the seed's released runs).
 Two separate programs in one answer are refused rather than guessed between (executing both would be wrong).
+A block made only of call lines, `grasp_object(name='Cube1')`, is read as such first (see `callsyntax`).
 
 Calls may spell their parts as LLMs do: function / name / tool for the name; args / arguments / parameters /
 params / input for the arguments, which may be an object or a JSON string; OpenAI tool calls nest both under
@@ -19,6 +20,7 @@ import json
 from dataclasses import dataclass
 from typing import Any
 
+from .callsyntax import parse_call_lines
 from .jsonrepair import repair
 from .model import Call
 
@@ -96,6 +98,11 @@ def _parse_text(text: str) -> ParseResult:
         if isinstance(inner, str) and inner.strip() != stripped:
             return _parse_text(inner)
 
+    # Call lines first: a block of nothing but calls is unambiguous, and JSON-looking text inside their
+    # string arguments must not be mistaken for the program.
+    call_lines = parse_call_lines(text)
+    if call_lines is not None:
+        return ParseResult(call_lines, None, "call-lines")
     repairs: list[str] = []
     values, first_error = _scan_json_values(text, repairs)
     mended = f" (mended: {', '.join(repairs)})" if repairs else ""
