@@ -372,7 +372,7 @@ class SkillLibrary:
                                  (s.name, key)).fetchone()
                 if row is not None:
                     raise LibraryError(f"{path}: the name {s.name!r} is taken by a different skill in this library")
-            for s in schemas:
+            for ordinal, s in enumerate(schemas, 1000):
                 key = _key(s)
                 text = json.dumps(schema_to_json(s))
                 if db.execute("SELECT 1 FROM macros WHERE key = ?", (key,)).fetchone():
@@ -380,7 +380,7 @@ class SkillLibrary:
                                "WHERE key = ?", (s.name, text, now, key))
                 else:
                     db.execute("INSERT INTO macros(key, name, schema, status, pinned, ordinal, created, updated) "
-                               "VALUES (?, ?, ?, 'active', 1, 1000, ?, ?)", (key, s.name, text, now, now))
+                               "VALUES (?, ?, ?, 'active', 1, ?, ?, ?)", (key, s.name, text, ordinal, now, now))
                 _event(db, key, "imported", {"name": s.name, "file": str(path)})
         return [s.name for s in schemas]
 
