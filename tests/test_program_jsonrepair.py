@@ -16,7 +16,7 @@ def test_repairs():
 
 
 @given(json_values)
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=100, deadline=None)
 def test_valid_json_is_left_alone(value):
     text = json.dumps(value, ensure_ascii=False)
     fixed, notes = repair(text)

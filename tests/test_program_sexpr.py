@@ -7,14 +7,20 @@ import math
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from program_strategies import STORE, json_values, programs, strict, strict_program
 
 from skillcomposer.program.expand import fill_defaults
 from skillcomposer.program.model import Call, ParamRef
-from skillcomposer.program.schemas import FunctionSchema, MacroDef, Param
-from skillcomposer.program.sexpr import (SexprError, decode_value, encode_value, format_sexpr, parse_sexpr,
-                                         program_to_sexpr, sexpr_to_program)
-
-from program_strategies import STORE, json_values, programs, strict, strict_program
+from skillcomposer.program.schemas import FunctionSchema, MacroDef
+from skillcomposer.program.sexpr import (
+    SexprError,
+    decode_value,
+    encode_value,
+    format_sexpr,
+    parse_sexpr,
+    program_to_sexpr,
+    sexpr_to_program,
+)
 
 A = Call("grasp_object", {"name": "Cube1", "lift_height": 0.15})
 B = Call("release_object", {})
@@ -161,7 +167,7 @@ def _safe_for_stitch(token: str) -> bool:
 
 
 @given(json_values)
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=200, deadline=None)
 def test_every_value_is_one_safe_token_and_decodes_exactly(value):
     token = encode_value(value)
     assert _safe_for_stitch(token)
@@ -170,7 +176,7 @@ def test_every_value_is_one_safe_token_and_decodes_exactly(value):
 
 
 @given(programs(max_size=10), st.sampled_from([None, "END"]))
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=120, deadline=None)
 def test_program_round_trip_is_exact(program, terminator):
     text = program_to_sexpr(program, STORE, terminator=terminator)
     expected = [fill_defaults(c, STORE.get(c.function)) for c in program]

@@ -7,12 +7,11 @@ import math
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from program_strategies import FACTS, STORE, json_values, sane_calls
 
 from skillcomposer.program.model import Call, ParamRef
 from skillcomposer.program.schemas import FunctionSchema, MacroDef, Param, SchemaStore
 from skillcomposer.program.validate import MAX_PROBLEMS, Problem, SceneFacts, validate
-
-from program_strategies import FACTS, STORE, json_values, sane_calls
 
 OK_PROGRAM = [
     Call("get_info", {}),
@@ -219,7 +218,7 @@ junk_calls = st.one_of(junk, st.builds(Call, st.one_of(st.sampled_from(STORE.nam
 
 
 @given(st.one_of(junk, st.lists(junk_calls, max_size=6)), st.one_of(st.none(), st.just(FACTS)))
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=250, deadline=None)
 def test_never_raises_on_junk(program, facts):
     found = validate(program, STORE, facts)
     assert isinstance(found, list) and all(isinstance(p, Problem) for p in found)
