@@ -6,13 +6,12 @@ import math
 
 import pytest
 from hypothesis import given, settings
+from program_strategies import programs, strict_program
 
 from skillcomposer.program.callsyntax import parse_call_lines
 from skillcomposer.program.describe import describe_program
 from skillcomposer.program.model import Call
 from skillcomposer.program.parse import parse_program
-
-from program_strategies import programs, strict_program
 
 
 def test_lines_numbering_fences_and_literals():

@@ -5,12 +5,11 @@ from __future__ import annotations
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from program_strategies import STORE, strict_program
 
 from skillcomposer.program.expand import ExpansionError, expand, fill_defaults
 from skillcomposer.program.model import Call, ParamRef
 from skillcomposer.program.schemas import FunctionSchema, MacroDef, Param, SchemaStore
-
-from program_strategies import STORE, strict_program
 
 
 def macro(name, params, body) -> FunctionSchema:

@@ -1,10 +1,9 @@
 import json
 
 from hypothesis import given, settings
+from program_strategies import json_values
 
 from skillcomposer.program.jsonrepair import repair
-
-from program_strategies import json_values
 
 
 def test_repairs():

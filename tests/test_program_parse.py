@@ -300,3 +300,7 @@ def test_every_seed_run_code_cell():
             failed += 1
     assert parsed > 1000 and failed < 100, (parsed, failed)
     print(f"seed code cells: {parsed} parsed, {failed} empty or prose, of {len(cells)}")
+
+
+def test_a_list_of_calls_passes_through():
+    assert ok([GRASP, INFO]) == [GRASP, INFO]

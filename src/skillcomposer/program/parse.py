@@ -308,7 +308,7 @@ def _calls_from_value(value: Any, depth: int, strict: bool = True) -> list[Call]
             return [] if strict else None
         if not strict and not any(_looks_like_single_call(x) or _is_tool_call_object(x) for x in value):
             return None
-        if not any(isinstance(x, dict) or _is_tool_call_object(x) for x in value):
+        if not any(isinstance(x, (dict, Call)) or _is_tool_call_object(x) for x in value):
             return None
         if len(value) > MAX_CALLS:
             raise _Fail(f"too many calls ({len(value)}; limit {MAX_CALLS})")
@@ -351,6 +351,8 @@ def _single_key_call(value: dict) -> tuple[str, Any] | None:
 
 def _call_from_value(value: Any, index: int) -> Call:
     label = f"call {index + 1}"
+    if isinstance(value, Call):  # already a program (e.g. from the offline planner)
+        value = {"function": value.function, "args": value.args}
     if _is_tool_call_object(value):
         value = _tool_call_to_dict(value)
     if not isinstance(value, dict):
