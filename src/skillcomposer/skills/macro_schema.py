@@ -124,11 +124,13 @@ def name_macros(
     `known` maps body keys to existing names/docs (kept, no documentation call); `reserved` holds names that may
     not be given to a new macro (primitives, deleted or other macros' names).
     """
-    taken = set(reserved) | {s.name for s in store}
+    # Names of known bodies are claimed first, so a new macro earlier in the list cannot take one of them.
+    kept = {m.key: known[m.key] for m in learned if m.key in known}
+    taken = set(reserved) | {s.name for s in store} | {k.name for k in kept.values()}
     out: list[tuple[FunctionSchema, str]] = []
     for m in learned:
-        k = known.get(m.key)
-        if k is not None and k.name not in taken:
+        k = kept.get(m.key)
+        if k is not None:
             draft = draft_schema(m, store, k.name)
             schema = apply_docs(draft, k.name, k.description, k.param_descriptions)
             origin = "known"
