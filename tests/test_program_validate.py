@@ -128,6 +128,10 @@ def test_unknown_object_names_get_the_nearest_real_names():
     assert one([Call("grasp_object", {"name": "cube1"})]).endswith(
         "no object named 'cube1' in the scene; did you mean 'Cube1'?")
     assert "did you mean 'Banana 2'?" in one([Call("grasp_object", {"name": "Banana2"})])
+    two = SceneFacts(("Banana1", "Banana2"), extra_targets=())
+    assert one([Call("grasp_object", {"name": "banana1"})], facts=two).endswith("did you mean 'Banana1'?")
+    assert one([Call("grasp_object", {"name": "banana"})], facts=two).endswith(
+        "did you mean one of 'Banana1', 'Banana2'?")
     assert "objects in the scene: Cube1, Banana 2, Plate, can_red" in one([Call("grasp_object", {"name": "Xylophone"})])
     assert "'mouth' is not an object that can be picked up" in one([Call("grasp_object", {"name": "mouth"})])
     assert "is empty" in one([Call("grasp_object", {"name": " "})])

@@ -245,6 +245,8 @@ def _check_object_name(p: Param, name: str, facts: SceneFacts | None) -> list[tu
 def _suggest(name: str, pool: Sequence[str]) -> str:
     low = name.lower()
     exact = [c for c in pool if c.lower() == low]
+    if len(exact) == 1:  # only the case is wrong
+        return f"did you mean {exact[0]!r}?"
     contains = [c for c in pool if low in c.lower() or (len(c) >= 3 and c.lower() in low)]
     lowered = {c.lower(): c for c in pool}
     close = [lowered[c] for c in difflib.get_close_matches(low, list(lowered), n=3, cutoff=0.6)]
