@@ -35,9 +35,11 @@ def tokens(text: str) -> list[str]:
 
 
 def _stem(w: str) -> str:
-    for suffix in ("ing", "es", "s", "ed"):
-        if len(w) > len(suffix) + 2 and w.endswith(suffix):
-            return w[: -len(suffix)]
+    # Only plural "s" and "ing": stripping "es"/"ed" would split "plate" from "plates".
+    if len(w) > 5 and w.endswith("ing"):
+        return w[:-3]
+    if len(w) > 3 and w.endswith("s") and not w.endswith("ss"):
+        return w[:-1]
     return w
 
 

@@ -1,0 +1,36 @@
+"""The results table's pattern detectors, and one real row on the seed's data."""
+
+from pathlib import Path
+
+import pytest
+
+from skillcomposer.program.model import Call, ParamRef
+from skillcomposer.skills.report import corpus_files, is_hand_to_user, is_pick_and_place, is_place_on_plate, markdown
+
+REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
+P = ParamRef("name")
+GRASP = Call("grasp_object", {"name": P})
+RELEASE = Call("release_object", {})
+
+
+def test_detectors():
+    plate = Call("move_to_object", {"name": "Plate"})
+    mouth = Call("move_to_object", {"name": "mouth"})
+    seed_user = Call("move_to_position", {"x": -1.02, "y": 1.6, "z": -0.07, "relative": False})
+    assert is_pick_and_place([GRASP, plate, RELEASE]) and not is_pick_and_place([GRASP, RELEASE])
+    assert is_place_on_plate([plate, RELEASE]) and not is_place_on_plate([Call("move_to_object", {"name": P}), RELEASE])
+    assert is_hand_to_user([GRASP, mouth]) and is_hand_to_user([GRASP, seed_user, RELEASE])
+    assert not is_hand_to_user([mouth, GRASP])
+    assert not is_hand_to_user([GRASP, Call("move_to_position", {"x": -1.02, "y": 1.6, "z": -0.07, "relative": True})])
+
+
+def test_corpus_files_and_markdown_on_the_reference():
+    if not REFERENCE.is_dir():
+        pytest.skip(f"reference data not found at {REFERENCE}")
+    files = corpus_files(REFERENCE, "feeding")
+    assert files and all(f.name.startswith("eval_") for f in files)
+    from skillcomposer.skills.report import Row
+
+    row = Row("feeding", "sequence", 10, 1, 2.5, 2.0, 20, 10, ["a"], ["a"], [], ["a"], True, 0.5)
+    text = markdown([row], REFERENCE)
+    assert "| feeding | sequence | 10 | 2.50x | 20 -> 10 (2.00x) | 1 | yes (`a`) | no | yes (`a`) | yes |" in text
