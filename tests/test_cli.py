@@ -107,7 +107,7 @@ def _world_initial(scene="objects"):
 @pytest.mark.parametrize("case", ["down", "500", "slow"])
 def test_endpoint_failures_one_line_exit_1_world_unchanged(tmp_path, case):
     needs_world()
-    extra = ["--timeout", "0.5"]
+    extra = ["--timeout", "0.5", "--variant", "coder+eval"]
     if case == "down":
         url = f"http://127.0.0.1:{free_port()}/v1"
         p = sc("run", "--llm", "openai", "--base-url", url, "--model", "m", "--json", *extra,

@@ -64,10 +64,17 @@ def _default_world(scene: str, seed: int):
     return World(scene, seed=seed)
 
 
-def _default_library(db_path: str | None):
-    from .skills.library import SkillLibrary
+def _default_library(config: Config):
+    try:
+        from .skills.library import SkillLibrary
+    except ImportError as e:
+        if not config.loop.learning:
+            return None  # the Coder / Coder+Eval systems never touch a library
+        from .config import ConfigError
 
-    return SkillLibrary(db_path)
+        raise ConfigError(f"the skill library is not available in this build ({e}): use --variant coder or "
+                          "coder+eval, which learn no skills") from None
+    return SkillLibrary(config.db_path)
 
 
 class Session:
@@ -77,7 +84,7 @@ class Session:
         self._world_factory = world_factory or _default_world
         self.world = world if world is not None else self._world_factory(config.scene, config.seed)
         self.scene = config.scene
-        self.library = library if library is not None else _default_library(config.db_path)
+        self.library = library if library is not None else _default_library(config)
         if roles is None:
             from .agent.factory import make_roles
 
@@ -97,7 +104,7 @@ class Session:
     def store(self) -> SchemaStore:
         """Primitives plus the library's macros; without learning the coder sees primitives only (the paper's
         Coder and Coder+Eval systems)."""
-        if not self.config.loop.learning:
+        if not self.config.loop.learning or self.library is None:
             return self.primitives.copy()
         return self.primitives.with_macros(self.library.macros())
 
@@ -138,9 +145,9 @@ class Session:
                          "nothing was learned from it (undo restores the scene)")
         else:
             res.accepted = True
-            if res.skills_used:
+            if res.skills_used and self.library is not None:
                 self._safe(res, "recording skill use", lambda: self.library.record_use(res.skills_used))
-            if self.config.loop.learning:
+            if self.config.loop.learning and self.library is not None:
                 res.learned = self._learn(prompt, out.expanded, res, emit)
 
         t_sum = time.perf_counter()
