@@ -73,7 +73,7 @@ def test_tiny_model_through_openai_backend_end_to_end(llama_server, tmp_path):
     trace = tmp_path / "trace.jsonl"
     p = subprocess.run(
         [sys.executable, "-m", "skillcomposer.cli", "run", "--llm", "openai", "--base-url", llama_server,
-         "--json", "--scene", "objects", "--variant", "coder+eval", "--max-attempts", "2", "--max-tokens", "160",
+         "--json", "--scene", "objects", "--variant", "coder+eval", "--max-attempts", "2", "--max-tokens", "128",
          "--timeout", "600", "--trace", str(trace), "Grab the green cube"],
         capture_output=True, text=True, env=env, timeout=1800)
     assert "Traceback" not in p.stderr + p.stdout, p.stderr[-2000:]

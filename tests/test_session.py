@@ -150,3 +150,32 @@ def test_sessions_share_nothing():
     b, _ = session([GOOD])
     a.handle("put Cube1 on Cube2")
     assert b.world.executed == [] and b.history == [] and a.primitives is not b.primitives
+
+
+# ---- with the real World and SkillLibrary (the chat model is still scripted) ---------------------------------
+
+def test_real_world_and_library_learn_and_undo(tmp_path):
+    pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
+    pytest.importorskip("skillcomposer.skills.library", reason="skills.library has not landed yet")
+    from skillcomposer.sim import predicates
+    from skillcomposer.skills.library import SkillLibrary
+
+    def pick_place(a, b):
+        return prog(("grasp_object", {"name": a}), ("move_to_object", {"name": b}), ("release_object", {}))
+
+    coder = FakeChatModel([pick_place("Cube3", "Cube1"), pick_place("Apple", "Cube2")])
+    other = FakeChatModel([OK, OK, "{}", "{}", "{}", "{}", "{}", "{}"])
+    roles = Roles(LLMCoder(coder), LLMEvaluator(other), LLMDocumenter(other), LLMSummarizer(other))
+    lib = SkillLibrary(tmp_path / "lib.db")
+    s = Session(Config(), lib, roles=roles)
+    start = s.world.state()
+    r1 = s.handle("put the small green cube on the red cube")
+    assert r1.accepted, r1.error
+    assert predicates.on(s.world.state(), "Cube3", "Cube1")
+    r2 = s.handle("put the apple on the blue cube")
+    assert r2.accepted and r2.learned, (r2.error, r2.notes)  # two pick-and-places make a macro
+    assert [e.prompt for e in lib.corpus()] == ["put the small green cube on the red cube",
+                                                "put the apple on the blue cube"]
+    assert s.store.macros() and SkillLibrary(tmp_path / "lib.db").macros()  # persisted
+    assert s.undo() and s.undo()
+    assert s.world.state() == start
