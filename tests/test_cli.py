@@ -137,3 +137,48 @@ def test_human_output_and_offline_default(tmp_path):
     assert p.returncode in (0, 1, 2)
     if p.returncode == 2:
         assert "offline planner" in p.stderr  # the planner room is not there yet: the message says so
+
+
+def test_db_persists_the_library_between_runs(tmp_path):
+    needs_world()
+    pairs = iter([("Cube3", "Cube1"), ("Apple", "Cube2")])
+
+    def handler(body):
+        props = body.get("response_format", {}).get("json_schema", {}).get("schema", {}).get("properties", {})
+        if "program" in props:
+            a, b = next(pairs)
+            return 200, completion(json.dumps({"program": [
+                {"function": "grasp_object", "args": {"name": a}},
+                {"function": "move_to_object", "args": {"name": b}},
+                {"function": "release_object", "args": {}}]}))
+        return scripted(body)
+
+    db = tmp_path / "lib.db"
+    with FakeOpenAIServer(handler) as srv:
+        runs = [sc("run", "--llm", "openai", "--base-url", srv.url, "--json", "--db", str(db), prompt,
+                   home=tmp_path) for prompt in ("put the green cube on the red cube", "put the apple on the blue cube")]
+    first, second = (json_lines(p)[0] for p in runs)
+    assert runs[0].returncode == 0 and runs[1].returncode == 0, runs[1].stderr
+    assert first["learned"] == []
+    assert second["learned"], "the second run saw the first run's program in the library"
+
+
+# ---- room commands register lazily --------------------------------------------------------------------------
+
+def test_missing_or_broken_room_gets_a_placeholder(monkeypatch, capsys):
+    import types
+
+    from skillcomposer import cli
+
+    monkeypatch.setitem(sys.modules, "skillcomposer.bench.cli", None)  # as if the room were not installed
+    broken = types.ModuleType("skillcomposer.ui.cli")
+
+    def register(sub):
+        raise RuntimeError("half-written")
+
+    broken.register = register
+    monkeypatch.setitem(sys.modules, "skillcomposer.ui.cli", broken)
+    assert cli.main(["bench", "--runs", "5"]) == 2
+    assert "the 'bench' command is unavailable: skillcomposer.bench.cli is not in this build" in capsys.readouterr().err
+    assert cli.main(["ui"]) == 2
+    assert "failed to load (RuntimeError: half-written)" in capsys.readouterr().err

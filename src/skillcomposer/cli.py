@@ -59,8 +59,7 @@ def _register_room(sub, room: str) -> None:
     if room in sub.choices:  # registered part-way before failing
         return
     ph = sub.add_parser(room, help=f"(unavailable: {why})", add_help=False)
-    ph.add_argument("rest", nargs=argparse.REMAINDER)
-    ph.set_defaults(func=lambda args, why=why: _unavailable(room, why))
+    ph.set_defaults(func=lambda args, why=why: _unavailable(room, why), placeholder=True)
 
 
 def _unavailable(room: str, why: str) -> int:
@@ -70,7 +69,9 @@ def _unavailable(room: str, why: str) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra and not getattr(args, "placeholder", False):  # a placeholder takes whatever its room would
+        parser.error(f"unrecognized arguments: {' '.join(extra)}")
     if getattr(args, "func", None) is None:
         parser.print_help(sys.stderr)
         return 2
