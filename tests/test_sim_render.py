@@ -271,6 +271,23 @@ def test_streamer_follows_a_new_world(world):
         assert n2 > n and s.error is None
 
 
+def test_auto_detail_drops_to_fast_when_drawing_cannot_keep_up(world):
+    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full detail.
+    with R.FrameStreamer(world, "main", fps=1000, width=64, height=48) as s:
+        assert s.detail == "full"
+        n, _ = s.wait_for_frame(0, timeout=30)
+        for _ in range(R.AUTO_WINDOW + 1):
+            teleport(world, "Cube1", 0.002)
+            n, _ = s.wait_for_frame(n, timeout=30)
+        assert s.stats()["detail"] == "fast" and s.error is None
+    with R.FrameStreamer(world, "main", fps=1000, width=64, height=48, detail="full") as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        for _ in range(R.AUTO_WINDOW + 1):
+            teleport(world, "Cube1", 0.002)
+            n, _ = s.wait_for_frame(n, timeout=30)
+        assert s.detail == "full"  # asked for explicitly: never changed
+
+
 def test_streamer_reports_a_renderer_that_cannot_start():
     class Broken:
         model = None
@@ -281,9 +298,11 @@ def test_streamer_reports_a_renderer_that_cannot_start():
         R.FrameStreamer(Broken(), fps=10)
 
 
-def test_streamer_rejects_bad_fps(world):
+def test_streamer_rejects_bad_fps_and_detail(world):
     with pytest.raises(ValueError, match="fps"):
         R.FrameStreamer(world, fps=0)
+    with pytest.raises(ValueError, match="auto"):
+        R.FrameStreamer(world, detail="ultra")
 
 
 # ------------------------------------------------------------------- backend selection

@@ -18,6 +18,7 @@ import io
 import logging
 import math
 import os
+import statistics
 import subprocess
 import sys
 import threading
@@ -197,6 +198,7 @@ def orbit_from_model_camera(model: Any, data: Any, name: str, distance: float | 
 
 Camera = str | OrbitCamera
 DETAILS = ("full", "fast")  # fast: the robot drawn with its collision shapes, about 3x less CPU per frame
+AUTO_WINDOW = 10  # frames a FrameStreamer with detail="auto" looks at before deciding full detail is too slow
 
 
 # ---------------------------------------------------------------- renderer
@@ -359,15 +361,24 @@ def _fingerprint(data: Any) -> bytes:
 class FrameStreamer:
     """Renders a world in its own thread at up to `fps`, only when the world or the camera changed.
 
+    detail: "full", "fast" (see Renderer), or "auto": full until the median draw time of the last 10 frames
+    exceeds the frame budget (1/fps), then fast for the rest of the streamer's life (`detail` says which).
+
     Other threads read `latest_jpeg()`, `frame_count`, `fps`, or block in `wait_for_frame(after)`. Camera
     controls (set_camera, orbit, zoom, reset_camera) may be called from any thread. The constructor returns once
     the render thread has its Renderer, and raises RenderError if it could not make one.
     """
 
     def __init__(self, world: Any, camera: Camera | None = None, *, fps: float = 20.0, width: int = 640,
-                 height: int = 480, quality: int = 80, **renderer_options: Any) -> None:
+                 height: int = 480, quality: int = 80, detail: str = "auto", **renderer_options: Any) -> None:
         if not fps > 0:
             raise ValueError(f"fps must be positive, got {fps}")
+        if detail not in (*DETAILS, "auto"):
+            raise ValueError(f"detail must be one of {', '.join(DETAILS)}, auto; got {detail!r}")
+        # auto: start with full detail and drop to fast for good if drawing cannot keep up with the target fps.
+        self._auto = detail == "auto"
+        self.detail = "full" if self._auto else detail
+        self._draw_times: deque[float] = deque(maxlen=AUTO_WINDOW)
         self._world = world
         self._period = 1.0 / fps
         self._size = (width, height)
@@ -422,7 +433,8 @@ class FrameStreamer:
         with self._cond:
             timings = dict(self._timings)
             frames, error = self._frames, self._error
-        return {"frames": frames, "fps": round(self.fps, 1), "backend": self.backend, "error": error,
+        return {"frames": frames, "fps": round(self.fps, 1), "backend": self.backend, "detail": self.detail,
+                "error": error,
                 **{k: round(v * 1000, 1) for k, v in timings.items()}}
 
     @property
@@ -488,9 +500,14 @@ class FrameStreamer:
     # --- the render thread
 
     def _make_renderer(self, world: Any) -> Renderer:
-        renderer = Renderer(world, *self._size, **self._renderer_options)
+        renderer = Renderer(world, *self._size, detail=self.detail, **self._renderer_options)
         self.backend = renderer.backend
         return renderer
+
+    def _too_slow_for_full_detail(self) -> bool:
+        d = self._draw_times
+        return (self._auto and self.detail == "full" and len(d) == d.maxlen
+                and statistics.median(d) > self._period)
 
     def _run(self) -> None:
         renderer = None
@@ -514,6 +531,13 @@ class FrameStreamer:
                     world, camera, version, dirty = self._world, self._camera, self._camera_version, self._dirty
                     self._dirty = False
                 with world.lock:
+                    if self._too_slow_for_full_detail():
+                        log.info("drawing takes %.0f ms, over the %.0f ms frame budget: switching to fast detail",
+                                 statistics.median(self._draw_times) * 1000, self._period * 1000)
+                        self.detail = "fast"
+                        renderer.close()
+                        renderer = self._make_renderer(world)
+                        dirty = True
                     if not renderer.is_current_for(world):
                         renderer.close()
                         renderer = self._make_renderer(world)
@@ -548,6 +572,7 @@ class FrameStreamer:
             self._stamps.append(t2)
             self._timings = {"update_ms": t0 - started, "draw_ms": t1 - t0, "encode_ms": t2 - t1}
             self._cond.notify_all()
+        self._draw_times.append(t1 - t0)
 
     def close(self, timeout: float = 10.0) -> None:
         """Stop the thread, which frees its GL context, and wait for it."""
