@@ -53,6 +53,16 @@ def plan_line(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.nda
               ) -> Trajectory | PlanFailure:
     p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
     dyaw = _wrap(yaw1 - yaw0)
+    first = _plan(ik, q0, p0, yaw0, p1, dyaw, duration, speed_cap)
+    if isinstance(first, Trajectory) or abs(dyaw) < 0.3:
+        return first
+    # The short way round may run the wrist into its limit; the long way round may not.
+    other = _plan(ik, q0, p0, yaw0, p1, dyaw - math.copysign(2 * math.pi, dyaw), duration, speed_cap)
+    return other if isinstance(other, Trajectory) else first
+
+
+def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray, dyaw: float,
+          duration: float, speed_cap: Callable[[np.ndarray], float | None] | None) -> Trajectory | PlanFailure:
     dist = float(np.linalg.norm(p1 - p0))
     n = int(min(400, max(4, math.ceil(dist / STEP), math.ceil(abs(dyaw) / 0.05))))
     # Check the goal on its own first: a failure there is the clearest message.

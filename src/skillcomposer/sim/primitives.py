@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 
 from skillcomposer.sim import observe
-from skillcomposer.sim.ik import closing_direction
+from skillcomposer.sim.ik import top_down_rotation
 from skillcomposer.sim.motion import PlanFailure, Trajectory, plan_joints, plan_line
 from skillcomposer.sim.results import (ALREADY_HOLDING, BAD_ARGS, DROPPED, GRASP_MISSED, NOTHING_HELD,
                                        UNKNOWN_OBJECT, UNREACHABLE, CallResult, failure, success)
@@ -95,8 +95,12 @@ def _speed_cap(world: "World") -> Callable[[np.ndarray], float | None] | None:
     head = world.data.geom_xpos[world.rig.head_geom].copy()
 
     def cap(p: np.ndarray) -> float | None:
-        near = np.linalg.norm(p - head) - person.head_radius < person.slow_zone
-        return person.slow_speed if near else None
+        # Inside the zone plan 10 % under the cap (the servo lags the plan a little); outside it let the cap
+        # rise gently with distance so the hand has already slowed down when it enters the zone.
+        gap = float(np.linalg.norm(p - head)) - person.head_radius - person.slow_zone
+        if gap < 0:
+            return 0.9 * person.slow_speed
+        return 0.9 * person.slow_speed + 2.0 * gap
     return cap
 
 
@@ -113,9 +117,11 @@ def _move(world: "World", fn: str, target: np.ndarray, duration: float, on_step:
         return failure(fn, UNREACHABLE, f"target z={target[2]:.3f} is too low: {what} into the table "
                                         f"(table top at z={world.info.table_height:.3f})", target=observe.r(target))
     with world.lock:
-        q0 = world.arm_q()
-        p0 = world.tcp()
-        yaw0 = observe.tcp_yaw(world)
+        # Plan from the servo set-point, not the measured pose, so the command stays continuous: a jump to the
+        # measured pose (a few mm off under load) jerks the hand and can shake a held object loose.
+        q0 = world.data.ctrl[world.rig.arm_act].copy()
+    p0, rot0 = world.ik.forward(q0)
+    yaw0 = math.atan2(rot0[1, 0], rot0[0, 0])
     plan = plan_line(world.ik, q0, p0, yaw0, target, yaw0 if yaw is None else yaw, duration, _speed_cap(world))
     if isinstance(plan, PlanFailure):
         base = np.asarray(world.info.robot_base)
@@ -147,8 +153,10 @@ def _check_held(world: "World", fn: str) -> CallResult | None:
     name = world.held
     if name is None or name in world.rig.assist_eq:
         return None
+    # Contacts flicker on a firm grasp, so judge by where the object is: still where it was in the hand.
+    offset = observe.center(world, name) - world.tcp()
     left, right = observe.finger_contacts(world, name)
-    if left and right:
+    if np.linalg.norm(offset - world.held_offset) < 0.02 and (left or right):
         return None
     world.held = None
     return failure(fn, DROPPED, f"{name} slipped out of the fingers during the motion",
@@ -176,7 +184,7 @@ def move_to_object(world: "World", on_step: OnStep, name: str, offset_x: float, 
         with world.lock:
             base = world.data.site_xpos[world.rig.mouth_site] + np.asarray(world.info.person.serve_offset)
         target = base + offset
-        fail = _move(world, fn, target, duration, on_step)
+        fail = _move(world, fn, target, duration, on_step, yaw=_serving_yaw(world))
         return fail or success(fn, target=observe.r(target), mouth=observe.mouth(world),
                                gripper=observe.r(world.tcp()))
     real = _resolve(world, name)
@@ -188,6 +196,24 @@ def move_to_object(world: "World", on_step: OnStep, name: str, offset_x: float, 
         target = observe.center(world, real) + offset
     fail = _move(world, fn, target, duration, on_step)
     return fail or success(fn, target=observe.r(target), gripper=observe.r(world.tcp()))
+
+
+def _serving_yaw(world: "World") -> float:
+    """Tool yaw for serving at the mouth: the 21 cm wide hand turned parallel to the face (fingers closing
+    along x), and of the two such yaws the one pointing the held object's far end at the person."""
+    current = observe.tcp_yaw(world)
+    offset = np.zeros(3)
+    if world.held is not None:
+        offset = observe.center(world, world.held) - world.tcp()
+    best, best_score = current, -np.inf
+    for cand in (math.pi / 2, -math.pi / 2):
+        turn = (cand - current + math.pi) % (2 * math.pi) - math.pi
+        c, s = math.cos(turn), math.sin(turn)
+        toward_person = s * offset[0] + c * offset[1]
+        score = toward_person - 0.001 * abs(turn)
+        if score > best_score:
+            best, best_score = current + turn, score
+    return best
 
 
 def move_to_position(world: "World", on_step: OnStep, x: float, y: float, z: float, duration: float,
@@ -210,7 +236,7 @@ def _grasp_geometry(world: "World", name: str) -> tuple[np.ndarray, float, float
     vals, vecs = np.linalg.eigh(cov)
     short = vecs[:, 0]
     width = float(np.ptp(xy @ short))
-    if vals[1] - vals[0] < 1e-9:  # round or square footprint: keep the body's own axes for a clean grasp
+    if vals[0] > 0.8 * vals[1]:  # round or square footprint: keep the body's own axes for a clean grasp
         m = world.data.xmat[b].reshape(3, 3)
         short = m[:2, 1] / (np.linalg.norm(m[:2, 1]) or 1.0)
         width = float(np.ptp(xy @ short))
@@ -219,15 +245,32 @@ def _grasp_geometry(world: "World", name: str) -> tuple[np.ndarray, float, float
     return gp, phi, width, float(pts[:, 2].min()), float(pts[:, 2].max())
 
 
-def _grasp_yaw(world: "World", phi: float) -> float:
-    """The tool yaw closing along angle phi that needs the least wrist turn."""
+def _grasp_yaws(world: "World", phi: float) -> list[float]:
+    """The two tool yaws closing along angle phi, the one needing the smaller wrist turn first."""
     current = observe.tcp_yaw(world)
-    best = None
-    for cand in (phi + math.pi / 2, phi - math.pi / 2):
-        d = (cand - current + math.pi) % (2 * math.pi) - math.pi
-        if best is None or abs(d) < abs(best):
-            best = d
-    return current + best
+    turns = [(c - current + math.pi) % (2 * math.pi) - math.pi for c in (phi + math.pi / 2, phi - math.pi / 2)]
+    return [current + t for t in sorted(turns, key=abs)]
+
+
+def _pick_approach(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi: float
+                   ) -> tuple[float, float] | None:
+    """A (yaw, approach height) whose grasp pose has an IK solution and whose pre-grasp pose the arm can
+    reach along a straight path from where it is, if any."""
+    q0 = world.data.ctrl[world.rig.arm_act].copy()
+    p0, rot0 = world.ik.forward(q0)
+    yaw0 = math.atan2(rot0[1, 0], rot0[0, 0])
+    for height in (APPROACH, 0.06, 0.035):
+        for yaw in _grasp_yaws(world, phi):
+            start = np.array([p0[0], p0[1], max(p0[2], top + height)])
+            pre = np.array([gp[0], gp[1], top + height])
+            at = world.ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), top_down_rotation(yaw), iterations=200)
+            if not at.ok():
+                continue
+            if isinstance(plan_line(world.ik, q0, p0, yaw0, start, yaw0, 1.0), PlanFailure):
+                continue
+            if isinstance(plan_line(world.ik, at.q, pre, yaw, start, yaw0, 1.0), Trajectory):
+                return yaw, height
+    return None
 
 
 def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float) -> CallResult:
@@ -246,12 +289,17 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
     if width > MAX_OPENING - 0.006:
         return failure(fn, GRASP_MISSED, f"{real} is {width * 100:.1f} cm across, too wide for the 8 cm "
                                          "finger opening", width=round(width, 3))
-    yaw = _grasp_yaw(world, phi)
     grasp_z = max(gp[2], top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001)
-    pre = np.array([gp[0], gp[1], top + APPROACH])
+    approach = _pick_approach(world, gp, top, grasp_z, phi)
+    if approach is None:
+        reach = float(np.linalg.norm(gp - np.asarray(world.info.robot_base)))
+        return failure(fn, UNREACHABLE, f"{real} at {observe.r(gp, 3)} is out of reach for a grasp from above "
+                                        f"({reach:.2f} m from the robot base)", distance_from_base=round(reach, 3))
+    yaw, height = approach
+    pre = np.array([gp[0], gp[1], top + height])
     at = np.array([gp[0], gp[1], grasp_z])
     # Open just wide enough: a full 8 cm opening would land the fingers on neighbouring objects.
-    world.set_gripper_ctrl(min(0.04, width / 2 + 0.012))
+    world.set_gripper_ctrl(min(0.04, width / 2 + 0.008))
     world.gripper_open = True
     p0 = world.tcp()
     if p0[2] < pre[2] - 0.01:
@@ -264,9 +312,8 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
     fail = _move(world, fn, at, 1.0, on_step, yaw=yaw)
     if fail:
         return fail
-    world.set_gripper_ctrl(max(-0.03, width / 2 - spec.grip_squeeze))
     world.gripper_open = False
-    stop = world.follow(None, on_step, hold=0.6)
+    stop = _close_gently(world, width, spec.grip_squeeze, on_step)
     if stop is not None:
         return _interrupted(fn, stop)
     opening = observe.gripper_opening(world)
@@ -283,23 +330,51 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
         return failure(fn, GRASP_MISSED, f"the grasp did not close on {real}: {touching} it",
                        opening=round(opening, 4))
     world.held = real
+    world.held_offset = observe.center(world, real) - world.tcp()
     z0 = float(observe.center(world, real)[2])
+    lifted = 0.0
     if lift_height > 0:
-        fail = _move(world, fn, world.tcp() + np.array([0, 0, lift_height]), max(0.8, lift_height / 0.15), on_step)
+        # Close to the base the arm cannot rise far pointing down: lift as high as it can, and say so.
+        for lifted in (lift_height, 0.6 * lift_height, 0.3 * lift_height):
+            fail = _move(world, fn, world.tcp() + np.array([0, 0, lifted]), max(0.8, lifted / 0.15), on_step)
+            if fail is None or fail.kind != UNREACHABLE:
+                break
         if fail:
             return fail
         rise = float(observe.center(world, real)[2]) - z0
-        if rise < 0.5 * lift_height:
+        if rise < 0.5 * lifted:
             _unweld(world, real)
             world.held = None
             return failure(fn, DROPPED, f"{real} slipped out of the fingers while lifting", object=real,
                            rise=round(rise, 3))
     info: dict[str, Any] = {"object": real, "opening": round(observe.gripper_opening(world), 4),
-                            "gripper": observe.r(world.tcp())}
+                            "gripper": observe.r(world.tcp()), "lifted": round(lifted, 3)}
+    if lifted < lift_height - 1e-9:
+        info["note"] = f"lifted only {lifted:.3f} m: higher is out of reach here"
+
     if real in world.rig.assist_eq:
         info["assist"] = "weld"
         info["assist_reason"] = spec.grasp_assist_reason
     return success(fn, **info)
+
+
+def _close_gently(world: "World", width: float, squeeze: float, on_step: OnStep) -> "Interrupt | None":
+    """Close the fingers at a limited speed, then squeeze.
+
+    Slamming the pads shut drives them deep into a thin object (a 1 cm utensil handle) before the soft contact
+    pushes back, and they can pass through it; closing at about 5 cm/s avoids that.
+    """
+    start = float(world.data.ctrl[world.rig.gripper_act])
+    target = max(-0.03, width / 2 - squeeze)
+    touch = max(width / 2 - 0.002, target)
+    steps = max(1, int(np.ceil(max(0.0, start - touch) / 0.001)))
+    for k in range(1, steps + 1):
+        world.set_gripper_ctrl(start + (touch - start) * k / steps)
+        stop = world.follow(None, on_step, hold=0.02)
+        if stop is not None:
+            return stop
+    world.set_gripper_ctrl(target)
+    return world.follow(None, on_step, hold=0.4)
 
 
 def _weld(world: "World", name: str) -> None:
@@ -415,6 +490,7 @@ def set_gripper(world: "World", open_: bool) -> CallResult:
     for o in world.info.objects:
         if all(observe.finger_contacts(world, o.name)):
             world.held = o.name
+            world.held_offset = observe.center(world, o.name) - world.tcp()
             break
     return success("set_gripper", open=False, holding=world.held)
 

@@ -25,7 +25,7 @@ from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
 from skillcomposer.sim.scenes.builder import SceneInfo
 
-CHUNK_STEPS = 5          # control updates every 5 physics steps (10 ms at the 2 ms timestep)
+CHUNK_STEPS = 5          # control updates every 5 physics steps (20 ms at the 4 ms timestep)
 FRAME_PERIOD = 1 / 30    # on_step cadence in simulated seconds
 SETTLE_MAX = 0.6         # extra seconds a motion may take to converge on its end point
 _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
@@ -39,6 +39,7 @@ class Unstable(Exception):
 class Snapshot:
     state: np.ndarray
     held: str | None
+    held_offset: np.ndarray
     gripper_open: bool
     assist_relpose: dict[str, np.ndarray]
     safety: dict[str, Any]
@@ -68,6 +69,7 @@ class World:
         self.home_q = np.array(info.home_q, float)
         self.ik = ArmIK(model, self.rig.arm_qpos, self.rig.arm_dof, self.rig.tcp_site, self.home_q)
         self.held: str | None = None
+        self.held_offset = np.zeros(3)  # object centre minus tool point when grasped
         self.gripper_open = True
         self.safety: dict[str, Any] = _fresh_safety(info)
         self._call_safety: dict[str, Any] = _fresh_safety(info)
@@ -97,7 +99,7 @@ class World:
             state = np.empty(size)
             mujoco.mj_getState(self.model, self.data, state, _STATE_SPEC)
             relpose = {n: self.model.eq_data[i].copy() for n, i in self.rig.assist_eq.items()}
-            return Snapshot(state, self.held, self.gripper_open, relpose, copy.deepcopy(self.safety))
+            return Snapshot(state, self.held, self.held_offset.copy(), self.gripper_open, relpose, copy.deepcopy(self.safety))
 
     def restore(self, snap: Snapshot) -> None:
         with self.lock:
@@ -106,6 +108,7 @@ class World:
             mujoco.mj_setState(self.model, self.data, snap.state, _STATE_SPEC)
             mujoco.mj_forward(self.model, self.data)
             self.held = snap.held
+            self.held_offset = snap.held_offset.copy()
             self.gripper_open = snap.gripper_open
             self.safety = copy.deepcopy(snap.safety)
 

@@ -7,7 +7,7 @@ origin_unity: [-1.19, -0.43]
 table: {height: 0.75, x_range: [-0.5, 0.45], y_range: [-0.32, 0.35]}
 # The Panda at the table's left end, as the seed's Kinova was, facing +x.
 robot:
-  base: [-0.546, 0.094]
+  base: [-0.62, 0.094]
   yaw_deg: 0
   home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
 workspace: {lo: [-0.3, -0.2, 0.755], hi: [0.2, 0.3, 1.15]}

@@ -69,6 +69,7 @@ class ObjectSpec:
     grip_squeeze: float = 0.01
     grasp_assist: str | None = None
     grasp_assist_reason: str | None = None
+    rolling: float = 0.0  # rolling friction (m); > 0 gives the object condim 6 contacts so balls stop rolling
 
 
 @dataclass(frozen=True)
@@ -160,7 +161,9 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
 
 
 def _options(spec: mujoco.MjSpec) -> None:
-    spec.option.timestep = 0.002
+    # 4 ms steps with implicitfast integration are stable for these grasps and keep a pick-and-place well
+    # above 15x real time (see benchmarks/sim_speed.py).
+    spec.option.timestep = 0.004
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     # Elliptic cones with a raised impedance ratio make friction grasps stick instead of creeping.
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
@@ -220,6 +223,10 @@ def _robot(spec: mujoco.MjSpec, robot: dict[str, Any], th: float) -> tuple[float
     hand = panda.body("hand")
     hand.add_site(name="tcp", pos=list(TCP_IN_HAND), size=[0.006, 0.006, 0.006], rgba=[1, 0, 0, 0.0], group=4)
     for geom in panda.geoms:
+        if geom.contype:
+            # Robot links collide with the world (type 1) but not with each other: IK keeps the arm clear of
+            # itself, and skipping those mesh pairs saves collision time.
+            geom.contype, geom.conaffinity = 2, 1
         if geom.classname.name.startswith("fingertip_pad"):
             geom.friction = [1.5, 0.02, 0.0005]
             geom.condim = 4  # torsional friction keeps elongated objects from pivoting between the pads
@@ -248,7 +255,8 @@ def _object_spec(raw: dict[str, Any]) -> ObjectSpec:
         surface=bool(raw.get("surface", False)), mass=float(raw["mass"]), friction=float(raw.get("friction", 1.0)),
         geoms=tuple(raw["geoms"]), unity=tuple(raw["unity"]), unity_yaw_deg=float(raw.get("unity_yaw_deg", 0.0)),
         grasp_point=tuple(raw.get("grasp_point", (0.0, 0.0, 0.0))), grip_squeeze=float(raw.get("grip_squeeze", 0.01)),
-        grasp_assist=raw.get("grasp_assist"), grasp_assist_reason=raw.get("grasp_assist_reason"))
+        grasp_assist=raw.get("grasp_assist"), grasp_assist_reason=raw.get("grasp_assist_reason"),
+        rolling=float(raw.get("rolling", 0.0)))
 
 
 def _bottom_clearance(obj: ObjectSpec) -> float:
@@ -274,7 +282,8 @@ def _add_object(spec: mujoco.MjSpec, obj: ObjectSpec, pos: tuple[float, float, f
     for i, (g, vol) in enumerate(zip(obj.geoms, volumes)):
         kw: dict[str, Any] = dict(name=f"{obj.name}_geom{i}", type=_GEOM_TYPES[g["type"]],
                                   rgba=list(COLORS[g["color"]]) if "color" in g else rgba,
-                                  friction=[obj.friction, 0.02, 0.0005], mass=obj.mass * vol / total)
+                                  friction=[obj.friction, 0.02, obj.rolling], mass=obj.mass * vol / total,
+                                  condim=6 if obj.rolling > 0 else 3)
         if "fromto" in g:
             kw["fromto"] = g["fromto"]
             kw["size"] = [g["size"][0], 0, 0]
@@ -283,8 +292,7 @@ def _add_object(spec: mujoco.MjSpec, obj: ObjectSpec, pos: tuple[float, float, f
             kw["pos"] = g.get("pos", [0, 0, 0])
             if "euler" in g:
                 kw["quat"] = _euler_quat(g["euler"])
-        geom = body.add_geom(**kw)
-        geom.condim = 4
+        body.add_geom(**kw)
     if obj.grasp_assist == "weld":
         # Inactive until a grasp closes on this object; the relative pose is written at grasp time.
         eq = spec.add_equality(name=f"assist_{obj.name}", type=mujoco.mjtEq.mjEQ_WELD,

@@ -10,10 +10,14 @@ scene: feeding
 scale: 0.5
 origin_unity: [-1.19, -0.43]
 table: {height: 0.75, x_range: [-0.45, 0.45], y_range: [-0.3, 0.22]}
-# Left end of the table, facing +x along the table.
+# At the table's left end, on the far-left corner beside the care recipient, turned toward the table centre:
+# from there the whole setting lies in the Panda's top-down reach band.
+# It stands on a 15 cm riser so that near objects do not force the folded, joint-limit-bound poses a base at
+# table height needs there.
 robot:
-  base: [-0.56, 0.0]
-  yaw_deg: 0
+  base: [-0.48, 0.27]
+  mount_height: 0.15
+  yaw_deg: -25
   home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
 workspace: {lo: [-0.3, -0.1, 0.755], hi: [0.2, 0.12, 1.15]}
 person:
@@ -121,6 +125,7 @@ objects:
     surface: false
     mass: 0.06
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: cylinder, size: [0.02, 0.025]}
   - name: Strawberry1
@@ -134,6 +139,7 @@ objects:
     surface: false
     mass: 0.012
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
   - name: Strawberry2
@@ -147,6 +153,7 @@ objects:
     surface: false
     mass: 0.012
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
   - name: Strawberry3
@@ -160,6 +167,7 @@ objects:
     surface: false
     mass: 0.012
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
   - name: Peach
@@ -173,6 +181,7 @@ objects:
     surface: false
     mass: 0.04
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: sphere, size: [0.018]}
   - name: Ham

@@ -119,6 +119,7 @@ objects:
     surface: false
     mass: 0.05
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: sphere, size: [0.0225]}
   - name: Can
@@ -132,6 +133,7 @@ objects:
     surface: false
     mass: 0.08
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: cylinder, size: [0.0205, 0.0305]}
   - name: Apple
@@ -145,6 +147,7 @@ objects:
     surface: false
     mass: 0.05
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: ellipsoid, size: [0.023, 0.023, 0.021]}
       - {type: cylinder, size: [0.002, 0.005], pos: [0, 0, 0.024], color: brown}
@@ -159,5 +162,6 @@ objects:
     surface: false
     mass: 0.06
     friction: 1.0
+    rolling: 0.002
     geoms:
       - {type: sphere, size: [0.03]}
