@@ -1,0 +1,14 @@
+# Numbers the offline planner uses to turn words into coordinates (metres). Data, not code, so they can be tuned
+# against the simulator without touching the planner.
+clearance: 0.04          # gap left between the footprints of two objects placed next to each other
+edge_margin: 0.03        # keep this far inside the table's edge
+drop_clearance: 0.06     # carried object's bottom this far above the surface it is released onto
+handover_standoff: 0.05  # hold food this far in front of the mouth (toward the table), at mouth height
+default_step: 0.10       # "move it left" with no distance given
+off_table_margin: 0.12   # how far beyond the table edge things are put when removed from the table
+search_step: 0.02        # grid step of the free-spot search
+search_radius: 0.6       # give up looking for a free spot farther than this from the preferred point
+wipe_stroke: 0.03        # side-to-side amplitude when wiping
+wipe_strokes: 2
+gripper_floor: 0.03      # the gripper may not go lower than this above the table (plus half what it holds)
+operator_distance: 0.35  # where "me" stands when the scene has no person: this far in front of the table's near edge

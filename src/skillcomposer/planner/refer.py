@@ -1,0 +1,238 @@
+"""Referring expressions: a noun phrase -> the scene objects it denotes, with the rule used when it was ambiguous."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from .frames import NP
+from .lexicon import Lexicon
+from .scene import Obj, Scene
+
+
+class Unresolvable(Exception):
+    """The phrase names nothing here (or too little); the message says what and lists what there is."""
+
+
+@dataclass
+class Context:
+    """What "it" and "them" refer to: the objects most recently mentioned, newest last."""
+
+    last: list[str] = field(default_factory=list)
+    history_object: str | None = None  # the last object an earlier turn's program touched
+
+
+def _dist2(a: tuple[float, ...], b: tuple[float, ...]) -> float:
+    return math.hypot(a[0] - b[0], a[1] - b[1])
+
+
+class Resolver:
+    def __init__(self, lex: Lexicon, scene: Scene, operator_distance: float):
+        self.lex = lex
+        self.scene = scene
+        self.operator_distance = operator_distance
+        self.notes: list[str] = []
+
+    # -- matching ------------------------------------------------------------------------------------------
+    def shape_of(self, o: Obj) -> str | None:
+        if o.shape:
+            return o.shape.lower()
+        for shape, ws in self.lex.data["shapes"].items():
+            if o.type in ws:
+                return shape
+        return None
+
+    def in_category(self, o: Obj, cat: str) -> bool:
+        return cat in o.categories or o.type in self.lex.category_members(cat) or (
+            cat.endswith("s") and cat[:-1] in o.categories)
+
+    def is_noun(self, o: Obj, noun: str) -> bool:
+        forms = {noun, self.lex.singular(noun)}
+        return bool(forms & {o.type, self.lex.singular(o.type), (o.shape or "").lower()}) or any(
+            f in o.categories for f in forms)
+
+    def catalogue(self) -> str:
+        return ", ".join(o.describe() for o in self.scene.objects.values())
+
+    def _head_candidates(self, np: NP, pool: list[Obj]) -> list[Obj]:
+        kind, value = np.head
+        if kind == "name":
+            return [self.scene.objects[value]]
+        if kind == "noun":
+            found = [o for o in pool if self.is_noun(o, value)]
+            if not found:
+                for alt in self.lex.near_synonyms(value):
+                    found = [o for o in pool if self.is_noun(o, alt)]
+                    if found:
+                        self.notes.append(f"There is no {value} here, so I used the {alt} "
+                                          f"({', '.join(o.name for o in found)}).")
+                        break
+            if not found:
+                raise Unresolvable(f"I don't know an object called '{value}'; objects here: {self.catalogue()}.")
+            return found
+        if kind == "unknown":
+            raise Unresolvable(f"I don't know an object called '{value}'; objects here: {self.catalogue()}.")
+        if kind == "category":
+            found = [o for o in pool if self.in_category(o, value)]
+            if not found:
+                raise Unresolvable(f"Nothing here is a {value}; objects here: {self.catalogue()}.")
+            return found
+        if kind == "shape":
+            found = [o for o in pool if self.shape_of(o) == value]
+            if not found:
+                raise Unresolvable(f"Nothing here is a {value}; objects here: {self.catalogue()}.")
+            return found
+        return list(pool)
+
+    def _filter(self, np: NP, found: list[Obj]) -> list[Obj]:
+        before = list(found)
+        steps = []
+        for c in np.colors:
+            found = [o for o in found if (o.color or "").lower() == c]
+            steps.append(c)
+        for g in np.color_groups:
+            members = self.lex.color_group(g)
+            found = [o for o in found if (o.color or "").lower() in members]
+            steps.append(f"{g}-coloured")
+        for c in np.neg_colors:
+            found = [o for o in found if (o.color or "").lower() != c]
+        for s in np.shapes:
+            found = [o for o in found if self.shape_of(o) == s]
+            steps.append(s)
+        for cat in np.categories:
+            found = [o for o in found if self.in_category(o, cat)]
+            steps.append(cat)
+        for cat in np.neg_categories:
+            found = [o for o in found if not self.in_category(o, cat)]
+            steps.append(f"non-{cat}")
+        for rel, what in np.filters:
+            found = self._location_filter(found, rel, what)
+        if not found:
+            what = " ".join(steps) or np.text
+            raise Unresolvable(f"There is no {np.text or what} here; candidates were: "
+                               f"{', '.join(o.describe() for o in before) or 'none'}.")
+        return found
+
+    def _location_filter(self, found: list[Obj], rel: str, what) -> list[Obj]:
+        if what == "table":
+            return [o for o in found if (o.resting_on or "Table").lower() == "table" or o.resting_on is None]
+        if what in ("left", "right", "toward_user", "away_user"):
+            key = {"left": "leftmost", "right": "rightmost", "toward_user": "closest", "away_user": "farthest"}[what]
+            return [self._rank(found, key, None)[0]]
+        if isinstance(what, NP):
+            targets = {o.name for o in self.resolve(what, landmark=True)}
+            return [o for o in found if o.resting_on in targets]
+        return found
+
+    # -- ranking -------------------------------------------------------------------------------------------
+    def _rank(self, found: list[Obj], key: str, landmark: Obj | None) -> list[Obj]:
+        user = self.scene.user_point(self.operator_distance)
+        if key == "leftmost":
+            return sorted(found, key=lambda o: o.position[0])
+        if key == "rightmost":
+            return sorted(found, key=lambda o: -o.position[0])
+        if key in ("closest", "farthest"):
+            ref = landmark.position if landmark is not None else user
+            pool = [o for o in found if landmark is None or o.name != landmark.name]
+            ranked = sorted(pool, key=lambda o: _dist2(o.position, ref))
+            return ranked if key == "closest" else ranked[::-1]
+        if key == "largest":
+            return sorted(found, key=lambda o: -o.volume)
+        if key == "smallest":
+            return sorted(found, key=lambda o: o.volume)
+        if key == "highest":
+            return sorted(found, key=lambda o: -o.top)
+        if key == "lowest":
+            return sorted(found, key=lambda o: o.top)
+        return found
+
+    def by_user_distance(self, found: list[Obj]) -> list[Obj]:
+        return self._rank(found, "closest", None)
+
+    def _medium(self, found: list[Obj], np: NP) -> list[Obj]:
+        classed = [o for o in found if (o.size_class or "").lower() == "medium"]
+        if classed:
+            return classed
+        if len(found) < 3:
+            raise Unresolvable(f"'{np.text}': there are only {len(found)} to choose from "
+                               f"({', '.join(o.describe() for o in found)}), so none is medium-sized; which one?")
+        ranked = sorted(found, key=lambda o: o.volume)
+        return [ranked[len(ranked) // 2]]
+
+    # -- the entry point -----------------------------------------------------------------------------------
+    @property
+    def you(self) -> str:
+        return "the person" if self.scene.mouth is not None else "you"
+
+    def resolve(self, np: NP, ctx: Context | None = None, landmark: bool = False) -> list[Obj]:
+        """The objects `np` denotes (a list of one for a singular phrase)."""
+        kind, value = np.head
+        if kind == "pron":
+            return self._pronoun(np, ctx)
+        pool = list(self.scene.objects.values()) if landmark else self.scene.movable()
+        if kind == "name":
+            return [self.scene.objects[value]]
+        found = self._filter(np, self._head_candidates(np, pool))
+        singular_pick = False
+        for size in np.sizes:
+            classed = [o for o in found if (o.size_class or "").lower() == size]
+            if classed:
+                found = classed
+            elif len(found) > 1:
+                found = self._rank(found, "largest" if size == "large" else "smallest", None)[:1]
+                singular_pick = True
+        for key, lm in np.supers:
+            if key == "medium":
+                found = self._medium(found, np)
+                continue
+            lm_obj = None
+            if isinstance(lm, NP):
+                lm_objs = self.resolve(lm, ctx, landmark=True)
+                lm_obj = lm_objs[0]
+            ranked = self._rank(found, key, lm_obj)
+            if not ranked:
+                raise Unresolvable(f"'{np.text}': nothing else to compare with.")
+            n = np.count or 1
+            found = ranked[:n] if not (np.plural and np.count is None and np.det == "universal") else ranked
+            singular_pick = True
+        if np.ordinal is not None:
+            ranked = sorted(found, key=lambda o: o.position[0])
+            idx = np.ordinal - 1 if np.ordinal > 0 else len(ranked) + np.ordinal
+            if not 0 <= idx < len(ranked):
+                raise Unresolvable(f"'{np.text}': there are only {len(ranked)}.")
+            found = [ranked[idx]]
+            self.notes.append(f"I counted '{np.text}' from the left: {found[0].name}.")
+            singular_pick = True
+        if singular_pick:
+            return found
+        if np.count is not None:
+            if len(found) < np.count:
+                raise Unresolvable(f"'{np.text}': there are only {len(found)} "
+                                   f"({', '.join(o.name for o in found)}).")
+            chosen = self.by_user_distance(found)[:np.count]
+            if len(found) > np.count:
+                self.notes.append(f"For '{np.text}' I took the {np.count} closest to {self.you}: "
+                                  f"{', '.join(o.name for o in chosen)}.")
+            return chosen
+        if np.plural or np.det == "universal":
+            return sorted(found, key=lambda o: (o.position[0], o.position[1]))
+        if len(found) == 1:
+            return found
+        chosen = self.by_user_distance(found)[0]
+        names = ", ".join(o.name for o in found)
+        if np.det == "indefinite":
+            self.notes.append(f"Any of {names} fits '{np.text}'; I took {chosen.name}, the one closest to {self.you}.")
+        else:
+            self.notes.append(f"'{np.text}' could be {names}; I took {chosen.name}, the one closest to {self.you}.")
+        return [chosen]
+
+    def _pronoun(self, np: NP, ctx: Context | None) -> list[Obj]:
+        plural = np.head[1] == "plural"
+        if ctx is not None and ctx.last:
+            names = ctx.last if plural else ctx.last[-1:]
+            return [self.scene.objects[n] for n in names]
+        if self.scene.holding:
+            return [self.scene.objects[self.scene.holding]]
+        if ctx is not None and ctx.history_object and ctx.history_object in self.scene.objects:
+            return [self.scene.objects[ctx.history_object]]
+        raise Unresolvable(f"I don't know what '{np.text}' refers to: nothing was mentioned before it.")

@@ -1,0 +1,249 @@
+"""A symbolic copy of the scene (from get_info) that the planner updates as it plans, plus free-space search.
+
+The planner never touches the simulator: it reads get_info() once and then tracks where each planned call leaves
+things, so a later step ("then put the banana left of it") sees the earlier steps' results.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+from dataclasses import dataclass, field, replace
+from typing import Any, Callable, Iterable
+
+Vec = tuple[float, float, float]
+
+
+def name_key(name: str) -> str:
+    """How names are compared: lower case, letters and digits only ("Banana 1" == "banana1")."""
+    return re.sub(r"[^a-z0-9]", "", name.lower())
+
+
+def object_type(name: str) -> str:
+    """The kind of object a name denotes: "Banana1" -> "banana", "Strawberry 3" -> "strawberry",
+    "RedCube" -> "cube" (the last CamelCase word)."""
+    base = re.sub(r"[\s_\-]*\d+$", "", name.strip())
+    parts = re.findall(r"[A-Z]?[a-z]+|[A-Z]+(?![a-z])", base) or [base]
+    return parts[-1].lower()
+
+
+@dataclass
+class Obj:
+    name: str
+    position: Vec
+    size: Vec
+    color: str | None = None
+    shape: str | None = None
+    size_class: str | None = None
+    categories: tuple[str, ...] = ()
+    graspable: bool = True
+    surface: bool = False
+    resting_on: str | None = None
+    held: bool = False
+    yaw_deg: float = 0.0
+
+    @property
+    def type(self) -> str:
+        return object_type(self.name)
+
+    @property
+    def radius(self) -> float:
+        """Radius of the footprint's bounding circle (yaw-independent)."""
+        return 0.5 * math.hypot(self.size[0], self.size[1])
+
+    @property
+    def half_extents(self) -> tuple[float, float]:
+        """Half the footprint's width along x and y, with the object's yaw."""
+        c, s = abs(math.cos(math.radians(self.yaw_deg))), abs(math.sin(math.radians(self.yaw_deg)))
+        return (0.5 * (c * self.size[0] + s * self.size[1]), 0.5 * (s * self.size[0] + c * self.size[1]))
+
+    @property
+    def height(self) -> float:
+        return self.size[2]
+
+    @property
+    def top(self) -> float:
+        return self.position[2] + self.size[2] / 2
+
+    @property
+    def volume(self) -> float:
+        return self.size[0] * self.size[1] * self.size[2]
+
+    def describe(self) -> str:
+        bits = [b for b in (self.size_class, self.color) if b]
+        return f"{self.name} ({', '.join(bits)})" if bits else self.name
+
+
+def _vec(v: Any, default: Vec = (0.0, 0.0, 0.0)) -> Vec:
+    try:
+        return (float(v[0]), float(v[1]), float(v[2]))
+    except (TypeError, IndexError, ValueError):
+        return default
+
+
+@dataclass
+class Scene:
+    objects: dict[str, Obj]
+    gripper: Vec
+    holding: str | None
+    table_height: float
+    x_range: tuple[float, float]
+    y_range: tuple[float, float]
+    mouth: Vec | None = None
+    scene_name: str = ""
+    start: dict[str, Vec] = field(default_factory=dict)  # positions when planning began
+
+    @staticmethod
+    def from_info(info: dict[str, Any]) -> "Scene":
+        objects: dict[str, Obj] = {}
+        for o in info.get("objects") or []:
+            if not isinstance(o, dict) or not isinstance(o.get("name"), str):
+                continue
+            objects[o["name"]] = Obj(
+                name=o["name"],
+                position=_vec(o.get("position")),
+                size=_vec(o.get("size"), (0.05, 0.05, 0.05)),
+                color=(o.get("color") or None),
+                shape=(o.get("shape") or None),
+                size_class=(o.get("size_class") or None),
+                categories=tuple(str(c).lower() for c in o.get("categories") or ()),
+                graspable=bool(o.get("graspable", True)),
+                surface=bool(o.get("surface", False)),
+                resting_on=o.get("resting_on"),
+                held=bool(o.get("held", False)),
+                yaw_deg=float(o.get("yaw_deg") or 0.0),
+            )
+        table = info.get("table") or {}
+        zs = [o.position[2] - o.size[2] / 2 for o in objects.values() if not o.held]
+        height = float(table.get("height", min(zs) if zs else 0.0))
+        xs = [o.position[0] for o in objects.values()] or [0.0]
+        ys = [o.position[1] for o in objects.values()] or [0.0]
+        x_range = tuple(table.get("x_range") or (min(xs) - 0.1, max(xs) + 0.1))
+        y_range = tuple(table.get("y_range") or (min(ys) - 0.1, max(ys) + 0.1))
+        grip = info.get("gripper") or {}
+        person = info.get("person") or {}
+        mouth = _vec(person["mouth"]) if isinstance(person, dict) and person.get("mouth") is not None else None
+        holding = grip.get("holding") or next((o.name for o in objects.values() if o.held), None)
+        scene = Scene(
+            objects=objects,
+            gripper=_vec(grip.get("position"), (0.0, 0.0, height + 0.4)),
+            holding=holding,
+            table_height=height,
+            x_range=(float(x_range[0]), float(x_range[1])),
+            y_range=(float(y_range[0]), float(y_range[1])),
+            mouth=mouth,
+            scene_name=str(info.get("scene", "")),
+        )
+        scene.start = {n: o.position for n, o in objects.items()}
+        return scene
+
+    # -- lookups -------------------------------------------------------------------------------------------
+    @property
+    def center(self) -> tuple[float, float]:
+        return ((self.x_range[0] + self.x_range[1]) / 2, (self.y_range[0] + self.y_range[1]) / 2)
+
+    def names(self) -> list[str]:
+        return list(self.objects)
+
+    def movable(self) -> list[Obj]:
+        return [o for o in self.objects.values() if o.graspable]
+
+    def by_key(self, key: str) -> Obj | None:
+        return next((o for o in self.objects.values() if name_key(o.name) == key), None)
+
+    def user_point(self, operator_distance: float) -> Vec:
+        """Where "the user" / "me" is: the person's mouth in feeding, else a point in front of the near edge."""
+        if self.mouth is not None:
+            return self.mouth
+        cx, _ = self.center
+        return (cx, self.y_range[0] - operator_distance, self.table_height)
+
+    def supported_by(self, name: str) -> list[Obj]:
+        return [o for o in self.objects.values() if o.resting_on == name and not o.held]
+
+    # -- symbolic updates ----------------------------------------------------------------------------------
+    def grasp(self, name: str, lift: float) -> None:
+        o = self.objects[name]
+        self.gripper = (o.position[0], o.position[1], o.position[2] + lift)
+        self.objects[name] = replace(o, held=True, resting_on=None, position=self.gripper)
+        self.holding = name
+
+    def move_gripper(self, p: Vec) -> None:
+        self.gripper = p
+        if self.holding:
+            self.objects[self.holding] = replace(self.objects[self.holding], position=p)
+
+    def release_onto(self, x: float, y: float) -> str:
+        """Set the held object down at (x, y) on whatever is highest there; returns what it rests on."""
+        name = self.holding
+        assert name is not None
+        o = self.objects[name]
+        support, z = self.surface_at(x, y, o.radius * 0.5, exclude={name})
+        self.objects[name] = replace(o, held=False, resting_on=support, position=(x, y, z + o.height / 2))
+        self.holding = None
+        self.gripper = (x, y, self.gripper[2])
+        return support
+
+    def drop_off_table(self, x: float, y: float) -> None:
+        name = self.holding
+        assert name is not None
+        o = self.objects[name]
+        self.objects[name] = replace(o, held=False, resting_on="floor", position=(x, y, 0.0))
+        self.holding = None
+
+    def surface_at(self, x: float, y: float, r: float, exclude: set[str]) -> tuple[str, float]:
+        """The highest thing under the point (x, y) widened by r, and its top z (the table if nothing)."""
+        best, z = "Table", self.table_height
+        for o in self.objects.values():
+            if o.name in exclude or o.held or o.resting_on == "floor":
+                continue
+            hx, hy = o.half_extents
+            if abs(o.position[0] - x) < hx + r and abs(o.position[1] - y) < hy + r and o.top > z:
+                best, z = o.name, o.top
+        return best, z
+
+    # -- free space ----------------------------------------------------------------------------------------
+    # Footprints are axis-aligned boxes of the object's size turned by its yaw: a banana is long and thin, and a
+    # bounding circle would make a cluttered table look full.
+    def on_table(self, x: float, y: float, r: float, margin: float) -> bool:
+        return (self.x_range[0] + r + margin <= x <= self.x_range[1] - r - margin
+                and self.y_range[0] + r + margin <= y <= self.y_range[1] - r - margin)
+
+    def _obstacles(self, ignore: set[str]) -> np.ndarray:
+        rows = [(o.position[0], o.position[1], *o.half_extents) for o in self.objects.values()
+                if o.name not in ignore and not o.held and o.resting_on != "floor"]
+        return np.array(rows, dtype=float).reshape(-1, 4)
+
+    def is_free(self, x: float, y: float, half: tuple[float, float], clearance: float,
+                ignore: Iterable[str] = ()) -> bool:
+        obs = self._obstacles(set(ignore))
+        if not len(obs):
+            return True
+        hit = (np.abs(obs[:, 0] - x) < obs[:, 2] + half[0] + clearance) & \
+              (np.abs(obs[:, 1] - y) < obs[:, 3] + half[1] + clearance)
+        return not bool(hit.any())
+
+    def free_spot(self, preferred: tuple[float, float], half: tuple[float, float], clearance: float,
+                  margin: float, step: float, radius: float, ignore: Iterable[str] = (),
+                  accept: Callable[[float, float], bool] = lambda x, y: True) -> tuple[float, float] | None:
+        """The free point on the table nearest `preferred` (grid search) that also satisfies `accept`."""
+        px, py = preferred
+        n = max(int(radius / step), 0)
+        k = np.arange(-n, n + 1) * step
+        gx, gy = np.meshgrid(k, k)
+        gx, gy = gx.ravel(), gy.ravel()
+        d = np.hypot(gx, gy)
+        keep = d <= radius + 1e-9
+        order = np.argsort(d[keep], kind="stable")
+        xs, ys = (px + gx[keep])[order], (py + gy[keep])[order]
+        ok = (xs >= self.x_range[0] + half[0] + margin) & (xs <= self.x_range[1] - half[0] - margin) & \
+             (ys >= self.y_range[0] + half[1] + margin) & (ys <= self.y_range[1] - half[1] - margin)
+        obs = self._obstacles(set(ignore))
+        for ox, oy, hx, hy in obs:
+            ok &= ~((np.abs(xs - ox) < hx + half[0] + clearance) & (np.abs(ys - oy) < hy + half[1] + clearance))
+        for x, y in zip(xs[ok], ys[ok]):
+            if accept(float(x), float(y)):
+                return (round(float(x), 3), round(float(y), 3))
+        return None
