@@ -37,6 +37,7 @@ from .terms import (
     format_term,
     is_var,
     parse_term,
+    stitch_cost,
     var_index,
 )
 
@@ -132,7 +133,7 @@ def learn(
     *,
     iterations: int = 20,
     max_arity: int = 5,
-    candidates: int = 25,
+    candidates: int = 32,
     max_candidates: int = 1600,
     terminator: str | bool | None = None,
     exclude: frozenset[str] | set[str] = frozenset(),
@@ -143,8 +144,9 @@ def learn(
     `terminator=True` ends every program in the terminator symbol (one whole pick-and-place abstraction instead
     of a middle and a tail version); False writes the last call as the last `then` slot, as the paper did.
     None (the default) means True in sequence mode and False in paper mode (faithful to the paper).
-    When none of the top `candidates` is valid the list is widened (x8) up to `max_candidates`: under the
-    paper's filter the first valid candidate was measured at rank 218-485.
+    Each step asks Stitch for at least `candidates` ranked candidates (more when the previous step chose a deep
+    rank); when none of them is valid the list is widened (x8) up to `max_candidates`: under the paper's filter
+    the first valid candidate was measured at rank 218-485.
     """
     if mode not in MODES:
         raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
@@ -155,34 +157,50 @@ def learn(
     originals: list[list[Call] | None] = []
     skipped: list[tuple[int, str]] = []
     texts: list[str] = []
-    index_of: list[int] = []  # position in `texts` -> corpus index
+    where: list[int] = []  # position in `texts` -> corpus index
+    single_cost = 0
+    seen: dict[str, tuple[str, list[Call]] | str] = {}  # accepted corpora repeat programs; encode each once
     for i, program in enumerate(corpus):
-        try:
-            term, filled = encode_program(program, store, term_sym)
-        except EncodingError as exc:
+        key = json.dumps([c.to_json() for c in program], default=repr)
+        if key not in seen:
+            try:
+                term, filled = encode_program(program, store, term_sym)
+                seen[key] = (format_term(term), filled)
+            except EncodingError as exc:
+                seen[key] = str(exc)
+        entry = seen[key]
+        if isinstance(entry, str):
             originals.append(None)
-            skipped.append((i, str(exc)))
+            skipped.append((i, entry))
             continue
-        originals.append(filled)
-        texts.append(format_term(term))
-        index_of.append(i)
+        text, filled = entry
+        originals.append(list(filled))
+        if len(filled) < 2:
+            # A macro has at least two calls, so a one-call program can hold no use of a valid one: leaving it out
+            # changes no valid candidate's utility or uses, only Stitch's work (and its ranks of invalid ones).
+            single_cost += stitch_cost(text)
+            continue
+        texts.append(text)
+        where.append(i)
+    # Every copy of a repeated program goes to Stitch: its `weights` would allow one copy each, but with weights
+    # stitch-core 0.1.29 panics on its own upper-bound check (measured on our corpora).
+    cost_before = cost_after = _corpus_cost(texts) + single_cost
 
     prim_arity = {s.name: len(s.params) for s in store.primitives()}
     prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
     chosen: list[LearnedMacro] = []
     inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
     steps: list[StepLog] = []
-    cost_before = cost_after = 0
+    last_rank = 0
     for it in range(iterations):
         if len(chosen) >= max_macros or not texts:
             break
-        k = candidates
+        # A wider list makes Stitch's search slower; consecutive steps pick at similar ranks, so start near there.
+        k = max(candidates, 2 * last_rank + 4)
         while True:
             step = stitch_backend.candidates(
                 texts, max_arity=max_arity, k=k, previous_abstractions=len(chosen)
             )
-            if it == 0:
-                cost_before = cost_after = step.original_cost
             rejected: dict[str, int] = {}
             pick = None
             for cand in step.candidates:
@@ -200,21 +218,29 @@ def learn(
         if pick is None:
             break
         cand, macro = pick
-        rewritten = stitch_backend.rewrite(texts, cand)
-        if rewritten.final_cost >= rewritten.original_cost:
-            break  # Stitch would not use it after all; nothing more to gain
-        texts = rewritten.programs
-        cost_after = rewritten.final_cost
+        last_rank = cand.rank
+        if cand.rank == 0 and step.best_rewritten is not None:
+            new_texts = step.best_rewritten  # Stitch already rewrote the corpus with its own best
+        else:
+            rewritten = stitch_backend.rewrite(texts, cand)
+            if rewritten.final_cost >= rewritten.original_cost:
+                break  # Stitch would not use it after all; nothing more to gain
+            new_texts = rewritten.programs
+        texts = new_texts
         chosen.append(macro)
         inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), inlined, [cand.arity]))
+    cost_after = _corpus_cost(texts) + single_cost
 
-    programs: list[list[Call] | None] = [None] * len(corpus)
+    programs: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in originals]
     by_name = {m.stitch_name: m for m in chosen}
+    decoded: dict[str, list[Call]] = {}
     for pos, text in enumerate(texts):
-        try:
-            programs[index_of[pos]] = _decode_program(parse_term(text), by_name, term_sym, prim_params)
-        except (ValueError, KeyError, IndexError) as exc:
-            raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
+        if text not in decoded:
+            try:
+                decoded[text] = _decode_program(parse_term(text), by_name, term_sym, prim_params)
+            except (ValueError, KeyError, IndexError) as exc:
+                raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
+        programs[where[pos]] = list(decoded[text])
     chosen = _with_uses(chosen, programs)
     return LearnResult(
         mode=mode,
@@ -228,6 +254,10 @@ def learn(
         steps=steps,
         seconds=time.perf_counter() - started,
     )
+
+
+def _corpus_cost(texts: list[str]) -> int:
+    return sum(stitch_cost(t) for t in texts)
 
 
 def expand_learned(program: list[Call], macros: dict[str, LearnedMacro]) -> list[Call]:

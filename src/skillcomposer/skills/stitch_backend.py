@@ -67,9 +67,12 @@ def candidates(
     max_arity: int,
     k: int,
     previous_abstractions: int,
+    weights: list[float] | None = None,
     flags: dict[str, bool | int | str] | None = None,
 ) -> Step:
-    """Run one Stitch step over `programs` and return its top `k` candidates, best first."""
+    """Run one Stitch step over `programs` and return its top `k` candidates, best first.
+
+    `weights` (one per program) make a program count that many times in Stitch's utility."""
     if not programs:
         return Step([], None, 0)
     kwargs = dict(DEFAULT_FLAGS if flags is None else flags)
@@ -80,7 +83,8 @@ def candidates(
         try:
             os.dup2(sink.fileno(), 1)
             try:
-                result = stitch_core.compress(programs, iterations=1, max_arity=max_arity, silent=False, **kwargs)
+                result = stitch_core.compress(programs, iterations=1, max_arity=max_arity, silent=False,
+                                              weights=weights, **kwargs)
             finally:
                 os.dup2(saved, 1)
         except (KeyboardInterrupt, SystemExit):

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..program.expand import ExpansionError, fill_defaults
 from ..program.model import Call
 from ..program.schemas import SchemaStore
 from ..program.sexpr import (
@@ -19,7 +20,6 @@ from ..program.sexpr import (
     format_sexpr,
     parse_sexpr,
     program_to_sexpr_tree,
-    sexpr_to_program,
 )
 
 Term = SExpr
@@ -63,7 +63,15 @@ def encode_program(program: list[Call], store: SchemaStore, terminator: str | No
             raise EncodingError(f"{call.function!r} is a macro; learning needs programs with macros expanded")
     try:
         tree = program_to_sexpr_tree(program, store, terminator)
-        filled = sexpr_to_program(tree, store, terminator)
-    except SexprError as exc:
+        filled = [fill_defaults(c, store.get(c.function)) for c in program]  # type: ignore[arg-type]
+    except (SexprError, ExpansionError) as exc:
         raise EncodingError(str(exc)) from None
     return tree, filled
+
+
+def stitch_cost(text: str) -> int:
+    """Stitch's default cost of a term: 100 per symbol, 1 per application.
+
+    A compound term with S symbols has S - 1 applications whatever its shape, so the cost is 101 S - 1."""
+    n = len(text.replace("(", " ").replace(")", " ").split())
+    return 100 if "(" not in text else 101 * n - 1
