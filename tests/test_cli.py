@@ -1,5 +1,6 @@
 """The `skillcomposer` command as users and scripts run it: a subprocess, exit codes, JSON lines, no tracebacks."""
 
+import functools
 import json
 import os
 import subprocess
@@ -98,10 +99,15 @@ def test_scripted_endpoint_end_to_end_json_contract(tmp_path):
     assert any("response_format" in r for r in srv.requests)
 
 
-def _world_initial(scene="objects"):
+@functools.lru_cache(maxsize=None)
+def _world_initial_text(scene):
     from skillcomposer.sim.world import World
 
-    return json.loads(json.dumps(World(scene).state()))
+    return json.dumps(World(scene).state())
+
+
+def _world_initial(scene="objects"):
+    return json.loads(_world_initial_text(scene))
 
 
 @pytest.mark.parametrize("case", ["down", "500", "slow"])

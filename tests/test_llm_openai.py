@@ -117,3 +117,12 @@ def test_factory_and_key_not_leaked():
     assert isinstance(m, OpenAIChatModel) and "sk-very-secret" not in m.label + repr(m.settings)
     with pytest.raises(LLMError, match="offline planner needs none"):
         make_chat_model(LLMSettings())
+
+
+def test_structured_setting_picks_tools_even_with_a_schema():
+    tools = [{"type": "function", "function": {"name": "grasp_object"}}]
+    with FakeOpenAIServer(lambda b: (200, completion("[]"))) as srv:
+        model(srv.url, model="m", structured="tools").chat(MSGS, tools=tools, json_schema=SCHEMA)
+        model(srv.url, model="m", structured="text").chat(MSGS, tools=tools, json_schema=SCHEMA)
+    assert "tools" in srv.requests[0] and "response_format" not in srv.requests[0]
+    assert "tools" not in srv.requests[1] and "response_format" not in srv.requests[1]

@@ -61,7 +61,7 @@ class LLMSettings:
             return "offline planner"
         if self.backend == "local":
             return f"local:{Path(self.gguf_path).name if self.gguf_path else 'SmolLM2-135M'}"
-        return f"openai:{self.model or '?'}@{self.base_url or 'api.openai.com'}"
+        return f"openai:{self.model or 'server default model'}@{self.base_url or 'api.openai.com'}"
 
 
 @dataclass

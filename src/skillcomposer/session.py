@@ -81,15 +81,15 @@ class Session:
     def __init__(self, config: Config, library=None, *, roles: Roles | None = None, world=None,
                  checks: Checks | None = None, world_factory: Callable[[str, int], Any] | None = None):
         self.config = config
-        self._world_factory = world_factory or _default_world
-        self.world = world if world is not None else self._world_factory(config.scene, config.seed)
-        self.scene = config.scene
-        self.library = library if library is not None else _default_library(config)
-        if roles is None:
+        if roles is None:  # first: a missing planner or model fails before the slower world build
             from .agent.factory import make_roles
 
             roles = make_roles(config)
         self.roles = roles
+        self._world_factory = world_factory or _default_world
+        self.world = world if world is not None else self._world_factory(config.scene, config.seed)
+        self.scene = config.scene
+        self.library = library if library is not None else _default_library(config)
         self.primitives = SchemaStore()
         self.history: list[Turn] = []
         self._undo: list[Any] = []

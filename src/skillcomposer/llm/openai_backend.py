@@ -81,7 +81,7 @@ class OpenAIChatModel:
         modes: list[str] = []
         if json_schema is not None and want in ("auto", "json_schema"):
             modes += ["json_schema", "json_object"]
-        if tools and want in ("auto", "tools") and json_schema is None:
+        if tools and (want == "tools" or (want == "auto" and json_schema is None)):
             modes.append("tools")
         return [m for m in modes if m not in self._rejected] + ["text"]
 
