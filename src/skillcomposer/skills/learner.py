@@ -133,7 +133,7 @@ def learn(
     *,
     iterations: int = 20,
     max_arity: int = 5,
-    candidates: int = 32,
+    candidates: int = 12,
     max_candidates: int = 1600,
     terminator: str | bool | None = None,
     exclude: frozenset[str] | set[str] = frozenset(),
@@ -145,7 +145,7 @@ def learn(
     of a middle and a tail version); False writes the last call as the last `then` slot, as the paper did.
     None (the default) means True in sequence mode and False in paper mode (faithful to the paper).
     Each step asks Stitch for at least `candidates` ranked candidates (more when the previous step chose a deep
-    rank); when none of them is valid the list is widened (x8) up to `max_candidates`: under the paper's filter
+    rank); when none of them is valid the list is widened (x4) up to `max_candidates`: under the paper's filter
     the first valid candidate was measured at rank 218-485.
     """
     if mode not in MODES:
@@ -196,7 +196,7 @@ def learn(
         if len(chosen) >= max_macros or not texts:
             break
         # A wider list makes Stitch's search slower; consecutive steps pick at similar ranks, so start near there.
-        k = max(candidates, 2 * last_rank + 4)
+        k = max(candidates, last_rank + 8)
         while True:
             step = stitch_backend.candidates(
                 texts, max_arity=max_arity, k=k, previous_abstractions=len(chosen)
@@ -211,7 +211,7 @@ def learn(
                 rejected[reason] = rejected.get(reason, 0) + 1
             if pick is not None or len(step.candidates) < k or k >= max_candidates:
                 break
-            k = min(k * 8, max_candidates)
+            k = min(k * 4, max_candidates)
         steps.append(StepLog(it, len(step.candidates), pick[0].rank if pick else None, rejected))
         if on_step is not None:
             on_step(steps[-1])
