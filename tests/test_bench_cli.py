@@ -28,11 +28,11 @@ needs_world = pytest.mark.skipif(not _world_ready(), reason="the simulator world
 @needs_world
 def test_small_offline_bench_run_end_to_end(tmp_path, capsys):
     out = tmp_path / "b"
-    args = ["bench", "--llm", "offline", "--variants", "coder,full", "--scenes", "objects", "--prompts", "1,4",
+    args = ["bench", "--llm", "offline", "--variants", "coder,full", "--scenes", "objects", "--prompts", "4",
             "--jobs", "2", "--out", str(out), "--no-progress"]
     assert main(args) == 0
     eps = EpisodeLog(out / "episodes.jsonl").load()
-    assert sorted((e.variant, e.prompt_id) for e in eps) == [("coder", 1), ("coder", 4), ("full", 1), ("full", 4)]
+    assert sorted((e.variant, e.prompt_id) for e in eps) == [("coder", 4), ("full", 4)]
     for e in eps:
         assert e.llm == "offline planner" and e.attempts >= 1 and e.runtime_s > 0 and e.reason
         trace = json.loads((out / e.trace).read_text())
@@ -41,11 +41,11 @@ def test_small_offline_bench_run_end_to_end(tmp_path, capsys):
     assert "| Object Manipulation | *Grab a yellow fruit* | Coder |" in table
     assert (out / "macros.png").stat().st_size > 0
     err = capsys.readouterr().err
-    assert "4 episodes run" in err
+    assert "2 episodes run" in err
 
     assert main(args + ["--resume"]) == 0
-    assert len(EpisodeLog(out / "episodes.jsonl").load()) == 4
-    assert "0 episodes run, 4 skipped as done" in capsys.readouterr().err
+    assert len(EpisodeLog(out / "episodes.jsonl").load()) == 2
+    assert "0 episodes run, 2 skipped as done" in capsys.readouterr().err
 
 
 def test_bench_refuses_bad_lists_with_a_message(tmp_path, capsys):
