@@ -85,12 +85,12 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for n in [int(s) for s in args.sizes.split(",")]:
         programs = corpus(n)
-        t_learn, cpu_learn, result = best_of(lambda: learn(programs, store, args.mode), args.repeat)
+        t_learn, cpu_learn, result = best_of(lambda p=programs: learn(p, store, args.mode), args.repeat)
         with tempfile.TemporaryDirectory() as tmp:
             lib = SkillLibrary(Path(tmp) / "lib.db")
             for i, p in enumerate(programs):
                 lib.add_accepted(f"prompt {i}", p, "objects")
-            t_relearn, cpu_relearn, _ = best_of(lambda: lib.relearn(mode=args.mode), args.repeat)
+            t_relearn, cpu_relearn, _ = best_of(lambda lib=lib: lib.relearn(mode=args.mode), args.repeat)
             lib.close()
         rows.append({"programs": n, "learn_s": round(t_learn, 4), "learn_cpu_s": round(cpu_learn, 4),
                      "relearn_s": round(t_relearn, 4), "relearn_cpu_s": round(cpu_relearn, 4),

@@ -22,7 +22,7 @@ def full_mto(name):
     return Call("move_to_object", {"name": name, "offset_x": 0.0, "offset_y": 0.0, "offset_z": 0.1, "duration": 2.0})
 
 
-GRASP = lambda n: Call("grasp_object", {"name": n, "lift_height": 0.15})  # noqa: E731
+GRASP = lambda n: Call("grasp_object", {"name": n, "lift_height": 0.15})
 RELEASE = Call("release_object", {"lift_before_release": False, "lift_height": 0.1})
 
 CORPUS = [

@@ -161,12 +161,27 @@ def test_import_checks_every_macro_before_adding_any(tmp_path):
         lib.relearn()
         lib.export(out)
     data = json.loads(out.read_text())
-    cases = []
-    d = json.loads(json.dumps(data)); d["macros"][1]["body"][0]["function"] = "teleport"; cases.append((d, "not a primitive"))  # noqa: E702
-    d = json.loads(json.dumps(data)); d["macros"][1]["schema"]["function"]["name"] = "grasp_object"; cases.append((d, "primitive"))  # noqa: E702,E501
-    d = json.loads(json.dumps(data)); d["macros"][1]["body"][0]["args"]["name"] = {"$param": "ghost"}; cases.append((d, "undeclared"))  # noqa: E702,E501
-    d = json.loads(json.dumps(data)); d["macros"][1]["body"][1]["args"]["lift_height"] = "high"; cases.append((d, "not a number"))  # noqa: E702,E501
-    d = json.loads(json.dumps(data)); d["macros"].append(d["macros"][0]); cases.append((d, "twice"))  # noqa: E702
+
+    def broken(edit):
+        d = json.loads(json.dumps(data))
+        edit(d["macros"])
+        return d
+
+    def set_in(path, value):
+        def edit(macros):
+            target = macros
+            for step in path[:-1]:
+                target = target[step]
+            target[path[-1]] = value
+        return edit
+
+    cases = [
+        (broken(set_in([1, "body", 0, "function"], "teleport")), "not a primitive"),
+        (broken(set_in([1, "schema", "function", "name"], "grasp_object")), "primitive"),
+        (broken(set_in([1, "body", 0, "args", "name"], {"$param": "ghost"})), "undeclared"),
+        (broken(set_in([1, "body", 1, "args", "lift_height"], "high")), "not a number"),
+        (broken(lambda macros: macros.append(macros[0])), "twice"),
+    ]
     for i, (payload, message) in enumerate(cases):
         path = tmp_path / f"bad{i}.json"
         path.write_text(json.dumps(payload))

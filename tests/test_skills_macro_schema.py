@@ -1,7 +1,7 @@
 """Macro schemas: parameters traced to primitive arguments; the documentation step and its fallbacks."""
 
 from skillcomposer.agent.roles import MacroDoc
-from skillcomposer.program.model import Call, ParamRef
+from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
 from skillcomposer.skills.learner import learn
 from skillcomposer.skills.macro_schema import Known, draft_schema, name_macros

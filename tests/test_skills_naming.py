@@ -1,7 +1,13 @@
 """Offline macro names and descriptions derived from the body."""
 
 from skillcomposer.program.model import Call, ParamRef
-from skillcomposer.skills.naming import derive_description, derive_name, is_snake_identifier, snake, unique_name
+from skillcomposer.skills.naming import (
+    derive_description,
+    derive_name,
+    is_snake_identifier,
+    snake,
+    unique_name,
+)
 
 P = ParamRef
 

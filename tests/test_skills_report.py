@@ -5,7 +5,13 @@ from pathlib import Path
 import pytest
 
 from skillcomposer.program.model import Call, ParamRef
-from skillcomposer.skills.report import corpus_files, is_hand_to_user, is_pick_and_place, is_place_on_plate, markdown
+from skillcomposer.skills.report import (
+    corpus_files,
+    is_hand_to_user,
+    is_pick_and_place,
+    is_place_on_plate,
+    markdown,
+)
 
 REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
 P = ParamRef("name")

@@ -238,7 +238,7 @@ def learn(
         if text not in decoded:
             try:
                 decoded[text] = _decode_program(parse_term(text), by_name, term_sym, prim_params)
-            except (ValueError, KeyError, IndexError) as exc:
+            except (ValueError, TypeError, KeyError, IndexError) as exc:
                 raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
         programs[where[pos]] = list(decoded[text])
     chosen = _with_uses(chosen, programs)
@@ -440,7 +440,7 @@ def _decode_program(
         for p in m.params:
             token = args[p.var]
             if not isinstance(token, str):
-                raise ValueError(f"{head}: argument {p.var} is not a value")
+                raise TypeError(f"{head}: argument {p.var} is not a value")
             values[p.name] = decode_token(token)
         out.append(Call(m.stitch_name, values))
         if m.continuation is None:
@@ -456,7 +456,7 @@ def _decode_primitive(t: Term, prim_params: dict[str, list[str]]) -> Call:
     values = {}
     for pname, a in zip(prim_params[head], args):
         if not isinstance(a, str):
-            raise ValueError(f"{head}: argument {pname} is not a value")
+            raise TypeError(f"{head}: argument {pname} is not a value")
         values[pname] = decode_token(a)
     return Call(head, values)
 

@@ -22,7 +22,7 @@ import threading
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, Self
 
 from ..agent.roles import Documenter
 from ..program.expand import ExpansionError, expand
@@ -141,13 +141,13 @@ class SkillLibrary:
         with self._lock:
             self._db.close()
 
-    def __enter__(self) -> "SkillLibrary":
+    def __enter__(self) -> Self:
         return self
 
-    def __exit__(self, *exc: Any) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def _write(self) -> "_Tx":
+    def _write(self) -> _Tx:
         return _Tx(self._db, self._lock)
 
     def _query(self, sql: str, params: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
@@ -250,10 +250,9 @@ class SkillLibrary:
     def usage_counts(self) -> dict[str, int]:
         return {r[0]: int(r[1]) for r in self._query("SELECT name, uses FROM macros WHERE status = 'active'")}
 
-    def relevant(self, request: str, config: retrieval.RetrievalConfig = retrieval.RetrievalConfig()
-                 ) -> list[FunctionSchema]:
+    def relevant(self, request: str, config: retrieval.RetrievalConfig | None = None) -> list[FunctionSchema]:
         """The macros to show the coder for `request`: all if they fit `config.budget`, else the most relevant."""
-        return retrieval.select(request, self.macros(), config, self.usage_counts())
+        return retrieval.select(request, self.macros(), config or retrieval.RetrievalConfig(), self.usage_counts())
 
     def _active(self, db: sqlite3.Connection, name: str) -> tuple[str, FunctionSchema]:
         row = db.execute("SELECT key, schema FROM macros WHERE name = ? AND status = 'active'", (name,)).fetchone()
@@ -400,7 +399,7 @@ class _Tx:
             raise
         return self.db
 
-    def __exit__(self, exc_type: Any, *_: Any) -> None:
+    def __exit__(self, exc_type: type[BaseException] | None, *_: object) -> None:
         try:
             self.db.execute("ROLLBACK" if exc_type is not None else "COMMIT")
         finally:

@@ -89,7 +89,7 @@ def document(
     if documenter is not None:
         try:
             doc = documenter.document(DocRequest(draft, examples, set(taken)))
-        except Exception:  # a documenter failure must never break learning; the fallback below names it
+        except Exception:  # noqa: BLE001 - a documenter failure must never break learning; the fallback below names it
             doc = None
     name, origin = fallback_name, "fallback"
     description = derive_description(body)

@@ -16,6 +16,7 @@ Patterns, over a macro's primitive body:
 
 from __future__ import annotations
 
+import itertools
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -103,7 +104,7 @@ def is_pick_and_place(body: list[Call]) -> bool:
 
 
 def is_place_on_plate(body: list[Call]) -> bool:
-    for a, b in zip(body, body[1:]):
+    for a, b in itertools.pairwise(body):
         name = a.args.get("name")
         if (a.function == "move_to_object" and isinstance(name, str) and not isinstance(name, ParamRef)
                 and "plate" in name.lower() and b.function == "release_object"):
@@ -135,16 +136,16 @@ def markdown(rows: list[Row], reference: Path) -> str:
     lines = [
         "# Skill learning on the seed's released corpora",
         "",
-        "Produced by `skillcomposer skills table` (module `skillcomposer.skills.report`) from "
+        ("Produced by `skillcomposer skills table` (module `skillcomposer.skills.report`) from "
         f"`{reference}`: the seed's primitive-only runs (`runs/none_*` and `runs/eval_*`, every `eval_*.csv`), "
         "read with the seed's own primitive schemas; stitch-core 0.1.29, at most 20 iterations, arity <= 5, "
         "at most 10 valid macros, our outer loop. Ratio = Stitch's corpus cost before / after; calls = "
         "primitive calls before -> calls after rewriting. Paper mode writes programs as the paper did (last call "
         "in the last `then` slot); sequence mode ends every chain in a terminator symbol and allows a "
-        "continuation variable.",
+        "continuation variable."),
         "",
-        "| corpus | mode | programs | ratio | calls | valid macros | pick-and-place | place-on-plate "
-        "| hand-to-user | expands back exactly | time |",
+        ("| corpus | mode | programs | ratio | calls | valid macros | pick-and-place | place-on-plate "
+         "| hand-to-user | expands back exactly | time |"),
         "|---|---|---:|---:|---|---:|---|---|---|---|---:|",
     ]
     for r in rows:

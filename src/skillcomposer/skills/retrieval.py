@@ -59,10 +59,11 @@ def document_text(schema: FunctionSchema, use_prompts: bool = True) -> str:
 def select(
     request: str,
     macros: list[FunctionSchema],
-    config: RetrievalConfig = RetrievalConfig(),
+    config: RetrievalConfig | None = None,
     usage: dict[str, int] | None = None,
 ) -> list[FunctionSchema]:
     """All macros if they fit the budget; otherwise the `budget` best for `request`, in library order."""
+    config = config or RetrievalConfig()
     if config.budget <= 0:
         return []
     if len(macros) <= config.budget:
@@ -74,7 +75,8 @@ def select(
     return [m for i, m in enumerate(macros) if i in keep]
 
 
-def score(request: str, macros: list[FunctionSchema], config: RetrievalConfig = RetrievalConfig()) -> list[float]:
+def score(request: str, macros: list[FunctionSchema], config: RetrievalConfig | None = None) -> list[float]:
+    config = config or RetrievalConfig()
     docs = [tokens(document_text(m, config.use_prompts)) for m in macros]
     query = set(tokens(request))
     n = len(docs)

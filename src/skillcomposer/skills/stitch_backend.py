@@ -89,7 +89,7 @@ def candidates(
                 os.dup2(saved, 1)
         except (KeyboardInterrupt, SystemExit):
             raise
-        except BaseException as exc:  # the Rust side raises a BaseException subclass on panics
+        except BaseException as exc:  # noqa: BLE001 - the Rust side raises a BaseException subclass on panics
             raise StitchError(f"stitch compress failed: {_short(exc)}") from None
         finally:
             os.close(saved)
@@ -107,7 +107,7 @@ def rewrite(programs: list[str], candidate: Candidate) -> Rewrite:
         result = stitch_core.rewrite(programs, [abstraction])
     except (KeyboardInterrupt, SystemExit):
         raise
-    except BaseException as exc:
+    except BaseException as exc:  # noqa: BLE001 - as above: panics are BaseExceptions
         raise StitchError(f"stitch rewrite with {candidate.name} failed: {_short(exc)}") from None
     return Rewrite(list(result.rewritten), int(result.json["original_cost"]), int(result.json["final_cost"]))
 

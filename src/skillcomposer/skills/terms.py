@@ -25,8 +25,18 @@ from ..program.sexpr import (
 Term = SExpr
 TERMINATOR = "END"
 
-__all__ = ["THEN", "TERMINATOR", "Term", "EncodingError", "is_var", "var_index", "format_term", "parse_term",
-           "decode_token", "encode_program"]
+__all__ = [
+    "TERMINATOR",
+    "THEN",
+    "EncodingError",
+    "Term",
+    "decode_token",
+    "encode_program",
+    "format_term",
+    "is_var",
+    "parse_term",
+    "var_index",
+]
 
 
 class EncodingError(ValueError):
