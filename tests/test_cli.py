@@ -138,11 +138,13 @@ def test_endpoint_failures_one_line_exit_1_world_unchanged(tmp_path, case):
 
 def test_human_output_and_offline_default(tmp_path):
     needs_world()
-    p = sc("run", "--scene", "objects", "Stack all the cubes", home=tmp_path)
-    assert "offline planner" in p.stderr
-    assert p.returncode in (0, 1, 2)
-    if p.returncode == 2:
-        assert "offline planner" in p.stderr  # the planner room is not there yet: the message says so
+    p = sc("run", "--scene", "objects", "Grab the apple", "Grab the torch", home=tmp_path)
+    assert "using the offline planner" in p.stderr
+    assert p.returncode == 1  # the second prompt is refused
+    out = p.stdout.splitlines()
+    assert out[0].startswith("✓ Grab the apple") and any("grasp_object" in x for x in out)
+    refused = next(x for x in out if x.startswith("✗ Grab the torch"))
+    assert refused and any("torch" in x and "Nothing was run" in x for x in out)
 
 
 def test_db_persists_the_library_between_runs(tmp_path):

@@ -191,10 +191,11 @@ class _Progress:
             args = ", ".join(f"{k}={json.dumps(v)}" for k, v in c["args"].items())
             tag = " [magenta]\\[skill][/magenta]" if c["function"] in used else ""
             out.print(f"   {i + 1}. {_esc(c['function'])}({_esc(args)}){tag}")
-        if line.get("summary"):
-            out.print(f"   {_esc(line['summary'])}")
-        if line.get("error") and line.get("error") != line.get("summary"):
-            out.print(f"   [red]{_esc(line['error'])}[/red]")
+        summary, error = line.get("summary") or "", line.get("error") or ""
+        if summary and summary not in error:  # a refusal or give-up is already the error's text
+            out.print(f"   {_esc(summary)}")
+        if error:
+            out.print(f"   [red]{_esc(error)}[/red]")
         for name in line.get("learned") or []:
             out.print(f"   [magenta]learned a new skill: {_esc(name)}[/magenta]")
 
