@@ -130,3 +130,16 @@ def test_body_key_ignores_nothing_but_is_stable():
     b = (Call("grasp_object", {"lift_height": 0.15, "name": P("name")}),)
     assert body_key(a) == body_key(b)
     assert body_key(a) != body_key((Call("grasp_object", {"name": P("name"), "lift_height": 0.2}),))
+
+
+def test_same_named_numeric_arguments_of_different_primitives_are_not_tied():
+    # grasp's lift_height and release's lift_height are equal in every program but mean different things.
+    corpus = []
+    for i, h in enumerate([0.2, 0.3, 0.2, 0.3]):
+        corpus.append([Call("grasp_object", {"name": f"Cube{i}", "lift_height": h}),
+                       Call("move_to_position", {"x": 0.1 * i, "y": 0.2, "z": 0.3}),
+                       Call("release_object", {"lift_before_release": True, "lift_height": h})])
+    m = learn(corpus, STORE, "sequence").macros[0]
+    assert m.body[0].args["lift_height"] == P("lift_height")
+    assert m.body[2].args["lift_height"] == P("lift_height_2")
+    assert m.body[0].args["name"] == P("name")

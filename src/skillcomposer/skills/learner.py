@@ -12,9 +12,10 @@ Validity modes:
     variables only in primitive argument positions. Such a macro can only ever end a program.
   - "sequence": the same, but the last `then` slot may be a continuation variable: the macro is the prefix, and
     a call site `(fn args REST)` is the macro call followed by REST.
-Parameters are per position: one Stitch variable that fills arguments of different primitive parameters (Stitch
-ties `relative=false` and `lift_before_release=false` because they are equal) becomes one macro parameter per
-parameter name; constants stay constants.
+Parameters are per position: one Stitch variable that fills unrelated arguments (Stitch ties `relative=false`
+and `lift_before_release=false` because they are equal) becomes one macro parameter per position; positions stay
+tied only for the same argument of the same primitive, or a string argument of the same name (the object
+`name`). Constants stay constants.
 """
 
 from __future__ import annotations
@@ -188,6 +189,7 @@ def learn(
 
     prim_arity = {s.name: len(s.params) for s in store.primitives()}
     prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
+    prim_types = {(s.name, p.name): p.type for s in store.primitives() for p in s.params}
     chosen: list[LearnedMacro] = []
     inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
     steps: list[StepLog] = []
@@ -204,7 +206,8 @@ def learn(
             rejected: dict[str, int] = {}
             pick = None
             for cand in step.candidates:
-                macro, reason = _judge(cand, inlined, mode, term_sym, prim_arity, prim_params, chosen, exclude)
+                macro, reason = _judge(cand, inlined, mode, term_sym, prim_arity, prim_params, prim_types, chosen,
+                                       exclude)
                 if macro is not None:
                     pick = (cand, macro)
                     break
@@ -300,6 +303,7 @@ def _judge(
     term_sym: str | None,
     prim_arity: dict[str, int],
     prim_params: dict[str, list[str]],
+    prim_types: dict[tuple[str, str], str],
     chosen: list[LearnedMacro],
     exclude: frozenset[str] | set[str],
 ) -> tuple[LearnedMacro | None, str]:
@@ -343,7 +347,7 @@ def _judge(
                 value_vars.setdefault(var_index(a), []).append((ci, pname))
     if continuation is not None and continuation in value_vars:
         return None, "continuation variable also used as an argument"
-    macro = _build_macro(cand, calls, continuation, prim_params)
+    macro = _build_macro(cand, calls, continuation, prim_params, prim_types)
     if any(m.key == macro.key for m in chosen):
         return None, "duplicate of an earlier macro"
     if macro.key in exclude:
@@ -356,10 +360,15 @@ def _build_macro(
     calls: list[Term],
     continuation: int | None,
     prim_params: dict[str, list[str]],
+    prim_types: dict[tuple[str, str], str],
 ) -> LearnedMacro:
-    # One parameter per (variable, primitive parameter name), named in source order: name, name_2, offset_z, ...
-    names: dict[tuple[int, str], str] = {}
-    slots: dict[tuple[int, str], list[tuple[int, str]]] = {}
+    # Stitch gives one variable to all positions whose values happened to be equal. Positions stay tied only when
+    # they mean the same thing: the same argument of the same primitive (x of two move_to_position calls), or a
+    # string argument of the same name (the object `name` that move_to_object and grasp_object both take).
+    # Anything else gets a parameter per position (grasp's lift_height is not release's lift_height; relative is
+    # not lift_before_release). Named in source order: name, name_2, offset_z, ...
+    names: dict[tuple[int, str, str], str] = {}
+    slots: dict[tuple[int, str, str], list[tuple[int, str]]] = {}
     body: list[Call] = []
     for ci, c in enumerate(calls):
         head = c[0] if isinstance(c, list) else c
@@ -369,7 +378,8 @@ def _build_macro(
             if not is_var(a):
                 values[pname] = decode_token(a)
                 continue
-            group = (var_index(a), pname)
+            shared = prim_types.get((head, pname)) == "string"
+            group = (var_index(a), pname, "" if shared else head)
             if group not in names:
                 name, n = pname, 2
                 while name in names.values():
