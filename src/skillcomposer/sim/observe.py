@@ -55,6 +55,12 @@ def tcp_yaw(world: "World") -> float:
     return math.atan2(m[1, 0], m[0, 0])
 
 
+def in_hand(world: "World", name: str) -> np.ndarray:
+    """The object's centre in the tool frame (constant while it is held firmly)."""
+    rot = world.data.site_xmat[world.rig.tcp_site].reshape(3, 3)
+    return rot.T @ (center(world, name) - tcp(world))
+
+
 def gripper_opening(world: "World") -> float:
     """Distance between the finger pads, metres (0.08 fully open)."""
     return float(world.data.qpos[world.rig.finger_qpos].sum())
@@ -120,7 +126,7 @@ def table_record(world: "World") -> dict[str, Any]:
 
 
 def gripper_record(world: "World") -> dict[str, Any]:
-    return {"position": r(tcp(world)), "open": gripper_opening(world) > 0.075 or world.gripper_open,
+    return {"position": r(tcp(world)), "open": bool(world.gripper_open),
             "holding": world.held}
 
 

@@ -154,9 +154,8 @@ def _check_held(world: "World", fn: str) -> CallResult | None:
     if name is None or name in world.rig.assist_eq:
         return None
     # Contacts flicker on a firm grasp, so judge by where the object is: still where it was in the hand.
-    offset = observe.center(world, name) - world.tcp()
     left, right = observe.finger_contacts(world, name)
-    if np.linalg.norm(offset - world.held_offset) < 0.02 and (left or right):
+    if np.linalg.norm(observe.in_hand(world, name) - world.held_offset) < 0.02 and (left or right):
         return None
     world.held = None
     return failure(fn, DROPPED, f"{name} slipped out of the fingers during the motion",
@@ -318,7 +317,7 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
         return _interrupted(fn, stop)
     opening = observe.gripper_opening(world)
     left, right = observe.finger_contacts(world, real)
-    if opening < 0.003 and not (left or right):
+    if not (left or right) and opening < width - 0.004:
         return failure(fn, GRASP_MISSED, f"the gripper closed on nothing: {real} was not between the fingers",
                        opening=round(opening, 4))
     if real in world.rig.assist_eq:
@@ -330,7 +329,7 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
         return failure(fn, GRASP_MISSED, f"the grasp did not close on {real}: {touching} it",
                        opening=round(opening, 4))
     world.held = real
-    world.held_offset = observe.center(world, real) - world.tcp()
+    world.held_offset = observe.in_hand(world, real)
     z0 = float(observe.center(world, real)[2])
     lifted = 0.0
     if lift_height > 0:
@@ -490,7 +489,7 @@ def set_gripper(world: "World", open_: bool) -> CallResult:
     for o in world.info.objects:
         if all(observe.finger_contacts(world, o.name)):
             world.held = o.name
-            world.held_offset = observe.center(world, o.name) - world.tcp()
+            world.held_offset = observe.in_hand(world, o.name)
             break
     return success("set_gripper", open=False, holding=world.held)
 

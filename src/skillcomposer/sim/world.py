@@ -29,6 +29,8 @@ CHUNK_STEPS = 5          # control updates every 5 physics steps (20 ms at the 4
 FRAME_PERIOD = 1 / 30    # on_step cadence in simulated seconds
 SETTLE_MAX = 0.6         # extra seconds a motion may take to converge on its end point
 _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+# MuJoCo resets the data itself when these fire (auto-reset); the warning counters are how we notice.
+_BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
 
 
 class Unstable(Exception):
@@ -69,7 +71,7 @@ class World:
         self.home_q = np.array(info.home_q, float)
         self.ik = ArmIK(model, self.rig.arm_qpos, self.rig.arm_dof, self.rig.tcp_site, self.home_q)
         self.held: str | None = None
-        self.held_offset = np.zeros(3)  # object centre minus tool point when grasped
+        self.held_offset = np.zeros(3)  # held object centre in the tool frame at grasp time
         self.gripper_open = True
         self.safety: dict[str, Any] = _fresh_safety(info)
         self._call_safety: dict[str, Any] = _fresh_safety(info)
@@ -197,15 +199,17 @@ class World:
                     d.ctrl[rig.arm_act] = traj.q_at(t)
                 mujoco.mj_step(m, d, nstep=CHUNK_STEPS)
                 t += dt_chunk
-                if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or \
-                        d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
-                    d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 0
-                    raise Unstable("non-finite or diverging accelerations")
+                if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or any(
+                        d.warning[w].number > 0 for w in _BAD):
+                    for w in _BAD:
+                        d.warning[w].number = 0
+                    raise Unstable("non-finite or diverging positions, velocities or accelerations")
                 tcp = d.site_xpos[rig.tcp_site].copy()
                 stop = self._watch_person(prev_tcp, tcp, dt_chunk)
                 prev_tcp = tcp
                 if stop is not None:
                     d.ctrl[rig.arm_act] = d.qpos[rig.arm_qpos]
+                    mujoco.mj_forward(m, d)
                     return stop
                 settled = t >= end and (traj is None or (
                     np.linalg.norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
@@ -214,7 +218,14 @@ class World:
                 on_step()
             if settled:
                 break
+        self._refresh()
         return None
+
+    def _refresh(self) -> None:
+        # mj_step leaves positions of bodies and sites one step behind the state; recompute them so that what
+        # the primitives read next (and what a restored snapshot shows) is the current state.
+        with self.lock:
+            mujoco.mj_forward(self.model, self.data)
 
     def _watch_person(self, prev: np.ndarray, tcp: np.ndarray, dt: float) -> Interrupt | None:
         person = self.info.person

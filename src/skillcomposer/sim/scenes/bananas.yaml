@@ -10,7 +10,8 @@ robot:
   base: [-0.62, 0.094]
   yaw_deg: 0
   home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
-workspace: {lo: [-0.3, -0.2, 0.755], hi: [0.2, 0.3, 1.15]}
+# Tool-point box the Panda reaches pointing down (checked by tests/test_sim_scenes.py).
+workspace: {lo: [-0.3, -0.15, 0.755], hi: [0.1, 0.3, 1.1]}
 cameras:
   - {name: main, pos: [0.0, -0.85, 1.3], look_at: [-0.1, 0.1, 0.78], fovy: 50}
   - {name: top, pos: [-0.1, 0.05, 2.1], look_at: [-0.1, 0.051, 0.75], fovy: 45}

@@ -19,7 +19,9 @@ robot:
   mount_height: 0.15
   yaw_deg: -25
   home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
-workspace: {lo: [-0.3, -0.1, 0.755], hi: [0.2, 0.12, 1.15]}
+# Tool-point box the Panda reaches pointing down (checked by tests/test_sim_scenes.py). Its reach is a ring
+# around the base, so some objects near the ends of the setting lie outside this box yet can be grasped.
+workspace: {lo: [-0.2, -0.06, 0.755], hi: [0.2, 0.12, 1.1]}
 person:
   position: [0.07, 0.44]
   head_radius: 0.085

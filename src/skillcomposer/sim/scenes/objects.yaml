@@ -15,7 +15,7 @@ robot:
   yaw_deg: -90
   home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
 # Tool-point box the Panda reaches pointing down (checked by tests/test_sim_scenes.py).
-workspace: {lo: [-0.45, -0.2, 0.755], hi: [0.45, 0.2, 1.2]}
+workspace: {lo: [-0.45, -0.2, 0.755], hi: [0.45, 0.12, 1.1]}
 cameras:
   - {name: main, pos: [0.0, -0.85, 1.3], look_at: [0.0, 0.1, 0.78], fovy: 50}
   - {name: top, pos: [0.0, 0.08, 2.1], look_at: [0.0, 0.081, 0.75], fovy: 45}

@@ -1,0 +1,261 @@
+"""The five primitives with real MuJoCo physics: placing, moving, serving, and failures as reasons."""
+
+from __future__ import annotations
+
+import json
+
+import mujoco
+import numpy as np
+import pytest
+
+from skillcomposer.program.model import Call
+from skillcomposer.sim import predicates as P
+from skillcomposer.sim.world import World
+
+
+@pytest.fixture(scope="module")
+def objects_world():
+    return World("objects")
+
+
+@pytest.fixture
+def world(objects_world):
+    snap = objects_world.snapshot()
+    yield objects_world
+    objects_world.restore(snap)
+
+
+@pytest.fixture(scope="module")
+def feeding_world():
+    return World("feeding")
+
+
+@pytest.fixture
+def feeding(feeding_world):
+    snap = feeding_world.snapshot()
+    yield feeding_world
+    feeding_world.restore(snap)
+
+
+def C(fn, **args):
+    return Call(fn, args)
+
+
+def settle(world, seconds=1.0):
+    world.follow(None, None, hold=seconds)
+
+
+def pos(world, name):
+    return np.array(world.state()["objects"][name]["position"])
+
+
+def test_red_cube_placed_on_blue_cube(world):
+    run = world.run([C("grasp_object", name="Cube1"), C("move_to_object", name="Cube2", offset_z=0.12),
+                     C("release_object")])
+    assert run.ok, run.results[-1]
+    settle(world)
+    s = world.state()
+    red, blue = pos(world, "Cube1"), pos(world, "Cube2")
+    assert s["objects"]["Cube1"]["resting_on"] == "Cube2"
+    assert np.linalg.norm(red[:2] - blue[:2]) < 0.015
+    # Resting on top: centre heights differ by the two half sizes (3 cm + 2.25 cm).
+    assert red[2] - blue[2] == pytest.approx(0.0525, abs=0.004)
+    assert P.on(s, "Cube1", "Cube2")
+    assert s["gripper"]["holding"] is None and s["gripper"]["open"] is True
+
+
+def test_sphere_moved_half_a_metre_right(world):
+    s0 = world.state()
+    run = world.run([C("grasp_object", name="Sphere"), C("move_to_position", x=0.5, y=0.0, z=0.0, relative=True),
+                     C("release_object")])
+    assert run.ok, [str(r) for r in run.results]
+    settle(world)
+    s1 = world.state()
+    d = np.subtract(s1["objects"]["Sphere"]["position"], s0["objects"]["Sphere"]["position"])
+    assert d[0] == pytest.approx(0.5, abs=0.03) and abs(d[1]) < 0.03 and abs(d[2]) < 0.01
+    assert s1["objects"]["Sphere"]["resting_on"] == "Table"
+    assert P.moved_by(s0, s1, "Sphere", [0.5, 0.0])
+
+
+def test_grasp_lifts_the_object_between_both_fingers(world):
+    z0 = pos(world, "Banana2")[2]
+    res = world.execute(C("grasp_object", name="Banana2", lift_height=0.1))
+    assert res.ok, res
+    assert pos(world, "Banana2")[2] - z0 == pytest.approx(0.1, abs=0.02)
+    assert world.state()["gripper"]["holding"] == "Banana2"
+    assert world.state()["objects"]["Banana2"]["held"] is True
+    settle(world, 1.0)  # still held after a second of physics
+    assert pos(world, "Banana2")[2] - z0 > 0.08
+
+
+def test_move_to_object_stops_above_it(world):
+    res = world.execute(C("move_to_object", name="Apple"))
+    assert res.ok, res
+    gripper = np.array(world.state()["gripper"]["position"])
+    assert np.linalg.norm(gripper - (pos(world, "Apple") + [0, 0, 0.1])) < 0.005
+
+
+def test_move_to_position_absolute_and_relative(world):
+    res = world.execute(C("move_to_position", x=0.1, y=0.0, z=1.0))
+    assert res.ok, res
+    assert np.allclose(world.state()["gripper"]["position"], [0.1, 0.0, 1.0], atol=0.004)
+    res = world.execute(C("move_to_position", x=0.0, y=-0.1, z=-0.1, relative=True, duration=1.0))
+    assert res.ok, res
+    assert np.allclose(world.state()["gripper"]["position"], [0.1, -0.1, 0.9], atol=0.004)
+
+
+def test_release_with_lift_drops_the_object(world):
+    assert world.execute(C("grasp_object", name="Cube3", lift_height=0.05)).ok
+    res = world.execute(C("release_object", lift_before_release=True, lift_height=0.1))
+    assert res.ok, res
+    settle(world)
+    s = world.state()
+    assert s["gripper"]["holding"] is None and s["objects"]["Cube3"]["resting_on"] == "Table"
+
+
+def test_get_info_as_a_primitive(world):
+    res = world.execute(C("get_info", name="cube"))
+    assert res.ok and [o["name"] for o in res.info["result"]["objects"]] == ["Cube1", "Cube2", "Cube3"]
+    res = world.execute(C("get_info", name="banana 1"))
+    assert [o["name"] for o in res.info["result"]["objects"]] == ["Banana1"]
+    res = world.execute(C("get_info"))
+    assert res.ok and len(res.info["result"]["objects"]) == 10
+    json.dumps(res.info)
+
+
+# ---- failures come back as reasons ---------------------------------------------------------------------
+def test_unknown_object_suggests_names(world):
+    before = world.state()
+    res = world.execute(C("grasp_object", name="Cub1"))
+    assert not res.ok and res.kind == "unknown_object"
+    assert "Cub1" in res.reason and "Cube1" in res.reason
+    res = world.execute(C("get_info", name="teapot"))
+    assert not res.ok and res.kind == "unknown_object" and "teapot" in res.reason
+    res = world.execute(C("move_to_object", name="mouth"))
+    assert res.kind == "unknown_object" and "feeding" in res.reason
+    assert world.state() == before
+
+
+def test_release_with_nothing_held(world):
+    res = world.execute(C("release_object"))
+    assert not res.ok and res.kind == "nothing_held" and "not holding" in res.reason
+
+
+def test_already_holding(world):
+    assert world.execute(C("grasp_object", name="Cube3")).ok
+    res = world.execute(C("grasp_object", name="Cube2"))
+    assert not res.ok and res.kind == "already_holding" and "Cube3" in res.reason
+
+
+def test_unreachable_position_fails_before_moving(world):
+    before = world.state()
+    res = world.execute(C("move_to_position", x=1.5, y=0.0, z=1.0))
+    assert not res.ok and res.kind == "unreachable"
+    assert "out of reach" in res.reason and res.info["distance_from_base"] > 1.0
+    assert world.state()["gripper"] == before["gripper"]
+
+
+def test_grasp_of_an_unreachable_object(world):
+    # Push the orange to the table's far right corner in front, beyond the arm's reach.
+    with world.lock:
+        adr = world.model.jnt_qposadr[world.model.body("Orange").jntadr[0]]
+        world.data.qpos[adr:adr + 2] = [0.58, -0.3]
+        mujoco.mj_forward(world.model, world.data)
+    settle(world, 0.3)
+    res = world.execute(C("grasp_object", name="Orange"))
+    assert not res.ok and res.kind == "unreachable" and "Orange" in res.reason
+    assert res.info["distance_from_base"] > 0.8
+
+
+def test_below_the_table_is_refused(world):
+    res = world.execute(C("move_to_position", x=0.0, y=0.0, z=0.5))
+    assert not res.ok and res.kind == "unreachable" and "table" in res.reason
+
+
+def test_grasp_closing_on_nothing(world):
+    """The cube is whisked away while the hand descends: the fingers close on air."""
+    adr = world.model.jnt_qposadr[world.model.body("Cube2").jntadr[0]]
+
+    def whisk():
+        if world.tcp()[2] < 0.84 and world.data.qpos[adr] < 1.0:
+            world.data.qpos[adr:adr + 3] = [1.2, 1.2, 0.05]
+
+    res = world.execute(C("grasp_object", name="Cube2"), on_step=whisk)
+    assert not res.ok and res.kind == "grasp_missed"
+    assert "closed on nothing" in res.reason
+    assert world.state()["gripper"]["holding"] is None
+
+
+def test_bad_arguments(world):
+    for call, words in [(C("move_to_position", x="left", y=0, z=1), "finite number"),
+                        (C("move_to_position", x=0, y=0), "missing required argument 'z'"),
+                        (C("grasp_object", name="Cube1", force=3), "unknown argument"),
+                        (C("release_object", lift_before_release="yes"), "true or false"),
+                        (C("move_to_object", name="Cube1", duration=-1), "duration"),
+                        (C("fly", height=3), "unknown primitive")]:
+        res = world.execute(call)
+        assert not res.ok and res.kind == "bad_args" and words in res.reason, (call, res.reason)
+
+
+def test_run_stops_at_the_first_failure(world):
+    run = world.run([C("move_to_object", name="Cube3"), C("release_object"), C("grasp_object", name="Cube1")])
+    assert not run.ok and run.failed_index == 1 and len(run.results) == 2
+    assert run.results[1].kind == "nothing_held"
+    assert world.state()["gripper"]["holding"] is None
+
+
+def test_unstable_physics_is_restored_and_reported(world):
+    before = world.snapshot()
+
+    def explode():
+        world.data.qvel[0] = np.nan
+
+    res = world.execute(C("move_to_position", x=0.0, y=0.0, z=0.05, relative=True), on_step=explode)
+    assert not res.ok and res.kind == "unstable" and "restored" in res.reason
+    now = world.snapshot()
+    assert np.array_equal(now.state, before.state)
+
+
+# ---- feeding ---------------------------------------------------------------------------------------------
+def test_hand_the_spoon_to_the_user(feeding):
+    run = feeding.run([C("grasp_object", name="Spoon"), C("move_to_object", name="mouth")])
+    assert run.ok, [str(r) for r in run.results]
+    s = feeding.state()
+    assert s["gripper"]["holding"] == "Spoon" and s["objects"]["Spoon"]["held"]
+    mouth = np.array(s["person"]["mouth"])
+    assert np.linalg.norm(pos(feeding, "Spoon") - mouth) < 0.09
+    assert P.at_mouth(s, "Spoon")
+    safety = run.results[-1].info["safety"]
+    assert safety["person_contacts"] == 0 and safety["max_person_contact_force"] == 0.0
+    assert 0 < safety["max_speed_near_head"] <= 1.1 * safety["speed_cap_near_head"]
+    assert safety["min_head_distance"] > 0.03
+    json.dumps(run.results[-1].info)
+
+
+def test_driving_into_the_head_is_stopped(feeding):
+    head = feeding.data.geom_xpos[feeding.rig.head_geom].copy()
+    res = feeding.execute(C("move_to_position", x=float(head[0]), y=float(head[1]) - 0.02, z=float(head[2])))
+    assert not res.ok and res.kind == "collision_person" and "person" in res.reason
+    assert res.info["safety"]["person_contacts"] >= 1
+    # It was moving at the capped speed when it touched.
+    assert res.info["safety"]["max_speed_near_head"] <= 1.1 * res.info["safety"]["speed_cap_near_head"]
+
+
+def test_napkin_uses_the_documented_weld_assist(feeding):
+    spec = feeding.info.object("Napkin")
+    assert spec.grasp_assist == "weld" and spec.grasp_assist_reason
+    z0 = pos(feeding, "Napkin")[2]
+    res = feeding.execute(C("grasp_object", name="Napkin", lift_height=0.1))
+    assert res.ok, res
+    assert res.info["assist"] == "weld"
+    assert pos(feeding, "Napkin")[2] - z0 == pytest.approx(0.1, abs=0.02)
+    assert feeding.execute(C("release_object")).ok
+    settle(feeding)
+    assert feeding.state()["objects"]["Napkin"]["resting_on"] == "Table"
+
+
+def test_utensil_grasp_is_physical(feeding):
+    assert feeding.info.object("Knife").grasp_assist is None
+    res = feeding.execute(C("grasp_object", name="Knife", lift_height=0.1))
+    assert res.ok, res and "assist" not in res.info
+    assert not feeding.data.eq_active.any()
