@@ -1,15 +1,15 @@
+from agent_fakes import GOOD, FakeWorld, prog
+
 from skillcomposer.agent.coder import LLMCoder
+from skillcomposer.agent.documenter import LLMDocumenter
 from skillcomposer.agent.evaluator import LLMEvaluator
 from skillcomposer.agent.loop import Checks, GenerateTestLoop
 from skillcomposer.agent.roles import Roles, Turn
 from skillcomposer.agent.summarizer import LLMSummarizer
-from skillcomposer.agent.documenter import LLMDocumenter
 from skillcomposer.config import LoopSettings, apply_variant
 from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.program.schemas import SchemaStore
-
-from agent_fakes import GOOD, FakeWorld, prog
 
 CHECKS = Checks()  # the real validator and expander
 OK = {"ok": True, "feedback": ""}
@@ -35,7 +35,7 @@ def last_user(model_call):
 
 
 def test_accepts_first_good_program_and_runs_nothing_in_the_real_world():
-    loop, coder, ev = make([GOOD], [OK])
+    loop, _, _ = make([GOOD], [OK])
     events = []
     out, world = run(loop, events=events)
     assert out.accepted and len(out.attempts) == 1
@@ -50,7 +50,7 @@ def test_accepts_first_good_program_and_runs_nothing_in_the_real_world():
 
 def test_revises_on_evaluator_feedback():
     bad = prog(("grasp_object", {"name": "Cube2"}), ("move_to_object", {"name": "Cube1"}), ("release_object", {}))
-    loop, coder, ev = make([bad, GOOD], [{"ok": False, "feedback": "you stacked them the wrong way round"}, OK])
+    loop, coder, _ = make([bad, GOOD], [{"ok": False, "feedback": "you stacked them the wrong way round"}, OK])
     out, _ = run(loop)
     assert out.accepted and len(out.attempts) == 2
     assert out.attempts[0].verdict["ok"] is False
@@ -82,7 +82,7 @@ def test_revises_on_dry_run_failure():
 
 
 def test_revises_on_unreadable_answer():
-    loop, coder, _ = make(["I would pick up the cube", GOOD], [OK])
+    loop, _, _ = make(["I would pick up the cube", GOOD], [OK])
     out, _ = run(loop)
     assert out.accepted and out.attempts[0].parse_error
     assert "could not be read as a program" in out.attempts[0].feedback
@@ -107,7 +107,7 @@ def test_refusal_stops_at_once():
 
 def test_llm_error_stops_with_its_message():
     err = LLMError("cannot reach LLM endpoint http://x/v1: start the server", endpoint="http://x/v1")
-    loop, coder, _ = make([err])
+    loop, _, _ = make([err])
     events = []
     out, world = run(loop, events=events)
     assert not out.accepted and out.llm_error and out.error.startswith("cannot reach")
@@ -118,7 +118,7 @@ def test_variants_switch_stages():
     stages = {}
     for variant in ("coder", "coder+eval", "coder+stitch", "full"):
         settings = apply_variant(LoopSettings(), variant)
-        loop, coder, ev = make([GOOD], [OK] if settings.evaluator else [], evaluator=settings.evaluator)
+        loop, _, ev = make([GOOD], [OK] if settings.evaluator else [], evaluator=settings.evaluator)
         events = []
         out, _ = run(loop, events=events)
         assert out.accepted
@@ -136,7 +136,7 @@ def test_dry_run_off_skips_the_fork():
 
 
 def test_trace_has_messages_text_and_timings():
-    loop, coder, _ = make([GOOD], [OK])
+    loop, _, _ = make([GOOD], [OK])
     out, _ = run(loop, history=[Turn("pick up the sphere", None, "nothing ran")])
     t = out.attempts[0].to_json()
     assert t["raw_text"] and t["program"][0]["function"] == "grasp_object"

@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 import pytest
-
 from http_fakes import FakeOpenAIServer, completion, free_port
 
 
@@ -17,7 +16,7 @@ def sc(*args, env_extra=None, home=None):
     env.setdefault("MUJOCO_GL", "egl")
     env.update(env_extra or {})
     p = subprocess.run([sys.executable, "-m", "skillcomposer.cli", *args], capture_output=True, text=True,
-                       env=env, timeout=600)
+                       env=env, timeout=600, check=False)
     assert "Traceback" not in p.stderr and "Traceback" not in p.stdout, p.stderr
     return p
 
@@ -99,7 +98,7 @@ def test_scripted_endpoint_end_to_end_json_contract(tmp_path):
     assert any("response_format" in r for r in srv.requests)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _world_initial_text(scene):
     from skillcomposer.sim.world import World
 

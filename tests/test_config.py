@@ -1,6 +1,6 @@
 import pytest
 
-from skillcomposer.config import ConfigError, LLMSettings, LoopSettings, VARIANTS, apply_variant, load_config
+from skillcomposer.config import VARIANTS, ConfigError, LLMSettings, LoopSettings, apply_variant, load_config
 
 
 def cfg(flags=None, env=None, path=None):

@@ -16,7 +16,7 @@ pytestmark = pytest.mark.integration
 llama_cpp = pytest.importorskip("llama_cpp", reason="llama-cpp-python (the [local] extra) is not installed")
 pytest.importorskip("llama_cpp.server", reason="llama-cpp-python was installed without its [server] extra")
 
-from http_fakes import free_port  # noqa: E402
+from http_fakes import free_port
 
 STARTUP_S = 180  # bound on waiting for the server, not a speed assertion
 
@@ -36,35 +36,38 @@ def llama_server(tmp_path_factory):
     pytest.importorskip("skillcomposer.sim.world", reason="sim.world (World) has not landed yet")
     port = free_port()
     log = tmp_path_factory.mktemp("llama") / "server.log"
-    fh = open(log, "w")
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "llama_cpp.server", "--model", str(_gguf()), "--host", "127.0.0.1",
-         "--port", str(port), "--n_ctx", "4096", "--seed", "0"],
-        stdout=fh, stderr=subprocess.STDOUT)
-    url = f"http://127.0.0.1:{port}/v1"
-    deadline = time.monotonic() + STARTUP_S
-    try:
-        while True:
-            if proc.poll() is not None:
-                pytest.fail(f"llama_cpp.server exited with {proc.returncode}: {log.read_text()[-800:]}")
-            try:
-                with urllib.request.urlopen(f"{url}/models", timeout=2) as r:
-                    if r.status == 200 and json.load(r).get("data"):
-                        break
-            except OSError:
-                pass
-            if time.monotonic() > deadline:
-                pytest.fail(f"llama_cpp.server did not come up in {STARTUP_S} s: {log.read_text()[-800:]}")
-            time.sleep(0.5)
-        yield url
-    finally:
-        proc.terminate()
+    with open(log, "w") as fh:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "llama_cpp.server", "--model", str(_gguf()), "--host", "127.0.0.1",
+             "--port", str(port), "--n_ctx", "4096", "--seed", "0"],
+            stdout=fh, stderr=subprocess.STDOUT)
+        url = f"http://127.0.0.1:{port}/v1"
         try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-        fh.close()
+            _wait_until_up(proc, url, log)
+            yield url
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+
+
+def _wait_until_up(proc, url, log):
+    deadline = time.monotonic() + STARTUP_S
+    while True:
+        if proc.poll() is not None:
+            pytest.fail(f"llama_cpp.server exited with {proc.returncode}: {log.read_text()[-800:]}")
+        try:
+            with urllib.request.urlopen(f"{url}/models", timeout=2) as r:
+                if r.status == 200 and json.load(r).get("data"):
+                    return
+        except OSError:
+            pass
+        if time.monotonic() > deadline:
+            pytest.fail(f"llama_cpp.server did not come up in {STARTUP_S} s: {log.read_text()[-800:]}")
+        time.sleep(0.5)
 
 
 def test_tiny_model_through_openai_backend_end_to_end(llama_server, tmp_path):
@@ -75,7 +78,7 @@ def test_tiny_model_through_openai_backend_end_to_end(llama_server, tmp_path):
         [sys.executable, "-m", "skillcomposer.cli", "run", "--llm", "openai", "--base-url", llama_server,
          "--json", "--scene", "objects", "--variant", "coder+eval", "--max-attempts", "2", "--max-tokens", "128",
          "--timeout", "600", "--trace", str(trace), "Grab the green cube"],
-        capture_output=True, text=True, env=env, timeout=1800)
+        capture_output=True, text=True, env=env, timeout=1800, check=False)
     assert "Traceback" not in p.stderr + p.stdout, p.stderr[-2000:]
     assert p.returncode in (0, 1), p.stderr[-2000:]
     lines = [json.loads(x) for x in p.stdout.splitlines() if x.strip()]

@@ -10,7 +10,7 @@ from skillcomposer.llm.base import LLMError
 
 pytest.importorskip("llama_cpp", reason="llama-cpp-python (the [local] extra) is not installed")
 
-from skillcomposer.llm.local_backend import LocalChatModel, default_gguf  # noqa: E402
+from skillcomposer.llm.local_backend import LocalChatModel, default_gguf
 
 SCHEMA = {"type": "object", "properties": {"ok": {"type": "boolean"}, "colour": {"enum": ["red", "green"]}},
           "required": ["ok", "colour"], "additionalProperties": False}

@@ -1,13 +1,11 @@
-import json
 
 import pytest
+from http_fakes import FakeOpenAIServer, completion, free_port
 
 from skillcomposer.config import LLMSettings
 from skillcomposer.llm import make_chat_model
 from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.openai_backend import OpenAIChatModel
-
-from http_fakes import FakeOpenAIServer, completion, free_port
 
 SCHEMA = {"type": "object", "properties": {"ok": {"type": "boolean"}}, "required": ["ok"]}
 MSGS = [{"role": "user", "content": "hi"}]
@@ -86,29 +84,28 @@ def test_endpoint_down_is_one_line_naming_endpoint_and_fix():
 
 
 def test_server_error_500_after_bounded_retries():
-    with FakeOpenAIServer(lambda b: (500, {"error": {"message": "model crashed"}})) as srv:
-        with pytest.raises(LLMError) as ei:
-            model(srv.url, model="m", max_retries=1).chat(MSGS)
+    with FakeOpenAIServer(lambda b: (500, {"error": {"message": "model crashed"}})) as srv, \
+            pytest.raises(LLMError) as ei:
+        model(srv.url, model="m", max_retries=1).chat(MSGS)
     msg = _one_line(ei.value, srv.url)
     assert "HTTP 500" in msg and "model crashed" in msg
     assert len(srv.requests) == 2  # the SDK retried once
 
 
 def test_slow_server_times_out():
-    with FakeOpenAIServer(delay=1.5) as srv:
-        with pytest.raises(LLMError) as ei:
-            model(srv.url, model="m", timeout=0.3).chat(MSGS)
+    with FakeOpenAIServer(delay=1.5) as srv, pytest.raises(LLMError) as ei:
+        model(srv.url, model="m", timeout=0.3).chat(MSGS)
     msg = _one_line(ei.value, srv.url)
     assert "did not answer within 0.3 s" in msg and ei.value.kind == "timeout"
 
 
 def test_wrong_model_and_bad_key():
-    with FakeOpenAIServer(lambda b: (404, {"error": {"message": "model x not found"}})) as srv:
-        with pytest.raises(LLMError, match="has no model 'x'"):
-            model(srv.url, model="x").chat(MSGS)
-    with FakeOpenAIServer(lambda b: (401, {"error": {"message": "bad key"}})) as srv:
-        with pytest.raises(LLMError, match="refused the API key"):
-            model(srv.url, model="x").chat(MSGS)
+    with FakeOpenAIServer(lambda b: (404, {"error": {"message": "model x not found"}})) as srv, \
+            pytest.raises(LLMError, match="has no model 'x'"):
+        model(srv.url, model="x").chat(MSGS)
+    with FakeOpenAIServer(lambda b: (401, {"error": {"message": "bad key"}})) as srv, \
+            pytest.raises(LLMError, match="refused the API key"):
+        model(srv.url, model="x").chat(MSGS)
 
 
 def test_factory_and_key_not_leaked():

@@ -1,4 +1,5 @@
 import pytest
+from agent_fakes import GOOD, FakeLibrary, FakeWorld, prog
 
 from skillcomposer.agent.coder import LLMCoder
 from skillcomposer.agent.documenter import LLMDocumenter
@@ -9,8 +10,6 @@ from skillcomposer.config import Config, ConfigError, LoopSettings
 from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.session import Session
-
-from agent_fakes import GOOD, FakeLibrary, FakeWorld, prog
 
 OK = {"ok": True, "feedback": ""}
 

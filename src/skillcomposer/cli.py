@@ -54,7 +54,7 @@ def _register_room(sub, room: str) -> None:
         return
     except ModuleNotFoundError as e:
         why = f"{module} is not in this build" if e.name in (module, f"skillcomposer.{room}") else str(e)
-    except Exception as e:  # a room's bug must not take the other commands down
+    except Exception as e:  # noqa: BLE001 -- a room's bug must not take the other commands down
         why = f"{module} failed to load ({type(e).__name__}: {e})"
     if room in sub.choices:  # registered part-way before failing
         return
@@ -83,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
-    except Exception as e:
+    except Exception as e:  # noqa: BLE001 -- the promise is one line, never a traceback
         if os.environ.get("SKILLCOMPOSER_DEBUG"):
             traceback.print_exc()
         print(f"error: {type(e).__name__}: {_one_line(e)} (set SKILLCOMPOSER_DEBUG=1 for details)",
@@ -136,7 +136,7 @@ def _skipped(prompt: str, why: str | None, session) -> dict[str, Any]:
             "world": session.world.state()}
 
 
-def _emit(args, ui: "_Progress", line: dict[str, Any], res) -> None:
+def _emit(args, ui: _Progress, line: dict[str, Any], res) -> None:
     if args.json:
         sys.stdout.write(json.dumps(line, default=_json_default) + "\n")
         sys.stdout.flush()

@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import argparse
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import yaml
 
@@ -88,7 +89,7 @@ class Config:
     seed: int = 0
     db_path: str | None = None
 
-    def with_variant(self, variant: str) -> "Config":
+    def with_variant(self, variant: str) -> Config:
         return replace(self, loop=apply_variant(self.loop, variant))
 
 

@@ -4,8 +4,9 @@ conversation. The UI, the CLI and the benchmark all drive this; it holds no glob
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 from .agent.events import LoopEvent, OnEvent, no_events
 from .agent.loop import AttemptTrace, Checks, GenerateTestLoop, LoopOutcome, describe_failure
@@ -171,7 +172,7 @@ class Session:
     def _summarize(self, prompt: str, program: list[Call], outcome: dict[str, Any]) -> str:
         try:
             text = self.roles.summarizer.summarize(prompt, program, outcome)
-        except Exception:  # the program has run; a broken summary must not turn that into an error
+        except Exception:  # noqa: BLE001 -- the program has run; a broken summary must not turn that into an error
             text = ""
         return text or plain_summary(prompt, program, outcome)
 
@@ -180,7 +181,7 @@ class Session:
         try:
             fn()
             return True
-        except Exception as e:  # learning is a bonus after a successful turn; report, don't fail the turn
+        except Exception as e:  # noqa: BLE001 -- learning is a bonus after a successful turn; report, don't fail the turn
             res.notes.append(f"{what} failed: {type(e).__name__}: {e}")
             return False
 

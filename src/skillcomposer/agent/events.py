@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 STAGES = ("writing", "evaluating", "validating", "dry_run", "executing", "learning", "done", "error")
 _LABELS = {

@@ -5,8 +5,9 @@ the dry run uses `world.fork()`, and execution is the session's job."""
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 from ..config import LoopSettings
 from ..llm.base import LLMError, Usage
@@ -24,7 +25,7 @@ class Checks:
     validate: Callable[..., list[Any]] | None = None  # (program, store, facts) -> problems
     expand: Callable[[list[Call], SchemaStore], list[Call]] | None = None
 
-    def resolved(self) -> "Checks":
+    def resolved(self) -> Checks:
         v, e = self.validate, self.expand
         if v is None:
             from ..program.validate import validate as v
@@ -173,7 +174,7 @@ class GenerateTestLoop:
 
         try:
             expanded = checks.expand(program, store)
-        except Exception as e:  # ExpansionError, or anything a broken macro raises: it goes back as feedback
+        except Exception as e:  # noqa: BLE001 -- ExpansionError, or anything a broken macro raises: it goes back as feedback
             tr.feedback = f"the program could not be expanded into primitives: {e}"
             return None
 

@@ -6,8 +6,8 @@ import json
 from typing import Any
 
 from ..llm.base import ChatModel, LLMError
-from ..prompts import load_prompt, render
 from ..program.model import Call
+from ..prompts import load_prompt, render
 from .context import readable_program
 from .jsonreply import first_json_object
 

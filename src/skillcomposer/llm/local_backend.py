@@ -51,7 +51,7 @@ class LocalChatModel:
             self._llm = llama_cpp.Llama(
                 model_path=str(self.path), n_ctx=settings.n_ctx, seed=settings.seed, verbose=False,
             )
-        except Exception as e:  # llama.cpp reports a bad file as a bare ValueError/RuntimeError
+        except Exception as e:  # noqa: BLE001 -- llama.cpp reports a bad file as a bare ValueError/RuntimeError
             raise LLMError(f"could not load GGUF {self.path} ({e}): pass a valid --gguf file",
                            endpoint="local", kind="missing") from None
         self.endpoint = f"local:{self.path.name}"

@@ -48,7 +48,7 @@ class OpenAIChatModel:
         for mode in modes:
             kwargs = self._request(messages, mode, tools, json_schema)
             try:
-                resp = self._call(lambda: self._client.chat.completions.create(**kwargs), mode)
+                resp = self._call(lambda kw=kwargs: self._client.chat.completions.create(**kw), mode)
             except _Rejected as rej:
                 if mode == "text":
                     raise LLMError(rej.message, endpoint=self.endpoint, kind="http") from None
