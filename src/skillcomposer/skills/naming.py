@@ -23,6 +23,8 @@ class _Step:
     dest: str = ""  # word for the destination ("object", "plate", "user", "position", "offset")
     above: bool = False
     function: str = ""
+    obj_label: str = ""  # the constant's own spelling, e.g. "Cube1", for descriptions
+    dest_label: str = ""
 
 
 def derive_name(body: list[Call] | tuple[Call, ...], taken: set[str] | frozenset[str] = frozenset()) -> str:
@@ -31,14 +33,22 @@ def derive_name(body: list[Call] | tuple[Call, ...], taken: set[str] | frozenset
 
 
 def derive_description(body: list[Call] | tuple[Call, ...]) -> str:
-    steps = _steps(list(body))
-    parts: list[str] = []
-    for d in (_describe(st) for st in steps):
-        if parts and parts[-1].split(" (x")[0] == d:
-            head, _, n = parts[-1].partition(" (x")
-            parts[-1] = f"{head} (x{int(n.rstrip(')') or 1) + 1})"
+    groups: list[list[_Step]] = []
+    for st in _steps(list(body)):
+        if groups and _replace_obj(groups[-1][0], "object") == _replace_obj(st, "object"):
+            groups[-1].append(st)
         else:
-            parts.append(d)
+            groups.append([st])
+    parts: list[str] = []
+    for g in groups:
+        labels = [_obj_text(st) for st in g]
+        if len(g) == 1:
+            parts.append(_describe(g[0], labels[0]))
+        elif len(set(labels)) == 1:
+            parts.append(f"{_describe(g[0], labels[0])} (x{len(g)})")
+        else:
+            listed = ", ".join(labels[:-1]) + " and " + labels[-1]
+            parts.append(_describe(g[0], f"{listed}, one at a time,").replace(" it ", " each "))
     if len(parts) > 4:
         parts = parts[:3] + [f"{len(parts) - 3} more steps"]
     text = "; then ".join(p for p in parts if p)
@@ -92,6 +102,17 @@ def _word(value: Any) -> str:
     return "object"
 
 
+def _label(value: Any) -> str:
+    return value if isinstance(value, str) and not isinstance(value, ParamRef) else ""
+
+
+def _dest_label(c: Call) -> str:
+    if c.function != "move_to_object":
+        return ""
+    w = _word(c.args.get("name"))
+    return "" if w in ("object", "user") else _label(c.args.get("name"))
+
+
 def _is_move(c: Call) -> bool:
     return c.function in ("move_to_object", "move_to_position")
 
@@ -113,19 +134,19 @@ def _steps(body: list[Call]) -> list[_Step]:
         nxt = body[i + 1] if i + 1 < len(body) else None
         if (c.function == "move_to_object" and nxt is not None and nxt.function == "grasp_object"
                 and c.args.get("name") == nxt.args.get("name")):
-            steps.append(_Step("pick", obj=_word(nxt.args.get("name"))))
+            steps.append(_Step("pick", obj=_word(nxt.args.get("name")), obj_label=_label(nxt.args.get("name"))))
             i += 2
         elif c.function == "grasp_object":
-            steps.append(_Step("pick", obj=_word(c.args.get("name"))))
+            steps.append(_Step("pick", obj=_word(c.args.get("name")), obj_label=_label(c.args.get("name"))))
             i += 1
         elif _is_move(c) and nxt is not None and nxt.function == "release_object":
             dest, _ = _dest(c)
             drop = nxt.args.get("lift_before_release") is True
-            steps.append(_Step("drop" if drop else "place", dest=dest))
+            steps.append(_Step("drop" if drop else "place", dest=dest, dest_label=_dest_label(c)))
             i += 2
         elif _is_move(c):
             dest, above = _dest(c)
-            steps.append(_Step("move", dest=dest, above=above))
+            steps.append(_Step("move", dest=dest, above=above, dest_label=_dest_label(c)))
             i += 1
         elif c.function == "release_object":
             steps.append(_Step("drop" if c.args.get("lift_before_release") is True else "release"))
@@ -140,9 +161,10 @@ def _steps(body: list[Call]) -> list[_Step]:
     for s in steps:
         prev = merged[-1] if merged else None
         if prev is not None and prev.verb == "pick" and s.verb in ("place", "drop"):
-            merged[-1] = _Step("pick_place" if s.verb == "place" else "pick_drop", obj=prev.obj, dest=s.dest)
+            merged[-1] = _Step("pick_place" if s.verb == "place" else "pick_drop", obj=prev.obj, dest=s.dest,
+                               obj_label=prev.obj_label, dest_label=s.dest_label)
         elif prev is not None and prev.verb == "pick" and s.verb == "move" and s.dest == "user":
-            merged[-1] = _Step("hand", obj=prev.obj, dest="user")
+            merged[-1] = _Step("hand", obj=prev.obj, dest="user", obj_label=prev.obj_label)
         elif prev is not None and prev.verb == "hand" and s.verb in ("release", "drop"):
             continue
         else:
@@ -215,13 +237,16 @@ def _base_name(steps: list[_Step]) -> str:
 
 
 def _replace_obj(st: _Step, obj: str) -> _Step:
-    return _Step(st.verb, obj if st.obj else "", st.dest, st.above, st.function)
+    return _Step(st.verb, obj if st.obj else "", st.dest, st.above, st.function, "", st.dest_label)
 
 
-def _describe(s: _Step) -> str:
-    obj = "an object" if s.obj in ("", "object") else f"{s.obj}"
-    dest = {"object": "another object", "position": "a position", "offset": "an offset from where it is",
-            "user": "the user"}.get(s.dest, s.dest)
+def _obj_text(s: _Step) -> str:
+    return s.obj_label or "an object"
+
+
+def _describe(s: _Step, obj: str) -> str:
+    dest = {"object": "another object", "position": "a position", "offset": "an offset from where the gripper is",
+            "user": "the user"}.get(s.dest, s.dest_label or s.dest)
     if s.verb == "pick":
         return f"pick up {obj}"
     if s.verb == "hand":
