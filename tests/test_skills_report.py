@@ -40,3 +40,25 @@ def test_corpus_files_and_markdown_on_the_reference():
     row = Row("feeding", "sequence", 10, 1, 2.5, 2.0, 20, 10, ["a"], ["a"], [], ["a"], True, 0.5)
     text = markdown([row], REFERENCE)
     assert "| feeding | sequence | 10 | 2.50x | 20 -> 10 (2.00x) | 1 | yes (`a`) | no | yes (`a`) | yes |" in text
+
+
+def test_table_command_on_a_small_copy_of_the_reference(tmp_path, capsys):
+    if not REFERENCE.is_dir():
+        pytest.skip(f"reference data not found at {REFERENCE}")
+    import shutil
+
+    from skillcomposer.skills.cli import main
+
+    shutil.copy(REFERENCE / "primitive_schemas.json", tmp_path / "primitive_schemas.json")
+    for env in ("objects", "feeding"):
+        src = sorted((REFERENCE / "runs" / f"none_{env}").glob("eval_*.csv"))[0]
+        dst = tmp_path / "runs" / f"none_{env}"
+        dst.mkdir(parents=True)
+        shutil.copy(src, dst / src.name)
+    out = tmp_path / "skills.md"
+    assert main(["table", "--reference", str(tmp_path), "--out", str(out)]) == 0
+    text = out.read_text()
+    rows = [line for line in text.splitlines() if line.startswith("| objects") or line.startswith("| feeding")
+            or line.startswith("| both")]
+    assert len(rows) == 6 and all(line.split("|")[10].strip() == "yes" for line in rows)
+    assert main(["table", "--reference", str(tmp_path / "nope")]) == 2
