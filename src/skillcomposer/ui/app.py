@@ -54,10 +54,14 @@ class LibraryView:
     names: list[str]
 
 
-def _default_streamer(world: Any) -> Any:
-    from ..sim.render import FrameStreamer
+def streamer_factory(detail: str = "auto", fps: float = CAMERA_FPS) -> Callable[[Any], Any]:
+    """Makes each tab's FrameStreamer. detail "auto" draws the Panda's full meshes until that cannot keep up with
+    `fps` on this machine, then its collision shapes (about 3x cheaper on a software renderer)."""
+    def make(world: Any) -> Any:
+        from ..sim.render import FrameStreamer
 
-    return FrameStreamer(world, DEFAULT_VIEW, fps=CAMERA_FPS)
+        return FrameStreamer(world, DEFAULT_VIEW, fps=fps, detail=detail)
+    return make
 
 
 class App:
@@ -74,7 +78,7 @@ class App:
         self.speed = speed
         self._make_session = make_session or self._default_session
         self.registry = SessionRegistry(lambda: self._make_session(self.config, None),
-                                        make_streamer or _default_streamer, max_sessions)
+                                        make_streamer or streamer_factory(), max_sessions)
         self._chats: dict[str, list[dict[str, Any]]] = {}
         self._chats_lock = threading.Lock()
 

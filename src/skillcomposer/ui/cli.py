@@ -21,6 +21,11 @@ def register(subparsers) -> None:
                    help="most browser tabs served at once, each with its own world (default 8)")
     p.add_argument("--speed", type=float, default=1.0, help="playback speed of the arm in the camera "
                    "(1 = real time)")
+    p.add_argument("--camera-detail", dest="camera_detail", choices=("auto", "full", "fast"), default="auto",
+                   help="robot meshes in the camera: full, fast (collision shapes, ~3x cheaper), or auto (full "
+                   "until it cannot keep up, then fast; default)")
+    p.add_argument("--camera-fps", dest="camera_fps", type=float, default=30.0,
+                   help="most frames per second the camera renders (default 30)")
     add_llm_arguments(p)
     p.set_defaults(func=cmd_ui)
 
@@ -35,14 +40,18 @@ def cmd_ui(args: argparse.Namespace) -> int:
         raise UsageError("--max-sessions must be at least 1")
     if not args.speed > 0:
         raise UsageError("--speed must be positive (1 = real time)")
+    if not 1 <= args.camera_fps <= 60:
+        raise UsageError("--camera-fps must be between 1 and 60")
     config = config_from_args(args)
     from ..sim.render import select_gl_backend
 
     select_gl_backend()  # before anything imports mujoco: EGL if it works here, else OSMesa
+    from .app import streamer_factory
     from .page import launch  # gradio is slow to import; only the ui command pays for it
 
     where = "this machine only" if args.host in ("127.0.0.1", "localhost", "::1") else "the network"
     print(f"SkillComposer on http://{args.host}:{args.port} ({where}); "
           f"{'offline planner (no LLM configured)' if config.llm.backend == 'offline' else config.llm.label}")
-    launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed)
+    launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
+           make_streamer=streamer_factory(args.camera_detail, args.camera_fps))
     return 0

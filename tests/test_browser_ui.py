@@ -1,0 +1,264 @@
+"""The web page end to end in a real headless Chromium (Debian's), driven by Playwright, against a real
+`skillcomposer ui` server (real World, offline planner, SQLite library): stages appear, the camera moves while
+the arm does, the reply lists the calls, a second similar prompt teaches a skill that shows in the library,
+undo restores the scene, and two browser contexts have separate worlds. It also prints the frame rate the page
+drew while the arm moved and saves docs/screenshot.png.
+"""
+
+from __future__ import annotations
+
+import base64
+import io
+import os
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.browser
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--disable-component-update", "--no-first-run"]
+ROOT = Path(__file__).resolve().parents[1]
+SCREENSHOT = ROOT / "docs" / "screenshot.png"
+WAIT_MS = 240_000  # generous waits for a loaded CI machine; nothing here asserts a speed
+VIEWPORT = {"width": 1400, "height": 1050}
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def sync_api():
+    if not CHROMIUM.exists():
+        pytest.skip(f"Debian chromium is not installed at {CHROMIUM} (apt-get install -y chromium)")
+    try:
+        from playwright import sync_api
+    except ImportError:
+        pytest.skip("the playwright Python package is not installed (pip install playwright)")
+    return sync_api
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    port = _free_port()
+    tmp = tmp_path_factory.mktemp("ui")
+    env = dict(os.environ, GRADIO_ANALYTICS_ENABLED="False", MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
+    cmd = [sys.executable, "-m", "skillcomposer.cli", "ui", "--host", "127.0.0.1", "--port", str(port),
+           "--scene", "objects", "--db", str(tmp / "library.db"), "--llm", "offline"]
+    with open(tmp / "server.log", "w+", encoding="utf-8") as log:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=ROOT)
+        try:
+            yield _wait_until_serving(proc, log, f"http://127.0.0.1:{port}/")
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
+def _wait_until_serving(proc, log, url: str) -> str:
+    deadline = time.monotonic() + WAIT_MS / 1000
+    while True:
+        if proc.poll() is not None:
+            log.seek(0)
+            pytest.fail(f"`skillcomposer ui` exited with {proc.returncode}:\n{log.read()[-3000:]}")
+        try:
+            with urllib.request.urlopen(url, timeout=2) as r:
+                if r.status == 200:
+                    return url
+        except OSError:
+            pass
+        if time.monotonic() > deadline:
+            pytest.fail("`skillcomposer ui` did not start serving")
+        time.sleep(0.3)
+
+
+@pytest.fixture(scope="module")
+def browser(sync_api):
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+# ---- page helpers
+
+
+def open_page(browser, url):
+    ctx = browser.new_context(viewport=VIEWPORT)
+    page = ctx.new_page()
+    page.goto(url)
+    page.wait_for_function("() => (window.__scFrames || 0) > 0", timeout=WAIT_MS)
+    return ctx, page
+
+
+def frame(page) -> np.ndarray:
+    """The image the camera shows now, decoded."""
+    from PIL import Image
+
+    src = page.eval_on_selector("#sc-camera img.sc-camimg", "img => img.src")
+    assert src.startswith("data:image/jpeg;base64,"), src[:60]
+    return np.asarray(Image.open(io.BytesIO(base64.b64decode(src.split(",", 1)[1]))).convert("L"), dtype=float)
+
+
+def changed(a: np.ndarray, b: np.ndarray, objects_only: bool = True) -> float:
+    """Fraction of pixels that differ clearly (JPEG noise stays far below the threshold), in the part of the
+    picture below the robot's resting pose, where the objects are: the streamer may switch the robot to its
+    collision shapes mid-session (detail "auto"), which changes how the arm looks, not where things are."""
+    rows = slice(int(a.shape[0] * 0.42), int(a.shape[0] * 0.92)) if objects_only else slice(None)
+    return float(np.mean(np.abs(a[rows] - b[rows]) > 25))
+
+
+def settled_frame(page, after: int | None = None) -> np.ndarray:
+    """The camera image once the world is at rest: no new frame for 1.5 s (after frame number `after`, if given:
+    the first frame showing an action's result can take a while on a loaded machine)."""
+    if after is not None:
+        page.wait_for_function(f"() => window.__scFrames > {after}", timeout=WAIT_MS)
+    last = -1
+    while True:
+        n = page.evaluate("window.__scFrames")
+        if n == last:
+            return frame(page)
+        last = n
+        page.wait_for_timeout(1500)
+
+
+def chat_text(page) -> str:
+    return page.inner_text("#sc-chat")
+
+
+def page_messages(page) -> str:
+    return " ".join(page.locator("#sc-chat .message").all_inner_texts())
+
+
+def send(page, text: str) -> None:
+    page.fill("#sc-prompt textarea", text)
+    page.click("#sc-send")
+
+
+def replies(page) -> int:
+    return page.locator("#sc-chat .sc-summary, #sc-chat .sc-error").count()
+
+
+def run_prompt(page, text: str) -> dict:
+    """Send a prompt and follow it: the stage titles seen, and the frames drawn while it was executing."""
+    before = replies(page)
+    send(page, text)
+    stages, exec_start, exec_end = set(), None, None
+    deadline = time.monotonic() + WAIT_MS / 1000
+    while replies(page) <= before:
+        assert time.monotonic() < deadline, f"no reply to {text!r}; chat says:\n{chat_text(page)[-1500:]}"
+        now = page.evaluate("performance.now()")
+        t = chat_text(page)
+        for stage in ("writing the program", "evaluating", "validating", "dry run", "executing", "learning"):
+            if stage in t:
+                stages.add(stage)
+        working_exec = "Working: executing" in t
+        if working_exec and exec_start is None:
+            exec_start = now
+        if exec_start is not None and exec_end is None and not working_exec:
+            exec_end = now
+        page.wait_for_timeout(100)
+    if exec_start is not None and exec_end is None:
+        exec_end = page.evaluate("performance.now()")
+    times = page.evaluate("window.__scFrameTimes")
+    drawn = [x for x in times if exec_start is not None and exec_start <= x <= exec_end]
+    return {"stages": stages, "frames": len(drawn), "seconds": ((exec_end - exec_start) / 1000.0
+                                                                   if exec_start is not None else 0.0)}
+
+
+# ---- the tests
+
+
+def test_stack_learn_undo_and_frame_rate(server, browser):
+    ctx, page = open_page(browser, server)
+    try:
+        assert "offline planner" in page.inner_text("#sc-banner")
+        start = settled_frame(page)
+
+        first = run_prompt(page, "Stack all the cubes")
+        assert {"writing the program", "executing"} <= first["stages"], first
+        reply = page.locator("#sc-chat .sc-calls").last
+        calls = reply.locator("li").all_inner_texts()
+        assert any("grasp_object" in c for c in calls), calls
+        assert first["frames"] >= 10, f"the camera barely changed while the arm moved: {first}"
+        fps = first["frames"] / first["seconds"]
+        cores = os.cpu_count()
+        print(f"\nbrowser drew {fps:.1f} fps at 640x480 while the arm moved ({first['frames']} frames in "
+              f"{first['seconds']:.1f} s; {cores} CPU cores, load average {os.getloadavg()[0]:.1f})")
+        stacked = settled_frame(page)
+        assert changed(start, stacked) > 0.003, "the picture did not change after stacking"
+
+        n = page.evaluate("window.__scFrames")
+        page.click("#sc-undo")
+        page.wait_for_function("() => document.querySelector('#sc-manual-status').innerText.includes('Undone')",
+                               timeout=WAIT_MS)
+        undone = settled_frame(page, after=n)
+        assert changed(start, undone) < 0.25 * changed(start, stacked), "undo did not restore the scene"
+
+        second = run_prompt(page, "Stack all the cubes again")
+        assert "executing" in second["stages"], second
+        page.wait_for_selector("#sc-library .sc-skillcard", timeout=WAIT_MS)
+        assert "New skill learned" in chat_text(page)
+        card = page.locator("#sc-library .sc-skillcard").first
+        assert "used" in card.inner_text()
+        SCREENSHOT.parent.mkdir(exist_ok=True)
+        page.screenshot(path=str(SCREENSHOT), full_page=True)
+        edit_skill(page)
+    finally:
+        ctx.close()
+    ctx, page = open_page(browser, server)  # a new tab reads the shared library from the database
+    try:
+        page.wait_for_selector('#sc-library .sc-skillcard[data-skill="stack_them"]', timeout=WAIT_MS)
+    finally:
+        ctx.close()
+
+
+def edit_skill(page) -> None:
+    """Rename the first skill to stack_them and give it a description with markup in it."""
+    page.fill("#sc-newname textarea, #sc-newname input", "stack_them")
+    page.click("#sc-rename")
+    page.wait_for_selector('#sc-library .sc-skillcard[data-skill="stack_them"]', timeout=WAIT_MS)
+    page.fill("#sc-desc textarea", "Stack <b>the</b> cubes.")
+    page.click("#sc-save-desc")
+    page.wait_for_function("() => document.querySelector('#sc-lib-status').innerText.includes('saved')",
+                           timeout=WAIT_MS)
+    desc = page.locator('#sc-library .sc-skillcard[data-skill="stack_them"] .sc-skilldesc')
+    assert desc.inner_text() == "Stack <b>the</b> cubes.", desc.inner_html()  # shown as text, not markup
+
+
+def test_two_browser_contexts_have_separate_worlds(server, browser):
+    ctx_a, a = open_page(browser, server)
+    ctx_b, b = open_page(browser, server)
+    try:
+        a0, b0 = settled_frame(a), settled_frame(b)
+        run_prompt(a, "Stack all the cubes")
+        a1, b1 = settled_frame(a), settled_frame(b)
+        assert changed(a0, a1) > 0.003
+        assert changed(b0, b1) < 0.25 * changed(a0, a1), "tab B's world moved with tab A's program"
+        assert replies(b) == 0 and "Stack all the cubes" not in page_messages(b), "tab B sees tab A's chat"
+        frames_a = a.evaluate("window.__scFrames")
+        b.get_by_label("10 cm").check()
+        n = b.evaluate("window.__scFrames")
+        b.get_by_role("button", name="x −", exact=True).click()
+        b.wait_for_function("() => document.querySelector('#sc-manual-status').innerText.includes('jog')",
+                            timeout=WAIT_MS)
+        status = b.inner_text("#sc-manual-status")
+        assert "done" in status, status
+        b2 = settled_frame(b, after=n)
+        assert changed(b1, b2, objects_only=False) > 0.0003, "jogging did not move tab B's arm"
+        assert a.evaluate("window.__scFrames") == frames_a, "tab B's jog redrew tab A's camera"
+    finally:
+        ctx_a.close()
+        ctx_b.close()
