@@ -300,7 +300,7 @@ class SkillLibrary:
                 source["prompts"] = [prompts[i] for i in m.used_in[:5]]
                 source["corpus_ids"] = [entries[i].id for i in m.used_in[:50]]
                 schemas.append(replace(schema, macro=MacroDef(schema.macro.body, source)))
-            problems = _verify(result, schemas, prims, [s for s in self.macros() if _key(s) in pinned])
+            problems = verify_expansion(result, schemas, prims, [s for s in self.macros() if _key(s) in pinned])
             if problems:
                 msg = "learned macros do not expand back to the corpus: " + "; ".join(problems[:3])
                 self._record_failed_run(mode, len(entries), msg, time.perf_counter() - started)
@@ -416,7 +416,7 @@ def _key(schema: FunctionSchema) -> str:
     return body_key(schema.macro.body)
 
 
-def _verify(result: LearnResult, schemas: list[FunctionSchema], prims: SchemaStore,
+def verify_expansion(result: LearnResult, schemas: list[FunctionSchema], prims: SchemaStore,
             pinned: list[FunctionSchema]) -> list[str]:
     """Expand every rewritten program with the real expander and the final schemas; must give the original."""
     store = prims.with_macros(pinned + schemas)

@@ -26,7 +26,7 @@ from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore, load_primitives
 from .corpus import read_many
 from .learner import learn
-from .library import _verify
+from .library import verify_expansion
 from .macro_schema import name_macros
 from .naming import USER_TARGETS
 
@@ -73,7 +73,7 @@ def build_rows(reference: Path, modes: tuple[str, ...] = ("paper", "sequence"), 
             named = name_macros(result.macros, prims, None, {}, set(), [e.prompt for e in corpus.entries],
                                 result.originals)
             schemas = [s for s, _ in named]
-            verified = not _verify(result, schemas, prims, [])
+            verified = not verify_expansion(result, schemas, prims, [])
             bodies = [(s.name, list(s.macro.body)) for s in schemas if s.macro is not None]
             rows.append(Row(
                 corpus=name, mode=mode, programs=len(corpus.entries) - len(result.skipped),
