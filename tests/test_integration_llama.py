@@ -39,7 +39,9 @@ def llama_server(tmp_path_factory):
     with open(log, "w") as fh:
         proc = subprocess.Popen(
             [sys.executable, "-m", "llama_cpp.server", "--model", str(_gguf()), "--host", "127.0.0.1",
-             "--port", str(port), "--n_ctx", "4096", "--seed", "0"],
+             "--port", str(port), "--n_ctx", "4096", "--seed", "0",
+             # both cores: the test process only waits; the RAM cache lets a revision reuse the shared prefix
+             "--n_threads", "2", "--n_threads_batch", "2", "--cache", "true"],
             stdout=fh, stderr=subprocess.STDOUT)
         url = f"http://127.0.0.1:{port}/v1"
         try:
