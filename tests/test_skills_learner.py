@@ -143,3 +143,15 @@ def test_same_named_numeric_arguments_of_different_primitives_are_not_tied():
     assert m.body[0].args["lift_height"] == P("lift_height")
     assert m.body[2].args["lift_height"] == P("lift_height_2")
     assert m.body[0].args["name"] == P("name")
+
+
+def test_our_cost_is_stitchs_cost():
+    from skillcomposer.skills import stitch_backend
+    from skillcomposer.skills.terms import encode_program, format_term, stitch_cost
+
+    texts = [format_term(encode_program(p, STORE, "END")[0]) for p in CORPUS]
+    step = stitch_backend.candidates(texts, max_arity=2, k=1, previous_abstractions=0)
+    assert sum(stitch_cost(t) for t in texts) == step.original_cost
+    assert stitch_cost("END") == 100
+    r = learn(CORPUS, STORE, "sequence")
+    assert r.cost_before == step.original_cost and r.cost_after < r.cost_before
