@@ -184,14 +184,19 @@ def contacts_between(world: "World", bodies_a: set[int] | frozenset[int], bodies
                      ) -> float:
     """Total normal force (N) of contacts between the two body sets; 0 if none."""
     model, data = world.model, world.data
+    if data.ncon == 0:
+        return 0.0
+    # Filter with array operations first: this runs every control chunk in the feeding scene.
+    geoms = data.contact.geom[: data.ncon]
+    b1, b2 = model.geom_bodyid[geoms[:, 0]], model.geom_bodyid[geoms[:, 1]]
+    in_a1, in_a2 = np.isin(b1, list(bodies_a)), np.isin(b2, list(bodies_a))
+    in_b1, in_b2 = np.isin(b1, list(bodies_b)), np.isin(b2, list(bodies_b))
+    hits = np.nonzero((in_a1 & in_b2) | (in_a2 & in_b1))[0]
     total = 0.0
     f = np.zeros(6)
-    for i in range(data.ncon):
-        con = data.contact[i]
-        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
-        if (b1 in bodies_a and b2 in bodies_b) or (b2 in bodies_a and b1 in bodies_b):
-            mujoco.mj_contactForce(model, data, i, f)
-            total += abs(f[0])
+    for i in hits:
+        mujoco.mj_contactForce(model, data, int(i), f)
+        total += abs(f[0])
     return total
 
 

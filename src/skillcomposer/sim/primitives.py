@@ -481,9 +481,9 @@ def set_gripper(world: "World", open_: bool) -> CallResult:
         stop = world.follow(None, None, hold=0.5)
         world.held = None
         return _interrupted("set_gripper", stop) if stop else success("set_gripper", open=True)
-    world.set_gripper_ctrl(-0.01)
     world.gripper_open = False
-    stop = world.follow(None, None, hold=0.6)
+    # Close at the same limited speed as a grasp, then squeeze about 15 N.
+    stop = _close_gently(world, 0.0, 0.01, None)
     if stop:
         return _interrupted("set_gripper", stop)
     for o in world.info.objects:
