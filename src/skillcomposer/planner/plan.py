@@ -128,17 +128,28 @@ class Planner:
     def carry_z(self, x: float, y: float) -> float:
         o = self.held()
         _, top = self.scene.surface_at(x, y, 0.5 * min(o.half_extents), exclude={o.name})
-        return top + o.height / 2 + self.p["drop_clearance"]
+        # carried high enough to pass over its neighbours; release_object lowers it onto the support
+        return max(top + o.height / 2 + self.p["drop_clearance"],
+                   self.scene.table_height + self.p["travel_height"] + o.height / 2)
+
+    def duration(self, target: tuple[float, float, float]) -> dict[str, float]:
+        """A longer duration for long moves while holding something (the default 2 s shakes things loose)."""
+        if self.scene.holding is None:
+            return {}
+        d = math.dist(self.scene.gripper, target)
+        t = round(d / self.p["carry_speed"], 1)
+        return {"duration": t} if t > 2.0 else {}
 
     def carry_to(self, spot, landmark: Obj | None = None) -> None:
         """Move the held object over `spot` and set it down (relative to `landmark` when there is one)."""
         x, y = spot
         z = self.carry_z(x, y)
+        slow = self.duration((x, y, z))
         if landmark is not None:
             self.emit("move_to_object", name=landmark.name, offset_x=x - landmark.position[0],
-                      offset_y=y - landmark.position[1], offset_z=z - landmark.position[2])
+                      offset_y=y - landmark.position[1], offset_z=z - landmark.position[2], **slow)
         else:
-            self.emit("move_to_position", x=x, y=y, z=z)
+            self.emit("move_to_position", x=x, y=y, z=z, **slow)
         self.scene.move_gripper((x, y, z))
         self.emit("release_object")
         self.scene.release_onto(x, y)
@@ -245,13 +256,9 @@ class Planner:
             self.notes.append(f"There is no person in this scene, so I held {o.name} out at the near edge of the "
                               "table.")
         else:
-            cx, cy = self.scene.center
-            dx, dy = cx - mouth[0], cy - mouth[1]
-            n = math.hypot(dx, dy) or 1.0
-            s = self.p["handover_standoff"]
-            ox, oy = dx / n * s, dy / n * s
-            self.emit("move_to_object", name="mouth", offset_x=ox, offset_y=oy, offset_z=0.0)
-            self.scene.move_gripper((mouth[0] + ox, mouth[1] + oy, mouth[2]))
+            # the simulator's "mouth" target already stands off in front of the lips (its serve offset)
+            self.emit("move_to_object", name="mouth", **self.duration(mouth))
+            self.scene.move_gripper(mouth)
         self.handed.add(o.name)
         self.step(f"hold {o.name} at the user's mouth")
 
@@ -447,7 +454,11 @@ class Planner:
         y = min(max(y + 0.06 * (self.off_table_slots % 3 - 1), lo), hi)
         self.off_table_slots += 1
         z = sc.table_height + o.height / 2 + 0.1
-        self.emit("move_to_position", x=x, y=y, z=z)
+        if sc.reach_known and not sc.in_area(x, y):
+            raise CannotPlan(f"I can't take {o.name} off the table: the table's edge (x = "
+                             f"{sc.x_range[1] if right else sc.x_range[0]:.2f} m) is beyond the arm's reach "
+                             f"(x {sc.area_x[0]:.2f}..{sc.area_x[1]:.2f} m).")
+        self.emit("move_to_position", x=x, y=y, z=z, **self.duration((x, y, z)))
         self.scene.move_gripper((x, y, z))
         self.emit("release_object", lift_before_release=True)
         self.scene.drop_off_table(x, y)
@@ -485,7 +496,8 @@ class Planner:
                 if not self.scene.is_free(tx, ty, o.half_extents, 0.0, ignore={o.name}):
                     self.notes.append(f"The spot {self.describe_vector(v)} of where {o.name} was is close to "
                                       "another object; it may touch it.")
-            self.emit("move_to_position", x=v[0], y=v[1], z=v[2], relative=True)
+            self.emit("move_to_position", x=v[0], y=v[1], z=v[2], relative=True,
+                      **self.duration((gx + v[0], gy + v[1], gz + v[2])))
             self.scene.move_gripper((gx + v[0], gy + v[1], gz + v[2]))
             if not was_held or len(objs) > 1:
                 self.emit("release_object")
@@ -635,6 +647,18 @@ class Planner:
             below = self.scene.objects[o.name]
         self.ctx.last = [base.name] + [o.name for o in objs]
 
+    def gap_at(self, o: Obj, x: float, y: float, other: str) -> float:
+        """The gap between o's footprint if it stood at (x, y) and `other`'s footprint."""
+        b = self.scene.objects[other]
+        (ha, hb), (hc, hd) = o.half_extents, b.half_extents
+        dx = max(0.0, abs(x - b.position[0]) - ha - hc)
+        dy = max(0.0, abs(y - b.position[1]) - hb - hd)
+        return math.hypot(dx, dy)
+
+    def gap(self, a: str, b: str) -> float:
+        o = self.scene.objects[a]
+        return self.gap_at(o, o.position[0], o.position[1], b)
+
     def shape_hint(self, o: Obj) -> str | None:
         return self.ref.shape_of(o)
 
@@ -679,12 +703,12 @@ class Planner:
             groups.setdefault(prop(o), []).append(o)
         names = sorted(groups)
         n = len(names)
-        x0, x1 = sc.x_range
-        y0, y1 = sc.y_range
+        x0, x1 = sc.area_x
+        y0, y1 = sc.area_y
         width = (x1 - x0) / n
         for gi, g in enumerate(names):
             cx = x0 + width * (gi + 0.5)
-            y = y0 + self.p["edge_margin"]
+            y = y0
             for o in groups[g]:
                 o = sc.objects[o.name]
                 y += o.half_extents[1]
@@ -725,28 +749,24 @@ class Planner:
         my = sum(o.position[1] for o in objs) / len(objs)
         anchor = min(objs, key=lambda o: math.hypot(o.position[0] - mx, o.position[1] - my))
         self.notes.append(f"I kept {anchor.name} where it is and put the others next to it.")
-        placed = [anchor]
-        for o in objs:
+        placed = [anchor.name]
+        for o in sorted(objs, key=lambda o: math.hypot(o.position[0] - anchor.position[0],
+                                                        o.position[1] - anchor.position[1])):
             if o.name == anchor.name:
+                continue
+            if min(self.gap(o.name, p) for p in placed) <= self.p["clearance"] * 2:
+                placed.append(o.name)  # already beside one of the group
                 continue
             self.grasp(o)
             o = self.scene.objects[o.name]
-            spot = None
-            for L in placed[::-1] + placed:
-                Ls = self.scene.objects[L.name]
-                for rel, off in (("right_of", (1, 0)), ("left_of", (-1, 0)), ("in_front_of", (0, -1)),
-                                 ("behind", (0, 1))):
-                    gx = Ls.half_extents[0] + o.half_extents[0] + self.p["clearance"]
-                    gy = Ls.half_extents[1] + o.half_extents[1] + self.p["clearance"]
-                    spot = self.side_spot(o, Ls, rel, (off[0] * gx, off[1] * gy), bounded=True)
-                    if spot is not None:
-                        break
-                if spot is not None:
-                    break
+            a = self.scene.objects[anchor.name]
+            spot = self.free_spot(o, (a.position[0], a.position[1]),
+                                  accept=lambda x, y, o=o: min(self.gap_at(o, x, y, p) for p in placed)
+                                  <= self.p["clearance"] * 2)
             if spot is None:
                 raise CannotPlan(f"There is no free room next to the group for {o.name}.")
             self.carry_to(spot)
-            placed.append(o)
+            placed.append(o.name)
         self.step("put " + ", ".join(o.name for o in objs) + " next to each other")
 
     def clear(self, c: Clause, dest: Dest | None) -> None:
@@ -790,19 +810,13 @@ class Planner:
                 raise CannotPlan("I need a napkin to wipe with and there is none here.")
             self.grasp(cloths[0])
             self.notes.append(f"I took {cloths[0].name} to wipe with.")
-        s = self.p["handover_standoff"]
-        cx, cy = sc.center
-        dx, dy = cx - sc.mouth[0], cy - sc.mouth[1]
-        n = math.hypot(dx, dy) or 1.0
-        self.emit("move_to_object", name="mouth", offset_x=dx / n * s, offset_y=dy / n * s, offset_z=0.0)
+        self.emit("move_to_object", name="mouth", **self.duration(sc.mouth))
         stroke = self.p["wipe_stroke"]
-        # sideways strokes perpendicular to the approach direction
-        px, py = -dy / n * stroke, dx / n * stroke
-        for _ in range(int(self.p["wipe_strokes"])):
-            self.emit("move_to_position", x=px, y=py, z=0.0, relative=True)
-            self.emit("move_to_position", x=-2 * px, y=-2 * py, z=0.0, relative=True)
-            self.emit("move_to_position", x=px, y=py, z=0.0, relative=True)
-        sc.move_gripper((sc.mouth[0] + dx / n * s, sc.mouth[1] + dy / n * s, sc.mouth[2]))
+        for _ in range(int(self.p["wipe_strokes"])):  # side-to-side strokes across the mouth
+            self.emit("move_to_position", x=stroke, y=0.0, z=0.0, relative=True)
+            self.emit("move_to_position", x=-2 * stroke, y=0.0, z=0.0, relative=True)
+            self.emit("move_to_position", x=stroke, y=0.0, z=0.0, relative=True)
+        sc.move_gripper(sc.mouth)
         self.step(f"wipe the user's mouth with {self.scene.holding}")
 
     def make(self, c: Clause, dest: Dest | None) -> None:

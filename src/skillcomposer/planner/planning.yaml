@@ -1,6 +1,6 @@
 # Numbers the offline planner uses to turn words into coordinates (metres). Data, not code, so they can be tuned
 # against the simulator without touching the planner.
-clearance: 0.04          # gap left between the footprints of two objects placed next to each other
+clearance: 0.02          # gap left between the footprints of two objects placed next to each other
 edge_margin: 0.03        # keep this far inside the table's edge
 drop_clearance: 0.06     # carried object's bottom this far above the surface it is released onto
 handover_standoff: 0.05  # hold food this far in front of the mouth (toward the table), at mouth height
@@ -12,3 +12,5 @@ wipe_stroke: 0.03        # side-to-side amplitude when wiping
 wipe_strokes: 2
 gripper_floor: 0.03      # the gripper may not go lower than this above the table (plus half what it holds)
 operator_distance: 0.35  # where "me" stands when the scene has no person: this far in front of the table's near edge
+travel_height: 0.12      # carry things at least this high over the table top (release lowers them)
+carry_speed: 0.15        # m/s: moves longer than 2 s at this speed get a longer duration (fast carries drop things)

@@ -76,7 +76,7 @@ class Obj:
         return f"{self.name} ({', '.join(bits)})" if bits else self.name
 
 
-def _vec(v: Any, default: Vec = (0.0, 0.0, 0.0)) -> Vec:
+def _vec(v: Any, default: Vec | None = (0.0, 0.0, 0.0)) -> Vec | None:
     try:
         return (float(v[0]), float(v[1]), float(v[2]))
     except (TypeError, IndexError, ValueError):
@@ -94,6 +94,12 @@ class Scene:
     mouth: Vec | None = None
     scene_name: str = ""
     start: dict[str, Vec] = field(default_factory=dict)  # positions when planning began
+    # Where things may be put: the table, narrowed to the arm's reach. get_info may state the reach as
+    # "workspace": {"lo": [x, y, z], "hi": [x, y, z]}; without it the area the objects already occupy (plus a
+    # margin) stands in for it, since scenes are laid out within reach.
+    area_x: tuple[float, float] = (0.0, 0.0)
+    area_y: tuple[float, float] = (0.0, 0.0)
+    reach_known: bool = False
 
     @staticmethod
     def from_info(info: dict[str, Any]) -> "Scene":
@@ -137,7 +143,30 @@ class Scene:
             scene_name=str(info.get("scene", "")),
         )
         scene.start = {n: o.position for n, o in objects.items()}
+        scene._set_area(info.get("workspace"))
         return scene
+
+    def _set_area(self, workspace: Any, margin: float = 0.03) -> None:
+        lo = hi = None
+        if isinstance(workspace, dict):
+            lo, hi = _vec(workspace.get("lo"), None), _vec(workspace.get("hi"), None)
+        if lo is not None and hi is not None:
+            self.reach_known = True
+        else:
+            pts = [o.position for o in self.objects.values() if not o.held] or [self.gripper]
+            lo = (min(p[0] for p in pts) - margin, min(p[1] for p in pts) - margin, 0.0)
+            hi = (max(p[0] for p in pts) + margin, max(p[1] for p in pts) + margin, 0.0)
+        self.area_x = (max(self.x_range[0], lo[0]), min(self.x_range[1], hi[0]))
+        self.area_y = (max(self.y_range[0], lo[1]), min(self.y_range[1], hi[1]))
+        if self.area_x[0] >= self.area_x[1] or self.area_y[0] >= self.area_y[1]:
+            self.area_x, self.area_y = self.x_range, self.y_range
+
+    def in_area(self, x: float, y: float) -> bool:
+        return self.area_x[0] <= x <= self.area_x[1] and self.area_y[0] <= y <= self.area_y[1]
+
+    @property
+    def area_center(self) -> tuple[float, float]:
+        return ((self.area_x[0] + self.area_x[1]) / 2, (self.area_y[0] + self.area_y[1]) / 2)
 
     # -- lookups -------------------------------------------------------------------------------------------
     @property
@@ -239,7 +268,8 @@ class Scene:
         order = np.argsort(d[keep], kind="stable")
         xs, ys = (px + gx[keep])[order], (py + gy[keep])[order]
         ok = (xs >= self.x_range[0] + half[0] + margin) & (xs <= self.x_range[1] - half[0] - margin) & \
-             (ys >= self.y_range[0] + half[1] + margin) & (ys <= self.y_range[1] - half[1] - margin)
+             (ys >= self.y_range[0] + half[1] + margin) & (ys <= self.y_range[1] - half[1] - margin) & \
+             (xs >= self.area_x[0]) & (xs <= self.area_x[1]) & (ys >= self.area_y[0]) & (ys <= self.area_y[1])
         obs = self._obstacles(set(ignore))
         for ox, oy, hx, hy in obs:
             ok &= ~((np.abs(xs - ox) < hx + half[0] + clearance) & (np.abs(ys - oy) < hy + half[1] + clearance))
