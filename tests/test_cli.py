@@ -189,3 +189,15 @@ def test_missing_or_broken_room_gets_a_placeholder(monkeypatch, capsys):
     assert "the 'bench' command is unavailable: skillcomposer.bench.cli is not in this build" in capsys.readouterr().err
     assert cli.main(["ui"]) == 2
     assert "failed to load (RuntimeError: half-written)" in capsys.readouterr().err
+
+
+def test_local_backend_with_a_missing_gguf_is_a_config_error(tmp_path):
+    p = sc("run", "--llm", "local", "--gguf", str(tmp_path / "none.gguf"), "--json", "x", home=tmp_path)
+    assert p.returncode == 2 and p.stdout == ""
+    assert "GGUF file" in p.stderr and "not found" in p.stderr and len(p.stderr.strip().splitlines()) == 1
+
+
+def test_api_key_is_never_printed(tmp_path):
+    p = sc("run", "--llm", "openai", "--base-url", "not-a-url", "x", home=tmp_path,
+           env_extra={"SKILLCOMPOSER_API_KEY": "sk-super-secret-999"})
+    assert p.returncode == 2 and "sk-super-secret" not in p.stderr + p.stdout
