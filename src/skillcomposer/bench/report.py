@@ -66,8 +66,15 @@ def failure_list(episodes: list[Episode]) -> str:
                                              e.prompt_id)):
         if e.run == first and not e.success:
             why = e.reason if e.accepted else f"{e.error or 'not accepted'} (check: {e.reason})"
-            lines.append(f"- {VARIANT_LABELS.get(e.variant, e.variant)}, {e.prompt_id} *{e.prompt}*: {why}")
+            lines.append(f"- {VARIANT_LABELS.get(e.variant, e.variant)}, {e.prompt_id} *{e.prompt}*: "
+                         f"{_clip(why)}")
     return "\n".join(lines) + "\n" if lines else "(none)\n"
+
+
+def _clip(text: str, limit: int = 400) -> str:
+    """Long reasons (a validator listing every call) cut for the table; the trace keeps them whole."""
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[:limit].rstrip() + " … (see the trace)"
 
 
 def compare_table(suite: Suite, ref: Reference, episodes: list[Episode] | None) -> str:
