@@ -170,8 +170,8 @@ def _options(spec: mujoco.MjSpec) -> None:
     spec.option.impratio = 10
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
-    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
-    spec.visual.headlight.diffuse = [0.5, 0.5, 0.5]
+    spec.visual.headlight.ambient = [0.3, 0.3, 0.3]
+    spec.visual.headlight.diffuse = [0.35, 0.35, 0.35]
     spec.stat.center = [0.0, 0.05, 0.8]
     spec.stat.extent = 1.2
 
@@ -194,7 +194,7 @@ def _world(spec: mujoco.MjSpec, data: dict[str, Any], th: float) -> None:
                                  rgba=[0.45, 0.32, 0.2, 1])
             leg.contype = 0
             leg.conaffinity = 0
-    wb.add_light(name="key", pos=[0.4, -0.6, 2.4], dir=[-0.2, 0.3, -1], diffuse=[0.6, 0.6, 0.6],
+    wb.add_light(name="key", pos=[0.4, -0.6, 2.4], dir=[-0.2, 0.3, -1], diffuse=[0.45, 0.45, 0.45],
                  specular=[0.2, 0.2, 0.2])
     fill = wb.add_light(name="fill", pos=[-0.8, 0.8, 2.0], dir=[0.3, -0.3, -1], diffuse=[0.3, 0.3, 0.3],
                         specular=[0, 0, 0])
