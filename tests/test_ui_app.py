@@ -55,6 +55,12 @@ def test_failed_turn_says_what_to_try():
     assert "Something went wrong" in history[-1]["content"] and "What to try" in history[-1]["content"]
 
 
+def test_a_question_back_asks_for_an_answer():
+    app, _, _ = make_app()
+    history, _ = run_turn(app, "k", "move which one")[-1]
+    assert "Which cube do you mean?" in history[-1]["content"] and "answer the question" in history[-1]["content"]
+
+
 def test_second_prompt_while_busy_is_refused_and_first_finishes():
     app, _, _ = make_app()
     user = app.user("k")

@@ -147,6 +147,9 @@ class FakeSession:
     def handle(self, prompt: str, on_event=None, on_step=None) -> TurnResult:
         emit = on_event or (lambda e: None)
         self.turns += 1
+        if "which" in prompt:
+            emit(LoopEvent("writing", 1, 5))
+            return TurnResult(prompt, False, 1, refusal="Which cube do you mean?", summary="Which cube do you mean?")
         if "fail" in prompt:
             emit(LoopEvent("writing", 1, 5))
             emit(LoopEvent("error", detail="no program was accepted after 5 tries"))

@@ -190,8 +190,10 @@ class App:
         learned = [m for m in (self.macro(n) for n in res.learned) if m is not None]
         error = tip = None
         if res.refusal:
+            asked = res.refusal.rstrip().endswith("?")
             error, tip = (f"No program was written: {res.refusal}",
-                          "answer the question or rephrase the request, naming the objects")
+                          "answer the question in your next message" if asked else
+                          "rephrase the request naming the objects (e.g. Cube1), or split it into smaller steps")
         elif res.error:
             error, tip = res.error, what_to_try(res)
         summary = res.summary if res.summary and res.summary not in (res.error, res.refusal) else None

@@ -97,7 +97,7 @@ def build(app: App) -> gr.Blocks:
                         open_b = gr.Button("Open gripper", size="sm", elem_id="sc-open")
                         close_b = gr.Button("Close gripper", size="sm", elem_id="sc-close")
                         home_b = gr.Button("Home", size="sm", elem_id="sc-home")
-                    with gr.Row(equal_height=True):
+                    with gr.Row():
                         scene = gr.Dropdown(list(SCENES), value=cfg.scene, label="Scene", scale=2,
                                             elem_id="sc-scene")
                         reset_b = gr.Button("Reset scene", size="sm", scale=1, elem_id="sc-reset")
@@ -115,10 +115,10 @@ def build(app: App) -> gr.Blocks:
                 with gr.Tabs():
                     with gr.Tab("Skill library", elem_id="sc-tab-library"):
                         library = gr.HTML(library_panel.library_html([], {}), elem_id="sc-library")
-                        with gr.Row(equal_height=True):
+                        with gr.Row():
                             pick = gr.Dropdown([], label="Skill", scale=2, elem_id="sc-pick")
                             refresh_b = gr.Button("Refresh", size="sm", scale=1, elem_id="sc-lib-refresh")
-                        with gr.Row(equal_height=True):
+                        with gr.Row():
                             new_name = gr.Textbox(label="Name", scale=2, elem_id="sc-newname")
                             rename_b = gr.Button("Rename", size="sm", scale=1, elem_id="sc-rename")
                         desc = gr.Textbox(label="Description", lines=2, elem_id="sc-desc")
@@ -168,11 +168,14 @@ def build(app: App) -> gr.Blocks:
         # ---- chat
 
         def on_submit(text: str, keep: str | None, request: gr.Request):
+            # Clear the box once: later updates must not wipe what the user types while the arm moves.
+            box: Any = ""
             for history, lib in app.turn(_key(request), text):
                 if lib is None:
-                    yield history, "", gr.update(), gr.update()
+                    yield history, box, gr.update(), gr.update()
                 else:
-                    yield (history, "", *_library_updates(lib, keep))
+                    yield (history, box, *_library_updates(lib, keep))
+                box = gr.update()
 
         for trigger in (prompt.submit, send.click):
             trigger(on_submit, [prompt, pick], [chatbot, prompt, library, pick], **QUICK)
