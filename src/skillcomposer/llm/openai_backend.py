@@ -59,18 +59,25 @@ class OpenAIChatModel:
         if not getattr(resp, "choices", None):
             raise LLMError(f"LLM endpoint {self.endpoint} sent a reply with no choices: check the server {_FIX}",
                            endpoint=self.endpoint, kind="bad_reply")
-        msg = resp.choices[0].message
-        calls = None
-        if getattr(msg, "tool_calls", None):
-            calls = [
-                {"id": tc.id, "type": "function",
-                 "function": {"name": tc.function.name, "arguments": tc.function.arguments or "{}"}}
-                for tc in msg.tool_calls
-                if getattr(tc, "function", None) is not None
-            ]
-        u = getattr(resp, "usage", None)
-        usage = Usage(getattr(u, "prompt_tokens", 0) or 0, getattr(u, "completion_tokens", 0) or 0)
-        return ChatReply(text=msg.content or "", tool_calls=calls or None, usage=usage, seconds=seconds, mode=mode)
+        try:  # the SDK does not validate a reply's shape: a wrong one must still be one LLMError line
+            msg = resp.choices[0].message
+            text = msg.content or ""
+            calls = None
+            if getattr(msg, "tool_calls", None):
+                calls = [
+                    {"id": tc.id, "type": "function",
+                     "function": {"name": tc.function.name, "arguments": tc.function.arguments or "{}"}}
+                    for tc in msg.tool_calls
+                    if getattr(tc, "function", None) is not None
+                ]
+            u = getattr(resp, "usage", None)
+            usage = Usage(int(getattr(u, "prompt_tokens", 0) or 0), int(getattr(u, "completion_tokens", 0) or 0))
+            if not isinstance(text, str):
+                raise TypeError("content is not a string")
+        except (AttributeError, IndexError, KeyError, TypeError, ValueError):
+            raise LLMError(f"LLM endpoint {self.endpoint} sent a reply that is not a chat completion: check the "
+                           f"server {_FIX}", endpoint=self.endpoint, kind="bad_reply") from None
+        return ChatReply(text=text, tool_calls=calls or None, usage=usage, seconds=seconds, mode=mode)
 
     # ---- internals ---------------------------------------------------------------------------------------
 
@@ -146,6 +153,9 @@ class OpenAIChatModel:
         except openai.OpenAIError as e:
             raise LLMError(f"LLM endpoint {url} failed ({_short(e)}): {_FIX.removeprefix('or ')}",
                            endpoint=url, kind="error") from None
+        except ValueError as e:  # a body that is not JSON (json.JSONDecodeError) escapes the SDK as is
+            raise LLMError(f"LLM endpoint {url} sent a reply that is not valid JSON ({_short(e, 80)}): check the "
+                           f"server {_FIX}", endpoint=url, kind="bad_reply") from None
 
 
 _MODE_FIELD = {"json_schema": "response_format", "json_object": "response_format", "tools": "tools"}
