@@ -145,3 +145,14 @@ def test_trace_has_messages_text_and_timings():
     user = t["messages"][1]["content"]
     assert "pick up the sphere" in user and "Cube1" in user  # history and scene reach the coder
     assert "grasp_object(" in t["messages"][0]["content"]  # function schemas too
+
+
+def test_tool_call_answers_are_programs_too():
+    from skillcomposer.llm.base import ChatReply
+
+    calls = [{"id": "1", "type": "function", "function": {"name": "grasp_object", "arguments": '{"name": "Cube9"}'}}]
+    good = [{"id": "2", "type": "function", "function": {"name": "grasp_object", "arguments": '{"name": "Cube1"}'}}]
+    loop, coder, _ = make([ChatReply("", tool_calls=calls), ChatReply("", tool_calls=good)], [OK, OK])
+    out, _ = run(loop)
+    assert out.accepted and len(out.attempts) == 2 and out.program[0].args["name"] == "Cube1"
+    assert "Cube9" in coder.calls[1]["messages"][-2]["content"]  # the previous tool calls are shown back

@@ -4,6 +4,7 @@ the dry run uses `world.fork()`, and execution is the session's job."""
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -126,7 +127,7 @@ class GenerateTestLoop:
                 out.accepted, out.program, out.expanded = True, ok[0], ok[1]
                 return out
             feedback.append(tr.feedback or "the program was not accepted")
-            previous = tr.raw_text
+            previous = tr.raw_text or (json.dumps(tr.tool_calls) if tr.tool_calls else None)
         last = feedback[-1] if feedback else "no attempt was made"
         out.error = f"no acceptable program after {n} tries; last problem: {last}"
         emit(LoopEvent("error", n, n, out.error))
