@@ -258,7 +258,14 @@ def test_two_browser_contexts_have_separate_worlds(server, browser):
         assert "done" in status, status
         b2 = settled_frame(b, after=n)
         assert changed(b1, b2, objects_only=False) > 0.0003, "jogging did not move tab B's arm"
-        assert a.evaluate("window.__scFrames") == frames_a, "tab B's jog redrew tab A's camera"
+        n = b.evaluate("window.__scFrames")
+        b.click("#sc-scene input")
+        b.get_by_role("option", name="feeding").click()
+        b.wait_for_function("() => document.querySelector('#sc-manual-status').innerText.includes('feeding')",
+                            timeout=WAIT_MS)
+        b3 = settled_frame(b, after=n)
+        assert changed(b2, b3, objects_only=False) > 0.02, "choosing the feeding scene did not change tab B's view"
+        assert a.evaluate("window.__scFrames") == frames_a, "tab B's jog and scene change redrew tab A's camera"
     finally:
         ctx_a.close()
         ctx_b.close()

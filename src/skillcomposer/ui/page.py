@@ -189,6 +189,7 @@ def build(app: App) -> gr.Blocks:
         home_b.click(keyed(app.home), None, [manual_status], **QUICK)
         undo_b.click(keyed(app.undo), None, [manual_status], **QUICK)
         reset_b.click(keyed(app.reset, 1), [scene], [manual_status, chatbot], **QUICK)
+        scene.input(keyed(app.reset, 1), [scene], [manual_status, chatbot], **QUICK)  # choosing a scene opens it
 
         # ---- skill library
 
