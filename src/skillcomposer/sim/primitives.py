@@ -315,8 +315,17 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
     stop = _close_gently(world, width, spec.grip_squeeze, on_step)
     if stop is not None:
         return _interrupted(fn, stop)
+    # Pad contacts flicker on a firm grasp; look over a few control chunks.
+    left = right = False
+    for _ in range(4):
+        lt, rt = observe.finger_contacts(world, real)
+        left, right = left or lt, right or rt
+        if left and right:
+            break
+        stop = world.follow(None, on_step, hold=0.02)
+        if stop is not None:
+            return _interrupted(fn, stop)
     opening = observe.gripper_opening(world)
-    left, right = observe.finger_contacts(world, real)
     if not (left or right) and opening < width - 0.004:
         return failure(fn, GRASP_MISSED, f"the gripper closed on nothing: {real} was not between the fingers",
                        opening=round(opening, 4))
