@@ -6,6 +6,7 @@ import argparse
 import json
 import os
 import shlex
+import signal
 import sys
 import time
 from pathlib import Path
@@ -104,10 +105,17 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print(f"bench: {len(plan.sequences())} sequences, {total} episodes, coder {config.llm.label}, "
           f"{args.jobs} job(s) -> {out}", file=sys.stderr)
     load0, started = os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
+    previous = signal.signal(signal.SIGTERM, _sigterm)  # a kill stops the workers too, as Ctrl-C does
     try:
         stats = _run_with_progress(plan, args, total)
     except FileExistsError as e:
         raise ConfigError(str(e)) from None
+    except KeyboardInterrupt:
+        print(f"bench: interrupted; the recorded episodes are kept, continue with --resume --out {out}",
+              file=sys.stderr)
+        raise
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     episodes = [e for e in EpisodeLog(out / "episodes.jsonl").load()
                 if e.variant in variants and e.scene in scenes and e.run <= args.runs
                 and (ids is None or e.prompt_id in ids)]
@@ -148,6 +156,10 @@ def _run_with_progress(plan, args, total: int) -> dict:
                             description=f"{msg.get('sequence')} p{msg.get('prompt_id')}")
 
         return run_plan(plan, jobs=args.jobs, resume=args.resume, on_episode=on_episode)
+
+
+def _sigterm(signum, frame) -> None:
+    raise KeyboardInterrupt
 
 
 def _append_run_record(out: Path, record: dict) -> None:

@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import sqlite3
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from multiprocessing import get_context
@@ -296,17 +296,35 @@ def _run_parallel(plan: BenchPlan, todo, jobs: int, on_episode) -> int:
     ctx = get_context("spawn")  # no fork: the parent has threads (the progress bar), MuJoCo/EGL state
     with ctx.Manager() as manager:
         queue = manager.Queue()
-        with ProcessPoolExecutor(max_workers=jobs, mp_context=ctx) as pool:
-            futures = {pool.submit(_worker, plan, spec, have, queue) for spec, have in todo}
+        pool = ctx.Pool(processes=min(jobs, len(todo)), initializer=_worker_init)
+        try:
+            pending = [pool.apply_async(_worker, (plan, spec, have, queue)) for spec, have in todo]
             recorded = 0
-            pending = set(futures)
             while pending:
-                finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                time.sleep(0.2)
                 _drain(queue, on_episode)
-                for f in finished:
-                    recorded += f.result()  # a worker's exception surfaces here with its traceback
+                still = []
+                for r in pending:
+                    if r.ready():
+                        recorded += r.get()  # a worker's exception is raised here
+                    else:
+                        still.append(r)
+                pending = still
             _drain(queue, on_episode)
+            pool.close()
+        except BaseException:
+            # Interrupted (Ctrl-C, SIGTERM) or a sequence failed: stop the other workers too; every episode
+            # they finished is on disk, so --resume continues from there.
+            pool.terminate()
+            raise
+        finally:
+            pool.join()
     return recorded
+
+
+def _worker_init() -> None:
+    # Ctrl-C is the parent's to handle: it terminates the workers, so they do not print tracebacks of their own.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _drain(queue, on_episode) -> None:
