@@ -259,9 +259,23 @@ def _parse_np_list(toks: list[Tok], i: int, c: Clause) -> tuple[list[NP], int]:
     return nps, i
 
 
+_PARTITIVE = {"one": 1, "any": 1, "a": 1, "an": 1, "some": None, "each": None, "all": None, "both": 2, "either": 1}
+
+
 def _parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
-    np = NP()
     start = i
+    # "one of the yellow fruits", "two of the strawberries": a count of the phrase after "of"
+    if i + 2 < len(toks) and toks[i + 1].text == "of" and (toks[i].text in _PARTITIVE or toks[i].has("num")) \
+            and _np_start(toks, i + 2):
+        inner, j = _parse_np(toks, i + 2, c)
+        n = _PARTITIVE.get(toks[i].text) if toks[i].text in _PARTITIVE else int(toks[i].value("num"))
+        if n is not None:
+            inner.count, inner.det, inner.plural = n, "indefinite" if n == 1 else inner.det, n > 1
+        else:
+            inner.det, inner.plural = "universal", True
+        inner.text = " ".join(t.text for t in toks[start:j])
+        return inner, j
+    np = NP()
     negate = False
     while i < len(toks):
         t = toks[i]
@@ -366,6 +380,19 @@ def _parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
             "to", "from", "next_to") and c.verb not in DEST_VERBS and _np_start(toks, i + 1) \
             and not toks[i + 1].has("place"):
         pending[1], i = _parse_np(toks, i + 1, c)
+    # "the banana on the far right": a superlative after "on/at the" describes the phrase, never a destination
+    j = i
+    if j < len(toks) and toks[j].has("rel") and toks[j].value("rel") in ("on", "to", "at"):
+        j += 1
+        if j < len(toks) and toks[j].has("det"):
+            j += 1
+        if j < len(toks) and toks[j].has("super") and toks[j].value("super") in (
+                "leftmost", "rightmost", "closest", "farthest", "highest", "lowest") and not (
+                j + 1 < len(toks) and toks[j + 1].text == "of"):
+            np.supers.append([toks[j].value("super"), None])
+            i = j + 1
+            if i < len(toks) and toks[i].text in ("side", "end", "one"):
+                i += 1
     # post-modifiers: "closest to the ham", "nearest the can"
     while i < len(toks) and toks[i].has("super") and toks[i].value("super") in ("closest", "farthest"):
         key = toks[i].value("super")

@@ -233,8 +233,8 @@ class Planner:
                              f"{len(objs)} ({', '.join(o.name for o in objs)}). Where should they go?")
         o = objs[0]
         lift = DEFAULT_LIFT
-        if "up" in c.dirs and c.distance is not None:
-            lift = c.distance
+        if c.distance is not None and ("up" in c.dirs or (not c.dirs and c.verb_word in ("lift", "lift up"))):
+            lift = c.distance  # "lift the cube 10 cm"
         if self.scene.holding == o.name:
             self.notes.append(f"I was already holding {o.name}.")
         self.grasp(o, lift)
@@ -585,6 +585,8 @@ class Planner:
 
     def release(self, c: Clause) -> None:
         held = self.held()
+        if held is None:
+            raise CannotPlan("I'm not holding anything, so there is nothing to release.")
         if c.objects:
             named = self.objs(c)
             if held is None or [o.name for o in named] != [held.name]:

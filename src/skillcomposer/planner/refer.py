@@ -108,8 +108,9 @@ class Resolver:
         for rel, what in np.filters:
             found = self._location_filter(found, rel, what)
         if not found:
-            what = " ".join(steps) or np.text
-            raise Unresolvable(f"There is no {np.text or what} here; candidates were: "
+            what = " ".join(w for w in np.text.split() if w not in ("the", "a", "an", "any", "some")) or \
+                " ".join(steps)
+            raise Unresolvable(f"There is no {what} here; candidates were: "
                                f"{', '.join(o.describe() for o in before) or 'none'}.")
         return found
 

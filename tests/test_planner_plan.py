@@ -1,0 +1,164 @@
+"""Programs the planner writes for the seed's example prompts (and rephrasings), on get_info fixtures.
+
+These check the plan's structure and geometry against the fixture; tests/test_planner_world.py runs the same
+prompts in the simulator and judges them by the success predicates.
+"""
+
+from __future__ import annotations
+
+import pytest
+from planner_scenes import scene
+
+from skillcomposer.planner.core import OfflinePlanner
+
+
+@pytest.fixture(scope="module")
+def planner():
+    return OfflinePlanner()
+
+
+def plan(planner, text, env="objects"):
+    r = planner.interpret(text, scene(env))
+    assert r.refusal is None, r.refusal
+    return r.program, r
+
+
+def fns(program):
+    return [c.function for c in program]
+
+
+@pytest.mark.parametrize("text", ["Grab a yellow fruit", "Pick up any yellow fruit",
+                                  "Could you take one of the yellow fruits?"])
+def test_grab_yellow_fruit(planner, text):
+    program, _ = plan(planner, text)
+    assert fns(program) == ["grasp_object"] and program[0].args["name"] in ("Banana1", "Banana2")
+
+
+@pytest.mark.parametrize("text", ["Move rightmost banana to the left of the can",
+                                  "Put the banana on the far right to the left of the can",
+                                  "Place the rightmost banana left of the can"])
+def test_rightmost_banana_left_of_can(planner, text):
+    program, _ = plan(planner, text)
+    info = {o["name"]: o for o in scene("objects")["objects"]}
+    assert fns(program) == ["grasp_object", "move_to_object", "release_object"]
+    assert program[0].args["name"] == "Banana1" and program[1].args["name"] == "Can"
+    can, banana = info["Can"], info["Banana1"]
+    target_x = can["position"][0] + program[1].args["offset_x"]
+    # the banana's whole footprint ends left of the can's footprint
+    assert target_x + banana["size"][0] / 2 <= can["position"][0] - can["size"][0] / 2 + 1e-6
+
+
+@pytest.mark.parametrize("text", ["Pick up the sphere, move it to the right 50cm, then release it",
+                                  "Grab the ball, then move it 50 cm to the right and let go of it",
+                                  "Lift the sphere, shift it right by 0.5 m and then release it"])
+def test_sphere_right_50(planner, text):
+    program, _ = plan(planner, text)
+    assert fns(program) == ["grasp_object", "move_to_position", "release_object"]
+    assert program[0].args["name"] == "Sphere"
+    m = program[1].args
+    assert m["relative"] is True and (m["x"], m["y"], m["z"]) == (0.5, 0.0, 0.0)
+
+
+@pytest.mark.parametrize("text", ["Stack all the cubes", "Pile up the blocks", "Please stack every cube"])
+def test_stack_cubes(planner, text):
+    program, r = plan(planner, text)
+    assert fns(program) == ["grasp_object", "move_to_object", "release_object"] * 2
+    # largest at the bottom, each on the one before
+    assert [program[0].args["name"], program[1].args["name"]] == ["Cube2", "Cube1"]
+    assert [program[3].args["name"], program[4].args["name"]] == ["Cube3", "Cube2"]
+    assert any("largest at the bottom" in n for n in r.notes)
+
+
+@pytest.mark.parametrize("text", ["Put the fork up to the user's mouth", "Bring the fork to the person's mouth",
+                                  "Hold the fork up to the user's lips"])
+def test_fork_to_mouth(planner, text):
+    program, _ = plan(planner, text, "feeding")
+    assert fns(program) == ["grasp_object", "move_to_object"]
+    assert program[0].args["name"] == "Fork" and program[1].args["name"] == "mouth"
+
+
+@pytest.mark.parametrize("text", ["Feed the peach first and then the banana to the user",
+                                  "Give the user the peach, then the banana",
+                                  "First feed the peach to the person, after that feed them the banana"])
+def test_feed_peach_then_banana(planner, text):
+    program, r = plan(planner, text, "feeding")
+    grasps = [c.args["name"] for c in program if c.function == "grasp_object"]
+    mouths = [i for i, c in enumerate(program) if c.args.get("name") == "mouth"]
+    assert grasps == ["Peach", "Banana"] and len(mouths) == 2
+    # the peach is set down again before the banana is taken, and the program ends at the mouth
+    assert "release_object" in fns(program[mouths[0]:])
+    assert program[-1].args.get("name") == "mouth"
+
+
+def test_placement_stays_on_the_table_and_clear_of_others(planner):
+    info = scene("feeding")
+    program, _ = plan(planner, "Put the knife next to the plate", "feeding")
+    objs = {o["name"]: o for o in info["objects"]}
+    mv = program[1]
+    plate = objs[mv.args["name"]]
+    x, y = plate["position"][0] + mv.args["offset_x"], plate["position"][1] + mv.args["offset_y"]
+    lo, hi = info["table"]["x_range"]
+    assert lo < x < hi
+    for name, o in objs.items():
+        if name != "Knife":
+            far_x = abs(o["position"][0] - x) >= o["size"][0] / 2 + objs["Knife"]["size"][0] / 2
+            far_y = abs(o["position"][1] - y) >= o["size"][1] / 2 + objs["Knife"]["size"][1] / 2
+            assert far_x or far_y, name
+
+
+def test_gripper_offsets(planner):
+    program, _ = plan(planner, "Move the gripper down and to the right by 20cm, then up by 10 cm")
+    assert [(c.args["x"], c.args["z"]) for c in program] == [(0.2, -0.2), (0.0, 0.1)]
+    assert all(c.args["relative"] for c in program)
+
+
+def test_move_20cm_above(planner):
+    program, _ = plan(planner, "Move 20cm above the blue can")
+    assert [(c.function, c.args) for c in program] == [("move_to_object", {"name": "Can", "offset_z": 0.2})]
+
+
+def test_move_closer_to_me_is_minus_y(planner):
+    program, _ = plan(planner, "Move leftmost fruit 15cm closer to me")
+    assert program[0].args["name"] == "Orange" and program[1].args["y"] == -0.15
+
+
+def test_lift_by(planner):
+    program, _ = plan(planner, "Lift the red cube 10 cm")
+    assert program[0].args == {"name": "Cube1", "lift_height": 0.1}
+
+
+def test_swap_sets_one_aside(planner):
+    program, _ = plan(planner, "Swap the fork with the knife", "feeding")
+    assert [c.args["name"] for c in program if c.function == "grasp_object"] == ["Fork", "Knife", "Fork"]
+
+
+def test_sandwich_layers(planner):
+    program, _ = plan(planner, "Assemble a ham sandwich on the plate", "feeding")
+    targets = [(program[i].args["name"], program[i + 1].args["name"]) for i in range(0, len(program), 3)]
+    assert targets[0][1] == "Plate" and targets[1] == ("Ham", targets[0][0]) and targets[2][1] == "Ham"
+
+
+@pytest.mark.parametrize("text,words", [
+    ("Florp the banana", "I don't understand 'florp'"),
+    ("Pick up the torch", "I don't know an object called 'torch'"),
+    ("Move the banana 3 m to the left", "off the table"),
+    ("Put the peach on the plate and use the knife to cut it", "I can't cut things"),
+    ("Release it", "I'm not holding anything"),
+    ("Move the gripper down by 60 cm", "into the table"),
+    ("Stack the green cube", "nothing to stack it on"),
+    ("Move the apple", "Where should I move Apple?"),
+])
+def test_refusals_name_the_problem(planner, text, words):
+    r = planner.interpret(text, scene("objects" if "peach" not in text else "feeding"))
+    assert r.program is None and words in r.refusal and "Nothing was run." in r.refusal
+
+
+def test_refusal_reports_what_was_understood(planner):
+    r = planner.interpret("Put the peach on the plate and use the knife to cut it", scene("feeding"))
+    assert "I understood: put Peach on Plate" in r.refusal
+
+
+def test_deterministic(planner):
+    a = planner.interpret("Sort objects by shape", scene("objects")).program
+    b = planner.interpret("Sort objects by shape", scene("objects")).program
+    assert a == b and a
