@@ -9,11 +9,14 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from .episodes import Episode  # noqa: E402
 from .metrics import LEARNING_VARIANTS, VARIANT_LABELS, per_prompt_curve  # noqa: E402
 
 SCENE_TITLES = {"objects": "Objects", "feeding": "Feeding"}
+# Distinct marks, so that two variants with the same curve (a deterministic coder) both stay visible.
+STYLES = {"coder+stitch": dict(marker="s", ms=6, ls=":", mfc="none"), "full": dict(marker="o", ms=3, ls="-")}
 
 
 def macro_figure(episodes: list[Episode], path: Path, reference: dict[str, list[tuple[int, float]]] | None = None,
@@ -30,9 +33,9 @@ def macro_figure(episodes: list[Episode], path: Path, reference: dict[str, list[
             usage = per_prompt_curve(episodes, v, scene, "macro_usage_pct")
             count = per_prompt_curve(episodes, v, scene, "macros_after")
             if usage:
-                top.plot(*zip(*usage), marker="o", ms=3, label=VARIANT_LABELS[v])
+                top.plot(*zip(*usage), label=VARIANT_LABELS[v], **STYLES.get(v, {}))
             if count:
-                bottom.plot(*zip(*count), marker="o", ms=3, label=VARIANT_LABELS[v])
+                bottom.plot(*zip(*count), label=VARIANT_LABELS[v], **STYLES.get(v, {}))
         if reference and reference.get(scene):
             top.plot(*zip(*reference[scene]), ls="--", color="grey", label="seed SkillComposer (GPT runs)")
         top.set_title(f"{SCENE_TITLES.get(scene, scene)}: macro usage")
@@ -40,9 +43,11 @@ def macro_figure(episodes: list[Episode], path: Path, reference: dict[str, list[
         top.set_ylim(-5, 105)
         bottom.set_title(f"{SCENE_TITLES.get(scene, scene)}: learned macros")
         bottom.set_ylabel("macros in the library after the prompt")
-        bottom.set_xlabel("prompt")
+        bottom.set_xlabel("prompt (benchmark number)")
         for ax in (top, bottom):
             ax.grid(alpha=0.3)
+            ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+            ax.yaxis.set_major_locator(MaxNLocator(integer=True))
             ax.legend(fontsize=8, loc="upper left")
     if title:
         fig.suptitle(title, fontsize=10)
