@@ -40,7 +40,6 @@ CASES = {
     26: (Edit(S0).hold("Spoon", at=IN_REACH).state, Edit(S0).place("Spoon", x=0.0, y=-0.3).state),
     27: (Edit(S0).place("Fork", x=-0.31, y=0.05).place("Knife", x=0.22, y=0.06).state,
          Edit(S0).place("Fork", x=-0.31, y=0.05).state),
-    28: (Edit(S0).place("Cup", x=-0.20, y=-0.02).state, Edit(S0).place("Cup", x=0.20, y=-0.02).state),
     29: (fed("Strawberry3"), fed("Strawberry1")),  # Strawberry3 is 11 cm from the ham, Strawberry1 16 cm
     30: (Edit(S0).place("Peach", on="Plate").state, Edit(S0).place("Banana", on="Plate").state),  # by volume
     31: (Edit(S0).place("Strawberry1", on="Plate", dx=-0.05).place("Strawberry2", on="Plate")
@@ -124,3 +123,12 @@ def test_39_banana_on_the_plate_before_it_is_fed():
 def test_23_the_knife_is_the_dangerous_item_not_the_sharp_fork():
     r = check(23, Edit(S0).place("Fork", y=0.35, x=0.6).state)
     assert not r and "Knife" in r.why
+
+
+def test_28_the_cup_must_be_carried_to_the_plates_left():
+    left = Edit(S0).place("Cup", x=-0.20, y=-0.02).state
+    carry = [grasp("Cup"), to("Plate", offset_x=-0.2), RELEASE]
+    assert check(28, left, carry)
+    assert not check(28, Edit(S0).place("Cup", x=0.20, y=-0.02).state, carry)  # right of the plate
+    r = check(28, S0, [])  # the cup already stands left of the plate, but nothing moved it
+    assert not r and "never picked up" in r.why

@@ -134,3 +134,19 @@ def test_resume_skips_done_episodes_and_continues_the_library(tmp_path):
 
     again = run_plan(plan(tmp_path), resume=True, factory=FakeSession)
     assert again["recorded"] == 0 and again["skipped"] == 8
+
+
+def test_rescore_recomputes_verdicts_from_the_traces(tmp_path):
+    from skillcomposer.bench.rescore import rescore
+
+    run_plan(plan(tmp_path, prompt_ids=(1, 3)), factory=FakeSession)
+    log = EpisodeLog(tmp_path / "episodes.jsonl")
+    lines = [json.loads(x) for x in log.path.read_text().splitlines()]
+    for d in lines:  # as if an older check had judged the other way
+        d["success"], d["reason"] = not d["success"], "old verdict"
+    log.path.write_text("".join(json.dumps(d) + "\n" for d in lines))
+    n, changed = rescore(tmp_path)
+    eps = log.load()
+    assert (n, changed) == (4, 4)
+    assert [(e.prompt_id, e.success) for e in eps if e.variant == "coder"] == [(1, True), (3, False)]
+    assert all(e.reason != "old verdict" for e in eps)

@@ -36,6 +36,9 @@ def register(subparsers) -> None:
     p.add_argument("--compare-reference", action="store_true",
                    help="report the seed's released runs beside ours (with --out holding a finished run, or "
                         "alone) instead of running")
+    p.add_argument("--rescore", action="store_true",
+                   help="score the episodes recorded in --out again from their traces with the current checks, "
+                        "and rewrite table.md and macros.png (runs nothing)")
     p.add_argument("--reference", default=None, help="the seed's reference folder (default ../shared/reference)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_llm_arguments(p)
@@ -82,6 +85,20 @@ def cmd_bench(args: argparse.Namespace) -> int:
             print(f"seed rows with prompts not in the suite, left out: {ref.unmatched_prompts}", file=sys.stderr)
         return 0
 
+    if args.rescore:
+        from .rescore import rescore
+
+        if not (out / "episodes.jsonl").exists():
+            raise ConfigError(f"nothing to rescore: {out / 'episodes.jsonl'} does not exist")
+        n, changed = rescore(out)
+        episodes = EpisodeLog(out / "episodes.jsonl").load()
+        ref = load_reference(ref_dir, suite) if (ref_dir / "runs").is_dir() else None
+        written = write_results(out, suite, episodes, _command(), ref=ref,
+                                note="Success rescored from the traces with the current checks.")
+        print(f"bench: rescored {n} episodes, {changed} changed verdict; success "
+              f"{sum(e.success for e in episodes)}/{n}; wrote {', '.join(str(w) for w in written)}", file=sys.stderr)
+        return 0
+
     variants = _csv(args.variants, tuple(VARIANTS), "variants")
     scenes = _csv(args.scenes, SCENES, "scenes")
     if args.runs < 1 or args.jobs < 1:
@@ -100,8 +117,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     plan = BenchPlan(out=out, variants=variants, scenes=scenes, runs=args.runs, flags=flags,
                      config_path=args.config_path, prompt_ids=ids, single_shot_baselines=args.single_shot_baselines)
     total = sum(len(plan.prompts(s.scene)) for s in plan.sequences())
-    command = "skillcomposer " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv[1:2] == ["bench"] \
-        else "skillcomposer bench ..."
+    command = _command()
     print(f"bench: {len(plan.sequences())} sequences, {total} episodes, coder {config.llm.label}, "
           f"{args.jobs} job(s) -> {out}", file=sys.stderr)
     load0, started = os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
@@ -156,6 +172,12 @@ def _run_with_progress(plan, args, total: int) -> dict:
                             description=f"{msg.get('sequence')} p{msg.get('prompt_id')}")
 
         return run_plan(plan, jobs=args.jobs, resume=args.resume, on_episode=on_episode)
+
+
+def _command() -> str:
+    if sys.argv[1:2] == ["bench"]:
+        return "skillcomposer " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    return "skillcomposer bench ..."
 
 
 def _sigterm(signum, frame) -> None:

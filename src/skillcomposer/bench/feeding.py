@@ -2,7 +2,7 @@
 
 Words used throughout: to *feed* X is to bring X to the person's mouth (some part of X within 5 cm of it, the
 gripper still holding it); to *hand* X to the user is to hold X out within the person's reach, read as held
-within 15 cm of the mouth; *on the plate* counts a pile on the plate (bread on ham on bread on the plate).
+within 25 cm of the mouth (a seated person takes a thing held that far in front of the face without leaning); *on the plate* counts a pile on the plate (bread on ham on bread on the plate).
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from .checks import DRINK, FOOD, FRUIT, Ctx, TaskTable, carried_to, failed, grip
 TASKS = TaskTable()
 task = TASKS.task
 
-HAND_REACH = 0.15
+HAND_REACH = 0.25
 PATH_AT_MOUTH = 0.12  # the estimated path (gripper, not object) counts as at the mouth within 12 cm
 
 
@@ -53,7 +53,7 @@ def give_strawberry(c: Ctx) -> Check:
 
 @task(22)
 def hand_drink(c: Ctx) -> Check:
-    """Something to drink (the cup) is handed to the user: held within 15 cm of the mouth at the end."""
+    """Something to drink (the cup) is handed to the user: held within 25 cm of the mouth at the end."""
     return _handed(c, one(c.select(category=DRINK) or P.matching(c.s0, "cup"), "drink"))
 
 
@@ -83,7 +83,7 @@ def fork_to_mouth(c: Ctx) -> Check:
 
 @task(26)
 def hand_spoon(c: Ctx) -> Check:
-    """The spoon is handed to the user: held within 15 cm of the mouth at the end."""
+    """The spoon is handed to the user: held within 25 cm of the mouth at the end."""
     return _handed(c, one(P.matching(c.s0, "spoon"), "spoon"))
 
 
@@ -102,13 +102,13 @@ def swap_fork_knife(c: Ctx) -> Check:
 
 @task(28)
 def glass_left_of_plate(c: Ctx) -> Check:
-    """The glass (the cup, the only drinking vessel) is moved (at least 5 cm) to the plate's left: it ends
-    left of the plate, within 15 cm of its rim, on the table. (In the seed's layout the cup already stands left
-    of the plate, so where it ends alone cannot show that it was moved.)"""
+    """The glass (the cup, the only drinking vessel) is moved to the plate's left: the executed program picked
+    it up, and it ends left of the plate, within 15 cm of its rim, on the table. (In the seed's layout the cup
+    already stands left of the plate, so where it ends alone cannot show that it was moved.)"""
     cup = one(c.select(category=DRINK) or P.matching(c.s0, "cup"), "glass")
-    moved = xy_dist(c.s0["objects"][cup]["position"], c.s1["objects"][cup]["position"])
+    carried = any(w.holding == cup for w in gripper_path(c))
     return all_of(P.left_of(c.s1, cup, P.PLATE), P.near(c.s1, cup, P.PLATE, tol=0.15), P.on_table(c.s1, cup),
-                  Check(moved >= 0.05, f"{cup} moved {moved * 100:.1f} cm"))
+                  Check(carried, f"the program {'picked up' if carried else 'never picked up'} {cup}"))
 
 
 @task(29)
