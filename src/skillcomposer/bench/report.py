@@ -71,6 +71,24 @@ def failure_list(episodes: list[Episode]) -> str:
     return "\n".join(lines) + "\n" if lines else "(none)\n"
 
 
+def safety_summary(episodes: list[Episode]) -> str:
+    """The care-recipient monitor over all feeding episodes: the worst tool speed near the head against the
+    scene's cap, and contacts with the person (any contact stops the arm). Empty without monitored episodes."""
+    rows = [(e, e.extra["safety"]) for e in episodes if isinstance(e.extra.get("safety"), dict)]
+    if not rows:
+        return ""
+    worst, s = max(rows, key=lambda r: float(r[1].get("max_speed_near_head", 0.0)))
+    contacts = sum(int(r.get("person_contacts", 0)) for _, r in rows)
+    force = max(float(r.get("max_person_contact_force", 0.0)) for _, r in rows)
+    closest = min(float(r.get("min_head_distance", 99.0)) for _, r in rows)
+    over = sum(1 for _, r in rows if float(r.get("max_speed_near_head", 0.0)) > float(r.get("speed_cap_near_head", 1e9)))
+    return (f"{len(rows)} monitored episodes. Max tool speed within {s.get('slow_zone')} m of the head: "
+            f"{float(s.get('max_speed_near_head', 0.0)):.4f} m/s (cap {s.get('speed_cap_near_head')} m/s; "
+            f"{VARIANT_LABELS.get(worst.variant, worst.variant)}, prompt {worst.prompt_id}); episodes over the cap: "
+            f"{over}. Contacts with the person: {contacts} (max force {force:.1f} N). Closest approach of the "
+            f"tool point to the head surface: {closest:.3f} m.\n")
+
+
 def _clip(text: str, limit: int = 400) -> str:
     """Long reasons (a validator listing every call) cut for the table; the trace keeps them whole."""
     text = " ".join(text.split())
@@ -127,6 +145,9 @@ def write_results(out: Path, suite: Suite, episodes: list[Episode], command: str
         f"## Why episodes failed (run {runs[0] if runs else 1})\n",
         failure_list(episodes),
     ]
+    safety = safety_summary(episodes)
+    if safety:
+        parts += ["## Care-recipient safety (feeding)\n", safety]
     if ref is not None:
         parts += ["## Beside the seed's released runs\n",
                   "The seed's success was judged by hand and is not in its files, so only program length, macro "

@@ -124,7 +124,14 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
     expanded = [Call.from_json(c) for c in (turn.get("expanded") or []) if isinstance(c, dict)]
     executed = expanded if turn.get("accepted") else []
     verdict = score(p.id, s0, s1, info, executed)
-    program = [c for c in (turn.get("program") or []) if isinstance(c, dict)]
+    attempts = [a.to_json() for a in getattr(result, "trace", []) or [] if hasattr(a, "to_json")]
+    # Program length is that of the final program; when none was accepted, the last one written (as the seed's
+    # CSVs log what the model wrote whether or not it worked). It does not run either way.
+    program, program_from = turn.get("program"), "accepted"
+    if program is None:
+        last = next((a.get("program") for a in reversed(attempts) if a.get("program")), None)
+        program, program_from = (last, "last attempt") if last else ([], "none")
+    program = [c for c in program if isinstance(c, dict)]
     macro_calls = sum(1 for c in program if c.get("function") not in _primitive_names())
     timings = turn.get("timings") or {}
     llm_s = float(timings.get("llm_wait_s", 0.0) or 0.0)
@@ -141,9 +148,12 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
         macros_after=_macro_count(session), error=turn.get("error"), llm=_llm_label(session),
         # This process's CPU time for the turn: with other load on the machine, wall time overstates our cost.
         extra={**{k: round(float(v), 4) for k, v in timings.items() if isinstance(v, (int, float))},
-               "cpu_s": round(cpu, 4), "wall_s": round(wall, 4)},
+               "cpu_s": round(cpu, 4), "wall_s": round(wall, 4),
+               # Feeding: the world's care-recipient monitor over this turn's real execution (max tool speed
+               # near the head, contacts with the person); the world resets it with the scene.
+               **({"safety": dict(session.world.safety)} if isinstance(getattr(session.world, "safety", None), dict)
+                  and session.world.safety else {})},
     )
-    attempts = [a.to_json() for a in getattr(result, "trace", []) or [] if hasattr(a, "to_json")]
     trace = {"episode": episode.to_json(), "check": {"ok": verdict.ok, "why": verdict.why},
              "initial_state": s0, "initial_info": info, "turn": turn, "attempts": attempts,
              "notes": list(getattr(result, "notes", []) or []), "failed_step": getattr(result, "failed_step", None)}
