@@ -150,3 +150,40 @@ def test_rescore_recomputes_verdicts_from_the_traces(tmp_path):
     assert (n, changed) == (4, 4)
     assert [(e.prompt_id, e.success) for e in eps if e.variant == "coder"] == [(1, True), (3, False)]
     assert all(e.reason != "old verdict" for e in eps)
+
+
+class _Attempt:
+    def __init__(self, program):
+        self.program = program
+
+    def to_json(self):
+        return {"program": self.program}
+
+
+class _Turn:
+    """A rejected turn: no accepted program, two attempts in the trace."""
+
+    def __init__(self, prompt, world):
+        self.trace = [_Attempt([{"function": "grasp_object", "args": {"name": "Cube1"}}]),
+                      _Attempt([{"function": "move_to_object", "args": {"name": "Cube1"}},
+                                {"function": "grasp_object", "args": {"name": "Cube1"}}])]
+        self.prompt, self.world = prompt, world
+
+    def to_json(self):
+        return {"prompt": self.prompt, "accepted": False, "attempts": 2, "program": None, "expanded": None,
+                "error": "no acceptable program after 2 tries", "timings": {"to_accept_s": 1.0},
+                "tokens": {"prompt": 0, "completion": 0}, "world": self.world}
+
+
+class RejectingSession(FakeSession):
+    def handle(self, prompt):
+        return _Turn(prompt, self.world.state())
+
+
+def test_a_rejected_turn_counts_the_last_program_written_and_runs_nothing(tmp_path):
+    run_plan(plan(tmp_path, prompt_ids=(1,)), factory=RejectingSession)
+    e = EpisodeLog(tmp_path / "episodes.jsonl").load()[0]
+    assert not e.accepted and not e.success and e.program_length == 2
+    assert e.extra["program_from"] == "last attempt" and "no acceptable program" in e.error
+    trace = json.loads((tmp_path / e.trace).read_text())
+    assert len(trace["attempts"]) == 2
