@@ -181,7 +181,7 @@ def run_prompt(page, text: str) -> dict:
 # ---- the tests
 
 
-def test_stack_learn_undo_and_frame_rate(server, browser):
+def test_stack_learn_undo_and_frame_rate(server, browser, capsys):
     ctx, page = open_page(browser, server)
     try:
         assert "offline planner" in page.inner_text("#sc-banner")
@@ -195,8 +195,9 @@ def test_stack_learn_undo_and_frame_rate(server, browser):
         assert first["frames"] >= 10, f"the camera barely changed while the arm moved: {first}"
         fps = first["frames"] / first["seconds"]
         cores = os.cpu_count()
-        print(f"\nbrowser drew {fps:.1f} fps at 640x480 while the arm moved ({first['frames']} frames in "
-              f"{first['seconds']:.1f} s; {cores} CPU cores, load average {os.getloadavg()[0]:.1f})")
+        with capsys.disabled():  # the figure belongs in the test log even without -s
+            print(f"\nbrowser drew {fps:.1f} fps at 640x480 while the arm moved ({first['frames']} frames in "
+                  f"{first['seconds']:.1f} s; {cores} CPU cores, load average {os.getloadavg()[0]:.1f})")
         stacked = settled_frame(page)
         assert changed(start, stacked) > 0.003, "the picture did not change after stacking"
 
