@@ -217,7 +217,8 @@ class SkillLibrary:
             key, schema = self._active(db, old)
             if db.execute("SELECT 1 FROM macros WHERE name = ? AND status != 'deleted' AND key != ?",
                           (new, key)).fetchone():
-                raise LibraryError(f"the name {new!r} is taken by another skill")
+                raise LibraryError(f"the name {new!r} is taken by another skill "
+                                   "(perhaps one not learned at the moment)")
             updated = replace(schema, name=new)
             db.execute("UPDATE macros SET name = ?, schema = ?, updated = ? WHERE key = ?",
                        (new, json.dumps(schema_to_json(updated)), time.time(), key))
