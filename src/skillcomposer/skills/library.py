@@ -126,14 +126,24 @@ class SkillLibrary:
         self._lock = threading.RLock()  # one connection shared by the UI's threads
         self._learn_lock = threading.Lock()  # two relearns must not interleave their documentation calls
         self._db = sqlite3.connect(self.path, check_same_thread=False, isolation_level=None, timeout=30.0)
-        self._db.execute("PRAGMA busy_timeout = 30000")
-        if self.path != ":memory:":
-            self._db.execute("PRAGMA journal_mode = WAL")
-            self._db.execute("PRAGMA synchronous = NORMAL")
-        with self._lock:
-            self._db.executescript(_DDL)
-        with self._write() as db:
-            db.execute("INSERT OR IGNORE INTO meta(key, value) VALUES ('schema_version', ?)", (str(SCHEMA_VERSION),))
+        try:
+            self._db.execute("PRAGMA busy_timeout = 30000")
+            _check_file(self._db, self.path)  # before anything writes: a foreign file must stay as it was
+            if self.path != ":memory:":
+                self._db.execute("PRAGMA journal_mode = WAL")
+                self._db.execute("PRAGMA synchronous = NORMAL")
+            with self._lock:
+                self._db.executescript(_DDL)
+            with self._write() as db:
+                db.execute("INSERT OR IGNORE INTO meta(key, value) VALUES ('schema_version', ?)",
+                           (str(SCHEMA_VERSION),))
+        except sqlite3.DatabaseError as exc:  # not SQLite at all, or a damaged file
+            self._db.close()
+            raise LibraryError(f"{self.path} is not a usable skill library ({exc}): pass another --db file, or "
+                               "move this one away to start an empty library") from None
+        except LibraryError:
+            self._db.close()
+            raise
 
     # ---- plumbing
 
@@ -383,6 +393,22 @@ class SkillLibrary:
                                "VALUES (?, ?, ?, 'active', 1, ?, ?, ?)", (key, s.name, text, ordinal, now, now))
                 _event(db, key, "imported", {"name": s.name, "file": str(path)})
         return [s.name for s in schemas]
+
+
+def _check_file(db: sqlite3.Connection, path: str) -> None:
+    """Refuse an SQLite file that some other program made, or a newer SkillComposer (nothing is written)."""
+    tables = {r[0] for r in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    if not tables:
+        return  # new or empty: ours to set up
+    if "meta" not in tables or "corpus" not in tables:
+        shown = ", ".join(sorted(tables)[:5])
+        raise LibraryError(f"{path} is an SQLite file of another program (tables: {shown}), not a skill library: "
+                           "pass another --db file")
+    row = db.execute("SELECT value FROM meta WHERE key = 'schema_version'").fetchone()
+    # No row: killed between creating the tables and writing the version (both ours); the setup completes it.
+    if row is not None and str(row[0]) != str(SCHEMA_VERSION):
+        raise LibraryError(f"{path} is a skill library of schema version {row[0]}; this build "
+                           f"reads version {SCHEMA_VERSION}: use the SkillComposer that wrote it, or another --db")
 
 
 class _Tx:
