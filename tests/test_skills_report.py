@@ -51,14 +51,13 @@ def test_table_command_on_a_small_copy_of_the_reference(tmp_path, capsys):
 
     shutil.copy(REFERENCE / "primitive_schemas.json", tmp_path / "primitive_schemas.json")
     for env in ("objects", "feeding"):
-        src = sorted((REFERENCE / "runs" / f"none_{env}").glob("eval_*.csv"))[0]
+        src = min((REFERENCE / "runs" / f"none_{env}").glob("eval_*.csv"))
         dst = tmp_path / "runs" / f"none_{env}"
         dst.mkdir(parents=True)
         shutil.copy(src, dst / src.name)
     out = tmp_path / "skills.md"
     assert main(["table", "--reference", str(tmp_path), "--out", str(out)]) == 0
     text = out.read_text()
-    rows = [line for line in text.splitlines() if line.startswith("| objects") or line.startswith("| feeding")
-            or line.startswith("| both")]
+    rows = [line for line in text.splitlines() if line.startswith(("| objects", "| feeding", "| both"))]
     assert len(rows) == 6 and all(line.split("|")[10].strip() == "yes" for line in rows)
     assert main(["table", "--reference", str(tmp_path / "nope")]) == 2
