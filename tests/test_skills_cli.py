@@ -95,3 +95,13 @@ def test_register_adds_the_skills_command():
     register(sub)
     args = parser.parse_args(["skills", "--db", "x.db", "show", "foo"])
     assert args.command == "skills" and args.name == "foo" and callable(args.func)
+
+
+def test_a_file_that_is_not_a_library_is_refused_cleanly(tmp_path, capsys):
+    bad = tmp_path / "notes.db"
+    bad.write_text("hello")
+    assert main(["--db", str(bad), "list"]) == 2
+    assert main(["--db", str(bad), "import", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "not a usable skill library" in err and "Traceback" not in err
+    assert bad.read_text() == "hello"

@@ -92,7 +92,11 @@ def _open(args: argparse.Namespace, need_file: bool = True, primitives: SchemaSt
     if args.db is not None and need_file and not Path(args.db).exists():
         print(f"error: no library at {args.db}", file=sys.stderr)
         return None
-    return SkillLibrary(args.db, primitives)
+    try:
+        return SkillLibrary(args.db, primitives)
+    except LibraryError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return None
 
 
 def _list(args: argparse.Namespace) -> int:
@@ -198,7 +202,9 @@ def _learn(args: argparse.Namespace) -> int:
         print(f"error: no such corpus file: {', '.join(missing)}", file=sys.stderr)
         return 2
     corpus = read_many(args.corpus)
-    lib = SkillLibrary(args.db, prims)
+    lib = _open(args, need_file=False, primitives=prims)
+    if lib is None:
+        return 2
     with lib:
         before = lib.corpus_size()
         for e in corpus.entries:
