@@ -31,7 +31,7 @@ from ..program.schemas import FunctionSchema, MacroDef, SchemaStore
 from ..program.sexpr import SexprError, program_to_sexpr
 from . import retrieval
 from .learner import LearnError, LearnResult, Mode, body_key, learn
-from .macro_schema import Known, name_macros, rename_calls
+from .macro_schema import Known, clean_text, name_macros, rename_calls
 from .naming import is_snake_identifier
 
 SCHEMA_VERSION = 1
@@ -373,6 +373,8 @@ class SkillLibrary:
             raise LibraryError(f"cannot read {path}: {exc.strerror or exc}") from None
         except (json.JSONDecodeError, UnicodeDecodeError) as exc:
             raise LibraryError(f"{path} is not JSON: {exc}") from None
+        except RecursionError:
+            raise LibraryError(f"{path} is not a skills file: its JSON is nested too deeply") from None
         schemas = parse_export(data, self.primitives)
         now = time.time()
         with self._write() as db:
@@ -496,9 +498,15 @@ def parse_export(data: Any, primitives: SchemaStore) -> list[FunctionSchema]:
             raise LibraryError(f"{where}: expected an object with \"schema\" and a \"body\" list")
         try:
             schema = schema_from_json(item)
-        except (ValueError, KeyError, TypeError) as exc:
+        except (ValueError, KeyError, TypeError, AttributeError) as exc:
             raise LibraryError(f"{where}: {exc}") from None
         where = f"macro {i + 1} ({schema.name})"
+        texts = [schema.description] + [p.description for p in schema.params]
+        if not all(isinstance(t, str) for t in texts):
+            raise LibraryError(f"{where}: descriptions must be strings")
+        # a file's descriptions reach the coder's prompt and the page: one clean line each, like a model's
+        schema = replace(schema, description=clean_text(schema.description),
+                         params=tuple(replace(p, description=clean_text(p.description)) for p in schema.params))
         if not is_snake_identifier(schema.name):
             raise LibraryError(f"{where}: the name must be snake_case letters, digits and _")
         if schema.name in primitives:

@@ -25,6 +25,12 @@ MAX_EXAMPLES = 4
 MAX_DESCRIPTION = 600
 
 
+def clean_text(text: str, limit: int = MAX_DESCRIPTION) -> str:
+    """One line of printable text at most `limit` long: a description from a model or a file must not add lines
+    (fake instructions) to the prompts it is shown in, nor control characters to files and pages."""
+    return " ".join("".join(c if c.isprintable() else " " for c in text).split())[:limit]
+
+
 @dataclass(frozen=True)
 class Known:
     """What the library already has for a body: its current name and docs."""
@@ -98,10 +104,10 @@ def document(
         if is_snake_identifier(doc.name) and doc.name not in taken:
             name, origin = doc.name, "documenter"
         if isinstance(doc.description, str) and doc.description.strip():
-            description = doc.description.strip()[:MAX_DESCRIPTION]
+            description = clean_text(doc.description) or description
         if isinstance(doc.param_descriptions, dict):
-            param_docs = {k: v.strip()[:MAX_DESCRIPTION] for k, v in doc.param_descriptions.items()
-                          if isinstance(k, str) and isinstance(v, str) and v.strip()}
+            param_docs = {k: clean_text(v) for k, v in doc.param_descriptions.items()
+                          if isinstance(k, str) and isinstance(v, str) and clean_text(v)}
     return apply_docs(draft, name, description, param_docs), origin
 
 
