@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 import pytest
-
 from bench_states import MOUTH, Edit, feeding_scene
+
 from skillcomposer.bench.tasks import score
 from skillcomposer.program.model import Call
 

@@ -6,8 +6,8 @@ import json
 import sqlite3
 
 import pytest
-
 from bench_states import Edit, objects_scene
+
 from skillcomposer.bench.episodes import EpisodeLog
 from skillcomposer.bench.runner import BenchPlan, run_plan
 

@@ -10,8 +10,9 @@ estimate of where the gripper went and what it held after each call.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterable, Sequence
+from typing import Any
 
 from ..program.model import Call
 from ..sim import predicates as P

@@ -62,7 +62,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from .episodes import EpisodeLog
     from .reference import default_reference_dir, load_reference
     from .report import compare_table, write_results
-    from .runner import BenchPlan, run_plan
+    from .runner import BenchPlan
     from .suite import load_suite
 
     suite = load_suite()
@@ -153,8 +153,14 @@ def _run_with_progress(plan, args, total: int) -> dict:
 
     if args.no_progress:
         return run_plan(plan, jobs=args.jobs, resume=args.resume)
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
-        TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     columns = (TextColumn("[bold]bench[/bold]"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[ok]}"),
                TimeElapsedColumn(), TimeRemainingColumn(), TextColumn("{task.description}"))

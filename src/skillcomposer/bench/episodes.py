@@ -66,7 +66,7 @@ class Episode:
         return out
 
     @staticmethod
-    def from_json(obj: dict[str, Any]) -> "Episode":
+    def from_json(obj: dict[str, Any]) -> Episode:
         if not isinstance(obj, dict):
             raise ValueError("an episode must be a JSON object")
         known = {f.name: f for f in fields(Episode)}

@@ -11,8 +11,22 @@ import math
 
 from ..sim import predicates as P
 from ..sim.predicates import Check, all_of
-from .checks import DRINK, FOOD, FRUIT, Ctx, TaskTable, carried_to, failed, gripper_path, need, \
-    not_held, on_plate_pile, one, passed, xy_dist
+from .checks import (
+    DRINK,
+    FOOD,
+    FRUIT,
+    Ctx,
+    TaskTable,
+    carried_to,
+    failed,
+    gripper_path,
+    need,
+    not_held,
+    on_plate_pile,
+    one,
+    passed,
+    xy_dist,
+)
 
 TASKS = TaskTable()
 task = TASKS.task

@@ -7,8 +7,20 @@ import math
 
 from ..sim import predicates as P
 from ..sim.predicates import Check, all_of
-from .checks import FOOD, FRUIT, Ctx, TaskTable, failed, gripper_path, need, not_held, one, passed, table_centre, \
-    xy_dist
+from .checks import (
+    FOOD,
+    FRUIT,
+    Ctx,
+    TaskTable,
+    failed,
+    gripper_path,
+    need,
+    not_held,
+    one,
+    passed,
+    table_centre,
+    xy_dist,
+)
 
 TASKS = TaskTable()
 task = TASKS.task

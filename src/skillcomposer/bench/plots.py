@@ -8,15 +8,16 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
-from matplotlib.ticker import MaxNLocator  # noqa: E402
+import matplotlib.pyplot as plt
+from matplotlib.ticker import MaxNLocator
 
-from .episodes import Episode  # noqa: E402
-from .metrics import LEARNING_VARIANTS, VARIANT_LABELS, per_prompt_curve  # noqa: E402
+from .episodes import Episode
+from .metrics import LEARNING_VARIANTS, VARIANT_LABELS, per_prompt_curve
 
 SCENE_TITLES = {"objects": "Objects", "feeding": "Feeding"}
 # Distinct marks, so that two variants with the same curve (a deterministic coder) both stay visible.
-STYLES = {"coder+stitch": dict(marker="s", ms=6, ls=":", mfc="none"), "full": dict(marker="o", ms=3, ls="-")}
+STYLES = {"coder+stitch": {"marker": "s", "ms": 6, "ls": ":", "mfc": "none"},
+          "full": {"marker": "o", "ms": 3, "ls": "-"}}
 
 
 def macro_figure(episodes: list[Episode], path: Path, reference: dict[str, list[tuple[int, float]]] | None = None,

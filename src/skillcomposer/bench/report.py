@@ -7,7 +7,7 @@ from collections import defaultdict
 from pathlib import Path
 
 from .episodes import Episode
-from .metrics import VARIANTS, VARIANT_LABELS, episode_table, summarize
+from .metrics import VARIANT_LABELS, VARIANTS, episode_table, summarize
 from .plots import macro_figure
 from .reference import Reference
 from .suite import SCENES, Suite
@@ -132,10 +132,11 @@ def write_results(out: Path, suite: Suite, episodes: list[Episode], command: str
         "# Benchmark results\n",
         f"Command: `{command}`\n",
         f"Coder: {', '.join(llms)}; runs: {len(runs)}; episodes: {len(episodes)}. {note}".strip() + "\n",
-        "Each cell: the mean ± sample sd over the category's prompts of each prompt's mean over runs (how the "
-        "seed's Table 1 is computed). Success is scored automatically by the prompt's check (`bench/objects.py`, "
-        "`bench/feeding.py`); macro usage is the share of the final program's calls that are macros, averaged "
-        "over episodes with a non-empty program; runtime is the time to an accepted program (or to giving up).\n",
+        ("Each cell: the mean ± sample sd over the category's prompts of each prompt's mean over runs (how the "
+         "seed's Table 1 is computed). Success is scored automatically by the prompt's check (`bench/objects.py`, "
+         "`bench/feeding.py`); program length counts the calls of the final program (of the last one written "
+         "when none was accepted); macro usage is the share of those calls that are macros, averaged over "
+         "episodes with a non-empty program; runtime is the time to an accepted program (or to giving up).\n"),
         "## Table 1 layout\n",
         main_table(suite, episodes),
         "## Runtime split, attempts and tokens\n",
@@ -150,8 +151,8 @@ def write_results(out: Path, suite: Suite, episodes: list[Episode], command: str
         parts += ["## Care-recipient safety (feeding)\n", safety]
     if ref is not None:
         parts += ["## Beside the seed's released runs\n",
-                  "The seed's success was judged by hand and is not in its files, so only program length, macro "
-                  "usage and runtime stand side by side (the seed's with GPT-4-class models over the network).\n",
+                  ("The seed's success was judged by hand and is not in its files, so only program length, "
+                   "macro usage and runtime stand side by side (the seed's runtimes include its hosted LLM).\n"),
                   compare_table(suite, ref, episodes)]
     out.mkdir(parents=True, exist_ok=True)
     table = out / "table.md"

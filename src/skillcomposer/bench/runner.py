@@ -13,14 +13,16 @@ from __future__ import annotations
 
 import json
 import os
+import queue as queue_mod
 import signal
 import sqlite3
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from multiprocessing import get_context
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from ..program.model import Call
 from .episodes import Episode, EpisodeLog
@@ -186,7 +188,7 @@ def _macros(session) -> list[Any]:
         return []
     try:
         return list(lib.macros())
-    except Exception:  # a library that cannot list its macros counts none; the episode still records
+    except Exception:  # noqa: BLE001 -- a library that cannot list its macros counts none; the episode records
         return []
 
 
@@ -341,7 +343,7 @@ def _drain(queue, on_episode) -> None:
     while True:
         try:
             msg = queue.get_nowait()
-        except Exception:  # queue.Empty from the manager proxy
+        except queue_mod.Empty:
             return
         if on_episode is not None:
             on_episode(msg)

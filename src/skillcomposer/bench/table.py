@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 from .metrics import LEARNING_VARIANTS, VARIANT_LABELS, Stat
 from .suite import Suite
