@@ -235,7 +235,7 @@ class SkillLibrary:
             _event(db, key, "renamed", {"from": old, "to": new})
 
     def set_description(self, name: str, text: str) -> None:
-        text = (text or "").strip()
+        text = clean_text(text if isinstance(text, str) else "")
         if not text:
             raise LibraryError("the description is empty: say what the skill does")
         with self._write() as db:
