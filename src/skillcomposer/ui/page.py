@@ -170,15 +170,16 @@ def build(app: App) -> gr.Blocks:
         def on_submit(text: str, keep: str | None, request: gr.Request):
             # Clear the box once: later updates must not wipe what the user types while the arm moves.
             box: Any = ""
+            status: Any = ""  # an old "Undone" or jog line would read as news about this turn
             for history, lib in app.turn(_key(request), text):
                 if lib is None:
-                    yield history, box, gr.update(), gr.update()
+                    yield history, box, gr.update(), gr.update(), status
                 else:
-                    yield (history, box, *_library_updates(lib, keep))
-                box = gr.update()
+                    yield (history, box, *_library_updates(lib, keep), status)
+                box = status = gr.update()
 
         for trigger in (prompt.submit, send.click):
-            trigger(on_submit, [prompt, pick], [chatbot, prompt, library, pick], **QUICK)
+            trigger(on_submit, [prompt, pick], [chatbot, prompt, library, pick, manual_status], **QUICK)
 
         # ---- manual control
 
@@ -245,7 +246,7 @@ def build(app: App) -> gr.Blocks:
 
 
 def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library: Any = None,
-           **app_options: Any) -> None:
+           auth: tuple[str, str] | None = None, **app_options: Any) -> None:
     if library is None:
         from ..skills.library import SkillLibrary
 
@@ -255,6 +256,6 @@ def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library
     demo.queue(default_concurrency_limit=None)
     try:
         demo.launch(server_name=host, server_port=port, css=css(), theme=gr.themes.Soft(), quiet=True,
-                    show_error=False)
+                    show_error=False, auth=auth, auth_message="SkillComposer: sign in" if auth else None)
     finally:
         app.registry.close_all()
