@@ -3,8 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 
 from ..config import SCENES, VARIANTS, add_llm_arguments
+
+AUTH_ENV = "SKILLCOMPOSER_UI_AUTH"
+LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
 
 def register(subparsers) -> None:
@@ -13,6 +18,9 @@ def register(subparsers) -> None:
                               "all tabs share the skill library (--db).")
     p.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1: this machine only)")
     p.add_argument("--port", type=int, default=7860, help="port (default 7860)")
+    p.add_argument("--auth", default=None, metavar="USER:PASS",
+                   help=f"ask for this user name and password before serving the page (default: ${AUTH_ENV}); "
+                   "use it whenever --host exposes the page to the network")
     p.add_argument("--scene", choices=SCENES, default=None, help="scene a new tab starts in (default objects)")
     p.add_argument("--variant", choices=tuple(VARIANTS), default=None, help="ablation system (default full)")
     p.add_argument("--db", default=None, help="skill library SQLite file (default: in memory, lost on exit)")
@@ -42,6 +50,7 @@ def cmd_ui(args: argparse.Namespace) -> int:
         raise UsageError("--speed must be positive (1 = real time)")
     if not 1 <= args.camera_fps <= 60:
         raise UsageError("--camera-fps must be between 1 and 60")
+    auth = parse_auth(args.auth if args.auth is not None else os.environ.get(AUTH_ENV))
     config = config_from_args(args)
     from ..sim.render import select_gl_backend
 
@@ -49,9 +58,25 @@ def cmd_ui(args: argparse.Namespace) -> int:
     from .app import streamer_factory
     from .page import launch  # gradio is slow to import; only the ui command pays for it
 
-    where = "this machine only" if args.host in ("127.0.0.1", "localhost", "::1") else "the network"
-    print(f"SkillComposer on http://{args.host}:{args.port} ({where}); "
+    where = "this machine only" if args.host in LOOPBACK else "the network"
+    print(f"SkillComposer on http://{args.host}:{args.port} ({where}"
+          f"{', sign-in required' if auth else ''}); "
           f"{'offline planner (no LLM configured)' if config.llm.backend == 'offline' else config.llm.label}")
+    if args.host not in LOOPBACK and auth is None:
+        print(f"warning: anyone who can reach {args.host}:{args.port} can drive the robot and edit the skills; "
+              f"pass --auth USER:PASS or set {AUTH_ENV}", file=sys.stderr)
     launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
-           make_streamer=streamer_factory(args.camera_detail, args.camera_fps))
+           make_streamer=streamer_factory(args.camera_detail, args.camera_fps), auth=auth)
     return 0
+
+
+def parse_auth(text: str | None) -> tuple[str, str] | None:
+    """"user:pass" -> (user, pass); None or "" -> None (no sign-in). The password may contain ':'."""
+    from ..cli import UsageError
+
+    if not text:
+        return None
+    user, sep, password = text.partition(":")
+    if not sep or not user.strip() or not password:
+        raise UsageError(f"--auth / {AUTH_ENV} must be USER:PASS with both parts non-empty")
+    return user.strip(), password
