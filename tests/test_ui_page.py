@@ -1,6 +1,7 @@
 """The Blocks build and wire up (no server): listeners are unlimited so tabs never queue behind each other."""
 
 import gradio as gr
+import pytest
 from ui_fakes import FakeLibrary, FakeSession, FakeStreamer
 
 from skillcomposer.config import Config
@@ -8,14 +9,14 @@ from skillcomposer.ui import page
 from skillcomposer.ui.app import App
 
 
-def build():
+@pytest.fixture(scope="module")
+def demo():
     lib = FakeLibrary()
     app = App(Config(), lib, make_session=lambda c, w: FakeSession(c, lib, world=w), make_streamer=FakeStreamer)
     return page.build(app)
 
 
-def test_page_builds_with_the_controls():
-    demo = build()
+def test_page_builds_with_the_controls(demo):
     assert isinstance(demo, gr.Blocks)
     ids = {getattr(b, "elem_id", None) for b in demo.blocks.values()}
     for needed in ("sc-camera", "sc-chat", "sc-prompt", "sc-send", "sc-library", "sc-undo", "sc-reset",
@@ -23,14 +24,13 @@ def test_page_builds_with_the_controls():
         assert needed in ids, needed
 
 
-def test_no_listener_is_limited_to_one_run_across_tabs():
+def test_no_listener_is_limited_to_one_run_across_tabs(demo):
     # "default" follows demo.queue(default_concurrency_limit=None), which page.launch sets
-    limited = [fn.name for fn in build().fns.values() if fn.concurrency_limit not in (None, "default")]
+    limited = [fn.name for fn in demo.fns.values() if fn.concurrency_limit not in (None, "default")]
     assert limited == []
 
 
-def test_api_key_box_is_a_password_field_and_starts_empty():
-    demo = build()
+def test_api_key_box_is_a_password_field_and_starts_empty(demo):
     boxes = [b for b in demo.blocks.values() if isinstance(b, gr.Textbox) and b.type == "password"]
     assert len(boxes) == 1 and boxes[0].value == ""
 

@@ -15,7 +15,7 @@ from collections.abc import AsyncIterator, Callable
 from importlib import resources
 from typing import Protocol
 
-POLL_SECONDS = 0.004  # how often the generator looks for a new frame; far below one frame time at 30 fps
+POLL_SECONDS = 0.008  # how often the generator looks for a new frame: a quarter of a frame at 30 fps
 PLACEHOLDER = ("data:image/svg+xml;utf8,<svg xmlns='http://www.w3.org/2000/svg' width='640' height='480'>"
                "<rect width='100%25' height='100%25' fill='%23223'/></svg>")
 TEMPLATE = ('<div class="sc-cam"><img class="sc-camimg" alt="live camera view of the robot" width="640" '
