@@ -81,3 +81,21 @@ def test_failed_creation_does_not_poison_the_key():
     with pytest.raises(RuntimeError):
         reg.get("a")
     assert reg.get("a") is not None
+
+
+def test_idle_tabs_make_room_for_new_ones_busy_ones_do_not():
+    now = [0.0]
+    reg = SessionRegistry(Made(), FakeStreamer, max_sessions=2, idle_seconds=60, clock=lambda: now[0])
+    a, b = reg.get("a"), reg.get("b")
+    now[0] = 30.0
+    reg.get("b")  # b is in use
+    now[0] = 80.0
+    with b.action():
+        pass
+    hold = a.action()
+    hold.__enter__()  # a is idle by the clock but running a program
+    with pytest.raises(TooManySessions):
+        reg.get("c")
+    hold.__exit__(None, None, None)
+    reg.get("c")
+    assert reg.peek("a") is None and reg.peek("b") is b

@@ -65,7 +65,7 @@ def streamer_factory(detail: str = "auto", fps: float = CAMERA_FPS) -> Callable[
 
 
 class App:
-    """Holds what the handlers share: the base config, the shared library, the tab registry, the chats."""
+    """Holds what the handlers share: the base config, the shared library, the tab registry."""
 
     def __init__(self, config: Config, library: Any, *,
                  make_session: Callable[[Config, Any], Any] | None = None,
@@ -79,8 +79,6 @@ class App:
         self._make_session = make_session or self._default_session
         self.registry = SessionRegistry(lambda: self._make_session(self.config, None),
                                         make_streamer or streamer_factory(), max_sessions)
-        self._chats: dict[str, list[dict[str, Any]]] = {}
-        self._chats_lock = threading.Lock()
 
     def _default_session(self, config: Config, world: Any) -> Any:
         """A Session on the shared library; `world` is kept when settings change (None: a new world)."""
@@ -94,12 +92,9 @@ class App:
         return self.registry.get(key)
 
     def chat_of(self, key: str) -> list[dict[str, Any]]:
-        with self._chats_lock:
-            return self._chats.setdefault(key, [])
+        return self.user(key).chat
 
     def close(self, key: str) -> None:
-        with self._chats_lock:
-            self._chats.pop(key, None)
         self.registry.close(key)
 
     def start_camera(self, key: str) -> Any:

@@ -16,6 +16,7 @@ from typing import Any
 log = logging.getLogger(__name__)
 
 MAX_SESSIONS = 8
+IDLE_SECONDS = 30 * 60  # a tab silent this long gives its world up when a new tab needs the room
 
 
 class TooManySessions(RuntimeError):
@@ -32,8 +33,10 @@ class UserSession:
     session: Any  # skillcomposer.session.Session
     make_streamer: Callable[[Any], Any]  # world -> FrameStreamer
     streamer: Any = None
+    chat: list[dict[str, Any]] = field(default_factory=list)  # the page's chat messages, as Gradio shows them
     closed: bool = False
     created: float = field(default_factory=time.monotonic)
+    last_used: float = field(default_factory=time.monotonic)
     _busy: threading.Lock = field(default_factory=threading.Lock)
     _streamer_world: Any = None
     _guard: threading.Lock = field(default_factory=threading.Lock)
@@ -85,7 +88,10 @@ class UserSession:
 
 class SessionRegistry:
     def __init__(self, make_session: Callable[[], Any], make_streamer: Callable[[Any], Any],
-                 max_sessions: int = MAX_SESSIONS):
+                 max_sessions: int = MAX_SESSIONS, idle_seconds: float = IDLE_SECONDS,
+                 clock: Callable[[], float] = time.monotonic):
+        self._idle = idle_seconds
+        self._clock = clock
         self._make_session = make_session
         self._make_streamer = make_streamer
         self._max = max_sessions
@@ -98,9 +104,13 @@ class SessionRegistry:
         while True:
             with self._lock:
                 if key in self._sessions:
-                    return self._sessions[key]
+                    user = self._sessions[key]
+                    user.last_used = self._clock()
+                    return user
                 pending = self._creating.get(key)
                 if pending is None:
+                    if len(self._sessions) + len(self._creating) >= self._max:
+                        self._reap_locked()
                     if len(self._sessions) + len(self._creating) >= self._max:
                         raise TooManySessions(f"this server already runs {self._max} sessions, its limit; "
                                               "close another tab or try again later")
@@ -112,7 +122,7 @@ class SessionRegistry:
                 pending.wait()
                 continue
             try:
-                user = UserSession(key, self._make_session(), self._make_streamer)
+                user = UserSession(key, self._make_session(), self._make_streamer, last_used=self._clock())
                 with self._lock:
                     self._sessions[key] = user
                 return user
@@ -120,6 +130,15 @@ class SessionRegistry:
                 with self._lock:
                     self._creating.pop(key, None)
                 pending.set()
+
+    def _reap_locked(self) -> None:
+        """Close tabs idle for longer than idle_seconds (their unload never arrived, e.g. a lost connection)."""
+        now = self._clock()
+        stale = [k for k, u in self._sessions.items() if now - u.last_used > self._idle and not u.busy]
+        for k in stale:
+            user = self._sessions.pop(k)
+            threading.Thread(target=user.close, name=f"reap-{k[:8]}", daemon=True).start()
+            log.info("closed idle session %s", k)
 
     def peek(self, key: str) -> UserSession | None:
         with self._lock:
