@@ -133,12 +133,10 @@ class Planner:
                    self.scene.table_height + self.p["travel_height"] + o.height / 2)
 
     def duration(self, target: tuple[float, float, float]) -> dict[str, float]:
-        """A longer duration for long moves while holding something (the default 2 s shakes things loose)."""
+        """A slower move while holding something (the default 2 s shakes things loose)."""
         if self.scene.holding is None:
             return {}
-        d = math.dist(self.scene.gripper, target)
-        t = round(d / self.p["carry_speed"], 1)
-        return {"duration": t} if t > 2.0 else {}
+        return {"duration": self.p["carry_duration"]}
 
     def carry_to(self, spot, landmark: Obj | None = None) -> None:
         """Move the held object over `spot` and set it down (relative to `landmark` when there is one)."""

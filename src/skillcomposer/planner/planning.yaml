@@ -13,4 +13,5 @@ wipe_strokes: 2
 gripper_floor: 0.03      # the gripper may not go lower than this above the table (plus half what it holds)
 operator_distance: 0.35  # where "me" stands when the scene has no person: this far in front of the table's near edge
 travel_height: 0.12      # carry things at least this high over the table top (release lowers them)
-carry_speed: 0.15        # m/s: moves longer than 2 s at this speed get a longer duration (fast carries drop things)
+carry_duration: 4.0      # seconds for every move while holding something: the default 2 s shakes things loose, and
+                         # one fixed value keeps programs alike so learned macros fit them

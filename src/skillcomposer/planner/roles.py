@@ -116,16 +116,16 @@ class OfflineSummarizer:
         failed = outcome.get("failed_index")
         if outcome.get("ok"):
             done = _join(steps) if steps else f"ran {len(program)} call{'s' if len(program) != 1 else ''}"
-            text = f"Done: I {done}."
+            text = f"Done: {done}."
         else:
             reason = outcome.get("reason") or "it failed"
             fn = outcome.get("function") or "a call"
             if isinstance(failed, int) and steps:
                 k = next((j for j, e in enumerate(ends) if failed < e), len(steps) - 1)
                 before = _join(steps[:k])
-                text = (f"I {before}, then " if before else "") + f"failed to {steps[k]}: {fn} {reason}."
+                text = (f"Done: {before}. " if before else "") + f"Failed to {steps[k]}: {fn}: {reason}."
             else:
-                text = f"It failed at {fn}: {reason}."
+                text = f"Failed at {fn}: {reason}."
         if notes:
             text += " " + " ".join(notes[:3])
         return text

@@ -1,0 +1,79 @@
+"""The offline roles against the agent.roles protocols."""
+
+from __future__ import annotations
+
+import json
+
+from planner_scenes import scene
+
+from skillcomposer.agent.roles import CoderRequest, DocExample, DocRequest, EvalRequest, Turn
+from skillcomposer.planner import make_roles
+from skillcomposer.program.model import Call, ParamRef, program_from_json
+from skillcomposer.program.parse import parse_program
+from skillcomposer.program.schemas import FunctionSchema, MacroDef, Param, SchemaStore
+
+
+def test_labels_say_offline_planner():
+    roles = make_roles()
+    for role in (roles.coder, roles.evaluator, roles.documenter, roles.summarizer):
+        assert "offline planner" in role.label
+
+
+def test_coder_writes_a_program_the_loop_can_parse():
+    roles = make_roles()
+    reply = roles.coder.write(CoderRequest("Stack all the cubes", scene("objects"), SchemaStore()))
+    assert reply.refusal is None
+    parsed = parse_program(reply.text)
+    assert parsed.error is None and parsed.program == program_from_json(json.loads(reply.text))
+    assert [c.function for c in parsed.program].count("grasp_object") == 2
+    assert "largest at the bottom" in reply.messages[-1]["content"]
+
+
+def test_coder_refuses_with_the_reason():
+    reply = make_roles().coder.write(CoderRequest("Pick up the torch", scene("objects"), SchemaStore()))
+    assert reply.refusal and reply.refusal.startswith("I don't know an object called 'torch'")
+
+
+def test_coder_it_refers_to_the_previous_turn():
+    history = [Turn("pick up the apple", [Call("grasp_object", {"name": "Apple"})], "")]
+    info = scene("objects")
+    reply = make_roles().coder.write(CoderRequest("put it left of the can", info, SchemaStore(), history=history))
+    prog = parse_program(reply.text).program
+    assert prog[0] == Call("grasp_object", {"name": "Apple"}) and prog[1].args["name"] == "Can"
+
+
+def test_coder_stops_when_a_retry_gives_the_same_program():
+    coder = make_roles().coder
+    first = coder.write(CoderRequest("Grab the green cube", scene("objects"), SchemaStore()))
+    again = coder.write(CoderRequest("Grab the green cube", scene("objects"), SchemaStore(), feedback=["it failed"],
+                                     attempt=2, previous_text=first.text))
+    assert again.refusal and "no other plan" in again.refusal and "it failed" in again.refusal
+
+
+def test_evaluator_accepts_and_says_who_checks():
+    v = make_roles().evaluator.judge(EvalRequest("x", [Call("release_object", {})], scene("objects"), SchemaStore()))
+    assert v.ok and "dry run" in v.feedback
+
+
+def test_documenter_names_from_body_and_describes_params():
+    draft = FunctionSchema("macro_0", "", (Param("a", "string", required=True),), "macro", MacroDef((
+        Call("grasp_object", {"name": ParamRef("a")}),
+        Call("move_to_object", {"name": "Plate", "offset_z": 0.12}),
+        Call("release_object", {}))))
+    doc = make_roles().documenter.document(DocRequest(draft, [DocExample("Place the peach on the plate", [])],
+                                                      {"place_object_on_plate"}))
+    assert doc.name != "place_object_on_plate" and doc.name.isidentifier() and doc.name == doc.name.lower()
+    assert "plate" in doc.name
+    assert "pick up" in doc.param_descriptions["a"]
+    assert "Place the peach on the plate" in doc.description
+
+
+def test_summarizer_reports_rules_and_failures():
+    roles = make_roles()
+    reply = roles.coder.write(CoderRequest("Grab a yellow fruit", scene("objects"), SchemaStore()))
+    prog = parse_program(reply.text).program
+    ok = roles.summarizer.summarize("Grab a yellow fruit", prog, {"ok": True, "calls": 1, "failed_index": None})
+    assert ok.startswith("Done: pick up Banana2.") and "closest to you" in ok
+    bad = roles.summarizer.summarize("Grab a yellow fruit", prog, {
+        "ok": False, "failed_index": 0, "function": "grasp_object(name='Banana2')", "reason": "the grasp missed"})
+    assert "Failed to pick up Banana2" in bad and "the grasp missed" in bad
