@@ -1,6 +1,6 @@
 """Smooth straight-line tool motions planned through IK before anything moves.
 
-A motion is planned completely (IK at every centimetre of the path) before the simulation steps, so an
+A motion is planned completely (IK every 2 cm along the path) before the simulation steps, so an
 unreachable target fails up front and leaves the world untouched. Timing follows a minimum-jerk profile over the
 requested duration, stretched wherever a joint would exceed `MAX_JOINT_SPEED` or the tool would exceed a local
 speed cap (near the person's face).
@@ -17,7 +17,7 @@ import numpy as np
 from skillcomposer.sim.ik import ArmIK, top_down_rotation
 
 MAX_JOINT_SPEED = 1.5  # rad/s
-STEP = 0.01  # metres between IK waypoints
+STEP = 0.02  # metres between IK waypoints (joint-space interpolation between them stays within 1 mm)
 _TAU = np.linspace(0.0, 1.0, 401)
 _S = 10 * _TAU ** 3 - 15 * _TAU ** 4 + 6 * _TAU ** 5
 

@@ -27,6 +27,8 @@ APPROACH = 0.10        # pre-grasp height above the object's top
 PAD_BELOW_TCP = 0.0095  # fingertips reach this far below the tool point
 HAND_ABOVE_TCP = 0.03   # the palm starts this far above the tool point: the fingers' usable depth
 TABLE_CLEARANCE = 0.005
+# Footprints the fingers may close across in any direction.
+ROUND_SHAPES = ("sphere", "cylinder", "strawberry", "cup")
 
 _PARAMS: dict[str, dict[str, tuple[str, Any]]] = {
     "get_info": {"name": ("str?", None)},
@@ -244,32 +246,28 @@ def _grasp_geometry(world: "World", name: str) -> tuple[np.ndarray, float, float
     return gp, phi, width, float(pts[:, 2].min()), float(pts[:, 2].max())
 
 
-def _grasp_yaws(world: "World", phi: float) -> list[float]:
-    """The two tool yaws closing along angle phi, the one needing the smaller wrist turn first."""
+def _grasp_yaws(world: "World", phi: float, round_: bool) -> list[float]:
+    """Tool yaws closing along angle phi (any of eight directions for a round object), the ones needing the
+    smaller wrist turn first."""
     current = observe.tcp_yaw(world)
-    turns = [(c - current + math.pi) % (2 * math.pi) - math.pi for c in (phi + math.pi / 2, phi - math.pi / 2)]
+    steps = range(8) if round_ else (0, 4)
+    cands = [phi + math.pi / 2 + k * math.pi / 4 for k in steps]
+    turns = [(c - current + math.pi) % (2 * math.pi) - math.pi for c in cands]
     return [current + t for t in sorted(turns, key=abs)]
 
 
-def _pick_approach(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi: float
-                   ) -> tuple[float, float] | None:
-    """A (yaw, approach height) whose grasp pose has an IK solution and whose pre-grasp pose the arm can
-    reach along a straight path from where it is, if any."""
+def _approaches(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool
+                ) -> list[tuple[float, float]]:
+    """(yaw, approach height) pairs whose grasp and pre-grasp poses both have IK solutions, best first."""
     q0 = world.data.ctrl[world.rig.arm_act].copy()
-    p0, rot0 = world.ik.forward(q0)
-    yaw0 = math.atan2(rot0[1, 0], rot0[0, 0])
+    out = []
     for height in (APPROACH, 0.06, 0.035):
-        for yaw in _grasp_yaws(world, phi):
-            start = np.array([p0[0], p0[1], max(p0[2], top + height)])
-            pre = np.array([gp[0], gp[1], top + height])
-            at = world.ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), top_down_rotation(yaw), iterations=200)
-            if not at.ok():
-                continue
-            if isinstance(plan_line(world.ik, q0, p0, yaw0, start, yaw0, 1.0), PlanFailure):
-                continue
-            if isinstance(plan_line(world.ik, at.q, pre, yaw, start, yaw0, 1.0), Trajectory):
-                return yaw, height
-    return None
+        for yaw in _grasp_yaws(world, phi, round_):
+            rot = top_down_rotation(yaw)
+            at = world.ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), rot, iterations=200)
+            if at.ok() and world.ik.solve(at.q, np.array([gp[0], gp[1], top + height]), rot, iterations=200).ok():
+                out.append((yaw, height))
+    return out
 
 
 def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float) -> CallResult:
@@ -289,25 +287,32 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
         return failure(fn, GRASP_MISSED, f"{real} is {width * 100:.1f} cm across, too wide for the 8 cm "
                                          "finger opening", width=round(width, 3))
     grasp_z = max(gp[2], top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001)
-    approach = _pick_approach(world, gp, top, grasp_z, phi)
-    if approach is None:
-        reach = float(np.linalg.norm(gp - np.asarray(world.info.robot_base)))
-        return failure(fn, UNREACHABLE, f"{real} at {observe.r(gp, 3)} is out of reach for a grasp from above "
-                                        f"({reach:.2f} m from the robot base)", distance_from_base=round(reach, 3))
-    yaw, height = approach
-    pre = np.array([gp[0], gp[1], top + height])
-    at = np.array([gp[0], gp[1], grasp_z])
+    approaches = _approaches(world, gp, top, grasp_z, phi, spec.shape in ROUND_SHAPES)
+    reach = float(np.linalg.norm(gp - np.asarray(world.info.robot_base)))
+    unreachable = failure(fn, UNREACHABLE, f"{real} at {observe.r(gp, 3)} is out of reach for a grasp from above "
+                                           f"({reach:.2f} m from the robot base)", distance_from_base=round(reach, 3))
+    if not approaches:
+        return unreachable
     # Open just wide enough: a full 8 cm opening would land the fingers on neighbouring objects.
     world.set_gripper_ctrl(min(0.04, width / 2 + 0.008))
     world.gripper_open = True
     p0 = world.tcp()
-    if p0[2] < pre[2] - 0.01:
-        fail = _move(world, fn, np.array([p0[0], p0[1], pre[2]]), 0.8, on_step)
-        if fail:
+    first_pre = top + approaches[0][1]
+    if p0[2] < first_pre - 0.01:
+        fail = _move(world, fn, np.array([p0[0], p0[1], first_pre]), 0.8, on_step)
+        if fail and fail.kind != UNREACHABLE:
             return fail
-    fail = _move(world, fn, pre, 1.5, on_step, yaw=yaw)
-    if fail:
-        return fail
+    for yaw, height in approaches:
+        # A straight path to the pre-grasp pose may still run the wrist into a limit: then nothing moved and
+        # the next approach is tried.
+        fail = _move(world, fn, np.array([gp[0], gp[1], top + height]), 1.5, on_step, yaw=yaw)
+        if fail is None:
+            break
+        if fail.kind != UNREACHABLE:
+            return fail
+    else:
+        return unreachable
+    at = np.array([gp[0], gp[1], grasp_z])
     fail = _move(world, fn, at, 1.0, on_step, yaw=yaw)
     if fail:
         return fail
