@@ -104,7 +104,7 @@ class FaultServer:
         self._thread = threading.Thread(target=self.httpd.serve_forever, kwargs={"poll_interval": 0.05},
                                         daemon=True)
 
-    def __enter__(self) -> FaultServer:
+    def __enter__(self):
         self._thread.start()
         return self
 

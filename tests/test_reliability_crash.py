@@ -17,7 +17,7 @@ from skillcomposer.program.model import program_to_json
 pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
 pytest.importorskip("skillcomposer.planner", reason="the offline planner has not landed yet")
 
-from skillcomposer.skills.library import SkillLibrary  # noqa: E402
+from skillcomposer.skills.library import SkillLibrary
 
 PROMPTS = ["Put the green cube on the red cube", "Put the apple on the blue cube", "Pick up the sphere",
            "Put the orange on the red cube", "Put the can on the blue cube"]
@@ -82,8 +82,8 @@ def test_kill_minus_nine_during_a_turn_loses_no_accepted_program(tmp_path, stage
     con = sqlite3.connect(db)
     assert con.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
     con.close()
-    from skillcomposer.planner import make_roles
     from skillcomposer.config import Config
+    from skillcomposer.planner import make_roles
 
     documenter = make_roles(Config()).documenter
     with SkillLibrary(db) as lib:

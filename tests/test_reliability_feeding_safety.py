@@ -9,11 +9,11 @@ import pytest
 pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
 pytest.importorskip("skillcomposer.planner", reason="the offline planner has not landed yet")
 
-from skillcomposer.bench.report import safety_summary  # noqa: E402
-from skillcomposer.bench.runner import SequenceSpec, run_episode  # noqa: E402
-from skillcomposer.bench.suite import load_suite  # noqa: E402
-from skillcomposer.config import Config  # noqa: E402
-from skillcomposer.session import Session  # noqa: E402
+from skillcomposer.bench.report import safety_summary
+from skillcomposer.bench.runner import SequenceSpec, run_episode
+from skillcomposer.bench.suite import load_suite
+from skillcomposer.config import Config
+from skillcomposer.session import Session
 
 # Give a strawberry to the user; Put the fork up to the user's mouth; Grasp the napkin and wipe the user's mouth
 FACE_PROMPTS = (21, 25, 35)
@@ -26,7 +26,7 @@ def episodes():
     suite = load_suite()
     out = []
     for pid in FACE_PROMPTS:
-        episode, trace = run_episode(session, spec, suite.by_id(pid))
+        episode, _trace = run_episode(session, spec, suite.by_id(pid))
         out.append(episode)
     session.library.close()
     return out

@@ -16,9 +16,9 @@ from skillcomposer.program.model import Call, program_to_json
 pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
 pytest.importorskip("skillcomposer.skills.library", reason="skills.library has not landed yet")
 
-from skillcomposer.session import Session  # noqa: E402
-from skillcomposer.sim.world import World  # noqa: E402
-from skillcomposer.skills.library import SkillLibrary, schema_to_json  # noqa: E402
+from skillcomposer.session import Session
+from skillcomposer.sim.world import World
+from skillcomposer.skills.library import SkillLibrary, schema_to_json
 
 MAX_RETRIES = 2
 # The SDK retries timeouts, dropped connections, 408/409/429 and 5xx; a reply it could read but we cannot is

@@ -18,8 +18,8 @@ pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed 
 pytest.importorskip("skillcomposer.skills.library", reason="skills.library has not landed yet")
 pytest.importorskip("skillcomposer.planner", reason="the offline planner has not landed yet")
 
-from skillcomposer.session import Session  # noqa: E402
-from skillcomposer.skills.library import SkillLibrary, schema_to_json  # noqa: E402
+from skillcomposer.session import Session
+from skillcomposer.skills.library import SkillLibrary, schema_to_json
 
 PROMPT = "Put the green cube on the red cube"  # grasp Cube3, move_to_object Cube1, release
 
