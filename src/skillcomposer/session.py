@@ -75,7 +75,14 @@ def _default_library(config: Config):
 
         raise ConfigError(f"the skill library is not available in this build ({e}): use --variant coder or "
                           "coder+eval, which learn no skills") from None
-    return SkillLibrary(config.db_path)
+    from .skills.library import LibraryError
+
+    try:
+        return SkillLibrary(config.db_path)
+    except LibraryError as e:  # a foreign or damaged --db file: a configuration problem (exit 2), said in one line
+        from .config import ConfigError
+
+        raise ConfigError(str(e)) from None
 
 
 class Session:
