@@ -500,7 +500,7 @@ def parse_export(data: Any, primitives: SchemaStore) -> list[FunctionSchema]:
             schema = schema_from_json(item)
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
             raise LibraryError(f"{where}: {exc}") from None
-        where = f"macro {i + 1} ({schema.name})"
+        where = f"macro {i + 1} ({clean_text(str(schema.name), 64)})"  # the file's text, but one line
         texts = [schema.description] + [p.description for p in schema.params]
         if not all(isinstance(t, str) for t in texts):
             raise LibraryError(f"{where}: descriptions must be strings")
