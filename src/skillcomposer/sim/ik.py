@@ -76,11 +76,12 @@ class ArmIK:
             mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self.site_id)
             jac = np.vstack([self._jacp[:, self.dof_ids], self._jacr[:, self.dof_ids]])
             jjt = jac @ jac.T + (damping ** 2) * np.eye(6)
-            inv = np.linalg.solve(jjt, np.hstack([err[:, None], jac]))
-            dq = jac.T @ inv[:, 0]
-            # A weak pull toward the rest posture in the Jacobian's (damped) null space keeps the elbow up and
-            # away from joint limits, so consecutive solutions along a path stay on one smooth branch.
-            null = np.eye(len(q)) - jac.T @ inv[:, 1:]
+            dq = jac.T @ np.linalg.solve(jjt, err)
+            # A weak pull toward the rest posture in the Jacobian's exact null space (a damped one would leak
+            # into the task and stall convergence) keeps the elbow up and away from joint limits, so consecutive
+            # solutions along a path stay on one smooth branch.
+            jjt_exact = jac @ jac.T + 1e-9 * np.eye(6)
+            null = np.eye(len(q)) - jac.T @ np.linalg.solve(jjt_exact, jac)
             dq += null @ (rest_gain * (self.q_rest - q))
             step = np.linalg.norm(dq)
             if step > 0.3:

@@ -5,8 +5,9 @@ Every function returns a CallResult; bad input and physical failures are reasons
 
 from __future__ import annotations
 
+import itertools
 import math
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 import mujoco
 import numpy as np
@@ -257,17 +258,22 @@ def _grasp_yaws(world: "World", phi: float, round_: bool) -> list[float]:
 
 
 def _approaches(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool
-                ) -> list[tuple[float, float]]:
-    """(yaw, approach height) pairs whose grasp and pre-grasp poses both have IK solutions, best first."""
+                ) -> Iterator[tuple[float, float]]:
+    """(yaw, approach height) pairs whose grasp and pre-grasp poses both have IK solutions, best first.
+
+    Lazy: the caller stops at the first approach it can actually drive to."""
     q0 = world.data.ctrl[world.rig.arm_act].copy()
-    out = []
+    grasp_ok: dict[float, np.ndarray | None] = {}
     for height in (APPROACH, 0.06, 0.035):
         for yaw in _grasp_yaws(world, phi, round_):
             rot = top_down_rotation(yaw)
-            at = world.ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), rot, iterations=200)
-            if at.ok() and world.ik.solve(at.q, np.array([gp[0], gp[1], top + height]), rot, iterations=200).ok():
-                out.append((yaw, height))
-    return out
+            if yaw not in grasp_ok:
+                at = world.ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), rot, iterations=200)
+                grasp_ok[yaw] = at.q if at.ok() else None
+            q_at = grasp_ok[yaw]
+            if q_at is not None and world.ik.solve(q_at, np.array([gp[0], gp[1], top + height]), rot,
+                                                   iterations=200).ok():
+                yield yaw, height
 
 
 def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float) -> CallResult:
@@ -291,18 +297,19 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
     reach = float(np.linalg.norm(gp - np.asarray(world.info.robot_base)))
     unreachable = failure(fn, UNREACHABLE, f"{real} at {observe.r(gp, 3)} is out of reach for a grasp from above "
                                            f"({reach:.2f} m from the robot base)", distance_from_base=round(reach, 3))
-    if not approaches:
+    first = next(approaches, None)
+    if first is None:
         return unreachable
     # Open just wide enough: a full 8 cm opening would land the fingers on neighbouring objects.
     world.set_gripper_ctrl(min(0.04, width / 2 + 0.008))
     world.gripper_open = True
     p0 = world.tcp()
-    first_pre = top + approaches[0][1]
+    first_pre = top + first[1]
     if p0[2] < first_pre - 0.01:
         fail = _move(world, fn, np.array([p0[0], p0[1], first_pre]), 0.8, on_step)
         if fail and fail.kind != UNREACHABLE:
             return fail
-    for yaw, height in approaches:
+    for yaw, height in itertools.chain([first], approaches):
         # A straight path to the pre-grasp pose may still run the wrist into a limit: then nothing moved and
         # the next approach is tried.
         fail = _move(world, fn, np.array([gp[0], gp[1], top + height]), 1.5, on_step, yaw=yaw)
