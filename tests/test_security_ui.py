@@ -15,7 +15,7 @@ from skillcomposer.cli import UsageError
 pytest.importorskip("gradio")
 pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
 
-from skillcomposer.ui.cli import parse_auth  # noqa: E402
+from skillcomposer.ui.cli import parse_auth
 
 LOOPBACK_HEX = {"0100007F", "00000000000000000000000001000000"}  # 127.0.0.1 and ::1 as /proc/net/tcp shows them
 
@@ -56,7 +56,7 @@ def test_exposed_without_auth_warns(monkeypatch):
 
 @pytest.mark.slow
 def test_default_bind_is_loopback_and_auth_guards_everything(tmp_path):
-    with ui_server(tmp_path, env_extra={"SKILLCOMPOSER_UI_AUTH": "alice:s3cr:et"}) as (url, proc):
+    with ui_server(tmp_path, env_extra={"SKILLCOMPOSER_UI_AUTH": "alice:s3cr:et"}) as (url, _proc):
         port = urllib.parse.urlparse(url).port
         addrs = listening_addresses(port)
         assert addrs and addrs <= LOOPBACK_HEX, f"listening on {addrs}, not only on loopback"
@@ -72,7 +72,7 @@ def test_default_bind_is_loopback_and_auth_guards_everything(tmp_path):
         assert status_of(url + "config", headers={"Cookie": cookies})[0] == 200
         from gradio_client import Client
 
-        with pytest.raises(Exception):  # noqa: B017,PT011 -- gradio_client raises its own types for a 401
+        with pytest.raises(Exception):  # noqa: B017 -- gradio_client raises its own types for a 401
             Client(url, verbose=False)
         client = Client(url, auth=("alice", "s3cr:et"), verbose=False)
         chat = client.predict(api_name="/on_load")[0]
