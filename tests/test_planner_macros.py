@@ -97,9 +97,11 @@ def test_round_trip_through_expand():
 
 def test_planner_uses_store_macros():
     # as a session would learn it from the planner's own programs (which carry things at one fixed duration)
-    learned = macro("hand_object_to_user", [Param("obj", "string", required=True)], [
+    learned = macro("hand_object_to_user", [Param("obj", "string", required=True), Param("dx", "number", default=0.0),
+                                            Param("dy", "number", default=0.0)], [
         Call("grasp_object", {"name": ParamRef("obj")}),
-        Call("move_to_object", {"name": "mouth", "duration": 4.0}),
+        Call("move_to_object", {"name": "mouth", "offset_x": ParamRef("dx"), "offset_y": ParamRef("dy"),
+                                "duration": 4.0}),
     ])
     r = OfflinePlanner().interpret("Give a strawberry to the user", scene("feeding"), store(learned))
     assert [c.function for c in r.program] == ["hand_object_to_user"] and r.macros_used == ["hand_object_to_user"]

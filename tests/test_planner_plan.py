@@ -81,7 +81,7 @@ def test_fork_to_mouth(planner, text):
                                   "Give the user the peach, then the banana",
                                   "First feed the peach to the person, after that feed them the banana"])
 def test_feed_peach_then_banana(planner, text):
-    program, r = plan(planner, text, "feeding")
+    program, _r = plan(planner, text, "feeding")
     grasps = [c.args["name"] for c in program if c.function == "grasp_object"]
     mouths = [i for i, c in enumerate(program) if c.args.get("name") == "mouth"]
     assert grasps == ["Peach", "Banana"] and len(mouths) == 2

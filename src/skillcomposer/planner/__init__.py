@@ -8,7 +8,24 @@ where their bodies fit the plan (macros.py).
 
 from .core import Interpretation, OfflinePlanner
 from .macros import apply_macros, match_at
-from .roles import OfflineCoder, OfflineDocumenter, OfflineEvaluator, OfflineSummarizer, PlanMemory, make_roles
+from .roles import (
+           OfflineCoder,
+           OfflineDocumenter,
+           OfflineEvaluator,
+           OfflineSummarizer,
+           PlanMemory,
+           make_roles,
+)
 
-__all__ = ["Interpretation", "OfflinePlanner", "OfflineCoder", "OfflineDocumenter", "OfflineEvaluator",
-           "OfflineSummarizer", "PlanMemory", "apply_macros", "make_roles", "match_at"]
+__all__ = [
+           "Interpretation",
+           "OfflineCoder",
+           "OfflineDocumenter",
+           "OfflineEvaluator",
+           "OfflinePlanner",
+           "OfflineSummarizer",
+           "PlanMemory",
+           "apply_macros",
+           "make_roles",
+           "match_at",
+]

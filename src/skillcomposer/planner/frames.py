@@ -93,9 +93,7 @@ def split_clauses(toks: list[Tok]) -> list[list[Tok]]:
     i = 0
     while i < len(toks):
         t = toks[i]
-        if t.has("break") and not t.has("ordinal"):
-            cut()
-        elif t.has("period"):
+        if t.has("break") and not t.has("ordinal") or t.has("period"):
             cut()
         elif t.has("and") or t.has("comma"):
             j = _next_meaningful(toks, i + 1)
@@ -135,11 +133,11 @@ def parse_clause(toks: list[Tok]) -> Clause:
     while i < len(toks):
         t = toks[i]
         prev = toks[i - 1] if i > 0 else None
-        if c.verb is None and has_verb_later[i] and not _verb_at(toks, i):
-            # before the verb only filler may stand ("please", "can you", "first", "now")
-            if t.only_stop or t.has("stop") or t.has("seq") or t.has("break") or t.has("and"):
-                i += 1
-                continue
+        # before the verb only filler may stand ("please", "can you", "first", "now")
+        if c.verb is None and has_verb_later[i] and not _verb_at(toks, i) and (
+                t.only_stop or t.has("stop") or t.has("seq") or t.has("break") or t.has("and")):
+            i += 1
+            continue
         if c.verb is None and not c.unsupported and _verb_at(toks, i):
             if t.has("verb"):
                 c.verb, c.verb_word = t.value("verb"), t.text

@@ -36,12 +36,12 @@ class Lexicon:
     max_len: int = 1
 
     @staticmethod
-    def load(text: str | None = None) -> "Lexicon":
+    def load(text: str | None = None) -> Lexicon:
         if text is None:
             text = resources.files("skillcomposer.planner").joinpath("lexicon.yaml").read_text()
         data = yaml.safe_load(text)
         if not isinstance(data, dict):
-            raise ValueError("lexicon.yaml must hold a mapping")
+            raise TypeError("lexicon.yaml must hold a mapping")
         lex = Lexicon(data)
         lex._build()
         return lex

@@ -7,6 +7,7 @@ steps see where earlier ones left things.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from importlib import resources
@@ -254,8 +255,17 @@ class Planner:
             self.notes.append(f"There is no person in this scene, so I held {o.name} out at the near edge of the "
                               "table.")
         else:
-            # the simulator's "mouth" target already stands off in front of the lips (its serve offset)
-            self.emit("move_to_object", name="mouth", **self.duration(mouth))
+            # the simulator's "mouth" target stands off in front of the lips; a small item is brought on toward
+            # the mouth (from the table's side) so that it, not just the gripper, is at the mouth
+            held = self.scene.objects[o.name]
+            extra = max(0.0, self.p["feed_reach"] - max(held.half_extents))
+            cx, cy = self.scene.center
+            dx, dy = mouth[0] - cx, mouth[1] - cy
+            n = math.hypot(dx, dy) or 1.0
+            offsets = {}
+            if extra > 0.005:
+                offsets = {"offset_x": r3(dx / n * extra), "offset_y": r3(dy / n * extra)}
+            self.emit("move_to_object", name="mouth", **offsets, **self.duration(mouth))
             self.scene.move_gripper(mouth)
         self.handed.add(o.name)
         self.step(f"hold {o.name} at the user's mouth")
@@ -704,7 +714,7 @@ class Planner:
         names = sorted(groups)
         n = len(names)
         x0, x1 = sc.area_x
-        y0, y1 = sc.area_y
+        y0, _y1 = sc.area_y
         width = (x1 - x0) / n
         for gi, g in enumerate(names):
             cx = x0 + width * (gi + 0.5)
@@ -845,7 +855,7 @@ class Planner:
                 used.add(pick.name)
                 layers.append(pick)
             self.place(layers[0], surface_dest)
-            for below, o in zip(layers, layers[1:]):
+            for below, o in itertools.pairwise(layers):
                 self.place(o, Dest("on", [NP(text=below.name, head=("name", below.name))], text=f"on {below.name}"))
             self.notes.append(f"A {dish_np.head[1]} here is {', '.join(o.name for o in layers)} stacked bottom to top.")
             return
@@ -870,4 +880,4 @@ def plan_clauses(clauses: list[Clause], lex: Lexicon, scene: Scene, params: dict
     return Planner(lex, scene, params, ctx).plan(clauses)
 
 
-__all__ = ["CannotPlan", "Planner", "PlanResult", "Unresolvable", "load_params", "plan_clauses"]
+__all__ = ["CannotPlan", "PlanResult", "Planner", "Unresolvable", "load_params", "plan_clauses"]

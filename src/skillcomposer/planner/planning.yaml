@@ -3,7 +3,8 @@
 clearance: 0.02          # gap left between the footprints of two objects placed next to each other
 edge_margin: 0.03        # keep this far inside the table's edge
 drop_clearance: 0.06     # carried object's bottom this far above the surface it is released onto
-handover_standoff: 0.05  # hold food this far in front of the mouth (toward the table), at mouth height
+feed_reach: 0.045        # the simulator's "mouth" target stops in front of the lips; reach on toward the mouth by
+                         # this much less half the held object's length, so small food gets within ~4 cm of it
 default_step: 0.10       # "move it left" with no distance given
 off_table_margin: 0.12   # how far beyond the table edge things are put when removed from the table
 search_step: 0.02        # grid step of the free-spot search

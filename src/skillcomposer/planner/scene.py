@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
-from dataclasses import dataclass, field, replace
-from typing import Any, Callable, Iterable
 
 Vec = tuple[float, float, float]
 
@@ -102,7 +103,7 @@ class Scene:
     reach_known: bool = False
 
     @staticmethod
-    def from_info(info: dict[str, Any]) -> "Scene":
+    def from_info(info: dict[str, Any]) -> Scene:
         objects: dict[str, Obj] = {}
         for o in info.get("objects") or []:
             if not isinstance(o, dict) or not isinstance(o.get("name"), str):

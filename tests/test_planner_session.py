@@ -1,0 +1,35 @@
+"""Offline sessions through Session: the planner's programs run in the World, and learned macros get reused."""
+
+from __future__ import annotations
+
+import pytest
+
+from skillcomposer.config import Config
+from skillcomposer.planner import make_roles
+from skillcomposer.session import Session
+from skillcomposer.sim import predicates as P
+from skillcomposer.skills.library import SkillLibrary
+
+pytestmark = pytest.mark.slow
+
+
+def test_refusal_runs_nothing():
+    s = Session(Config(scene="objects"), SkillLibrary(None), roles=make_roles())
+    before = s.world.state()
+    r = s.handle("Pick up the torch")
+    assert not r.accepted and not r.executed
+    assert r.refusal and "I don't know an object called 'torch'" in r.refusal
+    assert s.world.state() == before
+
+
+def test_learned_macro_is_reused_offline():
+    s = Session(Config(scene="feeding"), SkillLibrary(None), roles=make_roles())
+    for prompt in ("Place the peach on the plate", "Put the banana on the plate"):
+        assert s.handle(prompt).accepted
+    assert s.library.macros(), "two placements on the plate should teach a macro"
+    r = s.handle("Put a strawberry onto the plate")
+    assert r.accepted and r.skills_used
+    held = r.world["gripper"]["holding"]
+    placed = [c.args.get("name") for c in r.expanded if c.function == "grasp_object"]
+    assert held is None and P.on_plate(r.world, placed[0])
+    assert "closest to the person" in r.summary  # the stated ambiguity rule reaches the user
