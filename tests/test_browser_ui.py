@@ -231,6 +231,10 @@ def edit_skill(page) -> None:
     page.fill("#sc-newname textarea, #sc-newname input", "stack_them")
     page.click("#sc-rename")
     page.wait_for_selector('#sc-library .sc-skillcard[data-skill="stack_them"]', timeout=WAIT_MS)
+    # Picking the renamed skill refills the description box; type only after that round trip.
+    current = page.inner_text('#sc-library .sc-skillcard[data-skill="stack_them"] .sc-skilldesc')
+    page.wait_for_function("(t) => document.querySelector('#sc-desc textarea').value === t", arg=current,
+                           timeout=WAIT_MS)
     page.fill("#sc-desc textarea", "Stack <b>the</b> cubes.")
     page.click("#sc-save-desc")
     page.wait_for_function("() => document.querySelector('#sc-lib-status').innerText.includes('saved')",
