@@ -73,12 +73,14 @@ def _wait_until_up(proc, url, log):
 
 
 def test_tiny_model_through_openai_backend_end_to_end(llama_server, tmp_path):
+    # Coder only (the evaluator's LLM path is unit-tested): on these 2 cores a 1,500-token prompt is most of the
+    # cost, and two coder tries exercise the revision turn against the real server.
     env = {k: v for k, v in os.environ.items() if not k.startswith(("SKILLCOMPOSER_", "OPENAI_"))}
     env["HOME"] = str(tmp_path)
     trace = tmp_path / "trace.jsonl"
     p = subprocess.run(
         [sys.executable, "-m", "skillcomposer.cli", "run", "--llm", "openai", "--base-url", llama_server,
-         "--json", "--scene", "objects", "--variant", "coder+eval", "--max-attempts", "2", "--max-tokens", "128",
+         "--json", "--scene", "objects", "--variant", "coder", "--max-attempts", "2", "--max-tokens", "128",
          "--timeout", "600", "--trace", str(trace), "Grab the green cube"],
         capture_output=True, text=True, env=env, timeout=1800, check=False)
     assert "Traceback" not in p.stderr + p.stdout, p.stderr[-2000:]
