@@ -162,3 +162,25 @@ def test_deterministic(planner):
     a = planner.interpret("Sort objects by shape", scene("objects")).program
     b = planner.interpret("Sort objects by shape", scene("objects")).program
     assert a == b and a
+
+
+def test_stated_reach_limits_placement_and_refuses_off_table(planner):
+    info = scene("objects")
+    info["workspace"] = {"lo": [-0.4, -0.2, 0.75], "hi": [0.4, 0.2, 1.2]}
+    r = planner.interpret("Clear the table", info)
+    assert r.program is None and "beyond the arm's reach" in r.refusal
+    program, _ = plan_with(planner, "Put the crackers on the other side of the table", info)
+    assert -0.4 <= program[1].args["x"] <= 0.4 and -0.2 <= program[1].args["y"] <= 0.2
+
+
+def test_without_stated_reach_spots_stay_where_objects_are(planner):
+    info = scene("objects")
+    xs = [o["position"][0] for o in info["objects"]]
+    program, _ = plan(planner, "Put the crackers on the other side of the table")
+    assert min(xs) - 0.031 <= program[1].args["x"] <= max(xs) + 0.031
+
+
+def plan_with(planner, text, info):
+    r = planner.interpret(text, info)
+    assert r.refusal is None, r.refusal
+    return r.program, r
