@@ -249,7 +249,7 @@ class Planner:
         mouth = self.scene.mouth
         if mouth is None:
             cx, _ = self.scene.center
-            p = (o.position[0], self.scene.y_range[0] + self.p["edge_margin"], self.scene.table_height + 0.3)
+            p = (o.position[0], self.scene.area_y[0], self.scene.table_height + 0.25)
             self.emit("move_to_position", x=p[0], y=p[1], z=p[2])
             self.scene.move_gripper(p)
             self.notes.append(f"There is no person in this scene, so I held {o.name} out at the near edge of the "

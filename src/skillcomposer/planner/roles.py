@@ -62,8 +62,12 @@ class OfflineCoder:
             params = dict(self.planner.params)
             params["clearance"] *= 1.0 + request.attempt
             params["drop_clearance"] *= 1.5
-        interp = self.planner.interpret(request.prompt, request.scene_info, request.schemas,
-                                        history_object=_history_object(request.history), params=params)
+        try:
+            interp = self.planner.interpret(request.prompt, request.scene_info, request.schemas,
+                                            history_object=_history_object(request.history), params=params)
+        except Exception as e:  # noqa: BLE001 - a planner bug must not take the session down; say so plainly
+            msg = f"The offline planner failed on this request (an internal error: {type(e).__name__}: {e})."
+            return CoderReply(text=msg, refusal=msg)
         self.memory.remember(request.prompt, interp)
         trace = [{"role": "user", "content": request.prompt},
                  {"role": "assistant", "content": _explain(interp)}]

@@ -63,6 +63,9 @@ def tag(text: str, lex: Lexicon, scene: Scene) -> list[Tok]:
             readings = table.get(phrase)
             if readings is None and k == 1:
                 readings = _single(ws[i], table, lex)
+            if readings and k > 1 and _is_number(phrase[-1]) and i + k < len(ws) and any(
+                    r.kind == "unit" for r in table.get((ws[i + k],), [])):
+                continue  # "the red cube 2 inches forward": the number is a distance, not part of "Cube 2"
             if readings:
                 out.append(Tok(" ".join(phrase), list(readings)))
                 i += k
