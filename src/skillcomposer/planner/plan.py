@@ -153,9 +153,6 @@ class Planner:
         self.emit("release_object")
         self.scene.release_onto(x, y)
 
-    def user_mouth_or_none(self):
-        return self.scene.mouth
-
     # -- dispatch ------------------------------------------------------------------------------------------
     def clause(self, c: Clause) -> None:
         if c.unsupported:
@@ -271,10 +268,7 @@ class Planner:
         self.step(f"hold {o.name} at the user's mouth")
 
     def place_all(self, c: Clause, dest: Dest) -> None:
-        objs = self.objs(c)
-        if dest.rel == "between" or dest.landmarks or dest.place:
-            pass
-        for o in objs:
+        for o in self.objs(c):
             self.place(o, dest)
 
     def place(self, o: Obj, dest: Dest, drop: bool = False) -> None:
@@ -410,8 +404,6 @@ class Planner:
                     self.notes.append(f"{L.name} is full, so I set {o.name} on top of what is in its centre.")
                     spot = (lx, ly)
                 return spot, L, f"on {L.name}"
-            if not L.graspable and not L.surface:
-                pass
             return (lx, ly), L, f"on top of {L.name}"
         sides = {"left_of": (-(hxl + hxo + cl), 0.0), "right_of": (hxl + hxo + cl, 0.0),
                  "in_front_of": (0.0, -(hyl + hyo + cl)), "behind": (0.0, hyl + hyo + cl)}
@@ -492,7 +484,6 @@ class Planner:
                 continue
             self.grasp(o)
             o = self.scene.objects[o.name]
-            start = o.position
             gx, gy, gz = self.scene.gripper
             tx, ty = gx + v[0], gy + v[1]
             if not was_held or len(objs) > 1:
@@ -513,7 +504,6 @@ class Planner:
                 self.step(f"move {o.name} {self.describe_vector(v)}")
             else:
                 self.step(f"carry {o.name} {self.describe_vector(v)} (still holding it)")
-            del start
 
     def describe_vector(self, v) -> str:
         parts = []
