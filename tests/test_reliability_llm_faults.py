@@ -128,3 +128,28 @@ def test_cli_garbage_reply_is_one_line_exit_1(tmp_path):
     assert line["accepted"] is False and "not valid JSON" in line["error"] and "\n" not in line["error"]
     with SkillLibrary(tmp_path / "lib.db") as lib:
         assert lib.corpus() == [] and lib.macros() == []
+
+
+def test_ui_tab_stays_responsive_when_the_endpoint_fails(tmp_path):
+    """The page's handler (ui.App) over the same faults: the chat says what went wrong in one bubble, and the
+    tab is free again at once (manual control answers, the next turn is not refused as busy)."""
+    pytest.importorskip("gradio")
+    from skillcomposer.ui.app import App
+
+    cfg = Config(llm=LLMSettings(backend="openai", base_url="http://127.0.0.1:9/v1", model="m", timeout=0.5,
+                                 max_retries=MAX_RETRIES), loop=LoopSettings(max_attempts=3))
+    with FaultServer("disconnect") as srv, SkillLibrary(tmp_path / "lib.db") as lib:
+        cfg.llm.base_url = srv.url
+        app = App(cfg, lib)
+        try:
+            for fault in ("disconnect", "garbage", "503"):
+                srv.mode = fault
+                history, _ = list(app.turn("tab", "Pick up the sphere"))[-1]
+                reply = history[-1]["content"]
+                assert "Something went wrong" in reply and srv.url in reply, reply
+                assert app.home("tab").startswith('<div class="sc-ok"')  # manual control answers: the tab is not stuck busy
+            assert len(srv.posts) == 2 * (MAX_RETRIES + 1) + 1
+            assert app.user("tab").session.world.state()["gripper"]["holding"] is None
+            assert lib.corpus() == []
+        finally:
+            app.close("tab")
