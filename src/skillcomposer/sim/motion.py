@@ -16,7 +16,7 @@ import numpy as np
 
 from skillcomposer.sim.ik import ArmIK, top_down_rotation
 
-MAX_JOINT_SPEED = 1.5  # rad/s
+MAX_JOINT_SPEED = 1.0  # rad/s: faster joint moves saturate the 87 N·m shoulder servos, which then limit-cycle at 4 ms steps
 STEP = 0.02  # metres between IK waypoints (joint-space interpolation between them stays within 1 mm)
 _TAU = np.linspace(0.0, 1.0, 401)
 _S = 10 * _TAU ** 3 - 15 * _TAU ** 4 + 6 * _TAU ** 5
@@ -75,10 +75,14 @@ def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray
     qs[0] = q0
     q = np.asarray(q0, float)
     for k in range(1, n + 1):
-        res = ik.solve(q, pts[k], top_down_rotation(yaw0 + s[k] * dyaw), iterations=40)
+        rot = top_down_rotation(yaw0 + s[k] * dyaw)
+        res = ik.solve(q, pts[k], rot, iterations=40)
         if not res.ok(pos_tol=0.008, rot_tol=0.08):
-            res = ik.solve(q, pts[k], top_down_rotation(yaw0 + s[k] * dyaw), iterations=200)
-            if not res.ok(pos_tol=0.008, rot_tol=0.08):
+            # Warm-starting from the previous waypoint can wander into a joint limit; the joint-space blend
+            # towards the goal's solution is the other natural seed.
+            res = ik.solve(q0 + s[k] * (goal.q - q0), pts[k], rot, iterations=200)
+            # ...but only if it stays on the same branch: a jump would whip the wrist round mid-path.
+            if not res.ok(pos_tol=0.008, rot_tol=0.08) or np.abs(res.q - q).max() > 0.3:
                 return PlanFailure(pts[k], res.pos_error)
         q = res.q
         qs[k] = q

@@ -264,16 +264,22 @@ def _approaches(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi:
     Lazy: the caller stops at the first approach it can actually drive to."""
     q0 = world.data.ctrl[world.rig.arm_act].copy()
     grasp_ok: dict[float, np.ndarray | None] = {}
-    for height in (APPROACH, 0.06, 0.035):
-        for yaw in _grasp_yaws(world, phi, round_):
-            rot = top_down_rotation(yaw)
-            if yaw not in grasp_ok:
-                at = world.ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), rot, iterations=200)
-                grasp_ok[yaw] = at.q if at.ok() else None
-            q_at = grasp_ok[yaw]
-            if q_at is not None and world.ik.solve(q_at, np.array([gp[0], gp[1], top + height]), rot,
-                                                   iterations=200).ok():
-                yield yaw, height
+    ik = world.ik
+    # First pass: only poses with every joint clear of its limits (a wrist pinned at its limit cannot keep the
+    # fingers level on the way down); second pass: anything with a solution.
+    for margin in (0.05, 0.0):
+        for height in (APPROACH, 0.06, 0.035):
+            for yaw in _grasp_yaws(world, phi, round_):
+                rot = top_down_rotation(yaw)
+                if yaw not in grasp_ok:
+                    at = ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), rot, iterations=200)
+                    grasp_ok[yaw] = at.q if at.ok() else None
+                q_at = grasp_ok[yaw]
+                if q_at is None or np.any(q_at < ik.lo + margin) or np.any(q_at > ik.hi - margin):
+                    continue
+                pre = ik.solve(q_at, np.array([gp[0], gp[1], top + height]), rot, iterations=200)
+                if pre.ok():
+                    yield yaw, height
 
 
 def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float) -> CallResult:

@@ -142,6 +142,7 @@ objects:
     mass: 0.012
     friction: 1.0
     rolling: 0.002
+    grip_squeeze: 0.005    # a light squeeze: a hard one pops the small round berry out sideways
     geoms:
       - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
   - name: Strawberry2
@@ -156,6 +157,7 @@ objects:
     mass: 0.012
     friction: 1.0
     rolling: 0.002
+    grip_squeeze: 0.005    # a light squeeze: a hard one pops the small round berry out sideways
     geoms:
       - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
   - name: Strawberry3
@@ -170,6 +172,7 @@ objects:
     mass: 0.012
     friction: 1.0
     rolling: 0.002
+    grip_squeeze: 0.005    # a light squeeze: a hard one pops the small round berry out sideways
     geoms:
       - {type: ellipsoid, size: [0.009, 0.009, 0.011]}
   - name: Peach
