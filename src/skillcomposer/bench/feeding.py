@@ -58,11 +58,13 @@ def _fed_on_path(c: Ctx, x: str) -> list[int]:
 @task(21)
 def give_strawberry(c: Ctx) -> Check:
     """Some strawberry is fed to the user (held within 5 cm of the mouth at the end)."""
-    for s in _strawberries(c):
+    berries = _strawberries(c)
+    for s in berries:
         r = _fed(c, s)
         if r:
             return r
-    return failed(f"no strawberry is at the mouth: {_fed(c, _strawberries(c)[0]).why}")
+    held = [s for s in berries if P.held(c.s1, s)]  # explain the one the robot is holding, if any
+    return failed(f"no strawberry is at the mouth: {_fed(c, (held or berries)[0]).why}")
 
 
 @task(22)
