@@ -77,3 +77,14 @@ def test_summarizer_reports_rules_and_failures():
     bad = roles.summarizer.summarize("Grab a yellow fruit", prog, {
         "ok": False, "failed_index": 0, "function": "grasp_object(name='Banana2')", "reason": "the grasp missed"})
     assert "Failed to pick up Banana2" in bad and "the grasp missed" in bad
+
+
+def test_retry_that_cannot_widen_gaps_falls_back_to_the_plain_plan():
+    coder = make_roles().coder
+    req = CoderRequest("Move the dangerous item away from the human", scene("feeding"), SchemaStore())
+    first = coder.write(req)
+    assert first.refusal is None
+    again = coder.write(CoderRequest(req.prompt, req.scene_info, req.schemas, feedback=["grasp missed"], attempt=5,
+                                     previous_text=first.text))
+    # whatever the wider gaps give, the answer is a program or the honest "no other plan" with the feedback
+    assert again.refusal is None or ("no other plan" in again.refusal and "grasp missed" in again.refusal)

@@ -112,7 +112,7 @@ class Planner:
     def put_back(self, o: Obj) -> None:
         """Set down what the gripper holds before taking something else: where it came from, or near there."""
         home = self.scene.start.get(o.name, o.position)
-        spot = self.free_spot(o, (home[0], home[1]))
+        spot = self.free_spot(o, (home[0], home[1])) or self.free_spot(o, (home[0], home[1]), clearance=0.0)
         if spot is None:
             raise CannotPlan(f"I'm holding {o.name} and found no free spot to put it down first.")
         self.notes.append(f"I put {o.name} back where it was before taking the next object."

@@ -63,8 +63,9 @@ class OfflineCoder:
             params["clearance"] *= 1.0 + request.attempt
             params["drop_clearance"] *= 1.5
         try:
-            interp = self.planner.interpret(request.prompt, request.scene_info, request.schemas,
-                                            history_object=_history_object(request.history), params=params)
+            interp = self._interpret(request, params)
+            if params is not None and interp.refusal is not None:
+                interp = self._interpret(request, None)  # wider gaps did not fit: the plain plan, judged below
         except Exception as e:  # noqa: BLE001 - a planner bug must not take the session down; say so plainly
             msg = f"The offline planner failed on this request (an internal error: {type(e).__name__}: {e})."
             return CoderReply(text=msg, refusal=msg)
@@ -79,6 +80,11 @@ class OfflineCoder:
             msg = f"The offline planner has no other plan for this request ({why})."
             return CoderReply(text=msg, refusal=msg, messages=trace)
         return CoderReply(text=text, messages=trace)
+
+
+    def _interpret(self, request: CoderRequest, params: dict[str, float] | None) -> Interpretation:
+        return self.planner.interpret(request.prompt, request.scene_info, request.schemas,
+                                      history_object=_history_object(request.history), params=params)
 
 
 def _same(a: str, b: str) -> bool:
