@@ -186,7 +186,12 @@ def move_to_object(world: "World", on_step: OnStep, name: str, offset_x: float, 
         with world.lock:
             base = world.data.site_xpos[world.rig.mouth_site] + np.asarray(world.info.person.serve_offset)
         target = base + offset
-        fail = _move(world, fn, target, duration, on_step, yaw=_serving_yaw(world))
+        # The best serving yaw may need a wrist angle out of range; an unreachable plan moves nothing, so the
+        # other parallel-to-the-face yaw, then the current one, are tried next.
+        for yaw in _serving_yaws(world):
+            fail = _move(world, fn, target, duration, on_step, yaw=yaw)
+            if fail is None or fail.kind != UNREACHABLE:
+                break
         return fail or success(fn, target=observe.r(target), mouth=observe.mouth(world),
                                gripper=observe.r(world.tcp()))
     real = _resolve(world, name)
@@ -200,22 +205,21 @@ def move_to_object(world: "World", on_step: OnStep, name: str, offset_x: float, 
     return fail or success(fn, target=observe.r(target), gripper=observe.r(world.tcp()))
 
 
-def _serving_yaw(world: "World") -> float:
-    """Tool yaw for serving at the mouth: the 21 cm wide hand turned parallel to the face (fingers closing
-    along x), and of the two such yaws the one pointing the held object's far end at the person."""
+def _serving_yaws(world: "World") -> list[float]:
+    """Tool yaws for serving at the mouth, best first: the 21 cm wide hand turned parallel to the face (fingers
+    closing along x), preferring the one that points the held object's far end at the person; the current yaw
+    last."""
     current = observe.tcp_yaw(world)
     offset = np.zeros(3)
     if world.held is not None:
         offset = observe.center(world, world.held) - world.tcp()
-    best, best_score = current, -np.inf
+    scored = []
     for cand in (math.pi / 2, -math.pi / 2):
         turn = (cand - current + math.pi) % (2 * math.pi) - math.pi
         c, s = math.cos(turn), math.sin(turn)
         toward_person = s * offset[0] + c * offset[1]
-        score = toward_person - 0.001 * abs(turn)
-        if score > best_score:
-            best, best_score = current + turn, score
-    return best
+        scored.append((toward_person - 0.001 * abs(turn), current + turn))
+    return [yaw for _, yaw in sorted(scored, reverse=True)] + [current]
 
 
 def move_to_position(world: "World", on_step: OnStep, x: float, y: float, z: float, duration: float,
