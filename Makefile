@@ -6,6 +6,9 @@ PIP := $(VENV)/bin/pip
 LLAMA_CMAKE := -DGGML_NATIVE=OFF -DGGML_AVX=ON -DGGML_AVX2=ON -DGGML_FMA=ON -DGGML_F16C=ON
 export MUJOCO_GL ?= egl
 export GRADIO_ANALYTICS_ENABLED := False
+# Per-tab worker threads fragment glibc's default per-thread arenas: +155-175 MB RSS in 100 s of 4-tab load, +3 MB
+# with two arenas (tests/test_load_ui.py). glibc reads this at process start, so it is set here, not in Python.
+export MALLOC_ARENA_MAX ?= 2
 
 .PHONY: system venv setup setup-test run test
 
