@@ -116,3 +116,30 @@ def test_schema_without_scene_leaves_names_free_and_scene_text_is_compact():
     text = scene_text(INFO)
     assert "Gripper at [0, 0.400, 1.000], open, holding nothing" in text
     assert "The user's mouth (target name 'mouth') is at [0.000, -0.300, 1.100]" in text
+
+
+def _macro(name: str, description: str, target: str) -> FunctionSchema:
+    body = (Call("grasp_object", {"name": ParamRef("name")}), Call("move_to_object", {"name": target}),
+            Call("release_object", {}))
+    return FunctionSchema(name, description, (Param("name", "string", required=True),), "macro", MacroDef(body))
+
+
+def test_coder_sees_only_the_most_relevant_macros_when_the_library_exceeds_the_budget():
+    from skillcomposer.skills.retrieval import RetrievalConfig
+
+    fillers = [_macro(f"stack_thing_{i}", f"Stack a thing on Cube{i}", f"Cube{i}") for i in range(11)]
+    plate = _macro("place_object_on_plate", "Pick an object up and put it on the plate", "Plate")
+    store = SchemaStore().with_macros(fillers + [plate])
+    m = FakeChatModel(["{}"])
+    LLMCoder(m, retrieval=RetrievalConfig(budget=3)).write(CoderRequest("Put the peach on the plate", INFO, store))
+    shown = [t["function"]["name"] for t in m.calls[0]["tools"]]
+    assert "place_object_on_plate" in shown
+    assert len([n for n in shown if n not in SchemaStore()]) == 3
+    assert "place_object_on_plate(" in m.calls[0]["messages"][0]["content"]
+
+
+def test_coder_sees_every_macro_when_they_fit():
+    store = SchemaStore().with_macros([_macro(f"m{i}", "x", "Cube1") for i in range(4)])
+    m = FakeChatModel(["{}"])
+    LLMCoder(m).write(CoderRequest("anything", INFO, store))
+    assert len(m.calls[0]["tools"]) == len(store)

@@ -5,7 +5,9 @@ from __future__ import annotations
 from typing import Any
 
 from ..llm.base import ChatModel
+from ..program.schemas import SchemaStore
 from ..prompts import load_prompt, render
+from ..skills.retrieval import RetrievalConfig, select
 from .context import functions_text, history_text, program_json_schema, scene_text
 from .jsonreply import first_json_object
 from .roles import CoderReply, CoderRequest
@@ -14,16 +16,27 @@ FEEDBACK_SHOWN = 2  # the latest problems; older ones were already fixed or repe
 
 
 class LLMCoder:
-    def __init__(self, model: ChatModel, max_attempts: int = 5):
+    def __init__(self, model: ChatModel, max_attempts: int = 5, retrieval: RetrievalConfig | None = None):
         self.model = model
         self.label = model.label
         self.max_attempts = max_attempts
         self.prompts = load_prompt("coder")
+        self.retrieval = retrieval or RetrievalConfig()
 
-    def messages(self, req: CoderRequest) -> list[dict[str, Any]]:
+    def shown_schemas(self, req: CoderRequest) -> SchemaStore:
+        """Primitives plus the macros that fit the prompt budget, most relevant to the request first.
+
+        The validator still checks against the whole store; this only keeps a large library from crowding out
+        the scene and the request in the coder's context."""
+        macros = req.schemas.macros()
+        shown = select(req.prompt, macros, self.retrieval)
+        return req.schemas if len(shown) == len(macros) else req.schemas.with_macros(shown)
+
+    def messages(self, req: CoderRequest, schemas: SchemaStore | None = None) -> list[dict[str, Any]]:
         p = self.prompts
+        schemas = schemas or self.shown_schemas(req)
         msgs = [
-            {"role": "system", "content": render(p["system"], functions=functions_text(req.schemas))},
+            {"role": "system", "content": render(p["system"], functions=functions_text(schemas))},
             {"role": "user", "content": render(p["user"], scene=scene_text(req.scene_info),
                                                history=history_text(req.history), prompt=req.prompt)},
         ]
@@ -37,9 +50,10 @@ class LLMCoder:
         return msgs
 
     def write(self, req: CoderRequest) -> CoderReply:
-        msgs = self.messages(req)
-        schema = program_json_schema(req.schemas, req.scene_info)
-        reply = self.model.chat(msgs, tools=req.schemas.to_openai(), json_schema=schema)
+        schemas = self.shown_schemas(req)
+        msgs = self.messages(req, schemas)
+        schema = program_json_schema(schemas, req.scene_info)
+        reply = self.model.chat(msgs, tools=schemas.to_openai(), json_schema=schema)
         refusal = None
         obj = first_json_object(reply.text) if not reply.tool_calls else None
         if obj is not None:
