@@ -18,7 +18,7 @@ from typing import Any
 
 from .config import SCENES, VARIANTS, ConfigError, add_llm_arguments, config_from_args
 
-ROOMS = ("skills", "ui", "bench")
+ROOMS = ("skills", "ui", "bench", "study")
 
 
 class UsageError(Exception):

@@ -34,6 +34,10 @@ def register(subparsers) -> None:
                    "until it cannot keep up, then fast; default)")
     p.add_argument("--camera-fps", dest="camera_fps", type=float, default=30.0,
                    help="most frames per second the camera renders (default 30)")
+    p.add_argument("--study", default=None, metavar="STUDY.yaml",
+                   help="serve the user-study page for this study file instead of the main page")
+    p.add_argument("--study-out", dest="study_out", default="study-data", metavar="DIR",
+                   help="folder for the study's records (study.db; default ./study-data)")
     add_llm_arguments(p)
     p.set_defaults(func=cmd_ui)
 
@@ -52,6 +56,7 @@ def cmd_ui(args: argparse.Namespace) -> int:
         raise UsageError("--camera-fps must be between 1 and 60")
     auth = parse_auth(args.auth if args.auth is not None else os.environ.get(AUTH_ENV))
     config = config_from_args(args)
+    study = _load_study(args.study, config) if args.study else None
     from ..sim.render import select_gl_backend
 
     select_gl_backend()  # before anything imports mujoco: EGL if it works here, else OSMesa
@@ -65,9 +70,31 @@ def cmd_ui(args: argparse.Namespace) -> int:
     if args.host not in LOOPBACK and auth is None:
         print(f"warning: anyone who can reach {args.host}:{args.port} can drive the robot and edit the skills; "
               f"pass --auth USER:PASS or set {AUTH_ENV}", file=sys.stderr)
+    if study is not None:
+        from ..study.page import launch_study
+
+        print(f"study {study.name!r}: {len(study.conditions)} conditions, {len(study.tasks)} tasks; "
+              f"records in {args.study_out}")
+        launch_study(config, study, args.study_out, host=args.host, port=args.port, max_sessions=args.max_sessions,
+                     speed=args.speed, make_streamer=streamer_factory(args.camera_detail, args.camera_fps),
+                     auth=auth)
+        return 0
     launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
            make_streamer=streamer_factory(args.camera_detail, args.camera_fps), auth=auth)
     return 0
+
+
+def _load_study(path: str, config):
+    """The study file, checked before the server starts (a bad file is a usage error, exit 2)."""
+    from ..cli import UsageError
+    from ..study.study import StudyError, check_config, load_study
+
+    try:
+        study = load_study(path)
+        check_config(study, config)
+    except StudyError as e:
+        raise UsageError(str(e)) from None
+    return study
 
 
 def parse_auth(text: str | None) -> tuple[str, str] | None:

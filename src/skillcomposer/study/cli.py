@@ -1,0 +1,36 @@
+"""`skillcomposer study export`: the records of a study page as CSV, Markdown, statistics and a plot."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("study", help="user studies: export what `skillcomposer ui --study` recorded",
+                              description="Run a study with `skillcomposer ui --study STUDY.yaml --study-out DIR`; "
+                              "export its records with `skillcomposer study export`.")
+    sub = p.add_subparsers(dest="study_command", metavar="ACTION")
+    ex = sub.add_parser("export", help="per-participant CSV, the summary table, statistics and a plot",
+                        description="Write participants/<id>.csv, prompts.csv, summary.csv/.md (success rate, "
+                        "prompts and task time per condition x task), questionnaire.csv/.png and stats.csv "
+                        "(paired t-test, Cohen's d).")
+    ex.add_argument("--study", required=True, help="the study file the page ran")
+    ex.add_argument("--data", required=True, help="the folder the page wrote (its --study-out)")
+    ex.add_argument("--out", required=True, help="folder to write the exported files to")
+    ex.set_defaults(func=cmd_export)
+    p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from ..cli import UsageError
+    from .export import export
+    from .study import StudyError, load_study
+
+    try:
+        study = load_study(args.study)
+        files = export(study, args.data, args.out)
+    except StudyError as e:
+        raise UsageError(str(e)) from None
+    for f in files:
+        print(f)
+    return 0

@@ -1,0 +1,270 @@
+"""The study page (`skillcomposer ui --study FILE`): participant id, then each task with the same chat and live
+camera as the main page, "Done" / "Give up", a questionnaire after each condition, and a thank-you.
+
+It reuses the main page's App (per-tab sessions, turns in worker threads, the camera stream) and swaps the tab's
+Session at the start of each task. Nothing on it names the condition or the backend: no banner, no settings, no
+skill library panel, so both conditions look the same.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import os
+import threading
+from html import escape
+from pathlib import Path
+from typing import Any
+
+os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
+
+import gradio as gr
+
+from ..config import Config
+from ..ui import stream
+from ..ui.app import App, status_html
+from ..ui.page import QUICK, _key, css
+from ..ui.sessions import Busy, TooManySessions
+from .runner import ParticipantRun, questionnaire_items
+from .store import StudyStore
+from .study import LIKERT_POINTS, SUS_POINTS, Study, sus_items
+
+log = logging.getLogger(__name__)
+SUS_SCALE = ("Strongly disagree", "Disagree", "Neutral", "Agree", "Strongly agree")
+
+
+def _recording_session(config: Config, library: Any, run: ParticipantRun):
+    from ..session import Session
+
+    class RecordingSession(Session):
+        """A Session that hands every finished turn to the study log."""
+
+        def handle(self, prompt, on_event=None, on_step=None):
+            run.prompt_sent()
+            res = super().handle(prompt, on_event=on_event, on_step=on_step)
+            run.record_turn(res)
+            return res
+
+    return RecordingSession(config, library)
+
+
+def _memory_library():
+    from ..skills.library import SkillLibrary
+
+    return SkillLibrary(None)
+
+
+class StudyApp:
+    """The per-tab participant runs, next to the main page's App that runs their chats and cameras."""
+
+    def __init__(self, study: Study, store: StudyStore, app: App):
+        self.study, self.store, self.app = study, store, app
+        self._runs: dict[str, ParticipantRun] = {}
+        self._lock = threading.Lock()
+
+    def run(self, key: str) -> ParticipantRun | None:
+        with self._lock:
+            return self._runs.get(key)
+
+    def begin(self, key: str, participant: str) -> ParticipantRun:
+        pid = (participant or "").strip()
+        with self._lock:
+            if any(r.participant == pid for k, r in self._runs.items() if k != key):
+                raise ValueError(f"participant {pid} is already taking part in another tab")
+        run = ParticipantRun(self.study, self.store, pid, self.app.config,
+                             lambda cfg, lib: _recording_session(cfg, lib, run),
+                             _memory_library)
+        with self._lock:
+            self._runs[key] = run
+        self.enter_step(key)
+        return run
+
+    def enter_step(self, key: str) -> None:
+        """Set the tab up for the run's current step: a task gets a fresh session in its scene."""
+        run = self.run(key)
+        if run is None or run.step.kind != "task":
+            return
+        user = self.app.user(key)
+        with user.action():
+            user.session = run.start_task()
+            user.chat.clear()
+        user.ensure_streamer()
+
+    def finish(self, key: str, ending: str) -> None:
+        run = self.run(key)
+        if run is None or run.step.kind != "task":
+            raise ValueError("there is no task to finish")
+        user = self.app.user(key)
+        with user.action():  # not while the arm is moving
+            run.finish_task(ending)
+        self.enter_step(key)
+
+    def answer(self, key: str, answers: dict[str, Any]) -> None:
+        run = self.run(key)
+        if run is None or run.step.kind != "questionnaire":
+            raise ValueError("there is no questionnaire to answer")
+        run.submit_answers(answers)
+        self.enter_step(key)
+
+    def close(self, key: str) -> None:
+        with self._lock:
+            self._runs.pop(key, None)
+        self.app.close(key)
+
+
+def build(sapp: StudyApp) -> gr.Blocks:
+    study, app = sapp.study, sapp.app
+    sus_texts = sus_items()
+    with gr.Blocks(title="SkillComposer study") as demo:
+        gr.HTML('<div class="sc-title">SkillComposer <span>user study</span></div>')
+        with gr.Column(visible=True, elem_id="sc-study-welcome") as id_col:
+            gr.HTML("<p>Welcome. Enter the participant id the researcher gave you, then press Start.</p>")
+            pid = gr.Textbox(label="Participant id", placeholder="e.g. P01", elem_id="sc-study-pid")
+            start_b = gr.Button("Start", variant="primary", elem_id="sc-study-start")
+        with gr.Column(visible=False, elem_id="sc-study-task") as task_col:
+            header = gr.HTML("", elem_id="sc-study-header")
+            instruction = gr.HTML("", elem_id="sc-study-instruction")
+            with gr.Row(equal_height=False):
+                with gr.Column(scale=5, min_width=660):
+                    camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE,
+                                     js_on_load=stream.camera_js(), elem_id="sc-camera", padding=False)
+                with gr.Column(scale=4, min_width=420):
+                    chatbot = gr.Chatbot(value=[], height=420, elem_id="sc-chat", show_label=False,
+                                         render_markdown=False, feedback_options=None, buttons=["copy"],
+                                         placeholder="Tell the robot what to do.")
+                    with gr.Row():
+                        prompt = gr.Textbox(show_label=False, scale=5, elem_id="sc-prompt", max_lines=4,
+                                            placeholder="Tell the robot what to do")
+                        send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
+                    with gr.Row():
+                        done_b = gr.Button("Done: the task is complete", variant="primary", elem_id="sc-study-done")
+                        giveup_b = gr.Button("Give up on this task", variant="stop", elem_id="sc-study-giveup")
+        with gr.Column(visible=False, elem_id="sc-study-questionnaire") as q_col:
+            q_header = gr.HTML("", elem_id="sc-study-qheader")
+            radios: list[gr.Radio] = []
+            if study.sus:
+                gr.HTML("<p>How much do you agree with each statement about the system you just used?</p>")
+                for i, text in enumerate(sus_texts, start=1):
+                    radios.append(gr.Radio([(f"{n} {SUS_SCALE[n - 1]}", n) for n in range(1, SUS_POINTS + 1)],
+                                           label=f"{i}. {text}", elem_id=f"sc-q-sus{i}"))
+            for item in study.likert:
+                choices = [(str(n), n) for n in range(1, LIKERT_POINTS + 1)]
+                radios.append(gr.Radio(choices, label=item.text, info=f"1 = {item.low} · {LIKERT_POINTS} = "
+                                       f"{item.high}", elem_id=f"sc-q-{item.id}"))
+            submit_b = gr.Button("Submit answers", variant="primary", elem_id="sc-study-submit")
+        with gr.Column(visible=False, elem_id="sc-study-end") as end_col:
+            gr.HTML("<h2>Thank you!</h2><p>You have finished the study. Please tell the researcher.</p>")
+        status = gr.HTML("", elem_id="sc-study-status")
+
+        views = [id_col, task_col, q_col, end_col, header, instruction, chatbot, q_header, *radios]
+
+        def view(key: str, note: str = "", ok: bool = True) -> list[Any]:
+            run = sapp.run(key)
+            kind = "welcome" if run is None else run.step.kind
+            out: list[Any] = [gr.update(visible=kind == "welcome"), gr.update(visible=kind == "task"),
+                              gr.update(visible=kind == "questionnaire"), gr.update(visible=kind == "end")]
+            if kind == "task":
+                out += [f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}</div>',
+                        f'<div class="sc-instruction"><b>Your task:</b> {escape(run.step.task.instruction)}</div>',
+                        app.chat_of(key), gr.update()]
+            elif kind == "questionnaire":
+                out += [gr.update(), gr.update(), gr.update(),
+                        f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}: '
+                        'questions about the system you just used</div>']
+            else:
+                out += [gr.update()] * 4
+            out += [gr.update(value=None) if kind == "questionnaire" else gr.update() for _ in radios]
+            return [*out, status_html(note, ok) if note else ""]
+
+        outputs = [*views, status]
+
+        def guarded(fn):
+            def handler(*args: Any):
+                *inputs, request = args
+                key = _key(request)
+                try:
+                    note = fn(key, *inputs) or ""
+                    return view(key, note)
+                except (ValueError, Busy, TooManySessions) as e:
+                    return view(key, str(e), ok=False)
+            return handler
+
+        def on_start(key: str, participant: str) -> str:
+            sapp.begin(key, participant)
+            return ""
+
+        def on_submit_q(key: str, *values: Any) -> str:
+            sapp.answer(key, dict(zip(questionnaire_items(study), values)))
+            return "Thank you, answers saved."
+
+        def start_handler(participant, request: gr.Request):
+            return guarded(on_start)(participant, request)
+
+        def done_handler(request: gr.Request):
+            return guarded(lambda k: sapp.finish(k, "done"))(request)
+
+        def giveup_handler(request: gr.Request):
+            return guarded(lambda k: sapp.finish(k, "gave_up"))(request)
+
+        start_b.click(start_handler, [pid], outputs, **QUICK)
+        pid.submit(start_handler, [pid], outputs, **QUICK)
+        done_b.click(done_handler, None, outputs, **QUICK)
+        giveup_b.click(giveup_handler, None, outputs, **QUICK)
+
+        # Gradio puts gr.Request at the annotated parameter's position among the inputs, hence request first.
+        def q_handler(request: gr.Request, *values: Any):
+            return guarded(on_submit_q)(*values, request)
+
+        submit_b.click(q_handler, radios, outputs, **QUICK)
+
+        def on_send(text: str, request: gr.Request):
+            key = _key(request)
+            if sapp.run(key) is None or sapp.run(key).step.kind != "task":
+                yield gr.update(), gr.update()
+                return
+            box: Any = ""
+            for history, _lib in app.turn(key, text):
+                yield history, box
+                box = gr.update()
+
+        for trigger in (prompt.submit, send.click):
+            trigger(on_send, [prompt], [chatbot, prompt], **QUICK)
+
+        async def camera_stream(request: gr.Request):
+            key = _key(request)
+            try:
+                await asyncio.to_thread(app.start_camera, key)
+                user = await asyncio.to_thread(app.user, key)
+            except TooManySessions as e:
+                yield stream.message_uri(str(e))
+                return
+            except Exception as e:  # no GL backend: say so where the picture would be
+                log.exception("camera could not start")
+                yield stream.message_uri(f"The camera could not start: {e}")
+                return
+            async for uri in stream.frames(lambda: user.streamer, lambda: not user.closed):
+                yield uri
+
+        demo.load(camera_stream, None, camera, **QUICK)
+        def on_unload(request: gr.Request):
+            sapp.close(_key(request))
+
+        demo.unload(on_unload)
+    return demo
+
+
+def launch_study(config: Config, study: Study, out_dir: str | Path, *, host: str = "127.0.0.1", port: int = 7860,
+                 auth: tuple[str, str] | None = None, **app_options: Any) -> None:
+    store = StudyStore(Path(out_dir) / "study.db")
+    scene = study.practice.scene if study.practice is not None else study.tasks[0].scene
+    from dataclasses import replace
+
+    app = App(replace(config, scene=scene, db_path=None), _memory_library(), **app_options)
+    demo = build(StudyApp(study, store, app))
+    demo.queue(default_concurrency_limit=None)
+    try:
+        demo.launch(server_name=host, server_port=port, css=css(), theme=gr.themes.Soft(), quiet=True,
+                    show_error=False, auth=auth, auth_message="SkillComposer study: sign in" if auth else None)
+    finally:
+        app.registry.close_all()
+        store.close()
