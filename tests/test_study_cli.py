@@ -17,5 +17,5 @@ def test_ui_study_bad_file_is_a_usage_error(tmp_path, capsys):
 
 def test_study_command_is_registered():
     sub = build_parser()._subparsers._group_actions[0]
-    assert "study" in sub.choices and not getattr(sub.choices["study"].get_default("placeholder"), "__bool__", None)
+    assert "study" in sub.choices and sub.choices["study"].get_default("placeholder") is None
     assert main(["study"]) == 2
