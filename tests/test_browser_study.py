@@ -13,7 +13,6 @@ import sys
 import time
 
 import pytest
-
 from test_browser_ui import CHROMIUM_ARGS, VIEWPORT, WAIT_MS, browser, sync_api  # noqa: F401 -- fixtures
 from ui_server import ROOT, ui_server
 
@@ -116,7 +115,7 @@ def test_one_participant_through_the_study(study_server, browser):  # noqa: F811
     out = tmp / "export"
     proc = subprocess.run([sys.executable, "-m", "skillcomposer.cli", "study", "export", "--study", str(spec),
                            "--data", str(tmp / "records"), "--out", str(out)], cwd=ROOT, capture_output=True,
-                          text=True)
+                          text=True, check=False)
     assert proc.returncode == 0, proc.stderr
     with open(out / "participants" / "P01.csv", newline="", encoding="utf-8") as fh:
         rows = list(csv.DictReader(fh))

@@ -7,13 +7,13 @@ import csv
 import math
 
 import pytest
+from test_study_store import FakeClock
+from test_study_study import GOOD
 
 from skillcomposer.cli import main
 from skillcomposer.study.export import export, paired
 from skillcomposer.study.store import StudyStore
 from skillcomposer.study.study import parse_study
-from test_study_store import FakeClock
-from test_study_study import GOOD
 
 # (participant, condition, prompts, seconds from first prompt, success), SUS answers per (participant, condition)
 TASKS = [("P1", "A", 3, 60.0, 0), ("P1", "B", 1, 20.0, 1), ("P2", "A", 2, 40.0, 1), ("P2", "B", 1, 10.0, 1),

@@ -6,12 +6,12 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import pytest
+from test_study_study import GOOD
 
 from skillcomposer.config import Config
 from skillcomposer.study.runner import ParticipantRun, check_answers, questionnaire_items
 from skillcomposer.study.store import StudyStore
 from skillcomposer.study.study import parse_study
-from test_study_study import GOOD
 
 
 class FakeWorld:
@@ -108,3 +108,15 @@ def test_questionnaire_answers_are_checked(run):
         check_answers(study, {**full, "sus3": 6})
     with pytest.raises(ValueError, match="1-7 scale"):
         check_answers(study, {**full, "easy": 8})
+
+
+def test_a_returning_participant_resumes(run, tmp_path):
+    run.start_task()
+    run.finish_task("done")
+    run.start_task()
+    run.finish_task("gave_up")
+    again = ParticipantRun(run.study, run.store, "P2", Config(), FakeSession, object)
+    assert again.order == run.order and again.index == 2 and again.step.kind == "questionnaire"
+    again.submit_answers({**{f"sus{i}": 3 for i in range(1, 11)}, "easy": 7})
+    third = ParticipantRun(run.study, run.store, "P2", Config(), FakeSession, object)
+    assert (third.step.kind, third.step.condition) == ("task", "A")

@@ -68,9 +68,9 @@ class StudyApp:
 
     def begin(self, key: str, participant: str) -> ParticipantRun:
         pid = (participant or "").strip()
-        with self._lock:
-            if any(r.participant == pid for k, r in self._runs.items() if k != key):
-                raise ValueError(f"participant {pid} is already taking part in another tab")
+        with self._lock:  # a participant who reopens the page takes over from their old tab
+            for k in [k for k, r in self._runs.items() if r.participant == pid and k != key]:
+                del self._runs[k]
         run = ParticipantRun(self.study, self.store, pid, self.app.config,
                              lambda cfg, lib: _recording_session(cfg, lib, run),
                              _memory_library)
@@ -168,9 +168,9 @@ def build(sapp: StudyApp) -> gr.Blocks:
                         f'<div class="sc-instruction"><b>Your task:</b> {escape(run.step.task.instruction)}</div>',
                         app.chat_of(key), gr.update()]
             elif kind == "questionnaire":
-                out += [gr.update(), gr.update(), gr.update(),
-                        f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}: '
-                        'questions about the system you just used</div>']
+                title = (f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}: '
+                         'questions about the system you just used</div>')
+                out += [gr.update(), gr.update(), gr.update(), title]
             else:
                 out += [gr.update()] * 4
             out += [gr.update(value=None) if kind == "questionnaire" else gr.update() for _ in radios]

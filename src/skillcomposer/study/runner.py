@@ -16,7 +16,7 @@ from ..config import Config
 from ..program.model import Call, program_to_json
 from .latin import condition_order
 from .store import StudyStore
-from .study import SUS_POINTS, LIKERT_POINTS, Study, StudyTask, sus_items
+from .study import LIKERT_POINTS, SUS_POINTS, Study, StudyTask, sus_items
 
 
 @dataclass(frozen=True)
@@ -80,12 +80,25 @@ class ParticipantRun:
         self._make_library = make_library
         self._libraries: dict[str, Any] = {}
         self.steps = steps_for(study, self.order)
-        self.index = 0
+        self.index = self._resume_at()
         self.task_row: int | None = None
         self.session: Any = None
         self._s0: dict[str, Any] = {}
         self._info: dict[str, Any] = {}
         self._calls: list[Call] = []
+
+    def _resume_at(self) -> int:
+        """The first step this participant has not finished: a reloaded page or a returning participant
+        carries on where they left off instead of repeating (and double-logging) finished tasks."""
+        closed = {(t["condition"], t["task"], bool(t["practice"])) for t in self.store.tasks(self.participant)
+                  if t["ended"] is not None}
+        answered = {a["condition"] for a in self.store.answers(self.participant)}
+        for i, s in enumerate(self.steps):
+            if s.kind == "task" and (s.condition, s.task.id, s.practice) not in closed:
+                return i
+            if s.kind == "questionnaire" and s.condition not in answered:
+                return i
+        return len(self.steps) - 1
 
     @property
     def step(self) -> Step:
