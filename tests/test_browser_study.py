@@ -1,6 +1,7 @@
 """The study page end to end in a real headless Chromium (Debian's) against a real `skillcomposer ui --study`
 server (real World, offline planner, real SQLite): one simulated participant enters an id, does the practice
-task, one task in each condition (counterbalanced order) and both questionnaires, and reaches the thank-you;
+task, one task in each condition (counterbalanced order) and both questionnaires (reloading the page once, which
+resumes where they were), and reaches the thank-you;
 then `skillcomposer study export` writes that participant's CSV, checked row by row, with SUS scores checked
 against a hand calculation. The page must never show the condition names or the backend.
 """
@@ -50,14 +51,19 @@ def visible(page, selector: str) -> None:
     page.wait_for_selector(selector, state="visible", timeout=WAIT_MS)
 
 
+def wait_text(page, selector: str, text: str) -> None:
+    """Wait until the element exists (Gradio renders a hidden column's children only once shown) and says text."""
+    page.wait_for_function("([sel, t]) => { const e = document.querySelector(sel); "
+                           "return !!e && e.innerText.includes(t); }", arg=[selector, text], timeout=WAIT_MS)
+
+
 def replies(page) -> int:
     return page.locator("#sc-chat .sc-summary, #sc-chat .sc-error").count()
 
 
 def do_task(page, expect: str, prompt: str) -> None:
     visible(page, "#sc-study-task")
-    page.wait_for_function(f"() => document.querySelector('#sc-study-instruction').innerText.includes({expect!r})",
-                           timeout=WAIT_MS)
+    wait_text(page, "#sc-study-instruction", expect)
     before = replies(page)
     page.fill("#sc-prompt textarea", prompt)
     page.click("#sc-send")
@@ -86,8 +92,7 @@ def test_one_participant_through_the_study(study_server, browser):  # noqa: F811
         visible(page, "#sc-study-welcome")
         page.fill("#sc-study-pid input, #sc-study-pid textarea", "Pete")
         page.click("#sc-study-start")
-        page.wait_for_function("() => document.querySelector('#sc-study-status').innerText.includes('must end')",
-                               timeout=WAIT_MS)  # a bad id is refused, nothing starts
+        wait_text(page, "#sc-study-status", "must end")  # a bad id is refused, nothing starts
         page.fill("#sc-study-pid input, #sc-study-pid textarea", "P01")
         page.click("#sc-study-start")
 
@@ -97,9 +102,15 @@ def test_one_participant_through_the_study(study_server, browser):  # noqa: F811
         # An incomplete questionnaire is refused with a message, then completed.
         visible(page, "#sc-study-questionnaire")
         page.click("#sc-study-submit")
-        page.wait_for_function("() => document.querySelector('#sc-study-status').innerText.includes('no answer')",
-                               timeout=WAIT_MS)
+        wait_text(page, "#sc-study-status", "no answer")
         answer(page, FIRST, 6)
+        visible(page, "#sc-study-task")
+        # A reloaded page asks for the id again and resumes at the first unfinished step (the second condition).
+        page.reload()
+        visible(page, "#sc-study-welcome")
+        page.fill("#sc-study-pid input, #sc-study-pid textarea", "P01")
+        page.click("#sc-study-start")
+        wait_text(page, "#sc-study-header", "Part 2 of 2")
         do_task(page, "peach on the plate", "Put the peach on the plate")
         visible(page, "#sc-study-questionnaire")
         page.wait_for_timeout(500)
