@@ -154,3 +154,13 @@ def test_manual_close_on_an_object_holds_it(world):
     assert res.ok and res.info["holding"] == "Cube3"
     assert world.jog(0, 0, 0.08).ok
     assert world.state()["objects"]["Cube3"]["held"]
+
+
+def test_get_info_states_the_workspace_the_validator_checks():
+    from skillcomposer.sim.world import World
+
+    for scene in ("objects", "feeding"):
+        w = World(scene)
+        info, facts = w.get_info(), w.facts()
+        assert info["workspace"]["lo"] == pytest.approx(list(facts.workspace_lo), abs=1e-4)
+        assert info["workspace"]["hi"] == pytest.approx(list(facts.workspace_hi), abs=1e-4)

@@ -48,6 +48,9 @@ def scene_text(info: dict[str, Any]) -> str:
     t = info.get("table") or {}
     if t:
         lines.append(f"Table top z={t.get('height')}, x in {t.get('x_range')}, y in {t.get('y_range')}")
+    w = info.get("workspace") or {}
+    if w.get("lo") is not None and w.get("hi") is not None:
+        lines.append(f"The arm reaches absolute targets from {_vec(w['lo'])} to {_vec(w['hi'])}")
     p = info.get("person") or {}
     if p.get("mouth") is not None:
         lines.append(f"The user's mouth (target name 'mouth') is at {_vec(p['mouth'])}")

@@ -151,6 +151,10 @@ def get_info(world: "World", name: str | None = None) -> dict[str, Any]:
         out: dict[str, Any] = {"scene": world.scene, "frame": FRAME,
                                "objects": [object_record(world, n, full=True) for n in names],
                                "gripper": gripper_record(world), "table": table_record(world)}
+        if world.info.workspace_lo is not None and world.info.workspace_hi is not None:
+            # The box the validator checks absolute targets against: coders that know it stay inside it.
+            out["workspace"] = {"lo": [round(float(v), 4) for v in world.info.workspace_lo],
+                                "hi": [round(float(v), 4) for v in world.info.workspace_hi]}
         if world.rig.mouth_site is not None:
             out["person"] = {"mouth": mouth(world)}
         return out
