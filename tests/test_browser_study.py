@@ -146,3 +146,5 @@ def test_one_participant_through_the_study(study_server, browser):  # noqa: F811
         ("peach", "0", "Put the peach on the plate")]
     assert all(p["program"] for p in prompts)
     assert (out / "questionnaire.png").stat().st_size > 0
+    libraries = sorted(p.name for p in (tmp / "records" / "libraries").iterdir() if p.suffix == ".db")
+    assert libraries == ["P01--alphacond.db", "P01--betacond.db"]  # one per participant x condition

@@ -45,7 +45,7 @@ def run(tmp_path, monkeypatch):
     monkeypatch.setattr(bt, "score", fake_score)
     store = StudyStore(tmp_path / "study.db")
     libs = []
-    r = ParticipantRun(parse_study(GOOD), store, "P2", Config(), FakeSession, lambda: libs.append(object()) or libs[-1])
+    r = ParticipantRun(parse_study(GOOD), store, "P2", Config(), FakeSession, lambda p, c: libs.append((p, c)) or libs[-1])
     r.libs = libs
     return r
 
@@ -71,6 +71,7 @@ def test_tasks_are_logged_and_scored(run):
     assert run.finish_task("done") == (True, None)  # no check: done is success
     s = run.start_task()
     assert s.config.scene == "feeding" and s.library is run.libs[0]  # practice and task share condition B's library
+    assert run.libs == [("P2", "B")]
     run.prompt_sent()
     run.record_turn(res("Put the peach on the plate", accepted=False))
     s.world.plate = True
@@ -80,7 +81,7 @@ def test_tasks_are_logged_and_scored(run):
         run.start_task()
     run.submit_answers({**{f"sus{i}": 3 for i in range(1, 11)}, "easy": 7})
     s = run.start_task()
-    assert s.config.loop.variant == "coder" and s.library is run.libs[1]  # a new library for condition A
+    assert s.config.loop.variant == "coder" and s.library == ("P2", "A")  # a new library for condition A
     assert run.finish_task("done") == (False, "not on plate")  # pressing Done does not make a failure a success
     rows = run.store.tasks("P2")
     assert [(r["condition"], r["task"], r["n_prompts"], r["success"], r["check_ok"]) for r in rows] == [
@@ -115,8 +116,8 @@ def test_a_returning_participant_resumes(run, tmp_path):
     run.finish_task("done")
     run.start_task()
     run.finish_task("gave_up")
-    again = ParticipantRun(run.study, run.store, "P2", Config(), FakeSession, object)
+    again = ParticipantRun(run.study, run.store, "P2", Config(), FakeSession, lambda p, c: None)
     assert again.order == run.order and again.index == 2 and again.step.kind == "questionnaire"
     again.submit_answers({**{f"sus{i}": 3 for i in range(1, 11)}, "easy": 7})
-    third = ParticipantRun(run.study, run.store, "P2", Config(), FakeSession, object)
+    third = ParticipantRun(run.study, run.store, "P2", Config(), FakeSession, lambda p, c: None)
     assert (third.step.kind, third.step.condition) == ("task", "A")

@@ -48,6 +48,7 @@ def test_good_file_parses():
     (("variant: full", "variant: best"), "unknown variant 'best'"),
     (("{name: B,", "{name: A,"), "'A' is used twice"),
     (("scene: feeding", "scene: kitchen"), "tasks[0]: scene must be one of"),
+    (("{name: B,", "{name: B/2,"), "conditions[1]: name 'B/2' must be letters"),
     (("check: 24", "check: 99"), "check 99 is not a benchmark success check"),
     (("instruction: Put the peach on the plate, ", ""), "tasks[0]: instruction must be a non-empty string"),
     (("sus: true", "sus: maybe"), "sus must be true or false"),

@@ -224,6 +224,7 @@ def plot(study: Study, data: Data, path: Path) -> Path:
         ax.set_xticks(range(len(items)), items, rotation=20)
         ax.set_ylim(*lim)
         ax.set_title(title)
+        ax.set_ylabel("mean ± sd")
     axes[0][0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

@@ -54,11 +54,24 @@ def _memory_library():
     return SkillLibrary(None)
 
 
+def _library_maker(out_dir: Path):
+    """One library file per participant x condition under the records folder: a resumed participant keeps the
+    skills the system learned with them, and the export can show them later."""
+    def make(participant: str, condition: str):
+        from ..skills.library import SkillLibrary
+
+        folder = out_dir / "libraries"
+        folder.mkdir(parents=True, exist_ok=True)
+        return SkillLibrary(folder / f"{participant}--{condition}.db")
+    return make
+
+
 class StudyApp:
     """The per-tab participant runs, next to the main page's App that runs their chats and cameras."""
 
-    def __init__(self, study: Study, store: StudyStore, app: App):
+    def __init__(self, study: Study, store: StudyStore, app: App, make_library=None):
         self.study, self.store, self.app = study, store, app
+        self._make_library = make_library or (lambda participant, condition: _memory_library())
         self._runs: dict[str, ParticipantRun] = {}
         self._lock = threading.Lock()
 
@@ -72,8 +85,7 @@ class StudyApp:
             for k in [k for k, r in self._runs.items() if r.participant == pid and k != key]:
                 del self._runs[k]
         run = ParticipantRun(self.study, self.store, pid, self.app.config,
-                             lambda cfg, lib: _recording_session(cfg, lib, run),
-                             _memory_library)
+                             lambda cfg, lib: _recording_session(cfg, lib, run), self._make_library)
         with self._lock:
             self._runs[key] = run
         self.enter_step(key)
@@ -260,7 +272,7 @@ def launch_study(config: Config, study: Study, out_dir: str | Path, *, host: str
     from dataclasses import replace
 
     app = App(replace(config, scene=scene, db_path=None), _memory_library(), **app_options)
-    demo = build(StudyApp(study, store, app))
+    demo = build(StudyApp(study, store, app, _library_maker(Path(out_dir))))
     demo.queue(default_concurrency_limit=None)
     try:
         demo.launch(server_name=host, server_port=port, css=css(), theme=gr.themes.Soft(), quiet=True,

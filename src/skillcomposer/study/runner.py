@@ -1,9 +1,9 @@
 """One participant's way through a study: practice, then per condition (in counterbalanced order) its tasks and
 its questionnaire, then the end. Knows nothing of Gradio; the page asks it what to show and tells it what happened.
 
-Each task gets a fresh world in the task's scene (the world is reset between tasks); each condition gets its own
-in-memory skill library, so skills the full system learns carry over between that condition's tasks but never
-into the other condition.
+Each task gets a fresh world in the task's scene (the world is reset between tasks); each participant x condition
+gets its own skill library (`make_library(participant, condition)`), so skills the full system learns carry over
+between that condition's tasks but never into the other condition or to another participant.
 """
 
 from __future__ import annotations
@@ -69,7 +69,7 @@ class ParticipantRun:
     when a prompt arrives and passes each `handle` result to `record_turn` (the page wires that up)."""
 
     def __init__(self, study: Study, store: StudyStore, participant: str, base: Config,
-                 make_session: Callable[[Config, Any], Any], make_library: Callable[[], Any]):
+                 make_session: Callable[[Config, Any], Any], make_library: Callable[[str, str], Any]):
         self.study = study
         self.store = store
         self.participant = participant.strip()
@@ -122,7 +122,7 @@ class ParticipantRun:
             raise RuntimeError(f"step {self.index} is a {s.kind}, not a task")
         cond = self.study.condition(s.condition)
         if s.condition not in self._libraries:
-            self._libraries[s.condition] = self._make_library()
+            self._libraries[s.condition] = self._make_library(self.participant, s.condition)
         self.session = self._make_session(cond.config(self.base, s.task.scene), self._libraries[s.condition])
         world = self.session.world
         self._s0, self._info, self._calls = world.state(), world.get_info(), []

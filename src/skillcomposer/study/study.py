@@ -134,6 +134,8 @@ def _conditions(raw: Any, where: str) -> tuple[Condition, ...]:
             raise StudyError(f"{at}: expected a mapping with name and variant")
         _known(c, {"name", "variant", "llm"}, at)
         name = _text(c, "name", at)
+        if not name.replace("-", "").replace("_", "").isalnum() or not name.isascii():
+            raise StudyError(f"{at}: name {name!r} must be letters, digits, - and _ (it names files and columns)")
         variant = c.get("variant", "full")
         if variant not in VARIANTS:
             raise StudyError(f"{at}: unknown variant {variant!r}: use one of {', '.join(VARIANTS)}")
