@@ -36,3 +36,16 @@ def test_learned_macro_is_reused_offline():
     placed = [c.args.get("name") for c in r.expanded if c.function == "grasp_object"]
     assert held is None and P.on_plate(r.world, placed[0])
     assert "closest to the person" in r.summary  # the stated ambiguity rule reaches the user
+
+
+def test_learned_macro_is_reused_offline_in_objects():
+    s = Session(Config(scene="objects"), SkillLibrary(None), roles=make_roles())
+    for prompt in ("Move the orange 10 cm to the right", "Move the apple 10 cm to the right"):
+        assert s.handle(prompt).accepted
+    assert s.library.macros(), "two pick-and-places by the same offset should teach a macro"
+    before = s.world.state()
+    r = s.handle("Move the can 10 cm to the right")
+    assert r.accepted and r.skills_used
+    assert all(c.function in r.skills_used for c in r.program)  # the whole request became one skill call
+    assert [c.function for c in r.expanded] == ["grasp_object", "move_to_position", "release_object"]
+    assert P.moved_by(before, r.world, "Can", (0.1, 0.0, 0.0))
