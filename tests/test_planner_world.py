@@ -77,14 +77,7 @@ CASES = [
 ]
 
 
-# The simulator (as of this writing) cannot bring the banana to its "mouth" target: the point is out of the arm's
-# reach by 3 mm whatever came before. The plan is right (see test_planner_plan.py); the run is the sim's to fix.
-BANANA_AT_MOUTH = pytest.mark.xfail(reason="sim: move_to_object('mouth') holding the banana is out of reach by 3 mm",
-                                    strict=False)
-CASES = [pytest.param(*c, marks=BANANA_AT_MOUTH) if c[2] is banana_fed_peach_down else c for c in CASES]
-
-
-@pytest.mark.parametrize("env,text,check", CASES, ids=[c.values[1] if hasattr(c, "values") else c[1] for c in CASES])
+@pytest.mark.parametrize("env,text,check", CASES, ids=[c[1] for c in CASES])
 def test_seed_prompt_in_the_simulator(planner, env, text, check):
     s0, s1, result, r = run(planner, env, text)
     failed = None if result.ok else f"{r.program[result.failed_index]}: {result.results[result.failed_index].reason}"
