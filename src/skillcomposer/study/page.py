@@ -22,8 +22,8 @@ import gradio as gr
 
 from ..config import Config
 from ..ui import stream
-from ..ui.app import App, status_html
-from ..ui.page import QUICK, _key, css
+from ..ui.app import DEFAULT_VIEW, App, status_html
+from ..ui.page import QUICK, VIEWS, _key, css, keyed
 from ..ui.sessions import Busy, TooManySessions
 from .runner import ParticipantRun, questionnaire_items
 from .store import StudyStore
@@ -69,9 +69,10 @@ def _library_maker(out_dir: Path):
 class StudyApp:
     """The per-tab participant runs, next to the main page's App that runs their chats and cameras."""
 
-    def __init__(self, study: Study, store: StudyStore, app: App, make_library=None):
+    def __init__(self, study: Study, store: StudyStore, app: App, make_library=None, make_session=None):
         self.study, self.store, self.app = study, store, app
         self._make_library = make_library or (lambda participant, condition: _memory_library())
+        self._make_session = make_session or _recording_session  # (config, library, run) -> Session
         self._runs: dict[str, ParticipantRun] = {}
         self._lock = threading.Lock()
 
@@ -85,7 +86,7 @@ class StudyApp:
             for k in [k for k, r in self._runs.items() if r.participant == pid and k != key]:
                 del self._runs[k]
         run = ParticipantRun(self.study, self.store, pid, self.app.config,
-                             lambda cfg, lib: _recording_session(cfg, lib, run), self._make_library)
+                             lambda cfg, lib: self._make_session(cfg, lib, run), self._make_library)
         with self._lock:
             self._runs[key] = run
         self.enter_step(key)
@@ -140,6 +141,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
                 with gr.Column(scale=5, min_width=660):
                     camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE,
                                      js_on_load=stream.camera_js(), elem_id="sc-camera", padding=False)
+                    view = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Camera view", elem_id="sc-view")
                 with gr.Column(scale=4, min_width=420):
                     chatbot = gr.Chatbot(value=[], height=420, elem_id="sc-chat", show_label=False,
                                          render_markdown=False, feedback_options=None, buttons=["copy"],
@@ -258,6 +260,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
                 yield uri
 
         demo.load(camera_stream, None, camera, **QUICK)
+        view.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view], None, **QUICK)
         def on_unload(request: gr.Request):
             sapp.close(_key(request))
 
