@@ -141,7 +141,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
                 with gr.Column(scale=5, min_width=660):
                     camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE,
                                      js_on_load=stream.camera_js(), elem_id="sc-camera", padding=False)
-                    view = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Camera view", elem_id="sc-view")
+                    view_pick = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Camera view", elem_id="sc-view")
                 with gr.Column(scale=4, min_width=420):
                     chatbot = gr.Chatbot(value=[], height=420, elem_id="sc-chat", show_label=False,
                                          render_markdown=False, feedback_options=None, buttons=["copy"],
@@ -260,7 +260,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
                 yield uri
 
         demo.load(camera_stream, None, camera, **QUICK)
-        view.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view], None, **QUICK)
+        view_pick.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view_pick], None, **QUICK)
         def on_unload(request: gr.Request):
             sapp.close(_key(request))
 
