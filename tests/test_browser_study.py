@@ -98,6 +98,9 @@ def test_one_participant_through_the_study(study_server, browser):  # noqa: F811
 
         do_task(page, "grab a banana", "Grab a banana")
         page.wait_for_function("() => (window.__scFrames || 0) > 0", timeout=WAIT_MS)  # the live camera runs
+        page.locator("#sc-view label").nth(2).click()  # a preset view ("top") redraws the camera
+        n = page.evaluate("window.__scFrames")
+        page.wait_for_function(f"() => window.__scFrames > {n}", timeout=WAIT_MS)
         do_task(page, "peach on the plate", "Put the peach on the plate")
         # An incomplete questionnaire is refused with a message, then completed.
         visible(page, "#sc-study-questionnaire")
