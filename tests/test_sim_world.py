@@ -107,22 +107,25 @@ def test_on_step_runs_at_about_30_hz_of_sim_time(world):
 
 
 def test_lock_is_released_between_chunks(world):
-    """A reader thread gets the lock while a motion is running (so a renderer can draw frames)."""
+    """Another thread can take the lock while a motion runs (so a renderer can draw frames mid-motion).
+
+    At every frame callback a second thread takes the lock and reads the sim time; a motion that held the lock
+    across chunks would leave it waiting. The 10 s join is a deadlock bound, not a speed check.
+    """
     seen = []
-    stop = threading.Event()
 
-    def reader():
-        while not stop.is_set():
-            with world.lock:
-                seen.append(world.data.time)
+    def read_under_lock():
+        with world.lock:
+            seen.append(world.data.time)
 
-    t = threading.Thread(target=reader)
-    t.start()
-    try:
-        world.execute(Call("move_to_position", {"x": 0.05, "y": 0.0, "z": 0.0, "relative": True, "duration": 0.5}))
-    finally:
-        stop.set()
-        t.join()
+    def on_step():
+        t = threading.Thread(target=read_under_lock)
+        t.start()
+        t.join(timeout=10)
+        assert not t.is_alive(), "the world's lock stayed held between physics chunks"
+
+    world.execute(Call("move_to_position", {"x": 0.05, "y": 0.0, "z": 0.0, "relative": True, "duration": 0.5}),
+                  on_step=on_step)
     assert len(set(seen)) > 3
 
 
