@@ -8,7 +8,6 @@ skill library panel, so both conditions look the same.
 
 from __future__ import annotations
 
-import asyncio
 import logging
 import os
 import threading
@@ -23,7 +22,7 @@ import gradio as gr
 from ..config import Config
 from ..ui import stream
 from ..ui.app import DEFAULT_VIEW, App, status_html
-from ..ui.page import QUICK, VIEWS, _key, css, keyed
+from ..ui.page import QUICK, VIEWS, _key, camera_stream_for, css, keyed
 from ..ui.sessions import Busy, TooManySessions
 from .runner import ParticipantRun, questionnaire_items
 from .store import StudyStore
@@ -244,20 +243,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
         for trigger in (prompt.submit, send.click):
             trigger(on_send, [prompt], [chatbot, prompt], **QUICK)
 
-        async def camera_stream(request: gr.Request):
-            key = _key(request)
-            try:
-                await asyncio.to_thread(app.start_camera, key)
-                user = await asyncio.to_thread(app.user, key)
-            except TooManySessions as e:
-                yield stream.message_uri(str(e))
-                return
-            except Exception as e:  # no GL backend: say so where the picture would be
-                log.exception("camera could not start")
-                yield stream.message_uri(f"The camera could not start: {e}")
-                return
-            async for uri in stream.frames(lambda: user.streamer, lambda: not user.closed):
-                yield uri
+        camera_stream = camera_stream_for(app)
 
         demo.load(camera_stream, None, camera, **QUICK)
         view_pick.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view_pick], None, **QUICK)

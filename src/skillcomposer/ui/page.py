@@ -37,6 +37,27 @@ def css() -> str:
     return resources.files("skillcomposer.ui").joinpath("assets/style.css").read_text(encoding="utf-8")
 
 
+def camera_stream_for(app: App):
+    """The page-load generator that streams a tab's camera as data URIs (shared with the study page)."""
+
+    async def camera_stream(request: gr.Request):
+        key = _key(request)
+        try:
+            await asyncio.to_thread(app.start_camera, key)
+            user = await asyncio.to_thread(app.user, key)
+        except TooManySessions as e:
+            yield stream.message_uri(str(e))
+            return
+        except Exception as e:  # no GL backend, a broken scene: say so where the picture would be
+            log.exception("camera could not start")
+            yield stream.message_uri(f"The camera could not start: {e}")
+            return
+        async for uri in stream.frames(lambda: user.streamer, lambda: not user.closed):
+            yield uri
+
+    return camera_stream
+
+
 def _key(request: gr.Request | None) -> str:
     key = getattr(request, "session_hash", None)
     if not key:
@@ -144,20 +165,7 @@ def build(app: App) -> gr.Blocks:
 
         # ---- camera
 
-        async def camera_stream(request: gr.Request):
-            key = _key(request)
-            try:
-                await asyncio.to_thread(app.start_camera, key)
-                user = await asyncio.to_thread(app.user, key)
-            except TooManySessions as e:
-                yield stream.message_uri(str(e))
-                return
-            except Exception as e:  # no GL backend, a broken scene: say so where the picture would be
-                log.exception("camera could not start")
-                yield stream.message_uri(f"The camera could not start: {e}")
-                return
-            async for uri in stream.frames(lambda: user.streamer, lambda: not user.closed):
-                yield uri
+        camera_stream = camera_stream_for(app)
 
         demo.load(camera_stream, None, camera, **QUICK)
 
