@@ -10,15 +10,12 @@ from __future__ import annotations
 import base64
 import io
 import os
-import socket
-import subprocess
-import sys
 import time
-import urllib.request
 from pathlib import Path
 
 import numpy as np
 import pytest
+from ui_server import ui_server
 
 pytestmark = pytest.mark.browser
 
@@ -29,12 +26,6 @@ ROOT = Path(__file__).resolve().parents[1]
 SCREENSHOT = ROOT / "docs" / "screenshot.png"
 WAIT_MS = 240_000  # generous waits for a loaded CI machine; nothing here asserts a speed
 VIEWPORT = {"width": 1400, "height": 1050}
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture(scope="module")
@@ -50,38 +41,8 @@ def sync_api():
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    port = _free_port()
-    tmp = tmp_path_factory.mktemp("ui")
-    env = dict(os.environ, GRADIO_ANALYTICS_ENABLED="False", MUJOCO_GL=os.environ.get("MUJOCO_GL", "egl"))
-    cmd = [sys.executable, "-m", "skillcomposer.cli", "ui", "--host", "127.0.0.1", "--port", str(port),
-           "--scene", "objects", "--db", str(tmp / "library.db"), "--llm", "offline"]
-    with open(tmp / "server.log", "w+", encoding="utf-8") as log:
-        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env, cwd=ROOT)
-        try:
-            yield _wait_until_serving(proc, log, f"http://127.0.0.1:{port}/")
-        finally:
-            proc.terminate()
-            try:
-                proc.wait(20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-
-
-def _wait_until_serving(proc, log, url: str) -> str:
-    deadline = time.monotonic() + WAIT_MS / 1000
-    while True:
-        if proc.poll() is not None:
-            log.seek(0)
-            pytest.fail(f"`skillcomposer ui` exited with {proc.returncode}:\n{log.read()[-3000:]}")
-        try:
-            with urllib.request.urlopen(url, timeout=2) as r:
-                if r.status == 200:
-                    return url
-        except OSError:
-            pass
-        if time.monotonic() > deadline:
-            pytest.fail("`skillcomposer ui` did not start serving")
-        time.sleep(0.3)
+    with ui_server(tmp_path_factory.mktemp("ui")) as (url, _proc):
+        yield url
 
 
 @pytest.fixture(scope="module")
