@@ -22,7 +22,7 @@ import gradio as gr
 from ..config import Config
 from ..ui import stream
 from ..ui.app import DEFAULT_VIEW, App, status_html
-from ..ui.page import QUICK, VIEWS, _key, camera_stream_for, css, keyed
+from ..ui.page import QUICK, VIEWS, _key, camera_stream_for, keyed, serve
 from ..ui.sessions import Busy, TooManySessions
 from .runner import ParticipantRun, questionnaire_items
 from .store import StudyStore
@@ -262,10 +262,7 @@ def launch_study(config: Config, study: Study, out_dir: str | Path, *, host: str
 
     app = App(replace(config, scene=scene, db_path=None), _memory_library(), **app_options)
     demo = build(StudyApp(study, store, app, _library_maker(Path(out_dir))))
-    demo.queue(default_concurrency_limit=None)
     try:
-        demo.launch(server_name=host, server_port=port, css=css(), theme=gr.themes.Soft(), quiet=True,
-                    show_error=False, auth=auth, auth_message="SkillComposer study: sign in" if auth else None)
+        serve(demo, app, host=host, port=port, auth=auth, sign_in="SkillComposer study: sign in")
     finally:
-        app.registry.close_all()
         store.close()

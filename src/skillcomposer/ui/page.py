@@ -260,10 +260,14 @@ def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library
 
         library = SkillLibrary(config.db_path)
     app = App(config, library, **app_options)
-    demo = build(app)
+    serve(build(app), app, host=host, port=port, auth=auth, sign_in="SkillComposer: sign in")
+
+
+def serve(demo: gr.Blocks, app: App, *, host: str, port: int, auth: tuple[str, str] | None, sign_in: str) -> None:
+    """Serve a built page until it stops, then close every tab's world (shared with the study page)."""
     demo.queue(default_concurrency_limit=None)
     try:
         demo.launch(server_name=host, server_port=port, css=css(), theme=gr.themes.Soft(), quiet=True,
-                    show_error=False, auth=auth, auth_message="SkillComposer: sign in" if auth else None)
+                    show_error=False, auth=auth, auth_message=sign_in if auth else None)
     finally:
         app.registry.close_all()
