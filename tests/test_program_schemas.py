@@ -14,7 +14,7 @@ def test_ranges_and_roles_are_loaded():
     duration = store.get("move_to_object").param("duration")
     assert (duration.exclusive_minimum, duration.maximum) == (0.0, 60.0)
     lift = store.get("grasp_object").param("lift_height")
-    assert (lift.minimum, lift.maximum) == (0.0, 1.0)
+    assert (lift.minimum, lift.maximum) == (0.0, 0.5)
     assert store.get("grasp_object").param("name").refers_to == "object"
     assert store.get("move_to_object").param("name").refers_to == "object_or_target"
     assert store.get("get_info").param("name").refers_to == "object_query"

@@ -104,7 +104,7 @@ def test_non_finite_numbers(value):
 
 @pytest.mark.parametrize("call, expected", [
     (Call("grasp_object", {"name": "Cube1", "lift_height": 5.0}), "'lift_height' = 5.0 is out of range"),
-    (Call("grasp_object", {"name": "Cube1", "lift_height": -0.1}), "at least 0.0 and at most 1.0"),
+    (Call("grasp_object", {"name": "Cube1", "lift_height": -0.1}), "at least 0.0 and at most 0.5"),
     (Call("move_to_object", {"name": "Cube1", "duration": 0}), "'duration' = 0 is out of range: it must be more "
                                                                 "than 0.0 and at most 60.0"),
     (Call("move_to_object", {"name": "Cube1", "duration": 3600.0}), "'duration' = 3600.0"),
@@ -196,7 +196,7 @@ def test_macro_expansion_is_checked_too():
     store = macro_store()
     msg = one([Call("pick", {"obj": "Cube1", "h": 7.0})], store)
     assert msg == ("call 1 (pick): inside the macro, step 2 grasp_object: argument 'lift_height' = 7.0 is out of "
-                   "range: it must be at least 0.0 and at most 1.0")
+                   "range: it must be at least 0.0 and at most 0.5")
     assert "inside the macro, step 1 grasp_object: no object named 'Plate2'" in one([Call("pick_plate", {})], store)
 
 

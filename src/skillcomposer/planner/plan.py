@@ -15,13 +15,15 @@ from typing import Any
 
 import yaml
 
+from ..program import bind
 from ..program.model import Call
 from .frames import NP, Clause, Dest
 from .lexicon import Lexicon
 from .refer import Context, Resolver, Unresolvable
 from .scene import Obj, Scene
 
-DEFAULT_LIFT = 0.15
+DEFAULT_LIFT = bind.default("grasp_object", "lift_height")
+MAX_LIFT = bind.maximum("grasp_object", "lift_height")
 
 
 class CannotPlan(Exception):
@@ -231,6 +233,8 @@ class Planner:
         lift = DEFAULT_LIFT
         if c.distance is not None and ("up" in c.dirs or (not c.dirs and c.verb_word in ("lift", "lift up"))):
             lift = c.distance  # "lift the cube 10 cm"
+            if lift > MAX_LIFT:
+                raise CannotPlan(f"I can lift things at most {MAX_LIFT * 100:.0f} cm, not {lift * 100:.0f} cm.")
         if self.scene.holding == o.name:
             self.notes.append(f"I was already holding {o.name}.")
         self.grasp(o, lift)

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any, Callable, Iterator
 import mujoco
 import numpy as np
 
+from skillcomposer.program.bind import bind
 from skillcomposer.sim import observe
 from skillcomposer.sim.ik import top_down_rotation
 from skillcomposer.sim.motion import PlanFailure, Trajectory, plan_joints, plan_line
@@ -31,22 +32,9 @@ TABLE_CLEARANCE = 0.005
 # Footprints the fingers may close across in any direction.
 ROUND_SHAPES = ("sphere", "cylinder", "strawberry", "cup")
 
-_PARAMS: dict[str, dict[str, tuple[str, Any]]] = {
-    "get_info": {"name": ("str?", None)},
-    "move_to_object": {"name": ("str", ...), "offset_x": ("num", 0.0), "offset_y": ("num", 0.0),
-                       "offset_z": ("num", 0.1), "duration": ("num", 2.0)},
-    "grasp_object": {"name": ("str", ...), "lift_height": ("num", 0.15)},
-    "release_object": {"lift_before_release": ("bool", False), "lift_height": ("num", 0.1)},
-    "move_to_position": {"x": ("num", ...), "y": ("num", ...), "z": ("num", ...), "duration": ("num", 2.0),
-                         "relative": ("bool", False)},
-}
-
-
 def dispatch(world: "World", call: "Call", on_step: OnStep) -> CallResult:
     fn = call.function
-    if fn not in _PARAMS:
-        return failure(fn, BAD_ARGS, f"unknown primitive {fn!r}; the primitives are {', '.join(_PARAMS)}")
-    args, problem = _bind(fn, call.args)
+    args, problem = bind(fn, call.args)
     if problem:
         return failure(fn, BAD_ARGS, problem)
     if fn == "get_info":
@@ -55,39 +43,6 @@ def dispatch(world: "World", call: "Call", on_step: OnStep) -> CallResult:
             return failure(fn, UNKNOWN_OBJECT, info["error"], result=info)
         return success(fn, result=info)
     return _HANDLERS[fn](world, on_step, **args)
-
-
-def _bind(fn: str, raw: dict[str, Any]) -> tuple[dict[str, Any], str | None]:
-    spec = _PARAMS[fn]
-    extra = set(raw) - set(spec)
-    if extra:
-        return {}, f"{fn}: unknown argument(s) {', '.join(sorted(extra))}; it takes {', '.join(spec) or 'none'}"
-    out: dict[str, Any] = {}
-    for name, (typ, default) in spec.items():
-        if name not in raw or (raw[name] is None and default is not ...):
-            if default is ...:
-                return {}, f"{fn}: missing required argument {name!r}"
-            out[name] = default
-            continue
-        v = raw[name]
-        if typ == "num":
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                return {}, f"{fn}: {name} must be a finite number, got {v!r}"
-            out[name] = float(v)
-        elif typ == "bool":
-            if not isinstance(v, bool):
-                return {}, f"{fn}: {name} must be true or false, got {v!r}"
-            out[name] = v
-        else:
-            if not isinstance(v, str):
-                return {}, f"{fn}: {name} must be a string, got {v!r}"
-            out[name] = v
-    for name in ("duration",):
-        if name in out and not 0.0 < out[name] <= 60.0:
-            return {}, f"{fn}: duration must be between 0 and 60 seconds, got {out[name]:g}"
-    if "lift_height" in out and not 0.0 <= out["lift_height"] <= 0.5:
-        return {}, f"{fn}: lift_height must be between 0 and 0.5 m, got {out['lift_height']:g}"
-    return out, None
 
 
 # ---- motion helpers ------------------------------------------------------------------------------------------
