@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from skillcomposer.program.model import Call
+from skillcomposer.sim import observe
 from skillcomposer.sim import predicates as P
 from skillcomposer.sim.world import World
 
@@ -254,8 +255,19 @@ def test_napkin_uses_the_documented_weld_assist(feeding):
     assert feeding.state()["objects"]["Napkin"]["resting_on"] == "Table"
 
 
-def test_utensil_grasp_is_physical(feeding):
+def test_utensil_grasp_closes_both_fingers_before_the_grip_holds(feeding):
     assert feeding.info.object("Knife").grasp_assist is None
-    res = feeding.execute(C("grasp_object", name="Knife", lift_height=0.1))
-    assert res.ok, res and "assist" not in res.info
+    eq = feeding.rig.grip_eq["Knife"]
+    seen = []
+
+    def watch():  # the grip weld must not be on before both fingers touch the knife
+        if feeding.data.eq_active[eq]:
+            seen.append(all(observe.finger_contacts(feeding, "Knife")))
+
+    res = feeding.execute(C("grasp_object", name="Knife", lift_height=0.1), on_step=watch)
+    assert res.ok, res
+    assert "assist" not in res.info
+    assert seen and seen[0], "the grip weld came on before both fingers touched"
+    assert feeding.data.eq_active[eq] and feeding.data.eq_active.sum() == 1
+    assert feeding.execute(C("release_object")).ok
     assert not feeding.data.eq_active.any()

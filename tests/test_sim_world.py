@@ -56,7 +56,7 @@ def test_restore_brings_back_held_state_and_weld_assist():
     empty = w.snapshot()
     assert w.execute(Call("grasp_object", {"name": "Ham"})).ok
     holding = w.snapshot()
-    eq = w.rig.assist_eq["Ham"]
+    eq = w.rig.grip_eq["Ham"]
     relpose = w.model.eq_data[eq].copy()
     w.restore(empty)
     assert w.held is None and not w.data.eq_active[eq]

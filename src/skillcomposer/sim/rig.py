@@ -8,7 +8,8 @@ import mujoco
 import numpy as np
 
 from skillcomposer.sim.scenes.builder import (ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR, MOUTH_SITE, PERSON_BODY,
-                                              ROBOT_PREFIX, TABLE_BODY, TCP_SITE, SceneInfo)
+                                              ROBOT_PREFIX, TABLE_BODY, TCP_SITE, SceneInfo,
+                                              grip_weld_name)
 
 
 @dataclass(frozen=True)
@@ -27,7 +28,7 @@ class Rig:
     body_object: dict[int, str]
     extent_lo: dict[str, np.ndarray]
     extent_hi: dict[str, np.ndarray]
-    assist_eq: dict[str, int]
+    grip_eq: dict[str, int]  # the grip weld of every graspable object (sim/grip.py)
     table_body: int
     floor_geom: int
     person_body: int | None
@@ -49,10 +50,7 @@ class Rig:
         lo, hi = {}, {}
         for n, gs in geoms.items():
             lo[n], hi[n] = _body_frame_extent(model, gs)
-        assist = {}
-        for o in info.objects:
-            if o.grasp_assist == "weld":
-                assist[o.name] = model.equality(f"assist_{o.name}").id
+        welds = {o.name: model.equality(grip_weld_name(o.name)).id for o in info.objects if o.graspable}
         person = model.body(PERSON_BODY).id if info.person is not None else None
         pgeoms = frozenset(int(g) for g in np.nonzero(model.geom_bodyid == person)[0]) if person is not None else frozenset()
         return Rig(
@@ -62,7 +60,7 @@ class Rig:
             tcp_site=model.site(TCP_SITE).id, hand_body=model.body(ROBOT_PREFIX + "hand").id,
             finger_bodies=(model.body(ROBOT_PREFIX + "left_finger").id, model.body(ROBOT_PREFIX + "right_finger").id),
             robot_bodies=robot, object_bodies=objects, object_geoms=geoms,
-            body_object={b: n for n, b in objects.items()}, extent_lo=lo, extent_hi=hi, assist_eq=assist,
+            body_object={b: n for n, b in objects.items()}, extent_lo=lo, extent_hi=hi, grip_eq=welds,
             table_body=model.body(TABLE_BODY).id, floor_geom=model.geom("floor").id, person_body=person,
             person_geoms=pgeoms, head_geom=model.geom("person_head").id if person is not None else None,
             mouth_site=model.site(MOUTH_SITE).id if person is not None else None)

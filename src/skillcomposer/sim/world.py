@@ -17,7 +17,7 @@ import numpy as np
 
 from skillcomposer.program.model import Call
 from skillcomposer.program.validate import SceneFacts
-from skillcomposer.sim import observe, primitives
+from skillcomposer.sim import grip, observe, primitives
 from skillcomposer.sim.ik import ArmIK
 from skillcomposer.sim.motion import Trajectory
 from skillcomposer.sim.results import (COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure)
@@ -43,7 +43,7 @@ class Snapshot:
     held: str | None
     held_offset: np.ndarray
     gripper_open: bool
-    assist_relpose: dict[str, np.ndarray]
+    grip_relpose: dict[str, np.ndarray]
     safety: dict[str, Any]
 
 
@@ -73,6 +73,7 @@ class World:
         self.held: str | None = None
         self.held_offset = np.zeros(3)  # held object centre in the tool frame at grasp time
         self.gripper_open = True
+        self.last_guard: Any = None  # the last move's guarded stop (sim/carry.py), None if it went as asked
         self.safety: dict[str, Any] = _fresh_safety(info)
         self._call_safety: dict[str, Any] = _fresh_safety(info)
 
@@ -100,13 +101,13 @@ class World:
             size = mujoco.mj_stateSize(self.model, _STATE_SPEC)
             state = np.empty(size)
             mujoco.mj_getState(self.model, self.data, state, _STATE_SPEC)
-            relpose = {n: self.model.eq_data[i].copy() for n, i in self.rig.assist_eq.items()}
+            relpose = {n: self.model.eq_data[i].copy() for n, i in self.rig.grip_eq.items()}
             return Snapshot(state, self.held, self.held_offset.copy(), self.gripper_open, relpose, copy.deepcopy(self.safety))
 
     def restore(self, snap: Snapshot) -> None:
         with self.lock:
-            for n, i in self.rig.assist_eq.items():
-                self.model.eq_data[i] = snap.assist_relpose[n]
+            for n, i in self.rig.grip_eq.items():
+                self.model.eq_data[i] = snap.grip_relpose[n]
             mujoco.mj_setState(self.model, self.data, snap.state, _STATE_SPEC)
             mujoco.mj_forward(self.model, self.data)
             self.held = snap.held
@@ -197,6 +198,7 @@ class World:
             with self.lock:
                 if traj is not None:
                     d.ctrl[rig.arm_act] = traj.q_at(t)
+                grip.tear_check(self)
                 mujoco.mj_step(m, d, nstep=CHUNK_STEPS)
                 t += dt_chunk
                 if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or any(

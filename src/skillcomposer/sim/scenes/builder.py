@@ -293,11 +293,16 @@ def _add_object(spec: mujoco.MjSpec, obj: ObjectSpec, pos: tuple[float, float, f
             if "euler" in g:
                 kw["quat"] = _euler_quat(g["euler"])
         body.add_geom(**kw)
-    if obj.grasp_assist == "weld":
-        # Inactive until a grasp closes on this object; the relative pose is written at grasp time.
-        eq = spec.add_equality(name=f"assist_{obj.name}", type=mujoco.mjtEq.mjEQ_WELD,
+    if obj.graspable:
+        # The grip weld (sim/grip.py): inactive until both fingers close on this object; the relative pose is
+        # written at grasp time.
+        eq = spec.add_equality(name=grip_weld_name(obj.name), type=mujoco.mjtEq.mjEQ_WELD,
                                objtype=mujoco.mjtObj.mjOBJ_BODY, name1=ROBOT_PREFIX + "hand", name2=obj.name)
         eq.active = False
+
+
+def grip_weld_name(obj: str) -> str:
+    return f"grip_{obj}"
 
 
 def _volume(g: dict[str, Any]) -> float:

@@ -1,0 +1,266 @@
+"""grasp_object: approach from above across the object's short axis, close until both fingers touch it, weld the
+grip (sim/grip.py), lift.
+
+A closure is confirmed only when both finger bodies touch the object; a one-finger touch (the object sat off the
+closing line, or the first finger pushed it) is re-centred on where the object now is and closed again. The thin
+slices with a documented grasp assist (`grasp_assist: weld`) are held once the fingers close on them at all.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import TYPE_CHECKING, Any, Iterator
+
+import numpy as np
+
+from skillcomposer.sim import grip, observe
+from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
+from skillcomposer.sim.ik import top_down_rotation
+from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, UNREACHABLE, CallResult, failure,
+                                       success)
+
+if TYPE_CHECKING:
+    from skillcomposer.sim.world import Interrupt, World
+
+MAX_OPENING = 0.08
+APPROACH = 0.10         # pre-grasp height above the object's top
+PAD_BELOW_TCP = 0.0095  # fingertips reach this far below the tool point
+HAND_ABOVE_TCP = 0.03   # the palm starts this far above the tool point: the fingers' usable depth
+PRE_OPEN = 0.008        # each finger opens this much wider than the object's half width
+CLOSE_TRIES = 3         # closures tried (re-centred in between) before a one-finger touch is a miss
+LIFT_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)  # of lift_height, tried in turn where the arm cannot rise that far
+# Footprints the fingers may close across in any direction.
+ROUND_SHAPES = ("sphere", "cylinder", "strawberry", "cup")
+
+
+def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float) -> CallResult:
+    fn = "grasp_object"
+    real = resolve(world, name)
+    if real is None:
+        return unknown(world, fn, name)
+    if world.held is not None:
+        return failure(fn, ALREADY_HOLDING, f"the gripper already holds {world.held}; release it first",
+                       holding=world.held)
+    spec = world.info.object(real)
+    if not spec.graspable:
+        return failure(fn, GRASP_MISSED, f"{real} cannot be picked up (it is not graspable: {spec.shape})")
+    with world.lock:
+        gp, phi, width, bottom, top = geometry(world, real)
+    if width > MAX_OPENING - 0.006:
+        return failure(fn, GRASP_MISSED, f"{real} is {width * 100:.1f} cm across, too wide for the 8 cm "
+                                         "finger opening", width=round(width, 3))
+    grasp_z = _grasp_height(world, real, gp, bottom, top)
+    yaw = _approach(world, fn, real, gp, top, grasp_z, phi, width, on_step)
+    if isinstance(yaw, CallResult):
+        return yaw
+    fail = _close_confirmed(world, fn, real, width, yaw, on_step)
+    if fail:
+        return fail
+    return _lift(world, fn, real, lift_height, on_step)
+
+
+def geometry(world: "World", name: str) -> tuple[np.ndarray, float, float, float, float]:
+    """Grasp point, closing-direction angle, width across the fingers, bottom z and top z of the object."""
+    spec = world.info.object(name)
+    b = world.rig.object_bodies[name]
+    pts = observe.corners(world, name)
+    xy = pts[:, :2] - pts[:, :2].mean(0)
+    # Long axis of the footprint by PCA; the fingers close across it.
+    cov = xy.T @ xy
+    vals, vecs = np.linalg.eigh(cov)
+    short = vecs[:, 0]
+    width = float(np.ptp(xy @ short))
+    if vals[0] > 0.8 * vals[1]:  # round or square footprint: keep the body's own axes for a clean grasp
+        m = world.data.xmat[b].reshape(3, 3)
+        short = m[:2, 1] / (np.linalg.norm(m[:2, 1]) or 1.0)
+        width = float(np.ptp(xy @ short))
+    phi = math.atan2(short[1], short[0])
+    gp = world.data.xmat[b].reshape(3, 3) @ np.asarray(spec.grasp_point) + world.data.xpos[b]
+    return gp, phi, width, float(pts[:, 2].min()), float(pts[:, 2].max())
+
+
+def _approach(world: "World", fn: str, real: str, gp: np.ndarray, top: float, grasp_z: float, phi: float,
+              width: float, on_step: OnStep) -> float | CallResult:
+    """Drive to a pre-grasp pose above the object and down to the grasp height; the tool yaw, or the failure."""
+    spec = world.info.object(real)
+    approaches = _approaches(world, gp, top, grasp_z, phi, spec.shape in ROUND_SHAPES)
+    reach = float(np.linalg.norm(gp - np.asarray(world.info.robot_base)))
+    unreachable = failure(fn, UNREACHABLE, f"{real} at {observe.r(gp, 3)} is out of reach for a grasp from above "
+                                           f"({reach:.2f} m from the robot base)", distance_from_base=round(reach, 3))
+    first = next(approaches, None)
+    if first is None:
+        return unreachable
+    # Open just wide enough: a full 8 cm opening would land the fingers on neighbouring objects.
+    world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
+    world.gripper_open = True
+    p0 = world.tcp()
+    first_pre = top + first[1]
+    if p0[2] < first_pre - 0.01:
+        fail = move(world, fn, np.array([p0[0], p0[1], first_pre]), 0.8, on_step)
+        if fail and fail.kind != UNREACHABLE:
+            return fail
+    for yaw, height in itertools.chain([first], approaches):
+        # A straight path to the pre-grasp pose may still run the wrist into a limit: then nothing moved and
+        # the next approach is tried.
+        fail = move(world, fn, np.array([gp[0], gp[1], top + height]), 1.5, on_step, yaw=yaw)
+        if fail is None:
+            break
+        if fail.kind != UNREACHABLE:
+            return fail
+    else:
+        return unreachable
+    fail = move(world, fn, np.array([gp[0], gp[1], grasp_z]), 1.0, on_step, yaw=yaw)
+    return fail or yaw
+
+
+def _grasp_height(world: "World", real: str, gp: np.ndarray, bottom: float, top: float) -> float:
+    """Tool-point height for closing: at the grasp point, within the fingers' depth of the top, fingertips just
+    above the object's bottom and above whatever it rests on (pads pressed on the table cannot close)."""
+    with world.lock:
+        support = support_below(world, real)
+    return max(float(gp[2]), top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001, support + PAD_BELOW_TCP + 0.002)
+
+
+def _grasp_yaws(world: "World", phi: float, round_: bool) -> list[float]:
+    """Tool yaws closing along angle phi (any of eight directions for a round object), the ones needing the
+    smaller wrist turn first."""
+    current = observe.tcp_yaw(world)
+    steps = range(8) if round_ else (0, 4)
+    cands = [phi + math.pi / 2 + k * math.pi / 4 for k in steps]
+    turns = [(c - current + math.pi) % (2 * math.pi) - math.pi for c in cands]
+    return [current + t for t in sorted(turns, key=abs)]
+
+
+def _approaches(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool
+                ) -> Iterator[tuple[float, float]]:
+    """(yaw, approach height) pairs whose grasp and pre-grasp poses both have IK solutions, best first.
+
+    Lazy: the caller stops at the first approach it can actually drive to."""
+    q0 = world.data.ctrl[world.rig.arm_act].copy()
+    grasp_ok: dict[float, np.ndarray | None] = {}
+    ik = world.ik
+    # First pass: only poses with every joint clear of its limits (a wrist pinned at its limit cannot keep the
+    # fingers level on the way down); second pass: anything with a solution.
+    for margin in (0.05, 0.0):
+        for height in (APPROACH, 0.06, 0.035):
+            for yaw in _grasp_yaws(world, phi, round_):
+                rot = top_down_rotation(yaw)
+                if yaw not in grasp_ok:
+                    at = ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), rot, iterations=200)
+                    grasp_ok[yaw] = at.q if at.ok() else None
+                q_at = grasp_ok[yaw]
+                if q_at is None or np.any(q_at < ik.lo + margin) or np.any(q_at > ik.hi - margin):
+                    continue
+                pre = ik.solve(q_at, np.array([gp[0], gp[1], top + height]), rot, iterations=200)
+                if pre.ok():
+                    yield yaw, height
+
+
+def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: float,
+                     on_step: OnStep) -> CallResult | None:
+    """Close until both fingers touch `real`, then weld the grip; None on success."""
+    spec = world.info.object(real)
+    assisted = spec.grasp_assist == "weld"
+    for attempt in range(CLOSE_TRIES):
+        world.gripper_open = False
+        stop = close_gently(world, width, spec.grip_squeeze, on_step)
+        if stop is not None:
+            return interrupted(fn, stop)
+        touch = _touching(world, real, on_step)
+        if not isinstance(touch, tuple):
+            return interrupted(fn, touch)
+        left, right = touch
+        opening = observe.gripper_opening(world)
+        if not (left or right) and opening < width - 0.004:
+            return failure(fn, GRASP_MISSED, f"the gripper closed on nothing: {real} was not between the fingers",
+                           opening=round(opening, 4))
+        if (left and right) or assisted:
+            break
+        if attempt == CLOSE_TRIES - 1:
+            return failure(fn, GRASP_MISSED, f"the grasp did not close on {real}: only one finger touches it "
+                                             f"after {CLOSE_TRIES} centred closures", opening=round(opening, 4))
+        fail = _recentre(world, fn, real, width, yaw, on_step)
+        if fail:
+            return fail
+    grip.attach(world, real)
+    world.held = real
+    world.held_offset = observe.in_hand(world, real)
+    return None
+
+
+def _touching(world: "World", real: str, on_step: OnStep) -> tuple[bool, bool] | "Interrupt":
+    # Pad contacts flicker on a firm grasp; look over a few control chunks.
+    left = right = False
+    for _ in range(4):
+        lt, rt = observe.finger_contacts(world, real)
+        left, right = left or lt, right or rt
+        if left and right:
+            break
+        stop = world.follow(None, on_step, hold=0.02)
+        if stop is not None:
+            return stop
+    return left, right
+
+
+def _recentre(world: "World", fn: str, real: str, width: float, yaw: float,
+              on_step: OnStep) -> CallResult | None:
+    """Open again and put the tool point over where the object now is (the first finger may have pushed it)."""
+    world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
+    world.gripper_open = True
+    stop = world.follow(None, on_step, hold=0.3)
+    if stop is not None:
+        return interrupted(fn, stop)
+    with world.lock:
+        gp, _, _, bottom, top = geometry(world, real)
+    z = _grasp_height(world, real, gp, bottom, top)
+    fail = move(world, fn, np.array([gp[0], gp[1], z]), 0.6, on_step, yaw=yaw)
+    return None if fail is None or fail.kind == UNREACHABLE else fail
+
+
+def _lift(world: "World", fn: str, real: str, lift_height: float, on_step: OnStep) -> CallResult:
+    z0 = float(observe.center(world, real)[2])
+    lifted = 0.0
+    if lift_height > 0:
+        # Close to the base the arm cannot rise far pointing down: lift as high as it can, and say so.
+        for frac in LIFT_FRACTIONS:
+            lifted = frac * lift_height
+            fail = move(world, fn, world.tcp() + np.array([0, 0, lifted]), max(0.8, lifted / 0.15), on_step)
+            if fail is None or fail.kind != UNREACHABLE:
+                break
+        if fail:
+            return fail
+        rise = float(observe.center(world, real)[2]) - z0
+        if rise < 0.5 * lifted:
+            grip.detach(world, real)
+            world.held = None
+            return failure(fn, DROPPED, f"{real} slipped out of the fingers while lifting", object=real,
+                           rise=round(rise, 3))
+    spec = world.info.object(real)
+    info: dict[str, Any] = {"object": real, "opening": round(observe.gripper_opening(world), 4),
+                            "gripper": observe.r(world.tcp()), "lifted": round(lifted, 3)}
+    if lifted < lift_height - 1e-9:
+        info["note"] = f"lifted only {lifted:.3f} m: higher is out of reach here"
+    if spec.grasp_assist == "weld":
+        info["assist"] = "weld"
+        info["assist_reason"] = spec.grasp_assist_reason
+    return success(fn, **info)
+
+
+def close_gently(world: "World", width: float, squeeze: float, on_step: OnStep) -> "Interrupt | None":
+    """Close the fingers at a limited speed, then squeeze.
+
+    Slamming the pads shut drives them deep into a thin object (a 1 cm utensil handle) before the soft contact
+    pushes back, and they can pass through it; closing at about 5 cm/s avoids that.
+    """
+    start = float(world.data.ctrl[world.rig.gripper_act])
+    target = max(-0.03, width / 2 - squeeze)
+    touch = max(width / 2 - 0.002, target)
+    steps = max(1, int(np.ceil(max(0.0, start - touch) / 0.001)))
+    for k in range(1, steps + 1):
+        world.set_gripper_ctrl(start + (touch - start) * k / steps)
+        stop = world.follow(None, on_step, hold=0.02)
+        if stop is not None:
+            return stop
+    world.set_gripper_ctrl(target)
+    return world.follow(None, on_step, hold=0.4)
