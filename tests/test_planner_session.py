@@ -22,9 +22,6 @@ def test_refusal_runs_nothing():
     assert s.world.state() == before
 
 
-@pytest.mark.xfail(reason="simulator bug: in Feeding, after one pick-and-place onto the plate, grasps of the "
-                          "remaining strawberries fail ('only one finger touches it'); reproduced with World "
-                          "alone, so it is the grasp, not the planner or the learner", strict=False)
 def test_learned_macro_is_reused_offline():
     s = Session(Config(scene="feeding"), SkillLibrary(None), roles=make_roles())
     for prompt in ("Place the peach on the plate", "Put the banana on the plate"):

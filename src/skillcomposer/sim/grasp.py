@@ -12,6 +12,7 @@ import itertools
 import math
 from typing import TYPE_CHECKING, Any, Iterator
 
+import mujoco
 import numpy as np
 
 from skillcomposer.sim import grip, observe
@@ -119,7 +120,22 @@ def _grasp_height(world: "World", real: str, gp: np.ndarray, bottom: float, top:
     above the object's bottom and above whatever it rests on (pads pressed on the table cannot close)."""
     with world.lock:
         support = support_below(world, real)
+        # The bounding box of a tilted object reaches above and below the object itself: where they exist, use
+        # its real surfaces on the vertical through the grasp point.
+        top = _surface_at(world, real, gp, -1.0) or top
+        bottom = _surface_at(world, real, gp, 1.0) or bottom
     return max(float(gp[2]), top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001, support + PAD_BELOW_TCP + 0.002)
+
+
+def _surface_at(world: "World", real: str, p: np.ndarray, up: float) -> float | None:
+    """z where a vertical ray through p first meets the object, coming from above (up=-1) or below (up=+1)."""
+    m, d = world.model, world.data
+    start = np.array([p[0], p[1], p[2] - up * 0.5])
+    vec = np.array([0.0, 0.0, up])
+    hits = [mujoco.mju_rayGeom(d.geom_xpos[g], d.geom_xmat[g], m.geom_size[g], start, vec, int(m.geom_type[g]))
+            for g in world.rig.object_geoms[real]]
+    hits = [h for h in hits if h >= 0]
+    return float(start[2] + up * min(hits)) if hits else None
 
 
 def _grasp_yaws(world: "World", phi: float, round_: bool) -> list[float]:
