@@ -37,12 +37,25 @@ class IKResult:
         return self.pos_error <= pos_tol and self.rot_error <= rot_tol
 
 
+@dataclass(frozen=True)
+class RailFollow:
+    """The arm vector's rail entry: the carriage's rest position follows the target along the rail, so the
+    redundant rail parks the arm square in front of what it reaches for (its most dexterous pose)."""
+
+    index: int             # position of the rail joint in the arm vector
+    axis: np.ndarray       # world direction of travel
+    origin: float          # axis coordinate of the carriage at rail position 0
+
+
 class ArmIK:
-    """IK over the 7 arm joints (`qpos_ids`, `dof_ids`) for the site `site_id`."""
+    """IK over the arm joints (`qpos_ids`, `dof_ids`: the seven Panda joints, plus a rail joint where the scene
+    has one) for the site `site_id`. `max_speed` holds each joint's speed limit (rad/s, or m/s for the rail)."""
 
     def __init__(self, model: mujoco.MjModel, qpos_ids: np.ndarray, dof_ids: np.ndarray, site_id: int,
-                 q_rest: np.ndarray):
+                 q_rest: np.ndarray, rail: RailFollow | None = None, max_speed: np.ndarray | None = None):
         self.model = model
+        self.rail = rail
+        self.max_speed = None if max_speed is None else np.asarray(max_speed, float)
         self.data = mujoco.MjData(model)
         self.qpos_ids = np.asarray(qpos_ids)
         self.dof_ids = np.asarray(dof_ids)
@@ -66,6 +79,7 @@ class ArmIK:
               damping: float = 0.03, rest_gain: float = 0.02) -> IKResult:
         q = np.clip(np.asarray(q_init, dtype=float).copy(), self.lo, self.hi)
         pos = np.asarray(pos, dtype=float)
+        rest = self._rest_for(pos)
         err = np.zeros(6)
         for _ in range(iterations):
             p, r = self.forward(q)
@@ -82,13 +96,22 @@ class ArmIK:
             # solutions along a path stay on one smooth branch.
             jjt_exact = jac @ jac.T + 1e-9 * np.eye(6)
             null = np.eye(len(q)) - jac.T @ np.linalg.solve(jjt_exact, jac)
-            dq += null @ (rest_gain * (self.q_rest - q))
+            dq += null @ (rest_gain * (rest - q))
             step = np.linalg.norm(dq)
             if step > 0.3:
                 dq *= 0.3 / step
             q = np.clip(q + dq, self.lo, self.hi)
         p, r = self.forward(q)
         return IKResult(q, float(np.linalg.norm(pos - p)), float(np.linalg.norm(_rotation_error(rot, r))))
+
+
+    def _rest_for(self, pos: np.ndarray) -> np.ndarray:
+        if self.rail is None:
+            return self.q_rest
+        rest = self.q_rest.copy()
+        k = self.rail.index
+        rest[k] = np.clip(float(pos @ self.rail.axis) - self.rail.origin, self.lo[k], self.hi[k])
+        return rest
 
 
 def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ _S = 10 * _TAU ** 3 - 15 * _TAU ** 4 + 6 * _TAU ** 5
 @dataclass(frozen=True)
 class Trajectory:
     times: np.ndarray   # (K,) seconds from the start, increasing
-    qs: np.ndarray      # (K, 7) arm joint targets
+    qs: np.ndarray      # (K, n) arm joint targets (n: the IK's arm vector size, 8 with a rail)
     points: np.ndarray  # (K, 3) tool-point targets
 
     @property
@@ -88,8 +88,7 @@ def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray
         qs[k] = q
     times = max(duration, 0.05) * np.interp(s, _S, _TAU)
     dt = np.diff(times)
-    dq = np.abs(np.diff(qs, axis=0)).max(axis=1)
-    dt = np.maximum(dt, dq / MAX_JOINT_SPEED)
+    dt = np.maximum(dt, (np.abs(np.diff(qs, axis=0)) / _speeds(ik.max_speed, qs.shape[1])).max(axis=1))
     if speed_cap is not None:
         seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
         for k in range(n):
@@ -100,15 +99,19 @@ def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray
     return Trajectory(times, qs, pts)
 
 
-def plan_joints(q0: np.ndarray, q1: np.ndarray, duration: float, points: Callable[[np.ndarray], np.ndarray]
-                ) -> Trajectory:
+def _speeds(max_speed: np.ndarray | None, n: int) -> np.ndarray:
+    return np.full(n, MAX_JOINT_SPEED) if max_speed is None else max_speed
+
+
+def plan_joints(q0: np.ndarray, q1: np.ndarray, duration: float, points: Callable[[np.ndarray], np.ndarray],
+                max_speed: np.ndarray | None = None) -> Trajectory:
     """Joint-space minimum-jerk motion (used by home())."""
     q0, q1 = np.asarray(q0, float), np.asarray(q1, float)
     n = 50
     s = np.interp(np.linspace(0, 1, n + 1), _TAU, _S)
     qs = q0 + s[:, None] * (q1 - q0)
-    span = float(np.abs(q1 - q0).max())
-    duration = max(duration, 1.875 * span / MAX_JOINT_SPEED)
+    span = float((np.abs(q1 - q0) / _speeds(max_speed, len(q0))).max())
+    duration = max(duration, 1.875 * span)
     times = np.linspace(0.0, duration, n + 1)
     return Trajectory(times, qs, np.array([points(q) for q in qs]))
 

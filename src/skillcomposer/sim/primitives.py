@@ -528,7 +528,7 @@ def set_gripper(world: "World", open_: bool) -> CallResult:
 def home(world: "World") -> CallResult:
     def point(q: np.ndarray) -> np.ndarray:
         return world.ik.forward(q)[0]
-    traj: Trajectory = plan_joints(world.arm_q(), world.home_q, 2.0, point)
+    traj: Trajectory = plan_joints(world.arm_q(), world.home_q, 2.0, point, world.ik.max_speed)
     stop = world.follow(traj, None)
     if stop:
         return _interrupted("home", stop)

@@ -7,8 +7,9 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from skillcomposer.sim.scenes.builder import (ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR, MOUTH_SITE, PERSON_BODY,
-                                              ROBOT_PREFIX, TABLE_BODY, TCP_SITE, SceneInfo)
+from skillcomposer.sim.scenes.builder import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR, MOUTH_SITE,
+                                              PERSON_BODY, RAIL_ACTUATOR, RAIL_BODY, RAIL_JOINT, ROBOT_PREFIX,
+                                              TABLE_BODY, TCP_SITE, SceneInfo)
 
 
 @dataclass(frozen=True)
@@ -44,6 +45,11 @@ class Rig:
             return int(model.jnt_dofadr[model.joint(name).id])
 
         robot = frozenset(b for b in range(model.nbody) if model.body(b).name.startswith(ROBOT_PREFIX))
+        # Arm vectors are the seven Panda joints, then the rail's slide joint where the scene has one.
+        joints, acts = ARM_JOINTS, ARM_ACTUATORS
+        if info.rail is not None:
+            joints, acts = joints + (RAIL_JOINT,), acts + (RAIL_ACTUATOR,)
+            robot = robot | {model.body(RAIL_BODY).id}
         objects = {o.name: model.body(o.name).id for o in info.objects}
         geoms = {n: tuple(int(g) for g in np.nonzero(model.geom_bodyid == b)[0]) for n, b in objects.items()}
         lo, hi = {}, {}
@@ -56,8 +62,8 @@ class Rig:
         person = model.body(PERSON_BODY).id if info.person is not None else None
         pgeoms = frozenset(int(g) for g in np.nonzero(model.geom_bodyid == person)[0]) if person is not None else frozenset()
         return Rig(
-            arm_qpos=np.array([jq(j) for j in ARM_JOINTS]), arm_dof=np.array([jd(j) for j in ARM_JOINTS]),
-            arm_act=np.array([model.actuator(f"{ROBOT_PREFIX}actuator{i}").id for i in range(1, 8)]),
+            arm_qpos=np.array([jq(j) for j in joints]), arm_dof=np.array([jd(j) for j in joints]),
+            arm_act=np.array([model.actuator(a).id for a in acts]),
             finger_qpos=np.array([jq(j) for j in FINGER_JOINTS]), gripper_act=model.actuator(GRIPPER_ACTUATOR).id,
             tcp_site=model.site(TCP_SITE).id, hand_body=model.body(ROBOT_PREFIX + "hand").id,
             finger_bodies=(model.body(ROBOT_PREFIX + "left_finger").id, model.body(ROBOT_PREFIX + "right_finger").id),

@@ -18,8 +18,8 @@ import numpy as np
 from skillcomposer.program.model import Call
 from skillcomposer.program.validate import SceneFacts
 from skillcomposer.sim import observe, primitives
-from skillcomposer.sim.ik import ArmIK
-from skillcomposer.sim.motion import Trajectory
+from skillcomposer.sim.ik import ArmIK, RailFollow
+from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
 from skillcomposer.sim.results import (COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure)
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
@@ -69,7 +69,8 @@ class World:
         self.rig = Rig.of(model, info)
         self.lock = threading.RLock()
         self.home_q = np.array(info.home_q, float)
-        self.ik = ArmIK(model, self.rig.arm_qpos, self.rig.arm_dof, self.rig.tcp_site, self.home_q)
+        self.ik = ArmIK(model, self.rig.arm_qpos, self.rig.arm_dof, self.rig.tcp_site, self.home_q,
+                        *_rail_follow(info, len(self.home_q)))
         self.held: str | None = None
         self.held_offset = np.zeros(3)  # held object centre in the tool frame at grasp time
         self.gripper_open = True
@@ -251,6 +252,15 @@ class World:
             return Interrupt(COLLISION_PERSON, f"the robot touched the person with {force:.1f} N; it stopped",
                              {"force": round(force, 3)})
         return None
+
+
+def _rail_follow(info: SceneInfo, n: int) -> tuple[RailFollow | None, np.ndarray]:
+    speed = np.full(n, MAX_JOINT_SPEED)
+    if info.rail is None:
+        return None, speed
+    axis = np.asarray(info.rail.axis, float)
+    speed[-1] = info.rail.max_speed
+    return RailFollow(n - 1, axis, float(np.asarray(info.robot_base) @ axis)), speed
 
 
 def _fresh_safety(info: SceneInfo) -> dict[str, Any]:

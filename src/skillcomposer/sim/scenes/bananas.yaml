@@ -4,14 +4,20 @@
 scene: bananas
 scale: 0.6
 origin_unity: [-1.19, -0.43]
-table: {height: 0.75, x_range: [-0.5, 0.45], y_range: [-0.32, 0.35]}
-# The Panda at the table's left end, as the seed's Kinova was, facing +x.
+table: {height: 0.75, x_range: [-0.5, 0.45], y_range: [-0.24, 0.56]}
+# The Panda on a rail along the far edge, facing the user, as in the Objects scene (see objects.yaml: a fixed
+# base at the table's left end reaches neither the right end nor the floor past it).
 robot:
-  base: [-0.62, 0.094]
-  yaw_deg: 0
-  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
-# Tool-point box the Panda reaches pointing down (checked by tests/test_sim_scenes.py).
-workspace: {lo: [-0.3, -0.15, 0.755], hi: [0.1, 0.3, 1.1]}
+  base: [-0.05, 0.44]
+  yaw_deg: -90
+  rail: {axis: [1, 0], range: [-0.52, 0.57], max_speed: 0.4}
+  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose; the rail's home is 0
+reach:   # see objects.yaml
+  margin: 0.04
+  rest_z: 0.01
+  above: 0.34
+  drop_gap: [0.02, 0.07]
+  drop_zones: [{name: left, edge: x_lo}, {name: right, edge: x_hi}, {name: near, edge: y_lo}]
 cameras:
   - {name: main, pos: [0.0, -0.85, 1.3], look_at: [-0.1, 0.1, 0.78], fovy: 50}
   - {name: top, pos: [-0.1, 0.05, 2.1], look_at: [-0.1, 0.051, 0.75], fovy: 45}

@@ -26,6 +26,12 @@ MOUTH_SITE = "mouth"
 TABLE_BODY = "Table"
 PERSON_BODY = "Person"
 ARM_JOINTS = tuple(f"{ROBOT_PREFIX}joint{i}" for i in range(1, 8))
+ARM_ACTUATORS = tuple(f"{ROBOT_PREFIX}actuator{i}" for i in range(1, 8))
+# The linear rail the Panda's base rides on (scenes whose data has `robot.rail`): a slide joint driven by a
+# position servo, appended after the seven arm joints so arm vectors are (joint1..joint7, rail).
+RAIL_JOINT = "rail"
+RAIL_ACTUATOR = "rail_drive"
+RAIL_BODY = "rail_carriage"
 FINGER_JOINTS = (ROBOT_PREFIX + "finger_joint1", ROBOT_PREFIX + "finger_joint2")
 GRIPPER_ACTUATOR = ROBOT_PREFIX + "actuator8"
 # Tool point between the finger pads, in the hand frame (pads span z 0.094..0.111 there).
@@ -84,6 +90,28 @@ class PersonSpec:
 
 
 @dataclass(frozen=True)
+class Region:
+    """An axis-aligned box of tool-point targets (world frame, metres)."""
+
+    name: str
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def contains(self, p: Any, tol: float = 1e-6) -> bool:
+        return all(self.lo[k] - tol <= float(p[k]) <= self.hi[k] + tol for k in range(3))
+
+    def record(self) -> dict[str, Any]:
+        return {"name": self.name, "lo": [round(v, 4) for v in self.lo], "hi": [round(v, 4) for v in self.hi]}
+
+
+@dataclass(frozen=True)
+class RailSpec:
+    axis: tuple[float, float, float]   # world direction the carriage slides along
+    range: tuple[float, float]         # carriage travel from the base position, metres
+    max_speed: float                   # m/s, the planner's speed limit for the carriage
+
+
+@dataclass(frozen=True)
 class SceneInfo:
     """Everything about a built scene that is not in the MjModel itself."""
 
@@ -99,6 +127,10 @@ class SceneInfo:
     person: PersonSpec | None = None
     scale: float = 1.0
     initial_positions: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    rail: RailSpec | None = None
+    # What the arm is promised to reach pointing down (see sim/reach.py and the scene data's `reach:`).
+    layout_area: Region | None = None
+    drop_zones: tuple[Region, ...] = ()
 
     def object(self, name: str) -> ObjectSpec:
         for o in self.objects:
@@ -132,10 +164,11 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
     spec.modelname = data["scene"]
     _options(spec)
     _world(spec, data, th)
-    base = _robot(spec, data["robot"], th)
+    base, rail = _robot(spec, data["robot"], th)
     objects = tuple(_object_spec(o) for o in data["objects"])
     scale = float(data["scale"])
     x0, z0 = data["origin_unity"]
+    layout, drops = _reach_regions(data, objects, th)
     initial: dict[str, tuple[float, float, float]] = {}
     for obj in objects:
         x = scale * (obj.unity[0] - x0)
@@ -152,11 +185,13 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
     if "person" in data:
         person = _person(spec, data["person"], th)
     model = spec.compile()
-    ws = data["workspace"]
+    ws_lo, ws_hi = _workspace(data, layout, drops, th)
+    home_q = tuple(float(v) for v in data["robot"]["home_q"]) + ((0.0,) if rail is not None else ())
     info = SceneInfo(
         name=data["scene"], table_height=th, table_x=tuple(table["x_range"]), table_y=tuple(table["y_range"]),
-        objects=objects, workspace_lo=tuple(ws["lo"]), workspace_hi=tuple(ws["hi"]), robot_base=base,
-        home_q=tuple(data["robot"]["home_q"]), person=person, scale=scale, initial_positions=initial)
+        objects=objects, workspace_lo=ws_lo, workspace_hi=ws_hi, robot_base=base,
+        home_q=home_q, person=person, scale=scale, initial_positions=initial, rail=rail,
+        layout_area=layout, drop_zones=drops)
     return BuiltScene(spec, model, info)
 
 
@@ -216,7 +251,8 @@ def _look_at_xyaxes(pos: list[float], target: list[float]) -> list[float]:
     return [*right.tolist(), *up.tolist()]
 
 
-def _robot(spec: mujoco.MjSpec, robot: dict[str, Any], th: float) -> tuple[float, float, float]:
+def _robot(spec: mujoco.MjSpec, robot: dict[str, Any], th: float
+           ) -> tuple[tuple[float, float, float], RailSpec | None]:
     panda = panda_spec()
     for body in panda.bodies:
         body.gravcomp = 1.0  # gravity compensation: the position servos only fight motion, not weight
@@ -237,15 +273,106 @@ def _robot(spec: mujoco.MjSpec, robot: dict[str, Any], th: float) -> tuple[float
     grip.forcerange = [-GRIPPER_FORCE, GRIPPER_FORCE]
     x, y = robot["base"]
     base_z = th + float(robot.get("mount_height", 0.0))
-    pedestal = spec.worldbody.add_body(name="pedestal", pos=[x, y, 0])
-    pedestal.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.1, base_z / 2], pos=[0, 0, base_z / 2],
-                      rgba=[0.3, 0.3, 0.32, 1])
-    frame = spec.worldbody.add_frame(pos=[x, y, base_z], euler=[0, 0, float(robot["yaw_deg"])])
+    rail = _rail(robot.get("rail"))
+    if rail is None:
+        pedestal = spec.worldbody.add_body(name="pedestal", pos=[x, y, 0])
+        pedestal.add_geom(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.1, base_z / 2], pos=[0, 0, base_z / 2],
+                          rgba=[0.3, 0.3, 0.32, 1])
+        frame = spec.worldbody.add_frame(pos=[x, y, base_z], euler=[0, 0, float(robot["yaw_deg"])])
+    else:
+        pedestal = _rail_body(spec, rail, robot["rail"], (x, y, base_z))
+        frame = pedestal.add_frame(pos=[0, 0, 0], euler=[0, 0, float(robot["yaw_deg"])])
     spec.attach(panda, prefix=ROBOT_PREFIX, frame=frame)
-    spec.add_exclude(bodyname1="pedestal", bodyname2=ROBOT_PREFIX + "link0")
+    spec.add_exclude(bodyname1=pedestal.name, bodyname2=ROBOT_PREFIX + "link0")
     spec.add_exclude(bodyname1=TABLE_BODY, bodyname2=ROBOT_PREFIX + "link0")
-    spec.add_exclude(bodyname1="pedestal", bodyname2=ROBOT_PREFIX + "link1")
-    return (float(x), float(y), base_z)
+    spec.add_exclude(bodyname1=pedestal.name, bodyname2=ROBOT_PREFIX + "link1")
+    return (float(x), float(y), base_z), rail
+
+
+def _rail(raw: dict[str, Any] | None) -> RailSpec | None:
+    if not raw:
+        return None
+    ax = np.array([*raw["axis"], 0.0][:3], float)
+    ax /= np.linalg.norm(ax)
+    lo, hi = (float(v) for v in raw["range"])
+    return RailSpec(axis=tuple(ax.tolist()), range=(lo, hi), max_speed=float(raw.get("max_speed", 0.4)))
+
+
+def _rail_body(spec: mujoco.MjSpec, rail: RailSpec, raw: dict[str, Any], base: tuple[float, float, float]
+               ) -> mujoco.MjsBody:
+    """A static rail beam with a carriage riding on it; the carriage carries the Panda.
+
+    The beam collides with objects (something dropped on it rests there) but not with the robot; the
+    carriage is visual only. The carriage's servo is stiff enough that the arm's own reactions barely
+    move it (millimetres at full speed)."""
+    x, y, z = base
+    ax = np.asarray(rail.axis)
+    lo, hi = rail.range
+    mid = np.array([x, y, 0.0]) + ax * (lo + hi) / 2
+    half = (hi - lo) / 2 + 0.15
+    yaw = math.atan2(ax[1], ax[0])
+    gray = [0.28, 0.29, 0.31, 1]
+    beam = spec.worldbody.add_body(name="rail", pos=[mid[0], mid[1], z - 0.02], euler=[0, 0, math.degrees(yaw)])
+    top = beam.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[half, 0.06, 0.02], rgba=gray)
+    top.contype, top.conaffinity = 4, 1
+    for sx in (-1, 1):
+        post = beam.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.03, 0.03, (z - 0.04) / 2],
+                             pos=[sx * (half - 0.03), 0, -0.02 - (z - 0.04) / 2], rgba=gray)
+        post.contype = post.conaffinity = 0
+    carriage = spec.worldbody.add_body(name=RAIL_BODY, pos=[x, y, z])
+    carriage.add_joint(name=RAIL_JOINT, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(ax), range=[lo, hi],
+                       damping=float(raw.get("damping", 400.0)), armature=5.0)
+    plate = carriage.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.12, 0.12, 0.008], pos=[0, 0, -0.008],
+                              rgba=[0.4, 0.41, 0.44, 1], mass=float(raw.get("carriage_mass", 4.0)))
+    plate.contype = plate.conaffinity = 0
+    kp = float(raw.get("kp", 30000.0))
+    kv = float(raw.get("kv", 3000.0))
+    spec.add_actuator(name=RAIL_ACTUATOR, target=RAIL_JOINT, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                      gainprm=[kp] + [0] * 9, biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+                      biasprm=[0, -kp, -kv] + [0] * 7, ctrlrange=[lo, hi], ctrllimited=1,
+                      forcerange=[-float(raw.get("force", 2000.0)), float(raw.get("force", 2000.0))],
+                      forcelimited=1)
+    return carriage
+
+
+def _reach_regions(data: dict[str, Any], objects: tuple[ObjectSpec, ...], th: float
+                   ) -> tuple[Region | None, tuple[Region, ...]]:
+    """The seed layout's footprint (every object's reference position plus a margin) and the drop strips
+    past the table edges the scene data names, from the scene data's `reach:` section."""
+    raw = data.get("reach")
+    if not raw:
+        return None, ()
+    scale = float(data["scale"])
+    x0, z0 = data["origin_unity"]
+    xs = [scale * (o.unity[0] - x0) for o in objects]
+    ys = [scale * (o.unity[1] - z0) for o in objects]
+    m = float(raw["margin"])
+    rest, above = float(raw["rest_z"]), float(raw["above"])
+    lo = (min(xs) - m, min(ys) - m, th + rest)
+    hi = (max(xs) + m, max(ys) + m, th + rest + above)
+    layout = Region("layout", lo, hi)
+    near, far = (float(v) for v in raw["drop_gap"])
+    (tx0, tx1), (ty0, ty1) = data["table"]["x_range"], data["table"]["y_range"]
+    strips = {"x_lo": ((tx0 - far, tx0 - near), (lo[1], hi[1])), "x_hi": ((tx1 + near, tx1 + far), (lo[1], hi[1])),
+              "y_lo": ((lo[0], hi[0]), (ty0 - far, ty0 - near)), "y_hi": ((lo[0], hi[0]), (ty1 + near, ty1 + far))}
+    drops = []
+    for zone in raw.get("drop_zones", ()):
+        (ax0, ax1), (ay0, ay1) = strips[zone["edge"]]
+        drops.append(Region(f"drop_{zone['name']}", (ax0, ay0, th), (ax1, ay1, th + above)))
+    return layout, tuple(drops)
+
+
+def _workspace(data: dict[str, Any], layout: Region | None, drops: tuple[Region, ...], th: float
+               ) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The box the validator and get_info state: the bounding box of the promised regions (every point in it
+    is reached, tests/test_sim_reach.py checks), from just above the table top."""
+    if layout is None:
+        ws = data["workspace"]
+        return tuple(ws["lo"]), tuple(ws["hi"])
+    regions = (layout, *drops)
+    lo = tuple(round(min(r.lo[k] for r in regions), 3) for k in range(2)) + (round(th + 0.005, 3),)
+    hi = tuple(round(max(r.hi[k] for r in regions), 3) for k in range(3))
+    return lo, hi
 
 
 def _object_spec(raw: dict[str, Any]) -> ObjectSpec:

@@ -10,18 +10,24 @@ scene: feeding
 scale: 0.5
 origin_unity: [-1.19, -0.43]
 table: {height: 0.75, x_range: [-0.45, 0.45], y_range: [-0.3, 0.22]}
-# At the table's left end, on the far-left corner beside the care recipient, turned toward the table centre:
-# from there the whole setting lies in the Panda's top-down reach band.
-# It stands on a 15 cm riser so that near objects do not force the folded, joint-limit-bound poses a base at
-# table height needs there.
+# The care recipient sits on the far side, so the Panda works from the near side, facing them, on a rail along
+# the near edge (a slide joint the IK drives as an eighth arm joint). A fixed base reaches top-down only a ring
+# 0.28-0.80 m around it: from the table's far-left corner (where it stood before) that covered 40 x 18 cm of
+# the setting (measured: benchmarks/reach.py); from the rail it covers all of it, the floor past both table
+# ends, and the serving point in front of the mouth.
 robot:
-  base: [-0.48, 0.27]
-  mount_height: 0.15
-  yaw_deg: -25
-  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
-# Tool-point box the Panda reaches pointing down (checked by tests/test_sim_scenes.py). Its reach is a ring
-# around the base, so some objects near the ends of the setting lie outside this box yet can be grasped.
-workspace: {lo: [-0.2, -0.06, 0.755], hi: [0.2, 0.12, 1.1]}
+  base: [0.0, -0.43]
+  yaw_deg: 90
+  rail: {axis: [1, 0], range: [-0.52, 0.52], max_speed: 0.4}
+  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose; the rail's home is 0
+# What the arm reaches pointing down (see objects.yaml). No drop strips on the far side (the person) or the
+# near side (the rail).
+reach:
+  margin: 0.04
+  rest_z: 0.01
+  above: 0.34
+  drop_gap: [0.02, 0.07]
+  drop_zones: [{name: left, edge: x_lo}, {name: right, edge: x_hi}]
 person:
   position: [0.07, 0.44]
   head_radius: 0.085
@@ -33,7 +39,7 @@ person:
   slow_zone: 0.15            # within 15 cm of the head surface the tool point moves at most slow_speed
   slow_speed: 0.08
 cameras:
-  - {name: main, pos: [0.0, -0.8, 1.25], look_at: [0.0, 0.12, 0.82], fovy: 50}
+  - {name: main, pos: [0.55, -0.75, 1.45], look_at: [0.0, 0.1, 0.85], fovy: 50}   # over the robot's shoulder
   - {name: top, pos: [0.0, 0.05, 2.1], look_at: [0.0, 0.051, 0.75], fovy: 50}
   - {name: side, pos: [1.2, 0.05, 1.1], look_at: [0.0, 0.1, 0.85], fovy: 45}
 free_camera: {azimuth: 90, elevation: -30}

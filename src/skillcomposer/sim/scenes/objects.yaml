@@ -8,14 +8,27 @@
 scene: objects
 scale: 0.6
 origin_unity: [-1.19, -0.43]
-table: {height: 0.75, x_range: [-0.6, 0.6], y_range: [-0.32, 0.56]}
-# The Panda stands on the far side (+y), facing the user (its base x axis points to -y).
+table: {height: 0.75, x_range: [-0.6, 0.6], y_range: [-0.24, 0.56]}
+# The Panda stands on the far side (+y), facing the user (its base x axis points to -y), as the seed's Kinova
+# did. Its base rides a rail along the far edge (a slide joint the IK drives as an eighth arm joint): a fixed
+# base reaches top-down only a ring 0.28-0.80 m around it, which misses the table's ends and the floor beyond
+# them (measured: benchmarks/reach.py). The table's near edge is 8 cm in from where it was so that the floor
+# past it lies inside that ring too (the seed's objects are all 15 cm or more behind it).
 robot:
-  base: [0.0, 0.42]
+  base: [0.0, 0.44]
   yaw_deg: -90
-  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose
-# Tool-point box the Panda reaches pointing down (checked by tests/test_sim_scenes.py).
-workspace: {lo: [-0.45, -0.2, 0.755], hi: [0.45, 0.12, 1.1]}
+  rail: {axis: [1, 0], range: [-0.62, 0.62], max_speed: 0.4}
+  home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose; the rail's home is 0
+# What the arm reaches pointing down (sim/reach.py; tests/test_sim_reach.py checks every point of a grid):
+# the seed layout's footprint (every object's reference position + margin) from rest_z above the table top up
+# to `above` higher, and floor drop strips drop_gap metres past the named table edges. The workspace the
+# validator and get_info state is the bounding box of these regions.
+reach:
+  margin: 0.04
+  rest_z: 0.01
+  above: 0.34
+  drop_gap: [0.02, 0.07]
+  drop_zones: [{name: left, edge: x_lo}, {name: right, edge: x_hi}, {name: near, edge: y_lo}]
 cameras:
   - {name: main, pos: [0.0, -0.85, 1.3], look_at: [0.0, 0.1, 0.78], fovy: 50}
   - {name: top, pos: [0.0, 0.08, 2.1], look_at: [0.0, 0.081, 0.75], fovy: 45}
