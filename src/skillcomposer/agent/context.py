@@ -51,6 +51,9 @@ def scene_text(info: dict[str, Any]) -> str:
     w = info.get("workspace") or {}
     if w.get("lo") is not None and w.get("hi") is not None:
         lines.append(f"The arm reaches absolute targets from {_vec(w['lo'])} to {_vec(w['hi'])}")
+    for z in info.get("drop_zones") or []:
+        lines.append(f"Floor drop zone {z.get('name')} (release there to put a thing on the floor): "
+                     f"{_vec(z.get('lo'))} to {_vec(z.get('hi'))}")
     p = info.get("person") or {}
     if p.get("mouth") is not None:
         lines.append(f"The user's mouth (target name 'mouth') is at {_vec(p['mouth'])}")

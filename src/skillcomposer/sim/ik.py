@@ -37,6 +37,9 @@ class IKResult:
         return self.pos_error <= pos_tol and self.rot_error <= rot_tol
 
 
+RAIL_GAIN = 0.2  # the carriage's pull toward its rest position: stronger than the joints', it is cheap to move
+
+
 @dataclass(frozen=True)
 class RailFollow:
     """The arm vector's rail entry: the carriage's rest position follows the target along the rail, so the
@@ -77,9 +80,24 @@ class ArmIK:
 
     def solve(self, q_init: np.ndarray, pos: np.ndarray, rot: np.ndarray, iterations: int = 60,
               damping: float = 0.03, rest_gain: float = 0.02) -> IKResult:
-        q = np.clip(np.asarray(q_init, dtype=float).copy(), self.lo, self.hi)
         pos = np.asarray(pos, dtype=float)
         rest = self._rest_for(pos)
+        gain = np.full(len(rest), rest_gain)
+        if self.rail is not None:
+            gain[self.rail.index] = RAIL_GAIN
+        res = self._solve(np.asarray(q_init, dtype=float), pos, rot, rest, gain, iterations, damping)
+        if res.ok() or self.rail is None:
+            return res
+        # From far along the rail the arm alone may stretch into a dead end before the carriage follows;
+        # starting with the carriage already in front of the target does not.
+        q = np.asarray(q_init, dtype=float).copy()
+        q[self.rail.index] = rest[self.rail.index]
+        other = self._solve(q, pos, rot, rest, gain, iterations, damping)
+        return other if other.pos_error + other.rot_error < res.pos_error + res.rot_error else res
+
+    def _solve(self, q_init: np.ndarray, pos: np.ndarray, rot: np.ndarray, rest: np.ndarray, gain: np.ndarray,
+               iterations: int, damping: float) -> IKResult:
+        q = np.clip(q_init.copy(), self.lo, self.hi)
         err = np.zeros(6)
         for _ in range(iterations):
             p, r = self.forward(q)
@@ -89,21 +107,22 @@ class ArmIK:
                 break
             mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self.site_id)
             jac = np.vstack([self._jacp[:, self.dof_ids], self._jacr[:, self.dof_ids]])
-            jjt = jac @ jac.T + (damping ** 2) * np.eye(6)
-            dq = jac.T @ np.linalg.solve(jjt, err)
-            # A weak pull toward the rest posture in the Jacobian's exact null space (a damped one would leak
-            # into the task and stall convergence) keeps the elbow up and away from joint limits, so consecutive
-            # solutions along a path stay on one smooth branch.
-            jjt_exact = jac @ jac.T + 1e-9 * np.eye(6)
-            null = np.eye(len(q)) - jac.T @ np.linalg.solve(jjt_exact, jac)
-            dq += null @ (rest_gain * (rest - q))
+            free = np.ones(len(q), bool)
+            for _ in range(3):
+                dq = _dls_step(jac * free, err, damping, free * gain * (rest - q))
+                # A joint at its limit that the step pushes further is taken out and the step recomputed:
+                # clipping it instead loses its share of the motion and stalls the solve there (the rail at
+                # its end stop, reaching past the table's end).
+                blocked = free & (((q <= self.lo + 1e-9) & (dq < 0)) | ((q >= self.hi - 1e-9) & (dq > 0)))
+                if not blocked.any():
+                    break
+                free &= ~blocked
             step = np.linalg.norm(dq)
             if step > 0.3:
                 dq *= 0.3 / step
             q = np.clip(q + dq, self.lo, self.hi)
         p, r = self.forward(q)
         return IKResult(q, float(np.linalg.norm(pos - p)), float(np.linalg.norm(_rotation_error(rot, r))))
-
 
     def _rest_for(self, pos: np.ndarray) -> np.ndarray:
         if self.rail is None:
@@ -112,6 +131,17 @@ class ArmIK:
         k = self.rail.index
         rest[k] = np.clip(float(pos @ self.rail.axis) - self.rail.origin, self.lo[k], self.hi[k])
         return rest
+
+
+def _dls_step(jac: np.ndarray, err: np.ndarray, damping: float, pull: np.ndarray) -> np.ndarray:
+    jjt = jac @ jac.T + (damping ** 2) * np.eye(6)
+    dq = jac.T @ np.linalg.solve(jjt, err)
+    # A weak pull toward the rest posture in the Jacobian's exact null space (a damped one would leak into the
+    # task and stall convergence) keeps the elbow up and away from joint limits, so consecutive solutions along
+    # a path stay on one smooth branch.
+    jjt_exact = jac @ jac.T + 1e-9 * np.eye(6)
+    null = np.eye(jac.shape[1]) - jac.T @ np.linalg.solve(jjt_exact, jac)
+    return dq + null @ pull
 
 
 def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:

@@ -155,6 +155,9 @@ def get_info(world: "World", name: str | None = None) -> dict[str, Any]:
             # The box the validator checks absolute targets against: coders that know it stay inside it.
             out["workspace"] = {"lo": [round(float(v), 4) for v in world.info.workspace_lo],
                                 "hi": [round(float(v), 4) for v in world.info.workspace_hi]}
+        if world.info.drop_zones:
+            # Inside the workspace, past the table's edges: a release there puts the object on the floor.
+            out["drop_zones"] = [z.record() for z in world.info.drop_zones]
         if world.rig.mouth_site is not None:
             out["person"] = {"mouth": mouth(world)}
         return out

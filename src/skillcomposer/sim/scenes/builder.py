@@ -370,8 +370,9 @@ def _workspace(data: dict[str, Any], layout: Region | None, drops: tuple[Region,
         ws = data["workspace"]
         return tuple(ws["lo"]), tuple(ws["hi"])
     regions = (layout, *drops)
-    lo = tuple(round(min(r.lo[k] for r in regions), 3) for k in range(2)) + (round(th + 0.005, 3),)
-    hi = tuple(round(max(r.hi[k] for r in regions), 3) for k in range(3))
+    # Rounded outward to the millimetre, so the box holds every region whole.
+    lo = tuple(math.floor(min(r.lo[k] for r in regions) * 1000) / 1000 for k in range(2)) + (round(th + 0.005, 3),)
+    hi = tuple(math.ceil(max(r.hi[k] for r in regions) * 1000) / 1000 for k in range(3))
     return lo, hi
 
 
