@@ -17,7 +17,7 @@ import numpy as np
 
 from skillcomposer.sim import grip, observe
 from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
-from skillcomposer.sim.ik import top_down_rotation
+from skillcomposer.sim.ik import closing_direction, top_down_rotation
 from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, UNREACHABLE, CallResult, failure,
                                        success)
 
@@ -129,13 +129,9 @@ def _grasp_height(world: "World", real: str, gp: np.ndarray, bottom: float, top:
 
 def _surface_at(world: "World", real: str, p: np.ndarray, up: float) -> float | None:
     """z where a vertical ray through p first meets the object, coming from above (up=-1) or below (up=+1)."""
-    m, d = world.model, world.data
     start = np.array([p[0], p[1], p[2] - up * 0.5])
-    vec = np.array([0.0, 0.0, up])
-    hits = [mujoco.mju_rayGeom(d.geom_xpos[g], d.geom_xmat[g], m.geom_size[g], start, vec, int(m.geom_type[g]))
-            for g in world.rig.object_geoms[real]]
-    hits = [h for h in hits if h >= 0]
-    return float(start[2] + up * min(hits)) if hits else None
+    hit = _ray_hit(world, real, start, np.array([0.0, 0.0, up]))
+    return None if hit is None else float(start[2] + up * hit)
 
 
 def _grasp_yaws(world: "World", phi: float, round_: bool) -> list[float]:
@@ -175,12 +171,22 @@ def _approaches(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi:
 
 def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: float,
                      on_step: OnStep) -> CallResult | None:
-    """Close until both fingers touch `real`, then weld the grip; None on success."""
+    """Centre the fingers on the object's real section, close until both touch it, then weld the grip."""
     spec = world.info.object(real)
     assisted = spec.grasp_assist == "weld"
     for attempt in range(CLOSE_TRIES):
+        if attempt:  # the first finger pushed it: open again, and centre on where it is now
+            world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
+            world.gripper_open = True
+            stop = world.follow(None, on_step, hold=0.3)
+            if stop is not None:
+                return interrupted(fn, stop)
+        across = _centre(world, fn, real, yaw, on_step)
+        if isinstance(across, CallResult):
+            return across
+        across = across or width
         world.gripper_open = False
-        stop = close_gently(world, width, spec.grip_squeeze, on_step)
+        stop = close_gently(world, across, spec.grip_squeeze, on_step)
         if stop is not None:
             return interrupted(fn, stop)
         touch = _touching(world, real, on_step)
@@ -188,7 +194,7 @@ def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: floa
             return interrupted(fn, touch)
         left, right = touch
         opening = observe.gripper_opening(world)
-        if not (left or right) and opening < width - 0.004:
+        if not (left or right) and opening < across - 0.004:
             return failure(fn, GRASP_MISSED, f"the gripper closed on nothing: {real} was not between the fingers",
                            opening=round(opening, 4))
         if (left and right) or assisted:
@@ -196,13 +202,50 @@ def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: floa
         if attempt == CLOSE_TRIES - 1:
             return failure(fn, GRASP_MISSED, f"the grasp did not close on {real}: only one finger touches it "
                                              f"after {CLOSE_TRIES} centred closures", opening=round(opening, 4))
-        fail = _recentre(world, fn, real, width, yaw, on_step)
-        if fail:
-            return fail
     grip.attach(world, real)
     world.held = real
     world.held_offset = observe.in_hand(world, real)
     return None
+
+
+def _centre(world: "World", fn: str, real: str, yaw: float, on_step: OnStep) -> float | None | CallResult:
+    """Move the tool point sideways onto the middle of the object's section between the pads; the section's
+    width (None where the pads' line misses the object: keep the estimate), or a failure."""
+    with world.lock:
+        tcp = world.tcp()
+        span = _span(world, real, tcp, closing_direction(yaw))
+    if span is None:
+        return None
+    mid, across = span
+    if float(np.linalg.norm(mid[:2] - tcp[:2])) > 0.002:
+        fail = move(world, fn, np.array([mid[0], mid[1], tcp[2]]), 0.4, on_step, yaw=yaw)
+        if fail is not None and fail.kind != UNREACHABLE:
+            return fail
+    return across
+
+
+def _span(world: "World", real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float] | None:
+    """Middle point and width of the object along the closing line d, at the pads' heights (widest wins)."""
+    best = None
+    for dz in (-0.008, -0.004, 0.0, 0.004):
+        p = tcp + np.array([0.0, 0.0, dz])
+        a = _ray_hit(world, real, p + 0.1 * d, -d)
+        b = _ray_hit(world, real, p - 0.1 * d, d)
+        if a is None or b is None:
+            continue
+        s1, s2 = p + (0.1 - a) * d, p - (0.1 - b) * d
+        across = float(np.linalg.norm(s1 - s2))
+        if best is None or across > best[1]:
+            best = ((s1 + s2) / 2, across)
+    return best
+
+
+def _ray_hit(world: "World", real: str, start: np.ndarray, vec: np.ndarray) -> float | None:
+    m, d = world.model, world.data
+    hits = [mujoco.mju_rayGeom(d.geom_xpos[g], d.geom_xmat[g], m.geom_size[g], start, vec, int(m.geom_type[g]))
+            for g in world.rig.object_geoms[real]]
+    hits = [h for h in hits if h >= 0]
+    return min(hits) if hits else None
 
 
 def _touching(world: "World", real: str, on_step: OnStep) -> tuple[bool, bool] | "Interrupt":
@@ -217,21 +260,6 @@ def _touching(world: "World", real: str, on_step: OnStep) -> tuple[bool, bool] |
         if stop is not None:
             return stop
     return left, right
-
-
-def _recentre(world: "World", fn: str, real: str, width: float, yaw: float,
-              on_step: OnStep) -> CallResult | None:
-    """Open again and put the tool point over where the object now is (the first finger may have pushed it)."""
-    world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
-    world.gripper_open = True
-    stop = world.follow(None, on_step, hold=0.3)
-    if stop is not None:
-        return interrupted(fn, stop)
-    with world.lock:
-        gp, _, _, bottom, top = geometry(world, real)
-    z = _grasp_height(world, real, gp, bottom, top)
-    fail = move(world, fn, np.array([gp[0], gp[1], z]), 0.6, on_step, yaw=yaw)
-    return None if fail is None or fail.kind == UNREACHABLE else fail
 
 
 def _lift(world: "World", fn: str, real: str, lift_height: float, on_step: OnStep) -> CallResult:
