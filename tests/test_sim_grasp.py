@@ -10,35 +10,7 @@ import pytest
 from skillcomposer.program import SchemaStore, SceneFacts, bind, validate
 from skillcomposer.program.model import Call
 from skillcomposer.sim import carry, observe
-from skillcomposer.sim.world import World
-
-
-@pytest.fixture(scope="module")
-def objects_world():
-    return World("objects")
-
-
-@pytest.fixture
-def world(objects_world):
-    snap = objects_world.snapshot()
-    yield objects_world
-    objects_world.restore(snap)
-
-
-@pytest.fixture(scope="module")
-def feeding_world():
-    return World("feeding")
-
-
-@pytest.fixture
-def feeding(feeding_world):
-    snap = feeding_world.snapshot()
-    yield feeding_world
-    feeding_world.restore(snap)
-
-
-def C(fn, **args):
-    return Call(fn, args)
+from test_sim_primitives import C, feeding, feeding_world, objects_world, world  # noqa: F401 (shared fixtures)
 
 
 def in_hand_drift(world, name):
