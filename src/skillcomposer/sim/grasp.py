@@ -30,6 +30,7 @@ PAD_BELOW_TCP = 0.0095  # fingertips reach this far below the tool point
 HAND_ABOVE_TCP = 0.03   # the palm starts this far above the tool point: the fingers' usable depth
 PRE_OPEN = 0.008        # each finger opens this much wider than the object's half width
 CLOSE_TRIES = 3         # closures tried (re-centred in between) before a one-finger touch is a miss
+NEIGHBOUR_STEP = 0.015  # a re-closure steps this far along the object away from a neighbour a finger met
 LIFT_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)  # of lift_height, tried in turn where the arm cannot rise that far
 # Footprints the fingers may close across in any direction.
 ROUND_SHAPES = ("sphere", "cylinder", "strawberry", "cup")
@@ -175,12 +176,10 @@ def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: floa
     spec = world.info.object(real)
     assisted = spec.grasp_assist == "weld"
     for attempt in range(CLOSE_TRIES):
-        if attempt:  # the first finger pushed it: open again, and centre on where it is now
-            world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
-            world.gripper_open = True
-            stop = world.follow(None, on_step, hold=0.3)
-            if stop is not None:
-                return interrupted(fn, stop)
+        if attempt:  # the first finger pushed it or met a neighbour: open again, and centre on where it is now
+            fail = _reopen(world, fn, real, width, yaw, on_step)
+            if fail:
+                return fail
         across = _centre(world, fn, real, yaw, on_step)
         if isinstance(across, CallResult):
             return across
@@ -205,6 +204,38 @@ def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: floa
     grip.attach(world, real)
     world.held = real
     world.held_offset = observe.in_hand(world, real)
+    return None
+
+
+def _reopen(world: "World", fn: str, real: str, width: float, yaw: float, on_step: OnStep) -> CallResult | None:
+    """Open the fingers; if one of them met a neighbour, step along the object's long axis away from it."""
+    blocker = _finger_blocker(world, real)
+    world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
+    world.gripper_open = True
+    stop = world.follow(None, on_step, hold=0.3)
+    if stop is not None:
+        return interrupted(fn, stop)
+    if blocker is None:
+        return None
+    tcp = world.tcp()
+    along = np.cross(closing_direction(yaw), [0.0, 0.0, 1.0])
+    step = -math.copysign(NEIGHBOUR_STEP, float((blocker - tcp) @ along)) * along
+    for p in (tcp + [0, 0, 0.03], tcp + step + [0, 0, 0.03], tcp + step):
+        fail = move(world, fn, p, 0.4, on_step, yaw=yaw)
+        if fail is not None:
+            return None if fail.kind == UNREACHABLE else fail
+    return None
+
+
+def _finger_blocker(world: "World", real: str) -> np.ndarray | None:
+    """Where a finger touches something other than `real` and the table (a neighbour in the way), if anywhere."""
+    m, d, rig = world.model, world.data, world.rig
+    others = set(rig.object_bodies.values()) - {rig.object_bodies[real]}
+    for i in range(d.ncon):
+        c = d.contact[i]
+        b1, b2 = int(m.geom_bodyid[c.geom1]), int(m.geom_bodyid[c.geom2])
+        if (b1 in rig.finger_bodies and b2 in others) or (b2 in rig.finger_bodies and b1 in others):
+            return c.pos.copy()
     return None
 
 
