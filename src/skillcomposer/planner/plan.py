@@ -24,6 +24,7 @@ from .scene import Obj, Scene
 
 DEFAULT_LIFT = bind.default("grasp_object", "lift_height")
 MAX_LIFT = bind.maximum("grasp_object", "lift_height")
+ABOVE = bind.default("move_to_object", "offset_z")  # where move_to_object stops without an offset_z
 
 
 class CannotPlan(Exception):
@@ -524,8 +525,8 @@ class Planner:
             if dest.place == "user":
                 if sc.mouth is None:
                     raise CannotPlan("There is no person in this scene to move to.")
-                self.emit("move_to_object", name="mouth", offset_z=0.1 if c.distance is None else c.distance)
-                sc.move_gripper((sc.mouth[0], sc.mouth[1], sc.mouth[2] + 0.1))
+                self.emit("move_to_object", name="mouth", offset_z=ABOVE if c.distance is None else c.distance)
+                sc.move_gripper((sc.mouth[0], sc.mouth[1], sc.mouth[2] + ABOVE))
                 self.step("move the gripper to the user's mouth")
                 return
             if dest.place == "table_center":
@@ -540,9 +541,9 @@ class Planner:
             L = self.landmark(dest.landmarks[0])
             self.ctx.last = [L.name]
             rel = dest.rel or "to"
-            dz = c.distance if (c.distance is not None and rel in ("above", "to", "on")) else 0.1
+            dz = c.distance if (c.distance is not None and rel in ("above", "to", "on")) else ABOVE
             if rel == "above" and c.distance is None:
-                dz = max(0.1, L.height / 2 + 0.05)
+                dz = max(ABOVE, L.height / 2 + 0.05)
             hx, hy = L.half_extents
             off = {"left_of": (-(hx + 0.05), 0.0), "right_of": (hx + 0.05, 0.0),
                    "in_front_of": (0.0, -(hy + 0.05)), "behind": (0.0, hy + 0.05)}.get(rel, (0.0, 0.0))
@@ -551,7 +552,7 @@ class Planner:
                 args["offset_x"] = off[0]
             if off[1]:
                 args["offset_y"] = off[1]
-            if abs(dz - 0.1) > 1e-9:
+            if abs(dz - ABOVE) > 1e-9:
                 args["offset_z"] = dz
             self.emit("move_to_object", **args)
             sc.move_gripper((L.position[0] + off[0], L.position[1] + off[1], L.position[2] + dz))
@@ -562,7 +563,7 @@ class Planner:
         if c.objects and not c.gripper and not c.dirs:
             L = self.objs(c)[0]
             self.emit("move_to_object", name=L.name)
-            sc.move_gripper((L.position[0], L.position[1], L.position[2] + 0.1))
+            sc.move_gripper((L.position[0], L.position[1], L.position[2] + ABOVE))
             self.step(f"move the gripper above {L.name}")
             return
         if not c.dirs:
