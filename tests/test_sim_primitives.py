@@ -234,7 +234,9 @@ def test_hand_the_spoon_to_the_user(feeding):
 
 def test_driving_into_the_head_is_stopped(feeding):
     head = feeding.data.geom_xpos[feeding.rig.head_geom].copy()
-    res = feeding.execute(C("move_to_position", x=float(head[0]), y=float(head[1]) - 0.02, z=float(head[2])))
+    # 2 cm into the face from the robot's side (the head's centre is beyond the arm's reach).
+    into_face = float(head[1]) - feeding.info.person.head_radius + 0.02
+    res = feeding.execute(C("move_to_position", x=float(head[0]), y=into_face, z=float(head[2])))
     assert not res.ok and res.kind == "collision_person" and "person" in res.reason
     assert res.info["safety"]["person_contacts"] >= 1
     # It was moving at the capped speed when it touched.

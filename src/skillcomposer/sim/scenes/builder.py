@@ -321,12 +321,14 @@ def _rail_body(spec: mujoco.MjSpec, rail: RailSpec, raw: dict[str, Any], base: t
         post.contype = post.conaffinity = 0
     carriage = spec.worldbody.add_body(name=RAIL_BODY, pos=[x, y, z])
     carriage.add_joint(name=RAIL_JOINT, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(ax), range=[lo, hi],
-                       damping=float(raw.get("damping", 400.0)), armature=5.0)
+                       damping=float(raw.get("damping", 300.0)), armature=5.0)
     plate = carriage.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.12, 0.12, 0.008], pos=[0, 0, -0.008],
                               rgba=[0.4, 0.41, 0.44, 1], mass=float(raw.get("carriage_mass", 4.0)))
     plate.contype = plate.conaffinity = 0
-    kp = float(raw.get("kp", 30000.0))
-    kv = float(raw.get("kv", 3000.0))
+    # About critically damped for the carriage with the arm (some 22 kg): a softer or overdamped servo lags
+    # the plan and then catches up faster than planned, over the speed cap near the person.
+    kp = float(raw.get("kp", 100000.0))
+    kv = float(raw.get("kv", 2800.0))
     spec.add_actuator(name=RAIL_ACTUATOR, target=RAIL_JOINT, trntype=mujoco.mjtTrn.mjTRN_JOINT,
                       gainprm=[kp] + [0] * 9, biastype=mujoco.mjtBias.mjBIAS_AFFINE,
                       biasprm=[0, -kp, -kv] + [0] * 7, ctrlrange=[lo, hi], ctrllimited=1,

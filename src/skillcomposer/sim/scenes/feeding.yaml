@@ -16,8 +16,9 @@ table: {height: 0.75, x_range: [-0.45, 0.45], y_range: [-0.3, 0.22]}
 # the setting (measured: benchmarks/reach.py); from the rail it covers all of it, the floor past both table
 # ends, and the serving point in front of the mouth.
 robot:
-  base: [0.0, -0.43]
+  base: [0.0, -0.40]
   yaw_deg: 90
+  mount_height: 0.10
   rail: {axis: [1, 0], range: [-0.52, 0.52], max_speed: 0.4}
   home_q: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # Franka "ready" pose; the rail's home is 0
 # What the arm reaches pointing down (see objects.yaml). No drop strips on the far side (the person) or the
