@@ -117,6 +117,8 @@ def object_record(world: "World", name: str, full: bool) -> dict[str, Any]:
                    categories=list(spec.categories), graspable=spec.graspable, surface=spec.surface)
     rec["resting_on"] = resting_on(world, name)
     rec["held"] = world.held == name
+    if world.info.person is not None:
+        rec["held_by_person"] = name in world.person_holding()
     return rec
 
 
@@ -137,7 +139,7 @@ def state(world: "World") -> dict[str, Any]:
         "table": table_record(world),
     }
     if world.rig.mouth_site is not None:
-        s["person"] = {"mouth": mouth(world)}
+        s["person"] = {"mouth": mouth(world), "holding": world.person_holding()}
     return s
 
 
@@ -159,7 +161,7 @@ def get_info(world: "World", name: str | None = None) -> dict[str, Any]:
             # Inside the workspace, past the table's edges: a release there puts the object on the floor.
             out["drop_zones"] = [z.record() for z in world.info.drop_zones]
         if world.rig.mouth_site is not None:
-            out["person"] = {"mouth": mouth(world)}
+            out["person"] = {"mouth": mouth(world), "holding": world.person_holding()}
         return out
     if not isinstance(name, str):
         return {"error": f"get_info: 'name' must be a string, got {type(name).__name__}"}

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any, Callable, Iterator
 import mujoco
 import numpy as np
 
-from skillcomposer.sim import observe
+from skillcomposer.sim import handover, observe
 from skillcomposer.sim.ik import top_down_rotation
 from skillcomposer.sim.motion import PlanFailure, Trajectory, plan_joints, plan_line
 from skillcomposer.sim.results import (ALREADY_HOLDING, BAD_ARGS, DROPPED, GRASP_MISSED, NOTHING_HELD,
@@ -359,6 +359,7 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
         touching = "only one finger touches" if (left or right) else "no finger touches"
         return failure(fn, GRASP_MISSED, f"the grasp did not close on {real}: {touching} it",
                        opening=round(opening, 4))
+    handover.let_go(world, real)  # taking back what the person holds: they let go of it
     world.held = real
     world.held_offset = observe.in_hand(world, real)
     z0 = float(observe.center(world, real)[2])
@@ -458,6 +459,9 @@ def release_object(world: "World", on_step: OnStep, lift_before_release: bool, l
     name = world.held
     if name is None:
         return failure(fn, NOTHING_HELD, "the gripper is not holding anything")
+    taken = handover.hand_over(world, on_step, _move)  # in front of the person: they take it
+    if taken is not None:
+        return taken
     if lift_before_release:
         if lift_height > 0:
             fail = _move(world, fn, world.tcp() + np.array([0, 0, lift_height]), max(0.6, lift_height / 0.15),
@@ -480,9 +484,8 @@ def release_object(world: "World", on_step: OnStep, lift_before_release: bool, l
     world.held = None
     if stop is not None:
         return _interrupted(fn, stop)
-    up = 0.08
-    fail = _move(world, fn, world.tcp() + np.array([0, 0, up]), 0.7, on_step)
-    if fail and fail.kind != UNREACHABLE:
+    fail = handover.retreat(world, fn, on_step, _move, otherwise_up=0.08)  # away from the person if near
+    if fail:
         return fail
     stop = world.follow(None, on_step, hold=0.3)
     if stop is not None:

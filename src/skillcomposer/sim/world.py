@@ -17,7 +17,7 @@ import numpy as np
 
 from skillcomposer.program.model import Call
 from skillcomposer.program.validate import SceneFacts
-from skillcomposer.sim import observe, primitives
+from skillcomposer.sim import handover, observe, primitives
 from skillcomposer.sim.ik import ArmIK, RailFollow
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
 from skillcomposer.sim.results import (COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure)
@@ -127,6 +127,10 @@ class World:
     def state(self) -> dict[str, Any]:
         with self.lock:
             return observe.state(self)
+
+    def person_holding(self) -> list[str]:
+        """What the person holds after hand-overs (Feeding; always empty elsewhere)."""
+        return handover.holding(self)
 
     def get_info(self, name: str | None = None) -> dict[str, Any]:
         with self.lock:

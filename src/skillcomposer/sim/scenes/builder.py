@@ -10,7 +10,7 @@ everything is within the Panda's top-down reach and fits its 8 cm finger opening
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -79,6 +79,21 @@ class ObjectSpec:
 
 
 @dataclass(frozen=True)
+class HandoverSpec:
+    """Where the person takes what the robot lets go of (see sim/handover.py and feeding.yaml)."""
+
+    zone_offset: tuple[float, float, float]  # zone centre from the mouth
+    zone_radius: float
+    min_above_table: float                   # lower than this over the table top is a normal place
+    near_person: float                       # a release with the tool this close to the head retreats
+    retreat: float                           # how far the hand backs off from the head, horizontally
+    retreat_up: float
+    hold_offset: tuple[float, float, float]  # a hand's held pose: (sideways, toward -y, above the table top)
+    hands: tuple[str, ...]                   # body names of the person's hands (mocap bodies)
+    hand_rest: tuple[tuple[float, float, float], ...]  # where each hand rests, world frame
+
+
+@dataclass(frozen=True)
 class PersonSpec:
     position: tuple[float, float]
     head_radius: float
@@ -87,6 +102,7 @@ class PersonSpec:
     serve_offset: tuple[float, float, float]
     slow_zone: float
     slow_speed: float
+    handover: HandoverSpec | None = None
 
 
 @dataclass(frozen=True)
@@ -184,6 +200,8 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
     person = None
     if "person" in data:
         person = _person(spec, data["person"], th)
+        if "handover" in data["person"]:
+            person = replace(person, handover=_person_hands(spec, data["person"], person, objects, th))
     model = spec.compile()
     ws_lo, ws_hi = _workspace(data, layout, drops, th)
     home_q = tuple(float(v) for v in data["robot"]["home_q"]) + ((0.0,) if rail is not None else ())
@@ -487,3 +505,44 @@ def _person(spec: mujoco.MjSpec, raw: dict[str, Any], th: float) -> PersonSpec:
     return PersonSpec(position=(float(px), float(py)), head_radius=head_r, head_height=float(raw["head_height"]),
                       mouth_offset=tuple(mo), serve_offset=tuple(raw["serve_offset"]),
                       slow_zone=float(raw.get("slow_zone", 0.15)), slow_speed=float(raw.get("slow_speed", 0.1)))
+
+
+PERSON_HAND_PREFIX = "person_hand_"
+
+
+def person_hand_weld(hand: str, obj: str) -> str:
+    return f"{hand}_holds_{obj}"
+
+
+def _person_hands(spec: mujoco.MjSpec, raw: dict[str, Any], person: PersonSpec, objects: tuple[ObjectSpec, ...],
+                  th: float) -> HandoverSpec:
+    """The person's hands: mocap bodies resting at the ends of their arms, each with an inactive weld to every
+    graspable object. A hand-over moves a free hand to the object and turns its weld on; the weld's relative
+    pose is fixed here (the object's frame on the hand's), so taking it writes state only, never the model.
+    The hands are visual: they never collide with the robot or the table."""
+    h = raw["handover"]
+    px, py = person.position
+    seat_z = th - 0.30
+    skin = [0.87, 0.7, 0.58, 1]
+    names, rests = [], []
+    for side, sx in (("right", -1), ("left", 1)):
+        name = PERSON_HAND_PREFIX + side
+        rest = (px + sx * 0.2, py + 0.02, seat_z + 0.15)
+        hand = spec.worldbody.add_body(name=name, pos=list(rest), mocap=True)
+        # A palm under the object's centre with the thumb beside it (object frame: the held thing is upright).
+        for size, pos in (([0.03, 0.022, 0.01], [0, 0, -0.042]), ([0.008, 0.008, 0.022], [0.028, 0, -0.02])):
+            g = hand.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos, rgba=skin)
+            g.contype = g.conaffinity = 0
+        for o in objects:
+            if o.graspable:
+                eq = spec.add_equality(name=person_hand_weld(name, o.name), type=mujoco.mjtEq.mjEQ_WELD,
+                                       objtype=mujoco.mjtObj.mjOBJ_BODY, name1=name, name2=o.name)
+                eq.data[:11] = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1]
+                eq.active = False
+        names.append(name)
+        rests.append(rest)
+    return HandoverSpec(zone_offset=tuple(h["zone_offset"]), zone_radius=float(h["zone_radius"]),
+                        min_above_table=float(h["min_above_table"]), near_person=float(h["near_person"]),
+                        retreat=float(h["retreat"]), retreat_up=float(h["retreat_up"]),
+                        hold_offset=tuple(h["hold_offset"]), hands=tuple(names),
+                        hand_rest=tuple(rests))

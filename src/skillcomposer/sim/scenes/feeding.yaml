@@ -39,6 +39,20 @@ person:
   serve_offset: [0.0, -0.09, -0.10]
   slow_zone: 0.15            # within 15 cm of the head surface the tool point moves at most slow_speed
   slow_speed: 0.08
+  # Hand-overs (sim/handover.py): a release with the held object inside this sphere in front of the face,
+  # and higher than min_above_table over the table top, is taken by the person (one thing per hand).
+  # Any release with the tool within near_person of the head surface ends with the hand backing off
+  # `retreat` horizontally away from the head and `retreat_up` up, instead of straight up beside the face.
+  handover:
+    zone_offset: [0.0, -0.11, -0.06]   # from the mouth: in front of the chin
+    zone_radius: 0.16
+    min_above_table: 0.12
+    near_person: 0.30
+    retreat: 0.12
+    retreat_up: 0.03
+    # Then the person draws it in: the hand holds it 15 cm to its side, 20 cm in front of them (just past the
+    # table's far edge) and 15 cm above the table top, clear of the serving zone and of their own body.
+    hold_offset: [0.15, -0.20, 0.15]
 cameras:
   - {name: main, pos: [0.55, -0.75, 1.45], look_at: [0.0, 0.1, 0.85], fovy: 50}   # over the robot's shoulder
   - {name: top, pos: [0.0, 0.05, 2.1], look_at: [0.0, 0.051, 0.75], fovy: 50}

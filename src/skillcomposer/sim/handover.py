@@ -1,0 +1,188 @@
+"""Hand-overs to the person (Feeding) and the retreat after any release near them.
+
+A release whose held object is inside the hand-over zone (a sphere in front of the face, clear of the table
+top; feeding.yaml `person.handover`) is a hand-over: one of the person's hands (a mocap body) moves to the
+object and holds it with a weld whose relative pose is fixed in the model, the robot opens its fingers and
+backs away. The object leaves the table physics (it hangs on the hand, neither dropped nor pushed into the
+person), and `state()` says so: `objects[name]["held_by_person"]` and `person["holding"]`. Everything the
+hand-over changes is MuJoCo state (mocap pose, equality activation), so snapshot, restore and fork keep it.
+
+After any release with the tool near the head the hand retreats horizontally away from the head and a little
+up, rather than straight up beside the face.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Callable
+
+import numpy as np
+
+from skillcomposer.sim import observe
+from skillcomposer.sim.results import BAD_ARGS, UNREACHABLE, CallResult, failure, success
+from skillcomposer.sim.scenes.builder import HandoverSpec, person_hand_weld
+
+if TYPE_CHECKING:
+    from skillcomposer.sim.world import World
+
+Move = Callable[..., "CallResult | None"]  # primitives._move(world, fn, target, duration, on_step)
+OnStep = Callable[[], None] | None
+
+
+def spec(world: "World") -> HandoverSpec | None:
+    person = world.info.person
+    return person.handover if person is not None else None
+
+
+def _weld(world: "World", hand: str, name: str) -> int | None:
+    if not world.info.object(name).graspable:
+        return None
+    return int(world.model.equality(person_hand_weld(hand, name)).id)
+
+
+def holder(world: "World", name: str) -> str | None:
+    """The person's hand holding `name`, if any."""
+    h = spec(world)
+    if h is None:
+        return None
+    for hand in h.hands:
+        eq = _weld(world, hand, name)
+        if eq is not None and world.data.eq_active[eq]:
+            return hand
+    return None
+
+
+def holding(world: "World") -> list[str]:
+    """Objects the person holds, in scene order."""
+    if spec(world) is None:
+        return []
+    return [o.name for o in world.info.objects if holder(world, o.name) is not None]
+
+
+def zone_center(world: "World") -> np.ndarray:
+    h = spec(world)
+    assert h is not None
+    return world.data.site_xpos[world.rig.mouth_site] + np.asarray(h.zone_offset)
+
+
+def in_zone(world: "World", name: str) -> bool:
+    h = spec(world)
+    if h is None:
+        return False
+    c = observe.center(world, name)
+    if np.linalg.norm(c - zone_center(world)) > h.zone_radius:
+        return False
+    over_table = (world.info.table_x[0] <= c[0] <= world.info.table_x[1]
+                  and world.info.table_y[0] <= c[1] <= world.info.table_y[1])
+    bottom = float(observe.corners(world, name)[:, 2].min())
+    return not over_table or bottom > world.info.table_height + h.min_above_table
+
+
+def retreat_target(world: "World") -> np.ndarray | None:
+    """Where the tool backs off to after a release near the head, or None when it is not near."""
+    h = spec(world)
+    if h is None:
+        return None
+    tcp = world.tcp()
+    head = world.data.geom_xpos[world.rig.head_geom]
+    gap = float(np.linalg.norm(tcp - head)) - world.info.person.head_radius
+    if gap > h.near_person:
+        return None
+    away = tcp[:2] - head[:2]
+    n = float(np.linalg.norm(away))
+    # Straight in front of the face: back off toward the robot's side of the table.
+    away = away / n if n > 1e-6 else -np.asarray(world.info.robot_base[:2]) / np.linalg.norm(world.info.robot_base[:2])
+    return tcp + np.array([*(h.retreat * away), h.retreat_up])
+
+
+def retreat(world: "World", fn: str, on_step: OnStep, move: Move, otherwise_up: float) -> CallResult | None:
+    """Back off after a release: away from the head when near it, else straight up `otherwise_up`.
+    An unreachable retreat is not a failure (the hand stays where it let go)."""
+    target = retreat_target(world)
+    duration = 1.2
+    if target is None:
+        target, duration = world.tcp() + np.array([0.0, 0.0, otherwise_up]), 0.7
+    fail = move(world, fn, target, duration, on_step)
+    return fail if fail is not None and fail.kind != UNREACHABLE else None
+
+
+def hand_over(world: "World", on_step: OnStep, move: Move) -> CallResult | None:
+    """If the held object is in the hand-over zone, give it to the person; None when it is not."""
+    fn = "release_object"
+    h, name = spec(world), world.held
+    if h is None or name is None or not in_zone(world, name):
+        return None
+    taken = holding(world)
+    free = [hand for hand in h.hands if not any(holder(world, o) == hand for o in taken)]
+    if not free:
+        return failure(fn, BAD_ARGS, f"the person's hands are full (holding {' and '.join(taken)}), so they cannot "
+                                     f"take {name}; the robot keeps it: put it on the table instead",
+                       person_holding=taken)
+    hand = free[0]
+    m, d = world.model, world.data
+    with world.lock:
+        b = world.rig.object_bodies[name]
+        mocap = int(m.body_mocapid[m.body(hand).id])
+        d.mocap_pos[mocap] = d.xpos[b]
+        d.mocap_quat[mocap] = d.xquat[b]
+        assist = world.rig.assist_eq.get(name)
+        if assist is not None:
+            d.eq_active[assist] = 0
+        d.eq_active[_weld(world, hand, name)] = 1
+    world.held = None
+    world.set_gripper_ctrl(0.04)
+    world.gripper_open = True
+    stop = world.follow(None, on_step, hold=0.5)
+    if stop is not None:
+        return failure(fn, stop.kind, stop.reason, **stop.info)
+    fail = retreat(world, fn, on_step, move, otherwise_up=0.08)
+    if fail is not None:
+        return fail
+    # The person draws it in, out of the serving zone, so the next serve has room.
+    stop = _draw_in(world, hand, on_step)
+    if stop is not None:
+        return failure(fn, stop.kind, stop.reason, **stop.info)
+    with world.lock:
+        pos = observe.r(observe.center(world, name))
+    return success(fn, object=name, handed_to_person=True, person_hand=hand, position=pos,
+                   gripper=observe.r(world.tcp()))
+
+
+def held_pose(world: "World", hand: str) -> np.ndarray:
+    """Where a hand holds what it took: in front of the person's chest on its own side, above the table edge."""
+    h = spec(world)
+    assert h is not None
+    px, py = world.info.person.position
+    side = -1.0 if h.hands.index(hand) == 0 else 1.0  # the first hand is the right one (-x: they face -y)
+    dx, dy, dz = h.hold_offset
+    return np.array([px + side * dx, py + dy, world.info.table_height + dz])
+
+
+def _draw_in(world: "World", hand: str, on_step: OnStep, duration: float = 0.8):
+    m, d = world.model, world.data
+    mocap = int(m.body_mocapid[m.body(hand).id])
+    start = d.mocap_pos[mocap].copy()
+    goal = held_pose(world, hand)
+    steps = max(1, int(duration / 0.02))
+    for k in range(1, steps + 1):
+        s = k / steps
+        s = s * s * (3 - 2 * s)  # smooth start and stop: the weld drags the object along without a jerk
+        with world.lock:
+            d.mocap_pos[mocap] = start + s * (goal - start)
+        stop = world.follow(None, on_step, hold=0.02)
+        if stop is not None:
+            return stop
+    return world.follow(None, on_step, hold=0.3)
+
+
+def let_go(world: "World", name: str) -> None:
+    """The person lets go of `name` (the robot has taken it back); their hand returns to rest."""
+    hand = holder(world, name)
+    h = spec(world)
+    if hand is None or h is None:
+        return
+    m, d = world.model, world.data
+    with world.lock:
+        d.eq_active[_weld(world, hand, name)] = 0
+        mocap = int(m.body_mocapid[m.body(hand).id])
+        d.mocap_pos[mocap] = h.hand_rest[h.hands.index(hand)]
+        d.mocap_quat[mocap] = (1.0, 0.0, 0.0, 0.0)
