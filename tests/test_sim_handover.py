@@ -1,0 +1,112 @@
+"""Hand-overs in the Feeding scene: a release in front of the person is taken by them (held, not dropped, never
+touching them), the hand backs away from the head; a release elsewhere is ordinary physics."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skillcomposer.program.model import Call
+from skillcomposer.sim import handover
+from skillcomposer.sim.world import World
+
+
+def C(fn, **args):
+    return Call(fn, args)
+
+
+@pytest.fixture(scope="module")
+def served():
+    """Worlds holding the Cup and the Spoon at the serving point in front of the mouth, and their snapshots."""
+    out = {}
+    for name in ("Cup", "Spoon"):
+        w = World("feeding")
+        for call in (C("grasp_object", name=name), C("move_to_object", name="mouth")):
+            res = w.execute(call)
+            assert res.ok, res
+        out[name] = (w, w.snapshot())
+    return out
+
+
+def _head_gap(w):
+    head = w.data.geom_xpos[w.rig.head_geom]
+    return float(np.linalg.norm(w.tcp() - head)) - w.info.person.head_radius
+
+
+@pytest.mark.parametrize("name", ["Cup", "Spoon"])
+def test_release_in_front_of_the_person_is_a_hand_over(served, name):
+    w, snap = served[name]
+    w.restore(snap)
+    assert handover.in_zone(w, name)
+    gap_before = _head_gap(w)
+    res = w.execute(C("release_object"))
+    assert res.ok, res
+    assert res.info["handed_to_person"] is True
+    assert res.info["safety"]["person_contacts"] == 0 and res.info["safety"]["max_person_contact_force"] == 0.0
+    # The hand backed away from the head (not straight up beside the face).
+    assert _head_gap(w) > gap_before + 0.08
+    w.follow(None, None, hold=1.0)
+    st = w.state()
+    rec = st["objects"][name]
+    assert rec["held_by_person"] is True and rec["held"] is False and st["gripper"]["holding"] is None
+    assert st["person"]["holding"] == [name]
+    # Held by the person: off the table, and it stays where their hand holds it (not falling).
+    z = rec["position"][2]
+    assert z > w.info.table_height + 0.1
+    w.follow(None, None, hold=1.0)
+    assert w.state()["objects"][name]["position"] == pytest.approx(rec["position"], abs=0.005)
+    assert all(not r["held_by_person"] for n, r in w.state()["objects"].items() if n != name)
+
+
+def test_release_elsewhere_is_ordinary_physics():
+    w = World("feeding")
+    assert w.execute(C("grasp_object", name="Peach")).ok
+    res = w.execute(C("move_to_object", name="Plate", offset_z=0.08))
+    assert res.ok, res
+    assert not handover.in_zone(w, "Peach")
+    res = w.execute(C("release_object"))
+    assert res.ok and "handed_to_person" not in res.info
+    w.follow(None, None, hold=1.0)
+    st = w.state()
+    assert st["objects"]["Peach"]["resting_on"] == "Plate"
+    assert st["objects"]["Peach"]["held_by_person"] is False and st["person"]["holding"] == []
+
+
+def test_hand_over_is_world_state_restore_and_fork_keep_it(served):
+    w, snap = served["Cup"]
+    w.restore(snap)
+    assert w.execute(C("release_object")).ok
+    other = w.fork()
+    assert other.state()["person"]["holding"] == ["Cup"]
+    w.restore(snap)
+    assert w.state()["person"]["holding"] == [] and w.held == "Cup"
+
+
+def test_taking_it_back_from_the_person(served):
+    w, snap = served["Spoon"]
+    w.restore(snap)
+    assert w.execute(C("release_object")).ok
+    res = w.execute(C("grasp_object", name="Spoon", lift_height=0.05))
+    assert res.ok, res
+    st = w.state()
+    assert st["objects"]["Spoon"]["held"] is True and st["objects"]["Spoon"]["held_by_person"] is False
+    assert st["person"]["holding"] == []
+
+
+def test_full_hands_refuse_a_third_hand_over_and_keep_it(served):
+    w, snap = served["Cup"]
+    w.restore(snap)
+    assert w.execute(C("release_object")).ok
+    for name in ("Spoon", "Peach"):
+        for call in (C("grasp_object", name=name), C("move_to_object", name="mouth")):
+            assert w.execute(call).ok
+        res = w.execute(C("release_object"))
+    assert not res.ok and res.kind == "bad_args" and "hands are full" in res.reason
+    assert w.held == "Peach" and sorted(w.state()["person"]["holding"]) == ["Cup", "Spoon"]
+
+
+def test_scenes_without_a_person_have_no_hand_over_keys():
+    w = World("objects")
+    st = w.state()
+    assert "person" not in st and all("held_by_person" not in r for r in st["objects"].values())
+    assert w.person_holding() == []
