@@ -19,7 +19,7 @@ from ..program.model import Call
 from .frames import NP, Clause, Dest
 from .lexicon import Lexicon
 from .refer import Context, Resolver, Unresolvable
-from .scene import Obj, Scene
+from .scene import Obj, Scene, Vec
 
 DEFAULT_LIFT = 0.15
 
@@ -450,11 +450,15 @@ class Planner:
         right = start[0] >= sc.center[0]
         x = sc.x_range[1] + self.p["off_table_margin"] if right else sc.x_range[0] - self.p["off_table_margin"]
         lo, hi = sc.y_range[0] + 0.1, sc.y_range[1] - 0.1
+        z = sc.table_height + o.height / 2 + 0.1
+        zone = _drop_zone(sc, start, right)
+        if zone is not None:  # the scene states where the arm reaches past the edge: drop there
+            x, lo, hi = (zone[0][0] + zone[1][0]) / 2, zone[0][1] + 0.01, zone[1][1] - 0.01
+            z = min(max(z, zone[0][2]), zone[1][2])
         y = min(max(start[1], lo), hi)
         y = min(max(y + 0.06 * (self.off_table_slots % 3 - 1), lo), hi)
         self.off_table_slots += 1
-        z = sc.table_height + o.height / 2 + 0.1
-        if sc.reach_known and not sc.in_area(x, y):
+        if zone is None and sc.reach_known and not sc.in_area(x, y):
             raise CannotPlan(f"I can't take {o.name} off the table: the table's edge (x = "
                              f"{sc.x_range[1] if right else sc.x_range[0]:.2f} m) is beyond the arm's reach "
                              f"(x {sc.area_x[0]:.2f}..{sc.area_x[1]:.2f} m).")
@@ -871,3 +875,14 @@ def plan_clauses(clauses: list[Clause], lex: Lexicon, scene: Scene, params: dict
 
 
 __all__ = ["CannotPlan", "PlanResult", "Planner", "Unresolvable", "load_params", "plan_clauses"]
+
+
+def _drop_zone(sc: Scene, start: Vec, right: bool) -> tuple[Vec, Vec] | None:
+    """The stated floor drop zone past the table's edge on the object's side (left/right), else the nearest."""
+    if not sc.drop_zones:
+        return None
+    side = [z for z in sc.drop_zones if (z[0][0] >= sc.x_range[1] if right else z[1][0] <= sc.x_range[0])]
+
+    def dist(z: tuple[Vec, Vec]) -> float:
+        return sum(((z[0][k] + z[1][k]) / 2 - start[k]) ** 2 for k in range(2))
+    return min(side or sc.drop_zones, key=dist)

@@ -101,6 +101,9 @@ class Scene:
     area_x: tuple[float, float] = (0.0, 0.0)
     area_y: tuple[float, float] = (0.0, 0.0)
     reach_known: bool = False
+    # Floor drop zones get_info states ("drop_zones": [{"name", "lo", "hi"}]): boxes past the table's edges
+    # that the arm reaches, where a release puts a thing on the floor.
+    drop_zones: list[tuple[Vec, Vec]] = field(default_factory=list)
 
     @staticmethod
     def from_info(info: dict[str, Any]) -> Scene:
@@ -145,6 +148,10 @@ class Scene:
         )
         scene.start = {n: o.position for n, o in objects.items()}
         scene._set_area(info.get("workspace"))
+        for z in info.get("drop_zones") or []:
+            lo, hi = (_vec(z.get(k), None) if isinstance(z, dict) else None for k in ("lo", "hi"))
+            if lo is not None and hi is not None:
+                scene.drop_zones.append((lo, hi))
         return scene
 
     def _set_area(self, workspace: Any, margin: float = 0.03) -> None:

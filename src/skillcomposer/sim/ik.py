@@ -58,6 +58,7 @@ class ArmIK:
                  q_rest: np.ndarray, rail: RailFollow | None = None, max_speed: np.ndarray | None = None):
         self.model = model
         self.rail = rail
+        self.wrist = 6  # the arm vector's last Panda joint (joint7) turns the tool about its pointing axis
         self.max_speed = None if max_speed is None else np.asarray(max_speed, float)
         self.data = mujoco.MjData(model)
         self.qpos_ids = np.asarray(qpos_ids)

@@ -17,6 +17,7 @@ import numpy as np
 from skillcomposer.sim.ik import ArmIK, top_down_rotation
 
 MAX_JOINT_SPEED = 1.0  # rad/s: faster joint moves saturate the 87 N·m shoulder servos, which then limit-cycle at 4 ms steps
+CAP_LAG = 0.04  # metres of path the tool may trail its plan by, for speed caps (see _lagged_caps)
 STEP = 0.02  # metres between IK waypoints (joint-space interpolation between them stays within 1 mm)
 _TAU = np.linspace(0.0, 1.0, 401)
 _S = 10 * _TAU ** 3 - 15 * _TAU ** 4 + 6 * _TAU ** 5
@@ -67,36 +68,77 @@ def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray
     n = int(min(400, max(4, math.ceil(dist / STEP), math.ceil(abs(dyaw) / 0.05))))
     # Check the goal on its own first: a failure there is the clearest message.
     goal = ik.solve(q0, p1, top_down_rotation(yaw0 + dyaw), iterations=200)
+    if not goal.ok() and abs(dyaw) > 0.3:
+        # A half turn of the tool is ambiguous to the solver (it may turn the wrist the way that hits its
+        # limit); seeding with the wrist already turned picks this plan's way round. With the tool pointing
+        # down, a positive wrist turn turns the tool's yaw the negative way.
+        seed = np.asarray(q0, float).copy()
+        seed[ik.wrist] -= dyaw
+        turned = ik.solve(seed, p1, top_down_rotation(yaw0 + dyaw), iterations=200)
+        goal = turned if turned.ok() else goal
     if not goal.ok():
         return PlanFailure(p1, goal.pos_error)
     s = np.linspace(0.0, 1.0, n + 1)
-    qs = np.zeros((n + 1, len(q0)))
     pts = p0 + s[:, None] * (p1 - p0)
-    qs[0] = q0
-    q = np.asarray(q0, float)
-    for k in range(1, n + 1):
-        rot = top_down_rotation(yaw0 + s[k] * dyaw)
-        res = ik.solve(q, pts[k], rot, iterations=40)
-        if not res.ok(pos_tol=0.008, rot_tol=0.08):
-            # Warm-starting from the previous waypoint can wander into a joint limit; the joint-space blend
-            # towards the goal's solution is the other natural seed.
-            res = ik.solve(q0 + s[k] * (goal.q - q0), pts[k], rot, iterations=200)
-            # ...but only if it stays on the same branch: a jump would whip the wrist round mid-path.
-            if not res.ok(pos_tol=0.008, rot_tol=0.08) or np.abs(res.q - q).max() > 0.3:
-                return PlanFailure(pts[k], res.pos_error)
-        q = res.q
-        qs[k] = q
+    rots = [top_down_rotation(yaw0 + sk * dyaw) for sk in s]
+    qs = _waypoints(ik, np.asarray(q0, float), goal.q, s, pts, rots, blend_first=False)
+    if isinstance(qs, PlanFailure):
+        # Warm starts can drift onto a branch that ends in a joint limit (a half turn of the wrist on the
+        # way to the face); a path seeded from the joint-space blend toward the goal stays on the goal's branch.
+        blended = _waypoints(ik, np.asarray(q0, float), goal.q, s, pts, rots, blend_first=True)
+        if isinstance(blended, PlanFailure):
+            return qs
+        qs = blended
     times = max(duration, 0.05) * np.interp(s, _S, _TAU)
     dt = np.diff(times)
     dt = np.maximum(dt, (np.abs(np.diff(qs, axis=0)) / _speeds(ik.max_speed, qs.shape[1])).max(axis=1))
     if speed_cap is not None:
         seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        caps = _lagged_caps(speed_cap, pts, seg)
         for k in range(n):
-            cap = speed_cap((pts[k] + pts[k + 1]) / 2)
-            if cap:
-                dt[k] = max(dt[k], seg[k] / cap)
+            if caps[k] is not None:
+                dt[k] = max(dt[k], seg[k] / caps[k])
     times = np.concatenate([[0.0], np.cumsum(dt)])
     return Trajectory(times, qs, pts)
+
+
+def _waypoints(ik: ArmIK, q0: np.ndarray, q_goal: np.ndarray, s: np.ndarray, pts: np.ndarray,
+               rots: list[np.ndarray], blend_first: bool) -> np.ndarray | PlanFailure:
+    """IK at every waypoint, each seeded from the previous one or from the joint-space blend q0 -> q_goal."""
+    qs = np.zeros((len(s), len(q0)))
+    qs[0] = q = q0
+    for k in range(1, len(s)):
+        blend = q0 + s[k] * (q_goal - q0)
+        seeds = ((blend, 200, True), (q, 40, False)) if blend_first else ((q, 40, False), (blend, 200, True))
+        res = None
+        for seed, iterations, far_seed in seeds:
+            res = ik.solve(seed, pts[k], rots[k], iterations=iterations)
+            # From the blend seed only a solution near the previous waypoint will do: a jump would whip the
+            # wrist round mid-path.
+            if res.ok(pos_tol=0.008, rot_tol=0.08) and not (far_seed and np.abs(res.q - q).max() > 0.3):
+                break
+        else:
+            return PlanFailure(pts[k], res.pos_error)
+        q = res.q
+        qs[k] = q
+    return qs
+
+
+def _lagged_caps(speed_cap: Callable[[np.ndarray], float | None], pts: np.ndarray, seg: np.ndarray
+                 ) -> list[float | None]:
+    """Each segment's speed cap, lowered to the strictest cap of the path within CAP_LAG metres of it.
+
+    The servos trail the plan by a centimetre or two and overshoot a little when it brakes, so when the plan
+    leaves a slow zone and speeds up the tool is still inside it, and on the way in it arrives a little fast;
+    holding the zone's cap for that stretch either side keeps the real tool under it."""
+    own = [speed_cap((pts[k] + pts[k + 1]) / 2) for k in range(len(seg))]
+    arc = np.concatenate([[0.0], np.cumsum(seg)])
+    mid = (arc[:-1] + arc[1:]) / 2
+    out: list[float | None] = []
+    for k in range(len(seg)):
+        near = [c for j, c in enumerate(own) if c and abs(mid[j] - mid[k]) <= CAP_LAG]
+        out.append(min(near) if near else None)
+    return out
 
 
 def _speeds(max_speed: np.ndarray | None, n: int) -> np.ndarray:

@@ -4,7 +4,7 @@
 scene: bananas
 scale: 0.6
 origin_unity: [-1.19, -0.43]
-table: {height: 0.75, x_range: [-0.5, 0.45], y_range: [-0.24, 0.56]}
+table: {height: 0.75, x_range: [-0.5, 0.45], y_range: [-0.24, 0.30]}
 # The Panda on a rail along the far edge, facing the user, as in the Objects scene (see objects.yaml: a fixed
 # base at the table's left end reaches neither the right end nor the floor past it).
 robot:

@@ -8,12 +8,13 @@
 scene: objects
 scale: 0.6
 origin_unity: [-1.19, -0.43]
-table: {height: 0.75, x_range: [-0.6, 0.6], y_range: [-0.24, 0.56]}
+table: {height: 0.75, x_range: [-0.6, 0.6], y_range: [-0.24, 0.30]}
 # The Panda stands on the far side (+y), facing the user (its base x axis points to -y), as the seed's Kinova
-# did. Its base rides a rail along the far edge (a slide joint the IK drives as an eighth arm joint): a fixed
-# base reaches top-down only a ring 0.28-0.80 m around it, which misses the table's ends and the floor beyond
-# them (measured: benchmarks/reach.py). The table's near edge is 8 cm in from where it was so that the floor
-# past it lies inside that ring too (the seed's objects are all 15 cm or more behind it).
+# did. Its base rides a rail just behind the table's far edge (a slide joint the IK drives as an eighth arm
+# joint): a fixed base reaches top-down only a ring 0.28-0.80 m around it, which misses the table's ends and the
+# floor beyond them (measured: benchmarks/reach.py --fixed). The table (once y -0.32..0.56, running under the
+# robot) now spans the seed's layout with 15-20 cm to spare on either side, so that the floor past its near edge
+# lies inside that ring too and its centre is the layout's.
 robot:
   base: [0.0, 0.44]
   yaw_deg: -90
