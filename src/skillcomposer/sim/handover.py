@@ -105,8 +105,12 @@ def retreat(world: "World", fn: str, on_step: OnStep, move: Move, otherwise_up: 
     return fail if fail is not None and fail.kind != UNREACHABLE else None
 
 
-def hand_over(world: "World", on_step: OnStep, move: Move) -> CallResult | None:
-    """If the held object is in the hand-over zone, give it to the person; None when it is not."""
+def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["World", str], None]
+              ) -> CallResult | None:
+    """If the held object is in the hand-over zone, give it to the person; None when it is not.
+
+    `move` is the primitives' straight-line move, `detach` ends the robot's own hold on the object (a grasp
+    weld, if it has one) before the person's hand takes it."""
     fn = "release_object"
     h, name = spec(world), world.held
     if h is None or name is None or not in_zone(world, name):
@@ -124,10 +128,8 @@ def hand_over(world: "World", on_step: OnStep, move: Move) -> CallResult | None:
         mocap = int(m.body_mocapid[m.body(hand).id])
         d.mocap_pos[mocap] = d.xpos[b]
         d.mocap_quat[mocap] = d.xquat[b]
-        assist = world.rig.assist_eq.get(name)
-        if assist is not None:
-            d.eq_active[assist] = 0
         d.eq_active[_weld(world, hand, name)] = 1
+    detach(world, name)
     world.held = None
     world.set_gripper_ctrl(0.04)
     world.gripper_open = True

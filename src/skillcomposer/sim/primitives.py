@@ -459,7 +459,7 @@ def release_object(world: "World", on_step: OnStep, lift_before_release: bool, l
     name = world.held
     if name is None:
         return failure(fn, NOTHING_HELD, "the gripper is not holding anything")
-    taken = handover.hand_over(world, on_step, _move)  # in front of the person: they take it
+    taken = handover.hand_over(world, on_step, _move, _unweld)  # in front of the person: they take it
     if taken is not None:
         return taken
     if lift_before_release:
