@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, Iterator
 import mujoco
 import numpy as np
 
-from skillcomposer.sim import grip, observe
+from skillcomposer.sim import grip, handover, observe
 from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
 from skillcomposer.sim.ik import closing_direction, top_down_rotation
 from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, UNREACHABLE, CallResult, failure,
@@ -201,6 +201,7 @@ def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: floa
         if attempt == CLOSE_TRIES - 1:
             return failure(fn, GRASP_MISSED, f"the grasp did not close on {real}: only one finger touches it "
                                              f"after {CLOSE_TRIES} centred closures", opening=round(opening, 4))
+    handover.let_go(world, real)  # taking back what the person holds: they let go of it
     grip.attach(world, real)
     world.held = real
     world.held_offset = observe.in_hand(world, real)

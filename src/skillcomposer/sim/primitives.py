@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from skillcomposer.program.bind import bind
-from skillcomposer.sim import grip, observe
+from skillcomposer.sim import grip, handover, observe
 from skillcomposer.sim.carry import (DEEP, OnStep, check_held, guard_info, interrupted, move, resolve,
                                      support_below, unknown)
 from skillcomposer.sim.grasp import close_gently, grasp_object
@@ -98,6 +98,9 @@ def release_object(world: "World", on_step: OnStep, lift_before_release: bool, l
     name = world.held
     if name is None:
         return failure(fn, NOTHING_HELD, "the gripper is not holding anything")
+    taken = handover.hand_over(world, on_step, move, grip.detach)  # in front of the person: they take it
+    if taken is not None:
+        return taken
     if lift_before_release:
         if lift_height > 0:
             fail = move(world, fn, world.tcp() + np.array([0, 0, lift_height]), max(0.6, lift_height / 0.15),
@@ -120,9 +123,8 @@ def release_object(world: "World", on_step: OnStep, lift_before_release: bool, l
     world.held = None
     if stop is not None:
         return interrupted(fn, stop)
-    up = 0.08
-    fail = move(world, fn, world.tcp() + np.array([0, 0, up]), 0.7, on_step)
-    if fail and fail.kind != UNREACHABLE:
+    fail = handover.retreat(world, fn, on_step, move, otherwise_up=0.08)  # away from the person if near
+    if fail:
         return fail
     stop = world.follow(None, on_step, hold=0.3)
     if stop is not None:
