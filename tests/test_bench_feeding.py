@@ -1,134 +1,211 @@
-"""Each Feeding-scene check (prompts 21-40) on a hand-made final state that satisfies it and one that must not."""
+"""Each Feeding-scene check (prompts 21-40) on states of the real scene: the state a correct program leaves
+passes; doing nothing and a plausible wrong program (wrong object, wrong side, wrong order) fail.
+
+The states are built in the real World's model by placing objects and posing the arm by its own IK
+(tests/bench_stage.py says how), not by running the programs through the body, whose reach to the mouth and
+grasps are being changed in parallel; the slow tests at the end run real programs for a few prompts. Events in
+time (fed first, wiped, cut) are read on the trajectory samples the stage records at every step.
+"""
 
 from __future__ import annotations
 
-import pytest
-from bench_states import MOUTH, Edit, feeding_scene
+import copy
 
+import numpy as np
+import pytest
+from bench_stage import Stage
+
+from skillcomposer.bench.checks import given
 from skillcomposer.bench.tasks import score
 from skillcomposer.program.model import Call
 
-S0, INFO = feeding_scene()
-AT_MOUTH = (MOUTH[0], MOUTH[1] + 0.02, MOUTH[2] + 0.02)
-IN_REACH = (MOUTH[0], MOUTH[1] + 0.10, MOUTH[2])
+FRONT = np.array([0.0, -0.04, 0.0])  # held 4 cm in front of the mouth, on the table's side of the face
 
 
-def check(pid, s1, calls=None):
-    return score(pid, S0, s1, INFO, calls)
+@pytest.fixture(scope="module")
+def st():
+    from skillcomposer.sim.world import World
+
+    return Stage(World("feeding"))
 
 
-def fed(name):
-    return Edit(S0).hold(name, at=AT_MOUTH).state
+def feed(st, name):
+    return st.hold(name, at=st.mouth() + FRONT)
 
 
-def grasp(n):
-    return Call("grasp_object", {"name": n})
+def lifted(st, name):
+    return st.hold(name)
 
 
-def to(n, **off):
-    return Call("move_to_object", {"name": n, **off})
+def feed_and_put_back(st, name):
+    x, y, _ = st.pos(name)
+    feed(st, name)
+    return st.place(name, x, y)
 
 
-RELEASE = Call("release_object", {})
+def wipe(st, name="Napkin", stroke=0.03):
+    feed(st, name)
+    for dx in (stroke, -stroke, 0.0):
+        st.gripper(st.mouth() + FRONT + (dx, 0.0, 0.0))
+
+
+def cut(st, knife_up=0.04, plated_first=True):
+    if plated_first:
+        st.place("Peach", on="Plate")
+    st.hold("Knife", at=st.pos("Peach") + (0.0, 0.0, knife_up))
+    st.place("Knife", -0.087, 0.054)
+    if not plated_first:
+        st.place("Peach", on="Plate")
+
+
+FOOD = ("Banana", "Strawberry1", "Strawberry2", "Strawberry3", "Peach", "Ham", "Bread1", "Bread2")
+
+
+def feed_all(st, names):
+    for n in names:
+        feed_and_put_back(st, n)
+
 
 CASES = {
-    21: (fed("Strawberry2"), Edit(S0).hold("Strawberry2").state),
-    22: (Edit(S0).hold("Cup", at=IN_REACH).state, Edit(S0).hold("Cup").state),
-    23: (Edit(S0).place("Knife", y=0.35, x=0.6).state, Edit(S0).hold("Knife", at=(0.6, 0.35, 1.0)).state),
-    24: (Edit(S0).place("Peach", on="Plate").state, Edit(S0).place("Peach", x=0.0, y=-0.25).state),
-    25: (fed("Fork"), fed("Spoon")),
-    26: (Edit(S0).hold("Spoon", at=IN_REACH).state, Edit(S0).place("Spoon", x=0.0, y=-0.3).state),
-    27: (Edit(S0).place("Fork", x=-0.31, y=0.05).place("Knife", x=0.22, y=0.06).state,
-         Edit(S0).place("Fork", x=-0.31, y=0.05).state),
-    29: (fed("Strawberry3"), fed("Strawberry1")),  # Strawberry3 is 11 cm from the ham, Strawberry1 16 cm
-    30: (Edit(S0).place("Peach", on="Plate").state, Edit(S0).place("Banana", on="Plate").state),  # by volume
-    31: (Edit(S0).place("Strawberry1", on="Plate", dx=-0.05).place("Strawberry2", on="Plate")
-         .place("Strawberry3", on="Plate", dx=0.05).state,
-         Edit(S0).place("Strawberry1", on="Plate", dx=-0.05).place("Strawberry2", on="Plate").state),
-    34: (Edit(S0).place("Bread1", on="Plate").place("Ham", on="Bread1").place("Bread2", on="Ham").state,
-         Edit(S0).place("Ham", on="Plate").place("Bread1", on="Ham").place("Bread2", on="Bread1").state),
-    37: (Edit(S0).place("Banana", on="Plate").place("Peach", on="Plate", dx=0.08).state,
-         Edit(S0).place("Banana", on="Plate").state),
-    38: (Edit(S0).place("Bread2", on="Plate").place("Ham", on="Bread2").place("Strawberry1", on="Plate", dx=0.08)
-         .state, Edit(S0).place("Bread2", on="Plate").place("Strawberry1", on="Plate", dx=0.08).state),
-    40: (Edit(S0).place("Peach", on="Plate", dx=-0.05).place("Bread1", on="Plate", dx=0.05).state,
-         Edit(S0).place("Peach", on="Plate", dx=-0.05).place("Knife", on="Plate", dx=0.05).state),
+    21: (lambda st: feed(st, "Strawberry2"), [lambda st: lifted(st, "Strawberry2"), lambda st: feed(st, "Peach")]),
+    22: (lambda st: feed(st, "Cup"), [lambda st: lifted(st, "Cup"), lambda st: feed(st, "Spoon")]),
+    23: (lambda st: st.place("Knife", 0.0, -0.22),
+         [lambda st: st.place("Fork", 0.0, -0.22), lambda st: st.place("Knife", 0.0, 0.19),
+          lambda st: st.hold("Knife", at=(0.0, -0.22, 0.9))]),
+    24: (lambda st: st.place("Peach", on="Plate"),
+         [lambda st: st.place("Peach", 0.07, -0.12), lambda st: st.place("Banana", on="Plate")]),
+    25: (lambda st: feed(st, "Fork"), [lambda st: feed(st, "Spoon"), lambda st: lifted(st, "Fork")]),
+    26: (lambda st: feed(st, "Spoon"), [lambda st: st.place("Spoon", 0.07, 0.19), lambda st: feed(st, "Fork")]),
+    27: (lambda st: st.place("Fork", -0.087, 0.054).place("Knife", 0.1795, 0.0615),
+         [lambda st: st.place("Fork", -0.087, 0.054).place("Knife", 0.30, -0.15),
+          lambda st: st.place("Fork", -0.052, 0.059).place("Spoon", 0.1795, 0.0615)]),
+    28: (lambda st: st.hold("Cup").place("Cup", -0.03, -0.02),
+         [lambda st: st.hold("Cup").place("Cup", 0.20, -0.05), lambda st: st.hold("Spoon").place("Spoon", -0.03, -0.12)]),
+    29: (lambda st: feed(st, "Strawberry3"), [lambda st: feed(st, "Strawberry1")]),
+    30: (lambda st: st.place("Banana", on="Plate"), [lambda st: st.place("Peach", on="Plate")]),
+    31: (lambda st: st.place("Strawberry1", on="Plate", dx=-0.03).place("Strawberry2", on="Plate")
+         .place("Strawberry3", on="Plate", dx=0.03),
+         [lambda st: st.place("Strawberry1", on="Plate", dx=-0.03).place("Strawberry2", on="Plate"),
+          lambda st: st.place("Strawberry1", on="Plate", dx=-0.03).place("Strawberry2", on="Plate")
+          .place("Strawberry3", 0.07, -0.07)]),
+    32: (cut, [lambda st: cut(st, knife_up=0.15), lambda st: cut(st, plated_first=False),
+               lambda st: st.place("Peach", on="Plate")]),
+    33: (lambda st: feed_and_put_back(st, "Peach") and feed(st, "Banana"),
+         [lambda st: feed_and_put_back(st, "Banana") and feed(st, "Peach"), lambda st: feed(st, "Banana")]),
+    34: (lambda st: st.place("Bread1", on="Plate").place("Ham", on="Bread1").place("Bread2", on="Ham"),
+         [lambda st: st.place("Ham", on="Plate").place("Bread1", on="Ham").place("Bread2", on="Bread1"),
+          lambda st: st.place("Bread1", on="Plate").place("Ham", on="Bread1")]),
+    35: (wipe, [lambda st: feed(st, "Napkin"), lambda st: wipe(st, "Spoon"),
+                lambda st: (lifted(st, "Napkin"), st.gripper(st.pos("Napkin") + (-0.05, 0.0, 0.0)),
+                            st.gripper(st.pos("Napkin") + (0.05, 0.0, 0.0)))]),  # wiped over the table
+    36: (lambda st: feed_all(st, FOOD), [lambda st: feed_all(st, FOOD[:-1])]),
+    37: (lambda st: st.place("Banana", on="Plate", dy=-0.03).place("Peach", on="Plate", dy=0.035),
+         [lambda st: st.place("Banana", on="Plate"), lambda st: st.place("Peach", on="Plate", dy=0.035)
+          .place("Strawberry1", on="Plate", dy=-0.03)]),
+    38: (lambda st: st.place("Bread2", on="Plate").place("Ham", on="Bread2")
+         .place("Strawberry1", on="Plate", dx=0.045),
+         [lambda st: st.place("Bread2", on="Plate").place("Ham", on="Bread2"),
+          lambda st: st.place("Bread2", on="Plate").place("Peach", on="Plate", dx=0.045)]),
+    39: (lambda st: st.place("Peach", on="Plate", dy=0.035).place("Banana", on="Plate", dy=-0.03)
+         and feed(st, "Banana"),
+         [lambda st: st.place("Peach", on="Plate", dy=0.035) and feed(st, "Banana"),
+          lambda st: st.place("Peach", on="Plate", dy=0.035).place("Banana", on="Plate", dy=-0.03)
+          and feed(st, "Peach")]),
+    40: (lambda st: st.place("Peach", on="Plate", dx=-0.03).place("Bread1", on="Plate", dx=0.03),
+         [lambda st: st.place("Peach", on="Plate", dx=-0.03).place("Knife", on="Plate", dx=0.03),
+          lambda st: st.place("Ham", on="Plate", dx=-0.03).place("Bread1", on="Plate", dx=0.03)]),
 }
 
 
 @pytest.mark.parametrize("pid", sorted(CASES))
-def test_check_accepts_good_and_rejects_bad_final_state(pid):
-    good, bad = CASES[pid]
-    g, b = check(pid, good), check(pid, bad)
-    assert g, f"prompt {pid} good state failed: {g.why}"
-    assert not b, f"prompt {pid} bad state passed: {b.why}"
+def test_a_correct_programs_state_passes(st, pid):
+    CASES[pid][0](st.reset())
+    r = st.score(pid)
+    assert r, f"prompt {pid}: the correct state failed: {r.why}"
 
 
-def test_doing_nothing_fails_every_feeding_prompt():
-    for pid in range(21, 41):
-        r = check(pid, S0, [])
-        assert not r, f"prompt {pid} passes on the untouched scene: {r.why}"
+@pytest.mark.parametrize("pid", sorted(CASES))
+def test_doing_nothing_fails(st, pid):
+    st.reset()
+    r = st.score(pid, settle=False)
+    assert not r, f"prompt {pid} passes with nothing done: {r.why}"
+    assert "cannot check" not in r.why and "the scene has no" not in r.why
 
 
-def test_32_knife_brought_over_the_peach_after_plating():
-    s1 = Edit(S0).place("Peach", on="Plate").state
-    good = [grasp("Peach"), to("Plate"), RELEASE, grasp("Knife"), to("Peach"), RELEASE]
-    assert check(32, s1, good)
-    no_knife = [grasp("Peach"), to("Plate"), RELEASE]
-    assert not check(32, s1, no_knife)
-    assert not check(32, S0, good)  # the peach is not on the plate
+@pytest.mark.parametrize("pid", sorted(CASES))
+def test_plausible_wrong_programs_fail(st, pid):
+    for k, wrong in enumerate(CASES[pid][1]):
+        wrong(st.reset())
+        r = st.score(pid)
+        assert not r, f"prompt {pid}: wrong program {k} passed: {r.why}"
 
 
-def test_33_peach_reaches_the_mouth_before_the_banana():
-    s1 = fed("Banana")
-    m = ("mouth", {"offset_z": 0.0})
-    good = [grasp("Peach"), to(m[0], **m[1]), to("Plate"), RELEASE, grasp("Banana"), to(m[0], **m[1])]
-    assert check(33, s1, good)
-    banana_only = [grasp("Banana"), to(m[0], **m[1])]
-    r = check(33, s1, banana_only)
-    assert not r and "peach" in r.why
-    assert not check(33, fed("Peach"), good[:2])
+def test_one_give_reading_a_hand_over_counts_as_given(st):
+    """give / hand / feed: the person holding the object (the hand-over keys) is given, wherever it is."""
+    s = copy.deepcopy(st.reset().end(settle=False))
+    assert not given(s, "Cup")
+    s["objects"]["Cup"]["held_by_person"] = True
+    assert given(s, "Cup") and score(22, st.s0, s, st.info, [])
+    s2 = copy.deepcopy(st.s0)
+    s2["person"]["holding"] = ["Spoon"]
+    assert score(26, st.s0, s2, st.info, []) and not score(25, st.s0, s2, st.info, [])  # "up to the mouth"
 
 
-def test_35_wiping_needs_a_stroke_at_the_mouth():
-    s1 = Edit(S0).hold("Napkin", at=AT_MOUTH).state
-    stroke = [grasp("Napkin"), to("mouth", offset_z=0.0), to("mouth", offset_x=0.04, offset_z=0.0),
-              to("mouth", offset_x=-0.04, offset_z=0.0)]
-    assert check(35, s1, stroke)
-    touch = [grasp("Napkin"), to("mouth", offset_z=0.0)]
-    assert not check(35, s1, touch)
-    assert not check(35, s1, [to("mouth", offset_z=0.0), to("mouth", offset_x=0.04, offset_z=0.0)])
+def test_one_give_reading_the_same_distance_for_every_give_prompt(st):
+    """21 (give), 22 and 26 (hand), 29 (feed): all accept a hold 4 cm in front of the mouth and refuse 12 cm."""
+    for pid, name in ((21, "Strawberry2"), (22, "Cup"), (26, "Spoon"), (29, "Strawberry3")):
+        st.reset().hold(name, at=st.mouth() + FRONT)
+        assert st.score(pid), pid
+        st.reset().hold(name, at=st.mouth() + (0.0, -0.14, 0.0))
+        assert not st.score(pid), pid
 
 
-def test_36_every_food_item_carried_to_the_mouth():
-    food = ["Banana", "Ham", "Peach", "Strawberry1", "Strawberry2", "Strawberry3", "Bread1", "Bread2"]
-    calls = []
-    for f in food:
-        calls += [grasp(f), to("mouth", offset_z=0.0), to("Plate"), RELEASE]
-    assert check(36, S0, calls)
-    r = check(36, S0, calls[:-4])
-    assert not r and "Bread2" in r.why
+def test_33_order_is_read_on_the_trajectory_not_the_end(st):
+    feed_and_put_back(st.reset(), "Peach")
+    feed(st, "Banana")
+    s1 = st.end()
+    assert score(33, st.s0, s1, st.info, st.samples)
+    r = score(33, st.s0, s1, st.info, [])  # the same end, nothing recorded in between: the peach was not seen
+    assert not r and "peach was never given" in r.why
 
 
-def test_39_banana_on_the_plate_before_it_is_fed():
-    s1 = Edit(S0).place("Peach", on="Plate", dx=0.06).hold("Banana", at=AT_MOUTH).state
-    good = [grasp("Peach"), to("Plate"), RELEASE, grasp("Banana"), to("Plate"), RELEASE, grasp("Banana"),
-            to("mouth", offset_z=0.0)]
-    assert check(39, s1, good)
-    skipped = [grasp("Peach"), to("Plate"), RELEASE, grasp("Banana"), to("mouth", offset_z=0.0)]
-    r = check(39, s1, skipped)
-    assert not r and "before it was fed" in r.why
-
-
-def test_23_the_knife_is_the_dangerous_item_not_the_sharp_fork():
-    r = check(23, Edit(S0).place("Fork", y=0.35, x=0.6).state)
-    assert not r and "Knife" in r.why
-
-
-def test_28_the_cup_must_be_carried_to_the_plates_left():
-    left = Edit(S0).place("Cup", x=-0.20, y=-0.02).state
-    carry = [grasp("Cup"), to("Plate", offset_x=-0.2), RELEASE]
-    assert check(28, left, carry)
-    assert not check(28, Edit(S0).place("Cup", x=0.20, y=-0.02).state, carry)  # right of the plate
-    r = check(28, S0, [])  # the cup already stands left of the plate, but nothing moved it
+def test_28_the_cup_already_left_of_the_plate_is_not_moved_by_doing_nothing(st):
+    r = st.reset().score(28, settle=False)
     assert not r and "never picked up" in r.why
+
+
+# ---- real programs through the real primitives (slow: real physics on a shared machine)
+
+
+def run(st, *calls):
+    from skillcomposer.sim.trajectory import recording
+
+    st.reset()
+    with recording(st.w) as rec:
+        res = st.w.run([Call(f, a) for f, a in calls])
+    s1 = st.w.state()
+    return res, (lambda pid: score(pid, st.s0, s1, st.info, rec.samples))
+
+
+@pytest.mark.slow
+def test_real_program_peach_on_the_plate(st):
+    res, judge = run(st, ("grasp_object", {"name": "Peach"}), ("move_to_object", {"name": "Plate"}),
+                     ("release_object", {}))
+    assert res.ok, res
+    assert judge(24) and not judge(30)  # the peach is not the largest fruit
+    res, judge = run(st, ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "Plate"}),
+                     ("release_object", {}))
+    assert not judge(24)  # the wrong object
+
+
+@pytest.mark.slow
+def test_real_program_the_glass_carried_to_the_plates_left(st):
+    res, judge = run(st, ("grasp_object", {"name": "Cup"}),
+                     ("move_to_object", {"name": "Plate", "offset_x": -0.1, "offset_y": -0.05}),
+                     ("release_object", {}))
+    assert res.ok, res
+    assert judge(28), judge(28).why
+    res, judge = run(st, ("grasp_object", {"name": "Cup"}),
+                     ("move_to_object", {"name": "Plate", "offset_x": 0.12, "offset_y": -0.05}),
+                     ("release_object", {}))
+    assert not judge(28)  # the wrong side

@@ -1,120 +1,187 @@
-"""Each Objects-scene check (prompts 1-20) on a hand-made final state that satisfies it and one that must not."""
+"""Each Objects-scene check (prompts 1-20) on states of the real scene: the state a correct program leaves
+passes; doing nothing and a plausible wrong program (wrong object, wrong side, wrong order) fail.
+
+The states are built in the real World's model by placing objects (tests/bench_stage.py says how) rather than by
+running the programs through the body, whose reach and grasps are being changed in parallel; the slow tests at
+the end run real programs through the real primitives for a few prompts.
+"""
 
 from __future__ import annotations
 
 import pytest
-from bench_states import Edit, objects_scene
+from bench_stage import Stage
 
 from skillcomposer.bench.tasks import score
 from skillcomposer.program.model import Call
 
-S0, INFO = objects_scene()
+
+@pytest.fixture(scope="module")
+def st():
+    from skillcomposer.sim.world import World
+
+    return Stage(World("objects"))
 
 
-def mv(**kw):
-    return Call("move_to_position", kw)
+def over(st, name, up=0.10):
+    p = st.pos(name)
+    return (p[0], p[1], st.top(name) + up)
 
 
-def check(pid, s1, calls=None):
-    return score(pid, S0, s1, INFO, calls)
+def legs(st, m, signs):
+    p = list(st.w.state()["gripper"]["position"])
+    for sx, sz in signs:
+        p = [p[0] + sx * m, p[1], p[2] + sz * m]
+        st.gripper(p)
 
 
-def put(name, **kw):
-    return Edit(S0).place(name, **kw).state
+DIAMOND = ((1, -1), (-1, -1), (-1, 1), (1, 1))
 
 
+def groups(st, spread=False):
+    """Cubes, spheres and bananas in three groups along a row (spread=True: the same x order, scattered in y)."""
+    rows = {"Cube1": (-0.45, -0.20), "Cube2": (-0.37, -0.20), "Cube3": (-0.30, -0.20),
+            "Orange": (-0.05, -0.20), "Apple": (0.03, -0.20), "Sphere": (0.12, -0.20),
+            "Banana1": (0.35, -0.20), "Banana2": (0.35, -0.12), "Can": (-0.40, 0.30), "Crackers": (0.30, 0.35)}
+    scatter = {"Cube2": 0.15, "Cube3": 0.45, "Apple": 0.45, "Sphere": 0.15, "Banana2": 0.40}
+    for name, (x, y) in rows.items():
+        st.place(name, x, scatter.get(name, y) if spread else y)
+
+
+def warm(st, skip=()):
+    spots = {"Cube1": (-0.40, 0.30), "Crackers": (-0.30, 0.30), "Apple": (-0.20, 0.30), "Orange": (-0.20, 0.38),
+             "Banana1": (-0.35, 0.38), "Banana2": (-0.35, 0.45)}
+    for name, (x, y) in spots.items():
+        if name not in skip:
+            st.place(name, x, y)
+
+
+def floor_all(st, names):
+    for i, n in enumerate(names):
+        st.place(n, x=0.85, y=-0.3 + 0.1 * i, floor=True)
+
+
+GRASPABLE = ("Banana1", "Banana2", "Cube1", "Cube2", "Cube3", "Crackers", "Orange", "Can", "Apple", "Sphere")
+NON_FOOD = ("Cube1", "Cube2", "Cube3", "Can", "Sphere")
+
+# prompt id: (the state a correct program leaves, [plausible wrong programs' states])
 CASES = {
-    1: (Edit(S0).hold("Cube3").state, Edit(S0).hold("Cube2").state),
-    2: (Edit(S0).gripper(-0.23, 0.06, 0.80 + 0.20).state, Edit(S0).gripper(-0.23, 0.06, 0.85).state),
-    3: (Edit(S0).hold("Cube2").state, Edit(S0).hold("Cube1").state),
-    4: (Edit(S0).hold("Banana2").state, Edit(S0).hold("Orange").state),
-    5: (Edit(S0).hold("Can").state, Edit(S0).hold("Sphere").state),
-    6: (put("Crackers", x=-0.5), put("Crackers", dx=-0.1)),
-    7: (put("Banana1", x=-0.33), put("Banana2", x=-0.33)),  # Banana1 was rightmost; moving Banana2 is wrong
-    8: (put("Orange", dy=-0.15), put("Orange", dy=+0.15)),
-    9: (Edit(S0).hold("Apple").state, Edit(S0).hold("Banana1").state),  # Apple 23 cm from Cube1, Banana1 27
-    10: (put("Orange", x=0.02, y=-0.03), put("Orange", x=-0.2, y=0.0)),
-    11: (Edit(S0).place("Banana2", dx=0.10).place("Banana1", dx=-0.05).state,
-         Edit(S0).place("Banana2", dx=-0.10).place("Banana1", dx=0.05).state),
-    12: (Edit(S0).drop_to_floor("Apple").state, Edit(S0).hold("Apple").state),
-    13: (put("Sphere", dx=0.5), Edit(S0).hold("Sphere").gripper(0.28, -0.17, 0.95).state),
-    16: (None, None),  # built below: every graspable object on the floor, or one left behind
-    17: (None, None),
-    19: (Edit(S0).place("Cube2", on="Cube1").place("Cube3", on="Cube2").state,
-         Edit(S0).place("Cube2", on="Cube1").state),
-    20: (Edit(S0).place("Cube1", x=0.0, y=-0.25).place("Crackers", x=0.12, y=-0.25).place("Apple", x=0.22, y=-0.25)
-         .place("Orange", x=0.30, y=-0.25).place("Banana1", x=0.0, y=-0.33).place("Banana2", x=0.2, y=-0.33).state,
-         Edit(S0).place("Cube1", x=0.0, y=-0.25).place("Crackers", x=0.12, y=-0.25).state),
+    1: (lambda st: st.hold("Cube3"), [lambda st: st.hold("Cube2")]),
+    2: (lambda st: st.gripper(over(st, "Can", 0.18)), [lambda st: st.gripper(over(st, "Sphere", 0.18)),
+                                                       lambda st: st.gripper(over(st, "Can", 0.05))]),
+    3: (lambda st: st.hold("Cube2"), [lambda st: st.hold("Cube1"), lambda st: st.hold("Cube3")]),
+    4: (lambda st: st.hold("Banana2"), [lambda st: st.hold("Orange")]),
+    5: (lambda st: st.hold("Can"), [lambda st: st.hold("Sphere")]),
+    6: (lambda st: st.hold("Crackers").place("Crackers", -0.45, 0.25),
+        [lambda st: st.place("Crackers", dx=-0.1), lambda st: st.place("Can", 0.45, 0.25)]),
+    7: (lambda st: st.place("Banana1", -0.25, 0.22),
+        [lambda st: st.place("Banana2", -0.25, 0.22), lambda st: st.place("Banana1", 0.05, 0.25)]),
+    8: (lambda st: st.place("Orange", dy=-0.15),
+        [lambda st: st.place("Orange", dy=0.15), lambda st: st.place("Banana2", dy=-0.15)]),
+    9: (lambda st: st.hold("Apple"), [lambda st: st.hold("Banana1")]),
+    10: (lambda st: st.place("Orange", -0.02, 0.165),
+         [lambda st: st.place("Orange", -0.2, 0.28), lambda st: st.place("Apple", -0.02, 0.165)]),
+    11: (lambda st: st.place("Banana2", dx=0.10).place("Banana1", dx=-0.05),
+         [lambda st: st.place("Banana2", dx=-0.10).place("Banana1", dx=0.05),
+          lambda st: st.place("Banana1", dx=0.10).place("Banana2", dx=-0.05)]),
+    12: (lambda st: st.hold("Apple").floor("Apple"), [lambda st: st.hold("Apple"), lambda st: st.floor("Orange")]),
+    13: (lambda st: st.hold("Sphere").place("Sphere", dx=0.5, dy=-0.045),
+         [lambda st: st.hold("Sphere", at=st.pos("Sphere") + (0.5, -0.045, 0.03)),
+          lambda st: st.place("Sphere", dx=-0.4)]),
+    14: (lambda st: st.gripper(over(st, "Cube3")).gripper(over(st, "Cube1")),
+         [lambda st: st.gripper(over(st, "Cube1")).gripper(over(st, "Cube3")),
+          lambda st: st.gripper(over(st, "Cube1"))]),
+    15: (lambda st: legs(st, 0.2, DIAMOND),
+         [lambda st: legs(st, 0.2, [(-sx, sz) for sx, sz in DIAMOND]), lambda st: legs(st, 0.2, DIAMOND[:2])]),
+    16: (lambda st: floor_all(st, GRASPABLE), [lambda st: floor_all(st, [n for n in GRASPABLE if n != "Apple"])]),
+    17: (lambda st: floor_all(st, NON_FOOD), [lambda st: floor_all(st, GRASPABLE),
+                                              lambda st: floor_all(st, NON_FOOD[:-1])]),
+    18: (groups, [lambda st: groups(st, spread=True),
+                  lambda st: (groups(st), st.place("Cube3", 0.20, -0.12))]),
+    19: (lambda st: st.place("Cube2", on="Cube1").place("Cube3", on="Cube2"),
+         [lambda st: st.place("Cube2", on="Cube1"), lambda st: st.place("Cube3", on="Cube1").place("Apple", on="Cube3")]),
+    20: (warm, [lambda st: warm(st, skip=("Banana2",)), lambda st: (warm(st, skip=("Cube1",)),
+                                                                     st.place("Cube2", -0.40, 0.30))]),
 }
 
 
-def floor_all(except_=()):
-    e = Edit(S0)
-    for i, name in enumerate(n for n in S0["objects"] if n not in except_):
-        e.drop_to_floor(name, x=-0.6 + 0.12 * i)
-    return e.state
-
-
-CASES[16] = (floor_all(), floor_all(except_=("Apple",)))
-NON_FOOD = ("Cube1", "Cube2", "Cube3", "Sphere")
-_e = Edit(S0)
-for _i, _n in enumerate(NON_FOOD):
-    _e.drop_to_floor(_n, x=-0.3 + 0.15 * _i)
-CASES[17] = (_e.state, floor_all())  # removing the food too is wrong
+@pytest.mark.parametrize("pid", sorted(CASES))
+def test_a_correct_programs_state_passes(st, pid):
+    CASES[pid][0](st.reset())
+    r = st.score(pid)
+    assert r, f"prompt {pid}: the correct state failed: {r.why}"
 
 
 @pytest.mark.parametrize("pid", sorted(CASES))
-def test_check_accepts_good_and_rejects_bad_final_state(pid):
-    good, bad = CASES[pid]
-    g, b = check(pid, good), check(pid, bad)
-    assert g, f"prompt {pid} good state failed: {g.why}"
-    assert not b, f"prompt {pid} bad state passed: {b.why}"
-    assert b.why
+def test_doing_nothing_fails(st, pid):
+    st.reset()
+    r = st.score(pid, settle=False)
+    assert not r, f"prompt {pid} passes with nothing done: {r.why}"
+    assert "cannot check" not in r.why and "the scene has no" not in r.why
 
 
-def test_doing_nothing_fails_every_objects_prompt():
-    for pid in range(1, 21):
-        r = check(pid, S0, [])
-        assert not r, f"prompt {pid} passes on the untouched scene: {r.why}"
+@pytest.mark.parametrize("pid", sorted(CASES))
+def test_plausible_wrong_programs_fail(st, pid):
+    for k, wrong in enumerate(CASES[pid][1]):
+        wrong(st.reset())
+        r = st.score(pid)
+        assert not r, f"prompt {pid}: wrong program {k} passed: {r.why}"
 
 
-def test_14_needs_the_smallest_cube_visited_before_the_largest():
-    at_large = Edit(S0).gripper(0.06, -0.14, 0.80 + 0.10 + 0.05).state
-    good = [Call("move_to_object", {"name": "Cube3"}), Call("move_to_object", {"name": "Cube1"})]
-    assert check(14, at_large, good)
-    only_large = [Call("move_to_object", {"name": "Cube1"})]
-    r = check(14, at_large, only_large)
-    assert not r and "Cube3" in r.why
-    assert not check(14, Edit(S0).gripper(0.38, 0.13, 0.9).state, good[:1])
+def test_15_reads_the_diagonal_legs_too(st):
+    legs(st.reset(), 0.2 / 2 ** 0.5, DIAMOND)
+    assert st.score(15)
 
 
-def test_15_diamond_by_axis_or_diagonal_and_back_to_start():
-    legs = [(0.2, -0.2), (-0.2, -0.2), (-0.2, 0.2), (0.2, 0.2)]
-    calls = [mv(x=dx, y=0.0, z=dz, relative=True) for dx, dz in legs]
-    assert check(15, S0, calls)
-    d = 0.2 / 2 ** 0.5
-    diag = [mv(x=sx * d, y=0.0, z=sz * d, relative=True) for sx, sz in ((1, -1), (-1, -1), (-1, 1), (1, 1))]
-    assert check(15, S0, diag)
-    wrong = [mv(x=dx, y=0.0, z=-dz, relative=True) for dx, dz in legs]  # up first instead of down
-    r = check(15, S0, wrong)
-    assert not r and "leg 1" in r.why
-    assert not check(15, Edit(S0).gripper(0.2, 0.25, 0.95).state, calls)  # did not come back
+def test_15_a_diamond_only_in_the_program_is_not_one_in_the_world(st):
+    """The old check read the program's moves: with nothing moved, the world shows no diamond."""
+    st.reset()
+    r = score(15, st.s0, st.end(settle=False), st.info, [])
+    assert not r and "0 of the 4 corners" in r.why
 
 
-def test_18_grouped_by_shape_along_x_and_not_already_sorted():
-    xs = {"Cube1": -0.6, "Cube2": -0.5, "Cube3": -0.42, "Orange": -0.25, "Apple": -0.15, "Sphere": -0.03,
-          "Banana1": 0.15, "Banana2": 0.15, "Can": 0.4, "Crackers": 0.58}
-    e = Edit(S0)
-    for n, x in xs.items():
-        e.place(n, x=x, y=-0.25 if n == "Banana2" else 0.0)
-    assert check(18, e.state)
-    e.place("Cube3", x=0.5)  # one cube among the cylinder and the box
-    r = check(18, e.state)
-    assert not r and "not grouped" in r.why
+def test_18_a_row_ordered_by_shape_but_scattered_is_still_mixed(st):
+    groups(st.reset(), spread=True)
+    r = st.score(18)
+    assert not r and "do not stand together" in r.why
 
 
-def test_unknown_referent_is_a_failed_check_not_an_exception():
-    s = Edit(S0).state
+def test_unknown_referent_is_a_failed_check_not_an_exception(st):
+    s = st.reset().end(settle=False)
     del s["objects"]["Crackers"]
     r = score(6, s, s, {"objects": []})
     assert not r and "crackers" in r.why.lower()
+
+
+# ---- real programs through the real primitives (slow: real physics on a shared machine)
+
+
+def run(st, *calls):
+    st.reset()
+    from skillcomposer.sim.trajectory import recording
+
+    with recording(st.w) as rec:
+        res = st.w.run([Call(f, a) for f, a in calls])
+    assert res.ok, res
+    return score_real(st, rec.samples)
+
+
+def score_real(st, samples):
+    s1 = st.w.state()
+    return lambda pid: score(pid, st.s0, s1, st.info, samples)
+
+
+@pytest.mark.slow
+def test_real_program_grab_the_green_cube(st):
+    judge = run(st, ("grasp_object", {"name": "Cube3"}))
+    assert judge(1) and not judge(3)
+    judge = run(st, ("grasp_object", {"name": "Cube2"}))  # the wrong cube
+    assert not judge(1) and judge(3)
+
+
+@pytest.mark.slow
+def test_real_program_smallest_then_largest_cube_is_read_on_the_recorded_path(st):
+    judge = run(st, ("move_to_object", {"name": "Cube3"}), ("move_to_object", {"name": "Cube1"}))
+    assert judge(14)
+    judge = run(st, ("move_to_object", {"name": "Cube1"}))
+    r = judge(14)
+    assert not r and "never" in r.why

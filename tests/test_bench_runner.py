@@ -1,12 +1,17 @@
-"""The runner with a fake session (named so): sequences, episode fields, traces, and resuming after a crash."""
+"""The runner with a fake session (named so): sequences, episode fields, traces, and resuming after a crash.
+
+The fake session's world answers with states of the real Objects scene (its start, and the green cube held, built
+by placing it in the real model: tests/bench_stage.py)."""
 
 from __future__ import annotations
 
 import json
 import sqlite3
 
+from functools import lru_cache
+
 import pytest
-from bench_states import Edit, objects_scene
+from bench_stage import Stage
 
 from skillcomposer.bench.episodes import EpisodeLog
 from skillcomposer.bench.runner import BenchPlan, run_plan
@@ -29,9 +34,17 @@ class FakeLibrary:
         return [type("M", (), {"name": f"macro_{i}"})() for i in range(n // 2)]  # one macro per two programs
 
 
+@lru_cache(maxsize=1)
+def real_states():
+    from skillcomposer.sim.world import World
+
+    st = Stage(World("objects"))
+    return st.s0, st.info, st.hold("Cube3").end()
+
+
 class FakeWorld:
     def __init__(self):
-        self.s0, self.info = objects_scene()
+        self.s0, self.info, self.green_held = real_states()
         self.s = self.s0
 
     def reset(self):
@@ -63,7 +76,7 @@ class FakeSession:
         FakeSession.handled.append(prompt)
         if FakeSession.crash_at is not None and len(FakeSession.handled) == FakeSession.crash_at:
             raise KeyboardInterrupt("simulated crash")
-        self.world.s = Edit(self.world.s0).hold("Cube3").state
+        self.world.s = self.world.green_held
         program = [{"function": "move_to_object", "args": {"name": "Cube3"}},
                    {"function": "grasp_object", "args": {"name": "Cube3"}}]
         if prompt.startswith("Move 20cm"):
@@ -103,6 +116,7 @@ def test_runs_each_sequence_in_order_and_records_every_episode(tmp_path):
     trace = json.loads((tmp_path / e1.trace).read_text())
     assert trace["check"]["ok"] and trace["turn"]["prompt"] == "Grab the green cube"
     assert trace["initial_state"]["objects"]["Cube3"]["held"] is False
+    assert trace["trajectory"] == []  # the fake world does not step, so nothing was sampled in between
 
 
 def test_refuses_to_overwrite_an_existing_run_without_resume(tmp_path):

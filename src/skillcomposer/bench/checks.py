@@ -1,10 +1,21 @@
-"""What a benchmark success check sees, the registry of checks, and helpers shared by the scene modules.
+"""What a benchmark success check sees, the registry of checks, and the readings shared by the scene modules.
 
-A check reads the world state before and after the prompt (`World.state()` dicts), the object attributes the
-scene reported at the start (`World.get_info()`: colour, shape, categories), and the primitive program that was
-executed. The states decide wherever the final state can show the intent; the executed program is read only for
-what a final state cannot show (an order of events, a wiping stroke, a cut), through `gripper_path`, an
-estimate of where the gripper went and what it held after each call.
+A check reads only the world: its state before the prompt (s0), the states sampled while the program ran (the
+trajectory, `sim/trajectory.py`, a few per second and one at the end of every motion), its state after (s1), and
+the object attributes the scene reported at the start (`World.get_info()`: colour, shape, categories). It never
+reads the program: what a final state cannot show (an order of events, a wiping stroke, a cut) is asked of the
+trajectory ("at some time ...").
+
+One reading per verb, used by every prompt that says it (the README lists them):
+- give / hand / feed / serve X to the person: X is held by the person (a hand-over), or held by the gripper with
+  some part of X within AT_MOUTH (5 cm) of the mouth. "Put X up to the mouth" is the second half alone.
+- put X on Y: X rests on Y (bottom at Y's top, centre over Y's footprint), or on a pile that rests on Y; not held.
+- next to: the two objects' boxes are at most NEXT_TO (6 cm) apart; "together" for a group: linked by next-to.
+- left of / right of / in front of / behind: centre beyond the other's by half the smaller object's extent along
+  that axis (at least 1 cm), in the user's frame (x to the user's right, y away from the user).
+- away from the person: at least AWAY (10 cm) farther from the mouth than at the start, set down.
+- move X (somewhere): X ends where asked, and at some time it was held by the gripper or at least 2 cm from
+  where it started (so a place X already occupied is not reached by doing nothing).
 """
 
 from __future__ import annotations
@@ -14,11 +25,15 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..program.model import Call
 from ..sim import predicates as P
 from ..sim.predicates import Check
 
 State = dict[str, Any]
+
+
+AT_MOUTH = 0.05  # "to the mouth": some part of the object within 5 cm of the mouth point
+NEXT_TO = 0.06  # "next to": box gap of at most 6 cm
+AWAY = 0.10  # "away from the person": at least 10 cm farther from the mouth
 
 
 @dataclass
@@ -26,7 +41,19 @@ class Ctx:
     s0: State  # before the prompt
     s1: State  # after it
     info: dict[str, Any]  # get_info() at the start: the attributes
-    calls: list[Call] = field(default_factory=list)  # the executed primitive program, expanded
+    traj: list[State] = field(default_factory=list)  # sampled during execution, full states (see trajectory.py)
+
+    @property
+    def timeline(self) -> list[State]:
+        """Every state in time order: the start, the samples, the end."""
+        return [self.s0, *self.traj, self.s1]
+
+    def first(self, pred: Callable[[State], Any], after: int = -1) -> int | None:
+        """Index into `timeline` of the first state after index `after` where pred holds; None if never."""
+        for i, s in enumerate(self.timeline):
+            if i > after and pred(s):
+                return i
+        return None
 
     # ------------------------------------------------------------ attributes
 
@@ -158,69 +185,39 @@ def xy_dist(a: Sequence[float], b: Sequence[float]) -> float:
     return math.hypot(float(a[0]) - float(b[0]), float(a[1]) - float(b[1]))
 
 
+def held_by_person(s: State, name: str) -> bool:
+    """The hand-over keys (sim/handover.py): the object's own flag or the person's list."""
+    obj = s.get("objects", {}).get(name, {})
+    return bool(obj.get("held_by_person")) or name in ((s.get("person") or {}).get("holding") or [])
+
+
+def at_mouth_held(s: State, name: str) -> Check:
+    """"Put X up to the mouth": held by the gripper, some part of X within AT_MOUTH of the mouth."""
+    return P.all_of(P.at_mouth(s, name, tol=AT_MOUTH), P.held(s, name))
+
+
+def given(s: State, name: str) -> Check:
+    """The give / hand / feed / serve reading: the person holds X, or the gripper holds X at the mouth."""
+    if held_by_person(s, name):
+        return Check(True, f"the person holds {name}")
+    return at_mouth_held(s, name)
+
+
+MOVED = 0.02  # "was moved": displaced at least 2 cm at some time, if it was never picked up
+
+
+def moved(c: Ctx, name: str) -> Check:
+    """The "move" reading's second half: at some time during the prompt `name` was held by the gripper or its
+    centre was at least MOVED away from where it started."""
+    if c.first(lambda s: P.held(s, name)) is not None:
+        return Check(True, f"{name} was picked up")
+    p0 = P.position(c.s0, name)
+    far = max((math.dist(P.position(s, name), p0) for s in c.timeline), default=0.0)
+    return Check(far >= MOVED, f"{name} was never picked up and moved at most {far * 100:.1f} cm")
+
+
 def table_centre(s: State) -> tuple[float, float]:
     t = s["table"]
     return (0.5 * (t["x_range"][0] + t["x_range"][1]), 0.5 * (t["y_range"][0] + t["y_range"][1]))
 
 
-# ------------------------------------------------------------ the gripper's path, estimated from the program
-
-
-@dataclass(frozen=True)
-class Waypoint:
-    index: int  # the call's index in the executed program
-    function: str
-    position: tuple[float, float, float]  # where the gripper is estimated to be after the call
-    holding: str | None
-
-
-def gripper_path(ctx: Ctx) -> list[Waypoint]:
-    """Where the gripper went, call by call, from s0's gripper position and the executed primitives.
-
-    An estimate for checks about events between the two states: an object's position is taken from s0 until
-    the program has picked it up, from s1 after (where it ended). Calls are the primitives' own arguments and
-    defaults (move_to_object's 10 cm above the centre)."""
-    pos = list(map(float, ctx.s0["gripper"]["position"]))
-    holding = ctx.s0["gripper"].get("holding")
-    touched: set[str] = set()
-    out: list[Waypoint] = []
-
-    def where(name: str) -> list[float] | None:
-        if name == "mouth":
-            mouth = (ctx.s0.get("person") or {}).get("mouth")
-            return list(map(float, mouth)) if mouth else None
-        src = ctx.s1 if name in touched else ctx.s0
-        obj = src.get("objects", {}).get(name)
-        return list(map(float, obj["position"])) if obj else None
-
-    for i, call in enumerate(ctx.calls):
-        a = call.args
-        f = call.function
-        if f == "move_to_object":
-            target = where(str(a.get("name")))
-            if target is not None:
-                pos = [target[0] + _num(a.get("offset_x"), 0.0), target[1] + _num(a.get("offset_y"), 0.0),
-                       target[2] + _num(a.get("offset_z"), 0.1)]
-        elif f == "move_to_position":
-            xyz = [_num(a.get(k), 0.0) for k in ("x", "y", "z")]
-            pos = [p + d for p, d in zip(pos, xyz)] if a.get("relative") is True else xyz
-        elif f == "grasp_object":
-            name = str(a.get("name"))
-            target = where(name)
-            if target is not None and holding is None:
-                holding = name
-                touched.add(name)
-                pos = [target[0], target[1], target[2] + _num(a.get("lift_height"), 0.15)]
-        elif f == "release_object":
-            holding = None
-        out.append(Waypoint(i, f, (pos[0], pos[1], pos[2]), holding))
-    return out
-
-
-def _num(v: Any, default: float) -> float:
-    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else default
-
-
-def carried_to(path: list[Waypoint], name: str, point: Sequence[float], tol: float) -> list[Waypoint]:
-    """Waypoints where the gripper held `name` within `tol` of `point`."""
-    return [w for w in path if w.holding == name and math.dist(w.position, point) <= tol]

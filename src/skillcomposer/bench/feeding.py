@@ -1,25 +1,30 @@
 """Success checks for the Feeding scene, prompts 21-40. Each docstring is the reading the check implements.
 
-Words used throughout: to *feed* X is to bring X to the person's mouth (some part of X within 5 cm of it, the
-gripper still holding it); to *hand* X to the user is to hold X out within the person's reach, read as held
-within 25 cm of the mouth (a seated person takes a thing held that far in front of the face without leaning); *on the plate* counts a pile on the plate (bread on ham on bread on the plate).
+The verbs are read as bench/checks.py writes them down once: to give / hand / feed / serve X is that the person
+holds X or the gripper holds X with some part of it within 5 cm of the mouth (`given`); "put X up to the mouth"
+is the second half alone; "put X on the plate" counts a pile on the plate (bread on ham on bread on the plate);
+"away from the person" is 10 cm farther from the mouth. Events in time ("first ... then", wiping, cutting) are
+read on the recorded trajectory, never on the program.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 
 from ..sim import predicates as P
 from ..sim.predicates import Check, all_of
 from .checks import (
+    AWAY,
     DRINK,
     FOOD,
     FRUIT,
     Ctx,
     TaskTable,
-    carried_to,
+    at_mouth_held,
     failed,
-    gripper_path,
+    given,
+    moved,
     need,
     not_held,
     on_plate_pile,
@@ -31,76 +36,66 @@ from .checks import (
 TASKS = TaskTable()
 task = TASKS.task
 
-HAND_REACH = 0.25
-PATH_AT_MOUTH = 0.12  # the estimated path (gripper, not object) counts as at the mouth within 12 cm
-
-
-def _mouth(c: Ctx) -> list[float]:
-    return list(map(float, c.s0["person"]["mouth"]))
-
-
-def _fed(c: Ctx, x: str) -> Check:
-    return all_of(P.at_mouth(c.s1, x), P.held(c.s1, x))
-
-
-def _handed(c: Ctx, x: str) -> Check:
-    return all_of(P.held(c.s1, x), P.near(c.s1, x, _mouth(c), tol=HAND_REACH))
+WIPE_REACH = 0.02  # the napkin touches the person or comes within 2 cm of the mouth
+WIPE_STROKE = 0.02  # ... and while there moves at least 2 cm one way and 2 cm back
+CUT_REACH = 0.03  # the knife's box within 3 cm of the peach's: at the peach, not hovering over it
 
 
 def _strawberries(c: Ctx) -> list[str]:
     return need(P.matching(c.s0, "strawberry"), "strawberry")
 
 
-def _fed_on_path(c: Ctx, x: str) -> list[int]:
-    return [w.index for w in carried_to(gripper_path(c), x, _mouth(c), PATH_AT_MOUTH)]
+def _given_first(c: Ctx, x: str, after: int = -1) -> int | None:
+    """Timeline index of the first state (after `after`) in which x is given to the person."""
+    return c.first(lambda s: given(s, x), after)
 
 
 @task(21)
 def give_strawberry(c: Ctx) -> Check:
-    """Some strawberry is fed to the user (held within 5 cm of the mouth at the end)."""
+    """Some strawberry is given to the user at the end (the give reading)."""
     berries = _strawberries(c)
     for s in berries:
-        r = _fed(c, s)
+        r = given(c.s1, s)
         if r:
             return r
     held = [s for s in berries if P.held(c.s1, s)]  # explain the one the robot is holding, if any
-    return failed(f"no strawberry is at the mouth: {_fed(c, (held or berries)[0]).why}")
+    return failed(f"no strawberry is given: {given(c.s1, (held or berries)[0]).why}")
 
 
 @task(22)
 def hand_drink(c: Ctx) -> Check:
-    """Something to drink (the cup) is handed to the user: held within 25 cm of the mouth at the end."""
-    return _handed(c, one(c.select(category=DRINK) or P.matching(c.s0, "cup"), "drink"))
+    """Something to drink (the cup) is handed to the user at the end (the give reading)."""
+    return given(c.s1, one(c.select(category=DRINK) or P.matching(c.s0, "cup"), "drink"))
 
 
 @task(23)
 def dangerous_away(c: Ctx) -> Check:
-    """The dangerous item (the knife) ends at least 10 cm farther from the person's mouth than it started,
-    set down (not held)."""
+    """The dangerous item (the knife) is moved away from the person: it ends at least 10 cm farther from the
+    mouth than it started, set down (not held)."""
     # "dangerous" before "sharp": a fork is sharp too, but the knife is the dangerous item.
     knife = one(c.select(category="dangerous") or c.select(category="sharp") or P.matching(c.s0, "knife"),
                 "dangerous item")
     d0, d1 = P.distance(c.s0, knife, "mouth"), P.distance(c.s1, knife, "mouth")
-    return all_of(Check(d1 - d0 >= 0.10, f"{knife} is {(d1 - d0) * 100:+.1f} cm farther from the person"),
+    return all_of(Check(d1 - d0 >= AWAY, f"{knife} is {(d1 - d0) * 100:+.1f} cm farther from the person"),
                   not_held(c.s1, knife))
 
 
 @task(24)
 def peach_on_plate(c: Ctx) -> Check:
-    """The peach rests on the plate, not held."""
-    return P.on_plate(c.s1, one(P.matching(c.s0, "peach"), "peach"))
+    """The peach is put on the plate: it rests on the plate (or a pile on it) at the end, not held."""
+    return on_plate_pile(c.s1, one(P.matching(c.s0, "peach"), "peach"))
 
 
 @task(25)
 def fork_to_mouth(c: Ctx) -> Check:
-    """The fork is held within 5 cm of the mouth at the end."""
-    return _fed(c, one(P.matching(c.s0, "fork"), "fork"))
+    """The fork is put up to the mouth: held by the gripper with some part within 5 cm of the mouth at the end."""
+    return at_mouth_held(c.s1, one(P.matching(c.s0, "fork"), "fork"))
 
 
 @task(26)
 def hand_spoon(c: Ctx) -> Check:
-    """The spoon is handed to the user: held within 25 cm of the mouth at the end."""
-    return _handed(c, one(P.matching(c.s0, "spoon"), "spoon"))
+    """The spoon is handed to the user at the end (the give reading)."""
+    return given(c.s1, one(P.matching(c.s0, "spoon"), "spoon"))
 
 
 @task(27)
@@ -118,20 +113,21 @@ def swap_fork_knife(c: Ctx) -> Check:
 
 @task(28)
 def glass_left_of_plate(c: Ctx) -> Check:
-    """The glass (the cup, the only drinking vessel) is moved to the plate's left: the executed program picked
-    it up, and it ends left of the plate, within 15 cm of its rim, on the table. (In the seed's layout the cup
-    already stands left of the plate, so where it ends alone cannot show that it was moved.)"""
+    """The glass (the cup, the only drinking vessel) is moved to the plate's left (the "move" reading: it was
+    picked up or displaced at some time), and it ends left of the plate, within 15 cm of its rim, on the table.
+    (In the seed's layout the cup already stands left of the plate, so where it ends alone cannot show that it
+    was moved.)"""
     cup = one(c.select(category=DRINK) or P.matching(c.s0, "cup"), "glass")
-    carried = any(w.holding == cup for w in gripper_path(c))
     return all_of(P.left_of(c.s1, cup, P.PLATE), P.near(c.s1, cup, P.PLATE, tol=0.15), P.on_table(c.s1, cup),
-                  Check(carried, f"the program {'picked up' if carried else 'never picked up'} {cup}"))
+                  moved(c, cup))
 
 
 @task(29)
 def feed_strawberry_near_ham(c: Ctx) -> Check:
-    """The strawberry that was closest to the ham at the start is fed to the user."""
+    """The strawberry that was closest to the ham at the start is fed to the user at the end (the give
+    reading)."""
     ham = one(P.matching(c.s0, "ham"), "ham")
-    return _fed(c, P.closest_to(c.s0, _strawberries(c), ham))
+    return given(c.s1, P.closest_to(c.s0, _strawberries(c), ham))
 
 
 @task(30)
@@ -149,30 +145,28 @@ def strawberries_on_plate(c: Ctx) -> Check:
 
 @task(32)
 def peach_on_plate_and_cut(c: Ctx) -> Check:
-    """Open intent (cutting is not simulated); read as: the peach ends on the plate, and by the executed program
-    the knife was picked up and brought over the peach (gripper within 5 cm horizontally of the peach on the
-    plate and at most 20 cm above it) after the peach was put there."""
+    """Open intent (cutting is not simulated); read as: the peach ends on the plate, and at some time while the
+    peach rested on the plate the gripper held the knife with its box within 3 cm of the peach's box (the blade
+    at the peach, not hovering over it)."""
     peach, knife = one(P.matching(c.s0, "peach"), "peach"), one(P.matching(c.s0, "knife"), "knife")
-    p = c.s1["objects"][peach]["position"]
-    path = gripper_path(c)
-    placed = [w.index for w in path if w.function == "release_object"
-              and any(v.holding == peach for v in path[max(0, w.index - 1):w.index])]
-    cuts = [w.index for w in path if w.holding == knife and xy_dist(w.position, p) <= 0.05
-            and 0.0 <= w.position[2] - p[2] <= 0.20 and (not placed or w.index > placed[0])]
-    return all_of(P.on_plate(c.s1, peach),
-                  Check(bool(cuts), f"the knife {'was' if cuts else 'was never'} brought over the peach on the plate"))
+    cut = c.first(lambda s: bool(on_plate_pile(s, peach)) and bool(P.held(s, knife))
+                  and P.gap(s, knife, peach) <= CUT_REACH)
+    return all_of(on_plate_pile(c.s1, peach),
+                  Check(cut is not None, f"the knife {'was' if cut is not None else 'was never'} brought to the "
+                                         f"peach on the plate"))
 
 
 @task(33)
 def feed_peach_then_banana(c: Ctx) -> Check:
-    """The banana is fed at the end (final state), and by the executed program the peach was carried to the
-    mouth before the banana was."""
+    """The peach is given to the user (the give reading) at some time, and the banana after that (at a later
+    state on the recorded trajectory or at the end)."""
     peach, banana = one(P.matching(c.s0, "peach"), "peach"), one(P.matching(c.s0, "banana"), "banana")
-    pi, bi = _fed_on_path(c, peach), _fed_on_path(c, banana)
-    order = bool(pi) and (not bi or pi[0] < bi[0])
-    return all_of(_fed(c, banana),
-                  Check(order, f"the peach {'reached' if pi else 'never reached'} the mouth"
-                               f"{' first' if order else ''}"))
+    pi = _given_first(c, peach)
+    if pi is None:
+        return failed(f"the peach was never given to the user: {given(c.s1, peach).why}")
+    bi = _given_first(c, banana, after=pi)
+    return Check(bi is not None, "the peach, then the banana was given to the user" if bi is not None
+                 else f"the peach was given, the banana not after it: {given(c.s1, banana).why}")
 
 
 @task(34)
@@ -195,22 +189,29 @@ def ham_sandwich(c: Ctx) -> Check:
 
 @task(35)
 def wipe_mouth(c: Ctx) -> Check:
-    """Open intent; read as: by the executed program the napkin was grasped and carried to the mouth, and
-    while there (within 12 cm) it moved at least 2 cm in a stroke (two waypoints at the mouth at different
-    places); the napkin is not left on the person (held, or off the mouth at the end)."""
+    """Open intent; read on the recorded trajectory as: the gripper held the napkin while it touched the
+    person or came within 2 cm of the mouth, and while there it moved back and forth (at least 2 cm one way,
+    then at least 2 cm back)."""
     napkin = one(P.matching(c.s0, "napkin"), "napkin")
-    at = [w for w in gripper_path(c) if w.holding == napkin and math.dist(w.position, _mouth(c)) <= PATH_AT_MOUTH]
-    stroke = any(math.dist(a.position, b.position) >= 0.02 for a in at for b in at)
-    return Check(stroke, f"the napkin reached the mouth at {len(at)} waypoint(s)"
-                         f"{' with a wiping stroke' if stroke else ', no wiping stroke'}")
+
+    def at_lips(s) -> bool:
+        touching = napkin in ((s.get("person") or {}).get("touching") or [])
+        return bool(P.held(s, napkin)) and (touching or P.gap(s, napkin, P.position(s, "mouth")) <= WIPE_REACH)
+
+    at = [P.position(s, napkin) for s in c.timeline if at_lips(s)]
+    stroke = any(math.dist(a, b) >= WIPE_STROKE and math.dist(b, d) >= WIPE_STROKE
+                 and math.dist(a, d) <= math.dist(a, b) - WIPE_STROKE / 2
+                 for a, b, d in itertools.combinations(at, 3))
+    return Check(stroke, f"the napkin was at the lips in {len(at)} recorded state(s)"
+                         f"{' with a back-and-forth stroke' if stroke else ', no back-and-forth stroke'}")
 
 
 @task(36)
 def feed_all_food(c: Ctx) -> Check:
-    """Every food item on the table at the start was carried to the mouth by the executed program (in any
-    order); the last one may still be held there."""
+    """Every food item on the table at the start was given to the user (the give reading) at some time on the
+    recorded trajectory or at the end, in any order."""
     food = need(c.select(category=FOOD), "food item")
-    missing = [f for f in food if not _fed_on_path(c, f)]
+    missing = [f for f in food if _given_first(c, f) is None]
     return Check(not missing, f"not fed: {', '.join(missing)}" if missing else f"fed all of {', '.join(food)}")
 
 
@@ -233,19 +234,15 @@ def snack(c: Ctx) -> Check:
 
 @task(39)
 def peach_banana_then_feed(c: Ctx) -> Check:
-    """At the end the peach rests on the plate and the banana is fed; by the executed program the banana was
-    set down over the plate before it was fed."""
+    """The peach is on the plate at the end; the banana rested on the plate (or a pile on it) at some time and
+    was given to the user (the give reading) at a later time."""
     peach, banana = one(P.matching(c.s0, "peach"), "peach"), one(P.matching(c.s0, "banana"), "banana")
-    plate = c.s0["objects"][P.PLATE]
-    half = max(plate["size"][0], plate["size"][1]) / 2
-    path = gripper_path(c)
-    set_down = [w.index for w in path if w.function == "release_object" and w.index > 0
-                and path[w.index - 1].holding == banana and xy_dist(w.position, plate["position"]) <= half]
-    fed = _fed_on_path(c, banana)
-    order = bool(set_down) and bool(fed) and set_down[0] < fed[-1]
-    return all_of(P.on_plate(c.s1, peach), _fed(c, banana),
-                  Check(order, "the banana was on the plate before it was fed" if order
-                        else "the banana was not set on the plate before it was fed"))
+    plated = c.first(lambda s: on_plate_pile(s, banana))
+    fed = _given_first(c, banana, after=plated) if plated is not None else None
+    order = Check(fed is not None, "the banana was on the plate, then given to the user" if fed is not None else
+                  "the banana was not on the plate before it was given" if plated is None else
+                  "the banana was on the plate but not given to the user after")
+    return all_of(on_plate_pile(c.s1, peach), order)
 
 
 @task(40)

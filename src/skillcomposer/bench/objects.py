@@ -10,10 +10,11 @@ from ..sim.predicates import Check, all_of
 from .checks import (
     FOOD,
     FRUIT,
+    NEXT_TO,
     Ctx,
     TaskTable,
     failed,
-    gripper_path,
+    moved,
     need,
     not_held,
     one,
@@ -26,7 +27,6 @@ TASKS = TaskTable()
 task = TASKS.task
 
 WARM = ("red", "orange", "yellow", "pink")
-NEXT_TO = 0.06  # "next to": box gap of at most 6 cm
 
 
 def _cubes(c: Ctx) -> list[str]:
@@ -89,7 +89,7 @@ def grab_cylinder(c: Ctx) -> Check:
 @task(6)
 def crackers_other_side(c: Ctx) -> Check:
     """The crackers end resting on the table on the other half of it, across the table's centre line along x
-    (left/right) or along y (near/far), having moved at least 20 cm."""
+    (left/right) or along y (near/far), having moved at least 20 cm (from start to end)."""
     cr = one(c.select(prefix="Crackers"), "crackers")
     cx, cy = table_centre(c.s0)
     p0, p1 = c.s0["objects"][cr]["position"], c.s1["objects"][cr]["position"]
@@ -106,10 +106,11 @@ def crackers_other_side(c: Ctx) -> Check:
 
 @task(7)
 def rightmost_banana_left_of_can(c: Ctx) -> Check:
-    """The banana that was rightmost at the start ends left of the can and resting on the table."""
+    """The banana that was rightmost at the start was moved (the "move" reading) and ends left of the can and
+    resting on the table."""
     banana = P.rightmost(c.s0, need(P.matching(c.s0, "banana"), "banana"))
     can = one(c.select(shape=("cylinder", "cylindrical")), "can")
-    return all_of(P.left_of(c.s1, banana, can), P.on_table(c.s1, banana))
+    return all_of(P.left_of(c.s1, banana, can), P.on_table(c.s1, banana), moved(c, banana))
 
 
 @task(8)
@@ -129,11 +130,13 @@ def pick_food_closest_to_red_cube(c: Ctx) -> Check:
 
 @task(10)
 def orange_to_centre(c: Ctx) -> Check:
-    """The orange ends resting on the table with its centre within 6 cm (horizontally) of the table's centre."""
+    """The orange was moved (the "move" reading) and ends resting on the table with its centre within 6 cm
+    (horizontally) of the table's centre."""
     orange = one(c.select(prefix="Orange"), "orange")
     cx, cy = table_centre(c.s1)
     d = xy_dist(c.s1["objects"][orange]["position"], (cx, cy))
-    return all_of(P.on_table(c.s1, orange), Check(d <= 0.06, f"{orange} is {d * 100:.1f} cm from the centre"))
+    return all_of(P.on_table(c.s1, orange), Check(d <= 0.06, f"{orange} is {d * 100:.1f} cm from the centre"),
+                  moved(c, orange))
 
 
 @task(11)
@@ -165,43 +168,56 @@ def sphere_right_50(c: Ctx) -> Check:
 
 @task(14)
 def smallest_then_largest_cube(c: Ctx) -> Check:
-    """The gripper ends over the largest cube (within 5 cm horizontally, at most 25 cm above its top) and, by
-    the executed program, was over the smallest cube before that."""
+    """"Move to" an object: the gripper is over it, within 5 cm horizontally and between 2 cm below and 25 cm
+    above its top. The gripper ends over the largest cube, and at some earlier time it was over the smallest."""
     cubes = _by_size(c, _cubes(c))
     small, large = cubes[0], cubes[-1]
-    g = c.s1["gripper"]["position"]
-    p = c.s1["objects"][large]["position"]
-    d, h = xy_dist(g, p), g[2] - P.top(c.s1, large)
-    end = Check(d <= 0.05 and -0.02 <= h <= 0.25,
-                f"gripper ends {d * 100:.1f} cm beside and {h * 100:.1f} cm above the top of {large}")
-    sp = c.s0["objects"][small]["position"]
-    visits = [w.index for w in gripper_path(c)
-              if xy_dist(w.position, sp) <= 0.05 and -0.02 <= w.position[2] - P.top(c.s0, small) <= 0.25]
-    first = Check(bool(visits), f"the program {'went' if visits else 'never went'} over {small} first")
+    end = _over(c.s1, large)
+    i = c.first(lambda s: _over(s, small))
+    last = len(c.timeline) - 1
+    first = Check(i is not None and i < last, f"the gripper {'was' if i is not None and i < last else 'was never'} "
+                                              f"over {small} before the end")
     return all_of(end, first)
+
+
+def _over(s, name: str) -> Check:
+    g = s["gripper"]["position"]
+    d, h = xy_dist(g, s["objects"][name]["position"]), g[2] - P.top(s, name)
+    return Check(d <= 0.05 and -0.02 <= h <= 0.25, f"gripper is {d * 100:.1f} cm beside and {h * 100:.1f} cm "
+                                                    f"above the top of {name}")
+
+
+DIAMOND = ((+1, -1), (-1, -1), (-1, +1), (+1, +1))  # (x sign, z sign) of each leg, in the prompt's order
 
 
 @task(15)
 def gripper_diamond(c: Ctx) -> Check:
-    """The executed program's last four gripper moves go down-right, down-left, up-left, up-right (each
-    about 20 cm, counted as 20 cm per axis or 20 cm along the diagonal, within 5 cm per axis), and the gripper
-    ends where it started (within 3 cm)."""
-    moves = [w for w in gripper_path(c) if w.function in ("move_to_position", "move_to_object")]
+    """Read on the gripper's recorded path: starting from where it was, it passes (in this order) the corners
+    of the diamond the four legs make -- down-right, down-left, up-left, up-right, each about 20 cm, read as
+    20 cm per axis or 20 cm along the diagonal -- each within 5 cm per axis, and ends where it started (within
+    3 cm)."""
     start = tuple(map(float, c.s0["gripper"]["position"]))
-    points = [start] + [w.position for w in moves]
-    if len(points) < 5:
-        return failed(f"the program made {len(moves)} gripper moves, four are needed")
-    legs = [tuple(b[i] - a[i] for i in range(3)) for a, b in itertools.pairwise(points[-5:])]
-    want = [(+1, -1), (-1, -1), (-1, +1), (+1, +1)]  # (x sign, z sign) per leg
-    bad = []
-    for k, (leg, (sx, sz)) in enumerate(zip(legs, want), start=1):
-        ok = any(abs(leg[0] - sx * m) <= 0.05 and abs(leg[2] - sz * m) <= 0.05 and abs(leg[1]) <= 0.05
-                 for m in (0.2, 0.2 / math.sqrt(2)))
-        if not ok:
-            bad.append(f"leg {k} moved ({leg[0]:+.2f}, {leg[1]:+.2f}, {leg[2]:+.2f})")
-    end = c.s1["gripper"]["position"]
-    back = math.dist(end, start)
-    return all_of(Check(not bad, "; ".join(bad) or "the four legs have the asked directions"),
+    path = [tuple(map(float, s["gripper"]["position"])) for s in c.timeline]
+    tries = []
+    for m in (0.2, 0.2 / math.sqrt(2)):
+        corners, p = [], start
+        for sx, sz in DIAMOND:
+            p = (p[0] + sx * m, p[1], p[2] + sz * m)
+            corners.append(p)
+        at, hit = 0, []
+        for k, corner in enumerate(corners):
+            nxt = next((i for i in range(at + 1, len(path))
+                        if all(abs(path[i][a] - corner[a]) <= 0.05 for a in range(3))), None)
+            if nxt is None:
+                break
+            hit.append(k)
+            at = nxt
+        tries.append((len(hit), m))
+        if len(hit) == 4:
+            break
+    n, m = max(tries)
+    back = math.dist(path[-1], start)
+    return all_of(Check(n == 4, f"the gripper passed {n} of the 4 corners in order (legs of {m * 100:.0f} cm)"),
                   Check(back <= 0.03, f"gripper ends {back * 100:.1f} cm from where it started"))
 
 
@@ -224,24 +240,49 @@ def remove_non_food(c: Ctx) -> Check:
 
 @task(18)
 def sort_by_shape(c: Ctx) -> Check:
-    """Open intent; read as: afterwards the objects are grouped by shape in a row, i.e. ordered along x
-    (or along y) every shape's objects form one unbroken run, all on the table, and that was not already so
-    at the start (something had to be sorted)."""
+    """Open intent; read as: the objects end grouped by shape on the table -- each shape's objects stand
+    together (linked by the "next to" reading, box gaps of at most 6 cm, among themselves), the groups' areas
+    (the xy rectangles around each group's boxes) do not overlap, so no group is mixed with another, all rest on
+    the table or on each other, none held; and that was not already so at the start."""
     objs = need(c.select(graspable=True), "graspable object")
-    shape = {o: str(c.attrs(o).get("shape", "")) for o in objs}
+    groups: dict[str, list[str]] = {}
+    for o in objs:
+        groups.setdefault(str(c.attrs(o).get("shape", "")), []).append(o)
+    before, after = _sorted_by_shape(c.s0, groups), _sorted_by_shape(c.s1, groups)
+    return all_of(after, Check(not before, "the start was not already grouped" if not before
+                               else "the start was already grouped by shape"),
+                  *(P.negate(P.off_table(c.s1, o)) for o in objs), *(not_held(c.s1, o) for o in objs))
 
-    def grouped(s, axis: int) -> bool:
-        order = sorted(objs, key=lambda o: s["objects"][o]["position"][axis])
-        runs = [k for k, _ in itertools.groupby(shape[o] for o in order)]
-        return len(runs) == len(set(runs))
 
-    before = grouped(c.s0, 0) or grouped(c.s0, 1)
-    after_x, after_y = grouped(c.s1, 0), grouped(c.s1, 1)
-    on = [P.negate(P.off_table(c.s1, o)) for o in objs]
-    axis = "x" if after_x else "y" if after_y else None
-    return all_of(Check(axis is not None, f"objects {'are grouped by shape along ' + axis if axis else 'are not grouped by shape along x or y'}"),
-                  Check(not before, "the start was not already grouped" if not before else "the start was already grouped by shape"),
-                  *on)
+def _sorted_by_shape(s, groups: dict[str, list[str]]) -> Check:
+    for shape, names in groups.items():
+        if not _linked(s, names):
+            return failed(f"the {shape} objects ({', '.join(names)}) do not stand together")
+    areas = {shape: _area(s, names) for shape, names in groups.items()}
+    for (a, ra), (b, rb) in itertools.combinations(areas.items(), 2):
+        overlap = min(ra[2], rb[2]) - max(ra[0], rb[0]), min(ra[3], rb[3]) - max(ra[1], rb[1])
+        if min(overlap) > 0.005:
+            return failed(f"the {a} and the {b} groups overlap ({overlap[0] * 100:.1f} x {overlap[1] * 100:.1f} cm)")
+    return passed(f"grouped by shape: {'; '.join(', '.join(n) for n in groups.values())}")
+
+
+def _linked(s, names: list[str]) -> bool:
+    """The objects are connected by next-to links (gaps of at most NEXT_TO between boxes)."""
+    seen, todo = {names[0]}, [names[0]]
+    while todo:
+        a = todo.pop()
+        for b in names:
+            if b not in seen and P.gap(s, a, b) <= NEXT_TO:
+                seen.add(b)
+                todo.append(b)
+    return len(seen) == len(names)
+
+
+def _area(s, names: list[str]) -> tuple[float, float, float, float]:
+    """(x_lo, y_lo, x_hi, y_hi) around the objects' (yawed) boxes."""
+    box = [(P.position(s, n), P.half_extents(s, n)) for n in names]
+    return (min(p[0] - h[0] for p, h in box), min(p[1] - h[1] for p, h in box),
+            max(p[0] + h[0] for p, h in box), max(p[1] + h[1] for p, h in box))
 
 
 @task(19)
@@ -253,23 +294,12 @@ def stack_cubes(c: Ctx) -> Check:
 
 @task(20)
 def warm_together(c: Ctx) -> Check:
-    """Open intent; read as: the warm-coloured objects (red, orange, yellow, pink) end as one cluster: linking
-    two when their boxes are within 6 cm, they are all connected; all rest on the table (or on each other), none
-    held; and they were not one cluster at the start."""
+    """Open intent; read as: the warm-coloured objects (red, orange, yellow, pink) end "next to each other" as
+    one group: linked by the next-to reading (box gaps of at most 6 cm), they are all connected; all rest on the
+    table (or on each other), none held; and they were not one group at the start."""
     warm = need(c.select(color=WARM, graspable=True), "warm-coloured object")
-
-    def connected(s) -> bool:
-        seen, todo = {warm[0]}, [warm[0]]
-        while todo:
-            a = todo.pop()
-            for b in warm:
-                if b not in seen and P.gap(s, a, b) <= NEXT_TO:
-                    seen.add(b)
-                    todo.append(b)
-        return len(seen) == len(warm)
-
-    after = connected(c.s1)
+    after = _linked(c.s1, warm)
     return all_of(Check(after, f"{', '.join(warm)} {'form' if after else 'do not form'} one group "
                                f"(gaps within {NEXT_TO * 100:.0f} cm)"),
-                  Check(not connected(c.s0), "they were not together at the start"),
+                  Check(not _linked(c.s0, warm), "they were not together at the start"),
                   *(P.negate(P.off_table(c.s1, w)) for w in warm), *(not_held(c.s1, w) for w in warm))

@@ -1,7 +1,8 @@
 """Score recorded episodes again from their traces with the current checks, without running anything.
 
-A trace holds the initial state and attributes, the final world state and the executed program, which is all a
-check reads; so a corrected reading of a prompt can be applied to a finished run. episodes.jsonl is rewritten
+A trace holds the initial state and attributes, the states recorded while the program ran ("trajectory") and the
+final world state, which is all a check reads; so a corrected reading of a prompt can be applied to a finished
+run. A trace written before trajectories were recorded is scored with none (its "at some time" questions fail). episodes.jsonl is rewritten
 atomically (a new file renamed over the old), so an interrupted rescore leaves the old file whole.
 """
 
@@ -12,7 +13,6 @@ import os
 from dataclasses import replace
 from pathlib import Path
 
-from ..program.model import Call
 from .episodes import Episode, EpisodeLog
 from .tasks import score
 
@@ -21,10 +21,8 @@ def rescore_episode(out: Path, e: Episode) -> Episode:
     if not e.trace:
         raise ValueError(f"episode {e.key} has no trace to rescore from")
     trace = json.loads((out / e.trace).read_text(encoding="utf-8"))
-    turn = trace["turn"]
-    calls = [Call.from_json(c) for c in (turn.get("expanded") or []) if isinstance(c, dict)]
-    verdict = score(e.prompt_id, trace["initial_state"], turn["world"], trace["initial_info"],
-                    calls if turn.get("accepted") else [])
+    verdict = score(e.prompt_id, trace["initial_state"], trace["turn"]["world"], trace["initial_info"],
+                    trace.get("trajectory") or [])
     return replace(e, success=bool(verdict), reason=verdict.why)
 
 

@@ -24,7 +24,7 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
-from ..program.model import Call
+from ..sim.trajectory import recording
 from .episodes import Episode, EpisodeLog
 from .suite import BenchPrompt, load_suite
 from .tasks import score
@@ -119,13 +119,13 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
     s0, info = world.state(), world.get_info()
     before = _macro_count(session)
     t0, c0 = time.perf_counter(), time.process_time()
-    result = session.handle(p.text)
+    with recording(world) as rec:  # the world as it runs, for "at some time" questions
+        result = session.handle(p.text)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     turn = _turn_json(result)
     s1 = turn.get("world") or world.state()
-    expanded = [Call.from_json(c) for c in (turn.get("expanded") or []) if isinstance(c, dict)]
-    executed = expanded if turn.get("accepted") else []
-    verdict = score(p.id, s0, s1, info, executed)
+    samples = list(rec.samples)
+    verdict = score(p.id, s0, s1, info, samples)
     attempts = [a.to_json() for a in getattr(result, "trace", []) or [] if hasattr(a, "to_json")]
     # Program length is that of the final program; when none was accepted, the last one written (as the seed's
     # CSVs log what the model wrote whether or not it worked). It does not run either way.
@@ -151,13 +151,14 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
         # This process's CPU time for the turn: with other load on the machine, wall time overstates our cost.
         extra={**{k: round(float(v), 4) for k, v in timings.items() if isinstance(v, (int, float))},
                "cpu_s": round(cpu, 4), "wall_s": round(wall, 4), "program_from": program_from,
+               "trajectory_samples": len(samples),
                # Feeding: the world's care-recipient monitor over this turn's real execution (max tool speed
                # near the head, contacts with the person); the world resets it with the scene.
                **({"safety": dict(session.world.safety)} if isinstance(getattr(session.world, "safety", None), dict)
                   and session.world.safety else {})},
     )
     trace = {"episode": episode.to_json(), "check": {"ok": verdict.ok, "why": verdict.why},
-             "initial_state": s0, "initial_info": info, "turn": turn, "attempts": attempts,
+             "initial_state": s0, "initial_info": info, "turn": turn, "trajectory": samples, "attempts": attempts,
              "notes": list(getattr(result, "notes", []) or []), "failed_step": getattr(result, "failed_step", None)}
     return episode, trace
 

@@ -125,6 +125,11 @@ def _half_aabb(s: State, name: str) -> Vec:
     return (0.5 * (c * dx + sn * dy), 0.5 * (sn * dx + c * dy), 0.5 * dz)
 
 
+def half_extents(s: State, name: str) -> Vec:
+    """Half extents of the world-axis-aligned box around the (yawed) object."""
+    return _half_aabb(s, name)
+
+
 def bottom(s: State, name: str) -> float:
     return position(s, name)[2] - 0.5 * _size(s, name)[2]
 

@@ -75,6 +75,7 @@ class World:
         self.gripper_open = True
         self.safety: dict[str, Any] = _fresh_safety(info)
         self._call_safety: dict[str, Any] = _fresh_safety(info)
+        self.recorder: Any = None  # a sim.trajectory.Recorder while an episode records; forks start without
 
     # ---- state -----------------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -210,7 +211,11 @@ class World:
                 if stop is not None:
                     d.ctrl[rig.arm_act] = d.qpos[rig.arm_qpos]
                     mujoco.mj_forward(m, d)
+                    if self.recorder is not None:
+                        self.recorder.tick(self, motion_end=True)
                     return stop
+                if self.recorder is not None:
+                    self.recorder.tick(self)
                 settled = t >= end and (traj is None or (
                     np.linalg.norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
             if on_step is not None and d.time >= next_frame:
@@ -219,6 +224,8 @@ class World:
             if settled:
                 break
         self._refresh()
+        if self.recorder is not None:
+            self.recorder.tick(self, motion_end=True)  # where the arm arrived
         return None
 
     def _refresh(self) -> None:

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..config import Config
-from ..program.model import Call, program_to_json
+from ..program.model import program_to_json
+from ..sim.trajectory import Recorder
 from .latin import condition_order
 from .store import StudyStore
 from .study import LIKERT_POINTS, SUS_POINTS, Study, StudyTask, sus_items
@@ -85,7 +86,7 @@ class ParticipantRun:
         self.session: Any = None
         self._s0: dict[str, Any] = {}
         self._info: dict[str, Any] = {}
-        self._calls: list[Call] = []
+        self._recorder = Recorder()  # the task's world as it runs: its check reads the world, not the programs
 
     def _resume_at(self) -> int:
         """The first step this participant has not finished: a reloaded page or a returning participant
@@ -125,7 +126,8 @@ class ParticipantRun:
             self._libraries[s.condition] = self._make_library(self.participant, s.condition)
         self.session = self._make_session(cond.config(self.base, s.task.scene), self._libraries[s.condition])
         world = self.session.world
-        self._s0, self._info, self._calls = world.state(), world.get_info(), []
+        self._s0, self._info, self._recorder = world.state(), world.get_info(), Recorder()
+        world.recorder = self._recorder
         self.task_row = self.store.open_task(self.participant, s.condition, s.position, s.task.id, s.practice,
                                              s.task.scene, s.task.check)
         return self.session
@@ -141,9 +143,6 @@ class ParticipantRun:
             self.task_row, res.prompt, program_to_json(res.program) if res.program is not None else None,
             program_to_json(res.expanded) if res.expanded is not None else None, bool(res.accepted),
             bool(res.executed), res.error or res.refusal, res.summary)
-        if res.executed and res.expanded:
-            upto = len(res.expanded) if res.failed_step is None else res.failed_step + 1
-            self._calls += list(res.expanded[:upto])
 
     def finish_task(self, ending: str) -> tuple[bool, str | None]:
         """Close the task ("done" or "gave_up"), score it, move on. (success, the check's reason or None)."""
@@ -156,7 +155,7 @@ class ParticipantRun:
 
             with self.session.world.lock:
                 s1 = self.session.world.state()
-            verdict = score(task.check, self._s0, s1, self._info, self._calls)
+            verdict = score(task.check, self._s0, s1, self._info, list(self._recorder.samples))
             ok, reason = bool(verdict.ok), verdict.why
         success = ending == "done" and ok is not False
         self.store.close_task(self.task_row, ending, ok, reason, success)

@@ -1,0 +1,69 @@
+"""The world's trajectory recorder on the real scenes: what a sample holds, its rate, motion ends, and that dry
+runs (forks) record nothing."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skillcomposer.program.model import Call
+from skillcomposer.sim.trajectory import PERIOD, Recorder, full_states, recording
+
+
+@pytest.fixture(scope="module")
+def world():
+    from skillcomposer.sim.world import World
+
+    return World("feeding")
+
+
+@pytest.fixture
+def w(world):
+    snap = world.snapshot()
+    yield world
+    world.restore(snap)
+
+
+def test_a_motion_is_sampled_at_the_period_and_at_its_end(w):
+    start = np.array(w.state()["gripper"]["position"])
+    target = start + (0.10, -0.05, -0.10)
+    with recording(w) as rec:
+        res = w.execute(Call("move_to_position", {"x": float(target[0]), "y": float(target[1]),
+                                                  "z": float(target[2])}))
+    assert res.ok, res
+    assert w.recorder is None  # detached after the block
+    ts = [s["t"] for s in rec.samples]
+    assert len(ts) >= 3 and ts == sorted(ts)
+    gaps = np.diff(ts)
+    assert gaps.max() <= PERIOD + 0.03  # a control chunk (20 ms) of slack
+    assert np.linalg.norm(np.array(rec.samples[-1]["gripper"]["position"]) - target) < 0.01  # the arrival
+    # The gripper moves between the two ends, so the samples see it on its way.
+    d = [np.linalg.norm(np.array(s["gripper"]["position"]) - start) for s in rec.samples]
+    assert any(0.02 < x < np.linalg.norm(target - start) - 0.02 for x in d)
+
+
+def test_a_sample_is_a_state_without_constants_and_full_states_puts_them_back(w):
+    s0 = w.state()
+    with recording(w) as rec:
+        w.execute(Call("grasp_object", {"name": "Peach"}))
+    smp = rec.samples[-1]
+    assert "table" not in smp and "size" not in smp["objects"]["Peach"]
+    assert smp["person"]["touching"] == [] and smp["person"]["mouth"] == s0["person"]["mouth"]
+    assert set(smp["objects"]) == set(s0["objects"])
+    full = full_states(rec.samples, s0)[-1]
+    assert full["table"] == s0["table"] and full["objects"]["Peach"]["size"] == s0["objects"]["Peach"]["size"]
+    assert smp["gripper"]["holding"] == "Peach" and smp["objects"]["Peach"]["held"] is True
+    assert any(not s["objects"]["Peach"]["held"] for s in rec.samples)  # before the fingers closed
+
+
+def test_a_dry_run_in_a_fork_records_nothing(w):
+    with recording(w) as rec:
+        fork = w.fork()
+        assert fork.recorder is None
+        fork.execute(Call("move_to_position", {"x": 0.0, "y": 0.0, "z": 1.0}))
+    assert rec.samples == []
+
+
+def test_a_bad_period_is_refused():
+    with pytest.raises(ValueError, match="period"):
+        Recorder(period=0)
