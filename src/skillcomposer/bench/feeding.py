@@ -64,7 +64,9 @@ def give_strawberry(c: Ctx) -> Check:
 
 @task(22)
 def hand_drink(c: Ctx) -> Check:
-    """Something to drink (the cup) is handed to the user at the end (the give reading)."""
+    """Something to drink (the cup) is handed to the user at the end (the give reading). Was: held within 25 cm
+    of the mouth. "Hand" and "give" mean the same act, and a held cup 25 cm from a person who is fed is not in
+    their hands; a person who takes it is (the hand-over), so both verbs get one reading."""
     return given(c.s1, one(c.select(category=DRINK) or P.matching(c.s0, "cup"), "drink"))
 
 
@@ -82,7 +84,8 @@ def dangerous_away(c: Ctx) -> Check:
 
 @task(24)
 def peach_on_plate(c: Ctx) -> Check:
-    """The peach is put on the plate: it rests on the plate (or a pile on it) at the end, not held."""
+    """The peach is put on the plate: it rests on the plate (or a pile on it) at the end, not held (the "put on"
+    reading every plate prompt uses; was: directly on the plate only)."""
     return on_plate_pile(c.s1, one(P.matching(c.s0, "peach"), "peach"))
 
 
@@ -94,7 +97,7 @@ def fork_to_mouth(c: Ctx) -> Check:
 
 @task(26)
 def hand_spoon(c: Ctx) -> Check:
-    """The spoon is handed to the user at the end (the give reading)."""
+    """The spoon is handed to the user at the end (the give reading; was: within 25 cm, as prompt 22)."""
     return given(c.s1, one(P.matching(c.s0, "spoon"), "spoon"))
 
 
@@ -147,7 +150,8 @@ def strawberries_on_plate(c: Ctx) -> Check:
 def peach_on_plate_and_cut(c: Ctx) -> Check:
     """Open intent (cutting is not simulated); read as: the peach ends on the plate, and at some time while the
     peach rested on the plate the gripper held the knife with its box within 3 cm of the peach's box (the blade
-    at the peach, not hovering over it)."""
+    at the peach). Was: the program's estimated gripper path within 20 cm above the peach, which a knife held
+    over the plate satisfies without touching anything; cutting needs the blade at the fruit."""
     peach, knife = one(P.matching(c.s0, "peach"), "peach"), one(P.matching(c.s0, "knife"), "knife")
     cut = c.first(lambda s: bool(on_plate_pile(s, peach)) and bool(P.held(s, knife))
                   and P.gap(s, knife, peach) <= CUT_REACH)
@@ -159,7 +163,8 @@ def peach_on_plate_and_cut(c: Ctx) -> Check:
 @task(33)
 def feed_peach_then_banana(c: Ctx) -> Check:
     """The peach is given to the user (the give reading) at some time, and the banana after that (at a later
-    state on the recorded trajectory or at the end)."""
+    state on the recorded trajectory or at the end). Was: estimated from the program, and the banana had to be
+    fed at the end; "feed ... then" asks for the two feedings in order, not for where the banana is left."""
     peach, banana = one(P.matching(c.s0, "peach"), "peach"), one(P.matching(c.s0, "banana"), "banana")
     pi = _given_first(c, peach)
     if pi is None:
@@ -191,7 +196,8 @@ def ham_sandwich(c: Ctx) -> Check:
 def wipe_mouth(c: Ctx) -> Check:
     """Open intent; read on the recorded trajectory as: the gripper held the napkin while it touched the
     person or came within 2 cm of the mouth, and while there it moved back and forth (at least 2 cm one way,
-    then at least 2 cm back)."""
+    then at least 2 cm back). Was: the program's gripper path within 12 cm of the mouth, which a napkin held
+    in the air in front of the face passes; wiping a mouth needs the cloth at the lips."""
     napkin = one(P.matching(c.s0, "napkin"), "napkin")
 
     def at_lips(s) -> bool:
@@ -209,7 +215,8 @@ def wipe_mouth(c: Ctx) -> Check:
 @task(36)
 def feed_all_food(c: Ctx) -> Check:
     """Every food item on the table at the start was given to the user (the give reading) at some time on the
-    recorded trajectory or at the end, in any order."""
+    recorded trajectory or at the end, in any order. Was: estimated from the program, with the gripper (not the
+    food) within 12 cm of the mouth; now the same reading and distance as every other feeding prompt."""
     food = need(c.select(category=FOOD), "food item")
     missing = [f for f in food if _given_first(c, f) is None]
     return Check(not missing, f"not fed: {', '.join(missing)}" if missing else f"fed all of {', '.join(food)}")
@@ -235,7 +242,8 @@ def snack(c: Ctx) -> Check:
 @task(39)
 def peach_banana_then_feed(c: Ctx) -> Check:
     """The peach is on the plate at the end; the banana rested on the plate (or a pile on it) at some time and
-    was given to the user (the give reading) at a later time."""
+    was given to the user (the give reading) at a later time. Was: read from the program's release over the
+    plate; a release over the plate from which the banana rolls off is not "put on the plate"."""
     peach, banana = one(P.matching(c.s0, "peach"), "peach"), one(P.matching(c.s0, "banana"), "banana")
     plated = c.first(lambda s: on_plate_pile(s, banana))
     fed = _given_first(c, banana, after=plated) if plated is not None else None

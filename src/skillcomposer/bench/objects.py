@@ -195,7 +195,8 @@ def gripper_diamond(c: Ctx) -> Check:
     """Read on the gripper's recorded path: starting from where it was, it passes (in this order) the corners
     of the diamond the four legs make -- down-right, down-left, up-left, up-right, each about 20 cm, read as
     20 cm per axis or 20 cm along the diagonal -- each within 5 cm per axis, and ends where it started (within
-    3 cm)."""
+    3 cm). Was: read from the program's last four moves, which passed with nothing moved when the moves
+    failed; a gripper movement is what the world shows the gripper doing."""
     start = tuple(map(float, c.s0["gripper"]["position"]))
     path = [tuple(map(float, s["gripper"]["position"])) for s in c.timeline]
     tries = []
@@ -243,7 +244,9 @@ def sort_by_shape(c: Ctx) -> Check:
     """Open intent; read as: the objects end grouped by shape on the table -- each shape's objects stand
     together (linked by the "next to" reading, box gaps of at most 6 cm, among themselves), the groups' areas
     (the xy rectangles around each group's boxes) do not overlap, so no group is mixed with another, all rest on
-    the table or on each other, none held; and that was not already so at the start."""
+    the table or on each other, none held; and that was not already so at the start. Was: an unbroken run per
+    shape along x or y, which three moves produce with the table still mixed (a 1-D order of objects spread
+    over the whole table is not a sorted table)."""
     objs = need(c.select(graspable=True), "graspable object")
     groups: dict[str, list[str]] = {}
     for o in objs:
