@@ -3,7 +3,6 @@ processes; then resuming the finished run does nothing, and --compare-reference 
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
 
@@ -15,17 +14,6 @@ from skillcomposer.cli import main
 REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference"
 
 
-def _world_ready() -> bool:
-    if not all(importlib.util.find_spec(m) is not None for m in ("skillcomposer.sim.world",
-                                                                 "skillcomposer.skills.library")):
-        return False
-    return callable(getattr(importlib.import_module("skillcomposer.planner"), "make_roles", None))
-
-
-needs_world = pytest.mark.skipif(not _world_ready(), reason="the simulator world / library / planner are not built")
-
-
-@needs_world
 def test_small_offline_bench_run_end_to_end(tmp_path, capsys):
     out = tmp_path / "b"
     args = ["bench", "--llm", "offline", "--variants", "coder,full", "--scenes", "objects", "--prompts", "4",

@@ -3,15 +3,10 @@ categories as the world reports them) and doing nothing passes no prompt."""
 
 from __future__ import annotations
 
-import importlib.util
-
 import pytest
 
 from skillcomposer.bench.suite import load_suite
 from skillcomposer.bench.tasks import score
-
-pytestmark = pytest.mark.skipif(importlib.util.find_spec("skillcomposer.sim.world") is None,
-                                reason="the simulator world is not built")
 
 
 @pytest.fixture(scope="module", params=["objects", "feeding"])

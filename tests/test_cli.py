@@ -26,7 +26,7 @@ def json_lines(p):
 
 
 def needs_world():
-    pytest.importorskip("skillcomposer.sim.world", reason="sim.world (World) has not landed yet")
+    import skillcomposer.sim.world  # a broken import fails the test, never skips it
 
 
 # ---- usage and configuration: exit 2 with a message naming the fix --------------------------------------------

@@ -12,11 +12,9 @@ import textwrap
 
 import pytest
 
+import skillcomposer.planner  # a broken import fails the test, never skips it
+import skillcomposer.sim.world  # a broken import fails the test, never skips it
 from skillcomposer.program.model import program_to_json
-
-pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
-pytest.importorskip("skillcomposer.planner", reason="the offline planner has not landed yet")
-
 from skillcomposer.skills.library import SkillLibrary
 
 PROMPTS = ["Put the green cube on the red cube", "Put the apple on the blue cube", "Pick up the sphere",

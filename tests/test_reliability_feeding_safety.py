@@ -6,9 +6,8 @@ limits (sim/scenes/feeding.yaml): within `slow_zone` (0.15 m) of the head surfac
 
 import pytest
 
-pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
-pytest.importorskip("skillcomposer.planner", reason="the offline planner has not landed yet")
-
+import skillcomposer.planner  # a broken import fails the test, never skips it
+import skillcomposer.sim.world  # a broken import fails the test, never skips it
 from skillcomposer.bench.report import safety_summary
 from skillcomposer.bench.runner import SequenceSpec, run_episode
 from skillcomposer.bench.suite import load_suite

@@ -12,10 +12,6 @@ from fault_server import FAULTS, FaultServer
 
 from skillcomposer.config import Config, LLMSettings, LoopSettings
 from skillcomposer.program.model import Call, program_to_json
-
-pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
-pytest.importorskip("skillcomposer.skills.library", reason="skills.library has not landed yet")
-
 from skillcomposer.session import Session
 from skillcomposer.sim.world import World
 from skillcomposer.skills.library import SkillLibrary, schema_to_json

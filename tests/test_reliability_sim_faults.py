@@ -11,13 +11,10 @@ import mujoco
 import numpy as np
 import pytest
 
+import skillcomposer.planner  # a broken import fails the test, never skips it
+import skillcomposer.sim.world  # a broken import fails the test, never skips it
 from skillcomposer.config import Config
 from skillcomposer.program.model import program_to_json
-
-pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
-pytest.importorskip("skillcomposer.skills.library", reason="skills.library has not landed yet")
-pytest.importorskip("skillcomposer.planner", reason="the offline planner has not landed yet")
-
 from skillcomposer.session import Session
 from skillcomposer.skills.library import SkillLibrary, schema_to_json
 

@@ -13,7 +13,7 @@ from fault_server import FaultServer
 from http_fakes import completion
 
 SENTINEL = "sk-test-SENTINEL123"
-pytest.importorskip("skillcomposer.sim.world", reason="sim.world has not landed yet")
+import skillcomposer.sim.world  # a broken import fails the test, never skips it
 
 
 def answer(body):
