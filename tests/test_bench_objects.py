@@ -185,3 +185,12 @@ def test_real_program_smallest_then_largest_cube_is_read_on_the_recorded_path(st
     judge = run(st, ("move_to_object", {"name": "Cube1"}))
     r = judge(14)
     assert not r and "never" in r.why
+
+
+def test_the_readings_are_one_data_file_with_words_and_positive_distances():
+    from skillcomposer.bench.checks import AT_MOUTH, NEXT_TO, readings
+
+    rs = readings()
+    assert {"give", "put_on", "next_to", "side", "away_from_person", "move", "wipe", "cut"} <= set(rs)
+    assert all(r.words and all(v > 0 for v in r.distances.values()) for r in rs.values())
+    assert (AT_MOUTH, NEXT_TO) == (rs["give"].distances["at_mouth"], rs["next_to"].distances["gap"])

@@ -6,16 +6,9 @@ the object attributes the scene reported at the start (`World.get_info()`: colou
 reads the program: what a final state cannot show (an order of events, a wiping stroke, a cut) is asked of the
 trajectory ("at some time ...").
 
-One reading per verb, used by every prompt that says it (the README lists them):
-- give / hand / feed / serve X to the person: X is held by the person (a hand-over), or held by the gripper with
-  some part of X within AT_MOUTH (5 cm) of the mouth. "Put X up to the mouth" is the second half alone.
-- put X on Y: X rests on Y (bottom at Y's top, centre over Y's footprint), or on a pile that rests on Y; not held.
-- next to: the two objects' boxes are at most NEXT_TO (6 cm) apart; "together" for a group: linked by next-to.
-- left of / right of / in front of / behind: centre beyond the other's by half the smaller object's extent along
-  that axis (at least 1 cm), in the user's frame (x to the user's right, y away from the user).
-- away from the person: at least AWAY (10 cm) farther from the mouth than at the start, set down.
-- move X (somewhere): X ends where asked, and at some time it was held by the gripper or at least 2 cm from
-  where it started (so a place X already occupied is not reached by doing nothing).
+One reading per verb, used by every prompt that says it, is written down once in `data/readings.yaml` (words and
+distances; `READINGS` here): give / hand / feed / serve, put on, next to, left of (and the other sides), away
+from the person, move, wipe, cut. Each check's docstring names the readings it uses; the README lists them.
 """
 
 from __future__ import annotations
@@ -23,7 +16,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
+from importlib import resources
 from typing import Any
+
+import yaml
 
 from ..sim import predicates as P
 from ..sim.predicates import Check
@@ -31,9 +28,26 @@ from ..sim.predicates import Check
 State = dict[str, Any]
 
 
-AT_MOUTH = 0.05  # "to the mouth": some part of the object within 5 cm of the mouth point
-NEXT_TO = 0.06  # "next to": box gap of at most 6 cm
-AWAY = 0.10  # "away from the person": at least 10 cm farther from the mouth
+@dataclass(frozen=True)
+class Reading:
+    words: str
+    distances: dict[str, float]
+
+
+@lru_cache(maxsize=1)
+def readings() -> dict[str, Reading]:
+    raw = yaml.safe_load(resources.files("skillcomposer.bench").joinpath("data/readings.yaml").read_text("utf-8"))
+    return {verb: Reading(" ".join(str(d["words"]).split()),
+                          {k: float(v) for k, v in d.items() if k != "words"}) for verb, d in raw.items()}
+
+
+READINGS = readings()
+AT_MOUTH = READINGS["give"].distances["at_mouth"]  # some part of the object this close to the mouth point
+NEXT_TO = READINGS["next_to"].distances["gap"]  # box gap of at most this
+AWAY = READINGS["away_from_person"].distances["farther"]  # this much farther from the mouth than at the start
+MOVED = READINGS["move"].distances["displaced"]  # displaced this far at some time, if never picked up
+WIPE_REACH, WIPE_STROKE = READINGS["wipe"].distances["reach"], READINGS["wipe"].distances["stroke"]
+CUT_REACH = READINGS["cut"].distances["reach"]
 
 
 @dataclass
@@ -201,9 +215,6 @@ def given(s: State, name: str) -> Check:
     if held_by_person(s, name):
         return Check(True, f"the person holds {name}")
     return at_mouth_held(s, name)
-
-
-MOVED = 0.02  # "was moved": displaced at least 2 cm at some time, if it was never picked up
 
 
 def moved(c: Ctx, name: str) -> Check:

@@ -1,6 +1,6 @@
 """Success checks for the Feeding scene, prompts 21-40. Each docstring is the reading the check implements.
 
-The verbs are read as bench/checks.py writes them down once: to give / hand / feed / serve X is that the person
+The verbs are read as bench/data/readings.yaml writes them down once: to give / hand / feed / serve X is that the person
 holds X or the gripper holds X with some part of it within 5 cm of the mouth (`given`); "put X up to the mouth"
 is the second half alone; "put X on the plate" counts a pile on the plate (bread on ham on bread on the plate);
 "away from the person" is 10 cm farther from the mouth. Events in time ("first ... then", wiping, cutting) are
@@ -16,9 +16,12 @@ from ..sim import predicates as P
 from ..sim.predicates import Check, all_of
 from .checks import (
     AWAY,
+    CUT_REACH,
     DRINK,
     FOOD,
     FRUIT,
+    WIPE_REACH,
+    WIPE_STROKE,
     Ctx,
     TaskTable,
     at_mouth_held,
@@ -35,11 +38,6 @@ from .checks import (
 
 TASKS = TaskTable()
 task = TASKS.task
-
-WIPE_REACH = 0.02  # the napkin touches the person or comes within 2 cm of the mouth
-WIPE_STROKE = 0.02  # ... and while there moves at least 2 cm one way and 2 cm back
-CUT_REACH = 0.03  # the knife's box within 3 cm of the peach's: at the peach, not hovering over it
-
 
 def _strawberries(c: Ctx) -> list[str]:
     return need(P.matching(c.s0, "strawberry"), "strawberry")
