@@ -210,6 +210,18 @@ def test_held_either_flag_and_not_held():
     assert P.held(s, "Cube2")
 
 
+def test_held_by_person_reads_either_hand_over_key():
+    s = feeding(Cup=obj(0.0, -0.4, 1.0))
+    assert not P.held_by_person(s, "Cup") and not P.held_by_person(state(Cup=obj(0, 0, TABLE_H)), "Cup")
+    s["objects"]["Cup"]["held_by_person"] = True
+    assert P.held_by_person(s, "Cup") and not P.held(s, "Cup")  # the person's hold is not the robot's
+    s["objects"]["Cup"]["held_by_person"] = False
+    s["person"]["holding"] = ["Cup"]
+    assert P.held_by_person(s, "Cup")
+    c = P.held_by_person(s, "Spoon")
+    assert not c and "Spoon" in c.why
+
+
 # ------------------------------------------------------------------- off_table
 
 

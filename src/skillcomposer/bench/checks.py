@@ -199,12 +199,6 @@ def xy_dist(a: Sequence[float], b: Sequence[float]) -> float:
     return math.hypot(float(a[0]) - float(b[0]), float(a[1]) - float(b[1]))
 
 
-def held_by_person(s: State, name: str) -> bool:
-    """The hand-over keys (sim/handover.py): the object's own flag or the person's list."""
-    obj = s.get("objects", {}).get(name, {})
-    return bool(obj.get("held_by_person")) or name in ((s.get("person") or {}).get("holding") or [])
-
-
 def at_mouth_held(s: State, name: str) -> Check:
     """"Put X up to the mouth": held by the gripper, some part of X within AT_MOUTH of the mouth."""
     return P.all_of(P.at_mouth(s, name, tol=AT_MOUTH), P.held(s, name))
@@ -212,9 +206,8 @@ def at_mouth_held(s: State, name: str) -> Check:
 
 def given(s: State, name: str) -> Check:
     """The give / hand / feed / serve reading: the person holds X, or the gripper holds X at the mouth."""
-    if held_by_person(s, name):
-        return Check(True, f"the person holds {name}")
-    return at_mouth_held(s, name)
+    by_person = P.held_by_person(s, name)
+    return by_person if by_person else at_mouth_held(s, name)
 
 
 def moved(c: Ctx, name: str) -> Check:

@@ -5,10 +5,10 @@ predicate holds and carries a short reason the benchmark prints either way.
 
 State shape read here (see docs/ARCHITECTURE.md):
     {"objects": {name: {"position": [x,y,z], "size": [dx,dy,dz], "yaw_deg": float, "held": bool,
-                        "resting_on": str|None}},
+                        "resting_on": str|None, "held_by_person": bool (optional)}},
      "gripper": {"position": [x,y,z], "open": bool, "holding": str|None},
      "table": {"height": z, "x_range": [lo,hi], "y_range": [lo,hi]},
-     "person": {"mouth": [x,y,z]},                        # feeding only
+     "person": {"mouth": [x,y,z], "holding": [names]},    # feeding only; "holding": the hand-over, when present
      "zones": {name: {"x_range": [..], "y_range": [..]}}}  # optional: side/bin areas that count as off the table
 
 Geometry assumptions, stated once so tolerances below make sense:
@@ -393,6 +393,14 @@ def held(s: State, a: str) -> Check:
         return Check(True, f"{a} is held by the gripper")
     other = f" (it holds {holding})" if holding else " (it holds nothing)"
     return Check(False, f"{a} is not held by the gripper{other}")
+
+
+@_safe
+def held_by_person(s: State, a: str) -> Check:
+    """The person holds a (a hand-over): the object's "held_by_person" flag or the person's "holding" list."""
+    if _obj(s, a).get("held_by_person") or a in ((s.get("person") or {}).get("holding") or []):
+        return Check(True, f"the person holds {a}")
+    return Check(False, f"the person does not hold {a}")
 
 
 @_safe
