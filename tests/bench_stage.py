@@ -121,3 +121,38 @@ class Stage:
         assert self.w.held is None, "settling would drop the held object: release it first"
         self.w.follow(None, None, hold=seconds)
         return self.mark()
+
+
+# ---- the three cases every prompt's check gets (both scenes' test files use them)
+
+KINDS = ("correct", "nothing", "wrong")
+
+
+def check_case(st: Stage, case, pid: int, kind: str) -> None:
+    """case = (build the correct program's state, [build a wrong program's state, ...])."""
+    correct, wrongs = case
+    if kind == "correct":
+        correct(st.reset())
+        r = st.score(pid)
+        assert r, f"prompt {pid}: the correct state failed: {r.why}"
+    elif kind == "nothing":
+        r = st.reset().score(pid, settle=False)
+        assert not r, f"prompt {pid} passes with nothing done: {r.why}"
+        assert "cannot check" not in r.why and "the scene has no" not in r.why
+    else:
+        for k, wrong in enumerate(wrongs):
+            wrong(st.reset())
+            r = st.score(pid)
+            assert not r, f"prompt {pid}: wrong program {k} passed: {r.why}"
+
+
+def run_real(st: Stage, *calls: tuple[str, dict]):
+    """Run primitives through the real body from the start, recording; returns (RunResult, judge(pid))."""
+    from skillcomposer.program.model import Call
+    from skillcomposer.sim.trajectory import recording
+
+    st.reset()
+    with recording(st.w) as rec:
+        res = st.w.run([Call(f, a) for f, a in calls])
+    s1 = st.w.state()
+    return res, (lambda pid: score(pid, st.s0, s1, st.info, rec.samples))

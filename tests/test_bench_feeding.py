@@ -13,11 +13,10 @@ import copy
 
 import numpy as np
 import pytest
-from bench_stage import Stage
+from bench_stage import KINDS, Stage, check_case, run_real
 
 from skillcomposer.bench.checks import given
 from skillcomposer.bench.tasks import score
-from skillcomposer.program.model import Call
 
 FRONT = np.array([0.0, -0.04, 0.0])  # held 4 cm in front of the mouth, on the table's side of the face
 
@@ -117,28 +116,12 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("pid", sorted(CASES))
-def test_a_correct_programs_state_passes(st, pid):
-    CASES[pid][0](st.reset())
-    r = st.score(pid)
-    assert r, f"prompt {pid}: the correct state failed: {r.why}"
-
-
-@pytest.mark.parametrize("pid", sorted(CASES))
-def test_doing_nothing_fails(st, pid):
-    st.reset()
-    r = st.score(pid, settle=False)
-    assert not r, f"prompt {pid} passes with nothing done: {r.why}"
-    assert "cannot check" not in r.why and "the scene has no" not in r.why
-
-
-@pytest.mark.parametrize("pid", sorted(CASES))
-def test_plausible_wrong_programs_fail(st, pid):
-    for k, wrong in enumerate(CASES[pid][1]):
-        wrong(st.reset())
-        r = st.score(pid)
-        assert not r, f"prompt {pid}: wrong program {k} passed: {r.why}"
-
+def test_check_on_real_scene_states(st, pid, kind):
+    """correct: the state a correct program leaves passes; nothing: the untouched scene fails; wrong: each
+    plausible wrong program's state fails."""
+    check_case(st, CASES[pid], pid, kind)
 
 def test_one_give_reading_a_hand_over_counts_as_given(st):
     """give / hand / feed: the person holding the object (the hand-over keys) is given, wherever it is."""
@@ -177,35 +160,25 @@ def test_28_the_cup_already_left_of_the_plate_is_not_moved_by_doing_nothing(st):
 # ---- real programs through the real primitives (slow: real physics on a shared machine)
 
 
-def run(st, *calls):
-    from skillcomposer.sim.trajectory import recording
-
-    st.reset()
-    with recording(st.w) as rec:
-        res = st.w.run([Call(f, a) for f, a in calls])
-    s1 = st.w.state()
-    return res, (lambda pid: score(pid, st.s0, s1, st.info, rec.samples))
-
-
 @pytest.mark.slow
 def test_real_program_peach_on_the_plate(st):
-    res, judge = run(st, ("grasp_object", {"name": "Peach"}), ("move_to_object", {"name": "Plate"}),
+    res, judge = run_real(st, ("grasp_object", {"name": "Peach"}), ("move_to_object", {"name": "Plate"}),
                      ("release_object", {}))
     assert res.ok, res
     assert judge(24) and not judge(30)  # the peach is not the largest fruit
-    res, judge = run(st, ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "Plate"}),
+    res, judge = run_real(st, ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "Plate"}),
                      ("release_object", {}))
     assert not judge(24)  # the wrong object
 
 
 @pytest.mark.slow
 def test_real_program_the_glass_carried_to_the_plates_left(st):
-    res, judge = run(st, ("grasp_object", {"name": "Cup"}),
+    res, judge = run_real(st, ("grasp_object", {"name": "Cup"}),
                      ("move_to_object", {"name": "Plate", "offset_x": -0.1, "offset_y": -0.05}),
                      ("release_object", {}))
     assert res.ok, res
     assert judge(28), judge(28).why
-    res, judge = run(st, ("grasp_object", {"name": "Cup"}),
+    res, judge = run_real(st, ("grasp_object", {"name": "Cup"}),
                      ("move_to_object", {"name": "Plate", "offset_x": 0.12, "offset_y": -0.05}),
                      ("release_object", {}))
     assert not judge(28)  # the wrong side

@@ -9,10 +9,9 @@ the end run real programs through the real primitives for a few prompts.
 from __future__ import annotations
 
 import pytest
-from bench_stage import Stage
+from bench_stage import KINDS, Stage, check_case, run_real
 
 from skillcomposer.bench.tasks import score
-from skillcomposer.program.model import Call
 
 
 @pytest.fixture(scope="module")
@@ -104,28 +103,12 @@ CASES = {
 }
 
 
+@pytest.mark.parametrize("kind", KINDS)
 @pytest.mark.parametrize("pid", sorted(CASES))
-def test_a_correct_programs_state_passes(st, pid):
-    CASES[pid][0](st.reset())
-    r = st.score(pid)
-    assert r, f"prompt {pid}: the correct state failed: {r.why}"
-
-
-@pytest.mark.parametrize("pid", sorted(CASES))
-def test_doing_nothing_fails(st, pid):
-    st.reset()
-    r = st.score(pid, settle=False)
-    assert not r, f"prompt {pid} passes with nothing done: {r.why}"
-    assert "cannot check" not in r.why and "the scene has no" not in r.why
-
-
-@pytest.mark.parametrize("pid", sorted(CASES))
-def test_plausible_wrong_programs_fail(st, pid):
-    for k, wrong in enumerate(CASES[pid][1]):
-        wrong(st.reset())
-        r = st.score(pid)
-        assert not r, f"prompt {pid}: wrong program {k} passed: {r.why}"
-
+def test_check_on_real_scene_states(st, pid, kind):
+    """correct: the state a correct program leaves passes; nothing: the untouched scene fails; wrong: each
+    plausible wrong program's state fails."""
+    check_case(st, CASES[pid], pid, kind)
 
 def test_15_reads_the_diagonal_legs_too(st):
     legs(st.reset(), 0.2 / 2 ** 0.5, DIAMOND)
@@ -156,18 +139,9 @@ def test_unknown_referent_is_a_failed_check_not_an_exception(st):
 
 
 def run(st, *calls):
-    st.reset()
-    from skillcomposer.sim.trajectory import recording
-
-    with recording(st.w) as rec:
-        res = st.w.run([Call(f, a) for f, a in calls])
+    res, judge = run_real(st, *calls)
     assert res.ok, res
-    return score_real(st, rec.samples)
-
-
-def score_real(st, samples):
-    s1 = st.w.state()
-    return lambda pid: score(pid, st.s0, s1, st.info, samples)
+    return judge
 
 
 @pytest.mark.slow
