@@ -182,3 +182,18 @@ def test_real_program_the_glass_carried_to_the_plates_left(st):
                      ("move_to_object", {"name": "Plate", "offset_x": 0.12, "offset_y": -0.05}),
                      ("release_object", {}))
     assert not judge(28)  # the wrong side
+
+
+@pytest.mark.slow
+def test_real_program_peach_then_banana_to_the_mouth(st):
+    def feed_calls(name):  # 3 cm nearer the face than move_to_object's serving point in front of the mouth
+        return [("grasp_object", {"name": name}), ("move_to_object", {"name": "mouth", "offset_y": 0.03})]
+
+    put_down = [("move_to_object", {"name": "Plate"}), ("release_object", {})]
+    res, judge = run_real(st, *feed_calls("Peach"), *put_down, *feed_calls("Banana"))
+    assert res.ok, res
+    assert judge(33), judge(33).why
+    assert judge(21) is not None and not judge(21)  # no strawberry
+    res, judge = run_real(st, *feed_calls("Banana"), *put_down, *feed_calls("Peach"))  # the wrong order
+    assert res.ok, res
+    assert not judge(33)

@@ -168,3 +168,22 @@ def test_the_readings_are_one_data_file_with_words_and_positive_distances():
     assert {"give", "put_on", "next_to", "side", "away_from_person", "move", "wipe", "cut"} <= set(rs)
     assert all(r.words and all(v > 0 for v in r.distances.values()) for r in rs.values())
     assert (AT_MOUTH, NEXT_TO) == (rs["give"].distances["at_mouth"], rs["next_to"].distances["gap"])
+
+
+@pytest.mark.slow
+def test_real_program_20cm_above_the_blue_can(st):
+    judge = run(st, ("move_to_object", {"name": "Can", "offset_z": 0.2}))
+    assert judge(2), judge(2).why
+    judge = run(st, ("move_to_object", {"name": "Sphere", "offset_z": 0.2}))  # the wrong object
+    assert not judge(2)
+
+
+@pytest.mark.slow
+def test_real_program_the_diamond_is_read_on_the_recorded_path(st):
+    def legs(signs):
+        return [("move_to_position", {"x": sx * 0.2, "y": 0.0, "z": sz * 0.2, "relative": True}) for sx, sz in signs]
+
+    judge = run(st, *legs(DIAMOND))
+    assert judge(15), judge(15).why
+    judge = run(st, *legs([(-sx, sz) for sx, sz in DIAMOND]))  # left first: the mirrored diamond
+    assert not judge(15)
