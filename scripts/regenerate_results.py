@@ -77,17 +77,18 @@ def render_readme(commit: str, started: str, command: str, out: Path, with_compa
     run = json.loads((out / "runs.jsonl").read_text(encoding="utf-8").splitlines()[-1])
     lines = [
         "# Offline benchmark run (the offline planner, every variant and scene)", "",
-        f"The files here came from commit `{commit}`, exported with `git archive` to a clean folder so that no "
-        f"one's uncommitted work was in the run, on {started}, by `python scripts/regenerate_results.py` running:",
+        (f"The files here came from commit `{commit}`, exported with `git archive` to a clean folder so that no "
+        f"one's uncommitted work was in the run, on {started}, by `python scripts/regenerate_results.py` running:"),
         "", "```", command, "```", "",
-        f"Wall time {run.get('wall_s', 0):.0f} s with {run.get('jobs')} job(s) on {run.get('cpus')} CPUs, load "
+        (f"Wall time {run.get('wall_s', 0):.0f} s with {run.get('jobs')} job(s) on {run.get('cpus')} CPUs, load "
         f"average {_load(run.get('loadavg_start'))} at the start and {_load(run.get('loadavg_end'))} at the end; "
-        f"the turns used {run.get('episodes_cpu_s', 0):.0f} s of CPU (the figure to trust on a shared machine).",
+        f"the turns used {run.get('episodes_cpu_s', 0):.0f} s of CPU (the figure to trust on a shared machine)."),
         "", "Files: `table.md` (the paper's Table 1 layout and per-prompt detail), `episodes.jsonl` (one line per "
         "episode with its check's reason), `runs.jsonl`, `macros.png`"
         + (", `compare.md` (beside the seed's released runs)" if with_compare else "") + ".",
-        "Success is judged only from the world (start, the trajectory recorded while the program ran, end) by each "
-        "prompt's check in `src/skillcomposer/bench/objects.py` and `feeding.py`.", "",
+        ("Success is judged only from the world (start, the trajectory recorded while the program ran, end) by each "
+        "prompt's check in `src/skillcomposer/bench/objects.py` and `feeding.py` (readings: "
+        "`bench/data/readings.yaml`)."), "",
         "## Prompts solved", "",
     ]
     variants = [v for v in SYSTEM if any(e["variant"] == v for e in episodes)]
@@ -109,8 +110,14 @@ def render_readme(commit: str, started: str, command: str, out: Path, with_compa
     failed = sorted((e for e in episodes if e["variant"] == main_variant and not e["success"]),
                     key=lambda e: (e["prompt_id"], e["run"]))
     lines += ["", f"## Not solved by {SYSTEM[main_variant]}", ""]
-    lines += [f"- {e['prompt_id']} ({e['prompt']}): {_short(e['reason'] or e.get('error') or '')}" for e in failed]
+    lines += [f"- {e['prompt_id']} ({e['prompt']}): {_why(e)}" for e in failed]
     return "\n".join(lines) + "\n"
+
+
+def _why(e: dict) -> str:
+    if not e.get("accepted"):
+        return "no program was accepted, nothing ran: " + _short(e.get("error") or "")
+    return _short(e.get("reason") or "")
 
 
 def _load(v) -> str:
