@@ -18,7 +18,7 @@ RESULTS = ROOT / "docs" / "results"
 MEASURED = ("src/skillcomposer/sim", "src/skillcomposer/planner", "src/skillcomposer/agent",
             "src/skillcomposer/bench/checks.py", "src/skillcomposer/bench/objects.py",
             "src/skillcomposer/bench/feeding.py", "src/skillcomposer/bench/tasks.py",
-            "src/skillcomposer/bench/data/prompts.yaml")
+            "src/skillcomposer/bench/data")  # the prompts and the verb readings
 CITED = re.compile(r"from commit `([0-9a-f]{7,40})`")
 
 
