@@ -39,6 +39,10 @@ def register(subparsers) -> None:
     p.add_argument("--rescore", action="store_true",
                    help="score the episodes recorded in --out again from their traces with the current checks, "
                         "and rewrite table.md and macros.png (runs nothing)")
+    p.add_argument("--replay-reference", default=None, metavar="SYSTEMS",
+                   help="replay the seed's released programs (coder: its none_* runs, coder+eval: its eval_* "
+                        "runs; comma-separated for both) through our session, mapped into our frame, and score "
+                        "them with our checks; writes replay.md (beside the paper's Table 1) and table.md to --out")
     p.add_argument("--reference", default=None, help="the seed's reference folder (default ../shared/reference)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     add_llm_arguments(p)
@@ -85,6 +89,9 @@ def cmd_bench(args: argparse.Namespace) -> int:
             print(f"seed rows with prompts not in the suite, left out: {ref.unmatched_prompts}", file=sys.stderr)
         return 0
 
+    if args.replay_reference:
+        return _cmd_replay(args, suite, out, ref_dir)
+
     if args.rescore:
         from .rescore import rescore
 
@@ -103,15 +110,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     scenes = _csv(args.scenes, SCENES, "scenes")
     if args.runs < 1 or args.jobs < 1:
         raise ConfigError("--runs and --jobs must be at least 1")
-    ids = None
-    if args.prompts:
-        try:
-            ids = tuple(int(x) for x in args.prompts.split(",") if x.strip())
-        except ValueError:
-            raise ConfigError(f"--prompts must be comma-separated prompt numbers, got {args.prompts!r}") from None
-        known = {p.id for p in suite.prompts}
-        if not ids or set(ids) - known:
-            raise ConfigError(f"--prompts: unknown prompt ids {sorted(set(ids) - known)}; they run 1-40")
+    ids = _prompt_ids(args.prompts, suite)
     flags = _flags(args)
     config = load_config(flags, config_path=args.config_path)  # fail fast on bad settings, before any worker
     plan = BenchPlan(out=out, variants=variants, scenes=scenes, runs=args.runs, flags=flags,
@@ -148,11 +147,88 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_with_progress(plan, args, total: int) -> dict:
-    from .runner import run_plan
+def _prompt_ids(text: str | None, suite) -> tuple[int, ...] | None:
+    if not text:
+        return None
+    try:
+        ids = tuple(int(x) for x in text.split(",") if x.strip())
+    except ValueError:
+        raise ConfigError(f"--prompts must be comma-separated prompt numbers, got {text!r}") from None
+    known = {p.id for p in suite.prompts}
+    if not ids or set(ids) - known:
+        raise ConfigError(f"--prompts: unknown prompt ids {sorted(set(ids) - known)}; they run 1-40")
+    return ids
 
+
+def _cmd_replay(args: argparse.Namespace, suite, out: Path, ref_dir: Path) -> int:
+    """Run the seed's released programs through our session (bench/replay.py) and report them."""
+    from .episodes import EpisodeLog
+    from .replay import ReplayFactory, missing_rows, replay_plan
+    from .replay_report import write_replay_report
+    from .report import write_results
+
+    if not (ref_dir / "runs").is_dir():
+        raise ConfigError(f"--replay-reference needs the seed's released runs, not found at {ref_dir / 'runs'} "
+                          "(pass --reference DIR)")
+    systems = _csv(args.replay_reference, ("coder", "coder+eval"), "replay-reference")
+    scenes = _csv(args.scenes, SCENES, "scenes")
+    if args.jobs < 1:
+        raise ConfigError("--jobs must be at least 1")
+    plan = replay_plan(out, systems, scenes, prompt_ids=_prompt_ids(args.prompts, suite))
+    total = sum(len(plan.prompts(s.scene)) for s in plan.sequences())
+    print(f"bench: replaying the seed's programs, {len(plan.sequences())} sequences, {total} episodes, "
+          f"{args.jobs} job(s) -> {out}", file=sys.stderr)
+    command, load0, started = _command(), os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
+    previous = signal.signal(signal.SIGTERM, _sigterm)
+    try:
+        stats = _run_with_progress(plan, args, total, factory=ReplayFactory(str(ref_dir)))
+    except FileExistsError as e:
+        raise ConfigError(str(e)) from None
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    ids = set(plan.prompt_ids or ()) or None
+    episodes = [e for e in EpisodeLog(out / "episodes.jsonl").load() if e.variant in systems
+                and e.scene in scenes and (ids is None or e.prompt_id in ids)]
+    missing = {k for k in missing_rows(ref_dir, systems, scenes, suite) if ids is None or k[3] in ids}
+    commit = _git_head()
+    written = write_results(out, suite, [e for e in episodes if e.key not in missing], command,
+                            note="Replay of the seed's released programs (no LLM); see replay.md.")
+    written.append(write_replay_report(out, suite, episodes, missing, command, commit))
+    cpu = sum(float(e.extra.get("cpu_s", 0.0)) for e in episodes)
+    _append_run_record(out, {"command": command, "commit": commit, "started": started, "jobs": args.jobs, **stats,
+                             "episodes_cpu_s": round(cpu, 2), "loadavg_start": load0,
+                             "loadavg_end": os.getloadavg(), "cpus": os.cpu_count()})
+    ok = sum(e.success for e in episodes if e.key not in missing)
+    print(f"bench: replay {stats['recorded']} episodes run, {stats['skipped']} skipped as done, "
+          f"{stats['wall_s']:.1f} s wall ({cpu:.1f} s CPU in turns); success {ok}/"
+          f"{sum(1 for e in episodes if e.key not in missing)}; wrote {', '.join(str(w) for w in written)}",
+          file=sys.stderr)
+    return 0
+
+
+def _git_head() -> str:
+    """The commit the code ran at, "+dirty" with uncommitted changes (empty outside a git checkout)."""
+    import subprocess
+
+    def git(*a: str) -> str | None:
+        try:
+            r = subprocess.run(["git", *a], cwd=Path(__file__).parent, capture_output=True, text=True, timeout=10)
+        except (OSError, subprocess.SubprocessError):
+            return None
+        return r.stdout.strip() if r.returncode == 0 else None
+
+    head = git("rev-parse", "HEAD")
+    if not head:
+        return ""
+    return head + ("+dirty" if git("status", "--porcelain", "--untracked-files=no") else "")
+
+
+def _run_with_progress(plan, args, total: int, factory=None) -> dict:
+    from .runner import default_session_factory, run_plan
+
+    factory = factory or default_session_factory
     if args.no_progress:
-        return run_plan(plan, jobs=args.jobs, resume=args.resume)
+        return run_plan(plan, jobs=args.jobs, resume=args.resume, factory=factory)
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -177,7 +253,7 @@ def _run_with_progress(plan, args, total: int) -> dict:
             progress.update(bar, advance=1, ok=f"{wins[0]}/{wins[1]} ok",
                             description=f"{msg.get('sequence')} p{msg.get('prompt_id')}")
 
-        return run_plan(plan, jobs=args.jobs, resume=args.resume, on_episode=on_episode)
+        return run_plan(plan, jobs=args.jobs, resume=args.resume, on_episode=on_episode, factory=factory)
 
 
 def _command() -> str:

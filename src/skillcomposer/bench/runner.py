@@ -273,8 +273,9 @@ def _drop_old_snapshots(lib_dir: Path, name: str, keep: int) -> None:
 # ------------------------------------------------------------------------------------------ the whole plan
 
 
-def _worker(plan: BenchPlan, spec: SequenceSpec, done: set[int], queue) -> int:
-    return run_sequence(plan, spec, done, report=queue.put if queue is not None else None)
+def _worker(plan: BenchPlan, spec: SequenceSpec, done: set[int], queue,
+            factory: SessionFactory = default_session_factory) -> int:
+    return run_sequence(plan, spec, done, report=queue.put if queue is not None else None, factory=factory)
 
 
 def run_plan(plan: BenchPlan, jobs: int = 1, resume: bool = False, on_episode: Callable[[dict], None] | None = None,
@@ -300,17 +301,18 @@ def run_plan(plan: BenchPlan, jobs: int = 1, resume: bool = False, on_episode: C
         for spec, have in todo:
             recorded += run_sequence(plan, spec, have, on_episode, factory)
     else:
-        recorded = _run_parallel(plan, todo, jobs, on_episode)
+        recorded = _run_parallel(plan, todo, jobs, on_episode, factory)
     return {"recorded": recorded, "skipped": skipped, "sequences": len(todo), "wall_s": time.perf_counter() - t0}
 
 
-def _run_parallel(plan: BenchPlan, todo, jobs: int, on_episode) -> int:
+def _run_parallel(plan: BenchPlan, todo, jobs: int, on_episode, factory: SessionFactory) -> int:
+    # `factory` goes to the workers by pickle: a module-level function or a picklable object.
     ctx = get_context("spawn")  # no fork: the parent has threads (the progress bar), MuJoCo/EGL state
     with ctx.Manager() as manager:
         queue = manager.Queue()
         pool = ctx.Pool(processes=min(jobs, len(todo)), initializer=_worker_init)
         try:
-            pending = [pool.apply_async(_worker, (plan, spec, have, queue)) for spec, have in todo]
+            pending = [pool.apply_async(_worker, (plan, spec, have, queue, factory)) for spec, have in todo]
             recorded = 0
             while pending:
                 time.sleep(0.2)
