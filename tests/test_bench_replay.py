@@ -81,7 +81,7 @@ def test_the_seed_layout_lands_where_our_scene_puts_each_object(scene):
 
 def test_relative_moves_scale_unless_the_prompt_states_the_distance():
     f = _fmap()
-    rel = dict(relative=True, duration=2.0)
+    rel = {"relative": True, "duration": 2.0}
     move = Call("move_to_position", {"x": 0.1, "y": 0.0, "z": 0.0, **rel})
     assert f.map_call(move).args["x"] == pytest.approx(0.06)
     assert f.map_call(move, stated_distances("move it 10cm to the right")).args["x"] == pytest.approx(0.1)
@@ -122,11 +122,23 @@ def test_the_seed_mouth_point_is_our_mouth_only_where_there_is_a_person():
                                          "duration": 3.0})
     near = feed.map_call(Call("move_to_position", {"x": -1.00, "y": 1.62, "z": -0.07}))
     assert near.function == "move_to_object"
-    assert _close((near.args["offset_x"], near.args["offset_z"]), (0.01, 0.11))
+    assert _close((near.args["offset_x"], near.args["offset_z"]), (0.02, 0.12))  # the person is real size
     far = feed.map_call(Call("move_to_position", {"x": -1.02, "y": 1.40, "z": -0.07}))
     assert far.function == "move_to_position"
     assert _fmap().map_call(Call("move_to_position", {"x": -1.02, "y": 1.60, "z": -0.07})).function == \
         "move_to_position"
+
+
+def test_relative_moves_at_the_mouth_keep_their_size_elsewhere_they_scale():
+    feed = _fmap(scale=0.5, person=True)
+    wipe = [Call("grasp_object", {"name": "Napkin"}),
+            Call("move_to_position", {"x": -1.02, "y": 1.60, "z": -0.07}),
+            Call("move_to_position", {"x": -0.03, "y": 0.0, "z": 0.0, "relative": True}),
+            Call("move_to_position", {"x": 0.06, "y": 0.0, "z": 0.0, "relative": True}),
+            Call("move_to_object", {"name": "Plate"}),
+            Call("move_to_position", {"x": 0.06, "y": 0.0, "z": 0.0, "relative": True})]
+    xs = [c.args.get("x") for c in feed.map_program(wipe, "Grasp the napkin and wipe the user's mouth")]
+    assert xs[2:4] == [pytest.approx(-0.03), pytest.approx(0.06)] and xs[5] == pytest.approx(0.03)
 
 
 def test_unknown_calls_and_non_numbers_pass_through_for_the_validator():

@@ -212,7 +212,8 @@ def _git_head() -> str:
 
     def git(*a: str) -> str | None:
         try:
-            r = subprocess.run(["git", *a], cwd=Path(__file__).parent, capture_output=True, text=True, timeout=10)
+            r = subprocess.run(["git", *a], check=False, cwd=Path(__file__).parent, capture_output=True,
+                               text=True, timeout=10)
         except (OSError, subprocess.SubprocessError):
             return None
         return r.stdout.strip() if r.returncode == 0 else None

@@ -6,7 +6,9 @@ data's `scale` and `origin_unity` (X0, Z0), the table top at our `table.height` 
   - an absolute point (X, Y, Z) maps to (scale (X - X0), scale (Z - Z0), table_height + scale (Y - Y_table)),
     Y_table being the seed's table top;
   - the seed's mouth point is our mouth: an absolute target within `mouth_radius` of it becomes
-    move_to_object("mouth") (our primitive's safe serving point) plus the scaled remainder as an offset;
+    move_to_object("mouth") (our primitive's safe serving point) plus the remainder as an offset. Our person is
+    at real size (only the table setting is scaled), so the remainder and the relative moves made at the mouth
+    (a wiping stroke) keep their size;
   - every other length the program uses (a relative move, an offset, a lift) is read off the seed's layout and
     scales with it, except a distance the prompt states ("20cm above", "50cm to the right"): that keeps its size;
   - an argument the seed's call leaves out takes the seed's default first (its grasp lifts 0.5 m, its release
@@ -113,14 +115,24 @@ class FrameMap:
 
     def map_program(self, program: list[Call], prompt: str) -> list[Call]:
         stated = stated_distances(prompt)
-        return [self.map_call(c, stated) for c in program]
+        out: list[Call] = []
+        at_mouth = False  # the gripper was last sent to the mouth, and only relative moves came since
+        for c in program:
+            m = self.map_call(c, stated, at_mouth=at_mouth)
+            if m.function == "move_to_object":
+                at_mouth = m.args.get("name") == "mouth"
+            elif m.function == "grasp_object" or (m.function == "move_to_position" and m.args.get("relative") is not True):
+                at_mouth = False
+            out.append(m)
+        return out
 
-    def map_call(self, call: Call, stated: tuple[float, ...] = ()) -> Call:
+    def map_call(self, call: Call, stated: tuple[float, ...] = (), at_mouth: bool = False) -> Call:
         """One call in our frame. Only a value the seed's program wrote can be a distance the prompt states;
-        a default it left out is the seed's habit and scales with the layout."""
+        a default it left out is the seed's habit and scales with the layout. `at_mouth`: the gripper is at
+        the (real-size) person's mouth, where relative moves keep their size."""
         args = {**self.seed.defaults.get(call.function, {}), **call.args}
         if call.function == "move_to_position":
-            return self._move_to_position(call, args, stated)
+            return self._move_to_position(call, args, stated, at_mouth)
         if call.function == "move_to_object":
             return self._move_to_object(call, args, stated)
         if call.function in LENGTH_ARGS:
@@ -138,20 +150,21 @@ class FrameMap:
         mx, my, mz = self.vector(ox, oy, oz, stated, tuple(k in call.args for k in keys))
         return Call(call.function, {**args, "offset_x": _r(mx), "offset_y": _r(my), "offset_z": _r(mz)})
 
-    def _move_to_position(self, call: Call, args: dict[str, Any], stated: tuple[float, ...]) -> Call:
+    def _move_to_position(self, call: Call, args: dict[str, Any], stated: tuple[float, ...],
+                          at_mouth: bool = False) -> Call:
         X, Y, Z = args.get("x"), args.get("y"), args.get("z")
         if not (_number(X) and _number(Y) and _number(Z)):
             return call
         relative = args.get("relative", False)
         rest = {k: v for k, v in args.items() if k not in ("x", "y", "z")}
         if relative is True:
-            x, y, z = self.vector(float(X), float(Y), float(Z), stated)
+            x, y, z = (float(X), float(Z), float(Y)) if at_mouth else self.vector(float(X), float(Y), float(Z), stated)
             return Call(call.function, {"x": _r(x), "y": _r(y), "z": _r(z), **rest})
         if relative is not False:
             return call  # not a boolean: the validator reports it
         if self.at_mouth(X, Y, Z):
             mx, my, mz = self.seed.mouth
-            dx, dy, dz = self.vector(X - mx, Y - my, Z - mz, stated)
+            dx, dy, dz = X - mx, Z - mz, Y - my  # person scale: kept
             base = self.ours_mouth_defaults
             offsets = {"offset_x": _r(base.get("offset_x", 0.0) + dx), "offset_y": _r(base.get("offset_y", 0.0) + dy),
                        "offset_z": _r(base.get("offset_z", 0.0) + dz)}
