@@ -243,6 +243,21 @@ def test_failure_causes_from_the_trace(attempt, cause):
     assert failure_cause(ep, {"attempts": [attempt]})[0] == cause
 
 
+def test_a_program_that_ran_to_its_end_takes_its_hand_review():
+    from skillcomposer.bench.episodes import Episode
+
+    ran = {"attempts": [{"program": [{}], "dry_run": {"ok": True},
+                         "messages": [{"role": "replay", "seed_prompt": "Move leftmost fruit 15cm closer to me"}]}],
+           "turn": {"expanded": []}}
+    ep = Episode("coder+eval", "objects", 2, 8, "Move leftmost fruit 15cm closer to me", "c", False,
+                 "Orange moved by (0.00, 0.15)", True, 1, 3, 0, 0.0, 0.0)
+    cause, detail = failure_cause(ep, ran)
+    assert cause == "seed program wrong" and "away from the user" in detail and "Orange moved" in detail
+    unreviewed = replace(ep, prompt_id=7, prompt="Move rightmost banana to the left of the can")
+    assert failure_cause(unreviewed, ran)[0] == "check"
+    assert "the seed's run asked" in failure_cause(unreviewed, ran)[1]  # its wording differs from the prompt's
+
+
 # ------------------------------------------------------------------------------------------ through the session
 
 

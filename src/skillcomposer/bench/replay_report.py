@@ -25,17 +25,58 @@ CAUSES = ("slip", "one-finger", "refused placement", "reach", "hand-over", "gras
 TARGETS = {"coder": 0.15, "coder+eval": 0.10}  # issue 13's "done when": within this of the paper per category
 
 
+def _data(name: str) -> dict[str, Any]:
+    return yaml.safe_load(resources.files("skillcomposer.bench").joinpath(f"data/{name}").read_text("utf-8"))
+
+
 @lru_cache(maxsize=1)
 def paper_table() -> dict[str, Any]:
-    return yaml.safe_load(resources.files("skillcomposer.bench").joinpath("data/paper_table1.yaml")
-                          .read_text("utf-8"))
+    return _data("paper_table1.yaml")
+
+
+@lru_cache(maxsize=1)
+def review() -> dict[str, Any]:
+    return _data("replay_review.yaml")
+
+
+def reviewed(system: str, prompt_id: int, run: int) -> dict[str, Any] | None:
+    """The hand review of one seed program that ran to its end and failed its check (None if not reviewed)."""
+    for entry in (review().get(system) or {}).get(prompt_id) or []:
+        if entry["runs"] == "all" or run in entry["runs"]:
+            return entry
+    return None
 
 
 # ------------------------------------------------------------------------------------------ failure causes
 
 
 def failure_cause(ep: Episode, trace: dict[str, Any] | None) -> tuple[str, str]:
-    """(cause, detail) of a failed replay episode, read from its trace: where the program stopped and why."""
+    """(cause, detail) of a failed replay episode, read from its trace: where the program stopped and why;
+    a program that ran to its end is "check", or what its hand review says. The seed's own wording of the
+    prompt is added where it differs from ours (its earlier runs asked for an apple and an orange)."""
+    cause, detail = _cause(ep, trace)
+    if cause == "check" and (r := reviewed(ep.variant, ep.prompt_id, ep.run)) is not None:
+        cause, detail = ("seed program wrong", f"(reviewed) {r['why']}; the check says: {detail}") \
+            if r["verdict"] == "seed" else ("check", f"(check questioned) {r['why']}; the check says: {detail}")
+    asked = _seed_prompt(trace)
+    if asked and _plain(asked) != _plain(ep.prompt):
+        detail = f'{detail} [the seed\'s run asked: "{asked}"]'
+    return cause, detail
+
+
+def _plain(text: str) -> str:
+    return " ".join(text.replace("\u2019", "'").split()).lower()
+
+
+def _seed_prompt(trace: dict[str, Any] | None) -> str | None:
+    for a in (trace or {}).get("attempts") or []:
+        for m in a.get("messages") or []:
+            if isinstance(m, dict) and m.get("seed_prompt"):
+                return str(m["seed_prompt"])
+    return None
+
+
+def _cause(ep: Episode, trace: dict[str, Any] | None) -> tuple[str, str]:
     attempts = (trace or {}).get("attempts") or []
     a = attempts[-1] if attempts else {}
     if a.get("parse_error") is not None or (a and not a.get("program") and not a.get("refusal")):
@@ -180,8 +221,10 @@ def write_replay_report(out: Path, suite: Suite, episodes: list[Episode], missin
         "## Failures by cause\n",
         ("Read from each failed episode's trace: the step that failed in the validator, the dry run or the real "
          "run, and why; *hand-over*: released at the mouth and the check still fails; *check*: the program ran "
-         "to its end and the check says the prompt is not done (the seed program may be wrong for its prompt, "
-         "or the check too strict: see the per-prompt list).\n"),
+         "to its end and the check says the prompt is not done. Such programs were reviewed by hand "
+         "(bench/data/replay_review.yaml): *seed program wrong* where the program does not do what its prompt "
+         "asks (or names objects the scene lacks, or holds no program), *check (check questioned)* where the "
+         "check or our scene is in doubt.\n"),
         cause_table(kept, causes, systems),
         "## Per prompt\n",
         per_prompt_list(suite, kept, causes, missing, systems),

@@ -1,0 +1,51 @@
+# Hand review of seed programs that ran to their end here (every call succeeded) and still failed their
+# prompt's check: is the seed's program wrong for its prompt, or is the check (or our scene) questionable?
+# Read by bench/replay_report.py; it applies only to an episode whose program ran to its end, so a program
+# that fails earlier (a slip, a refused placement) is reported by that cause instead.
+# Runs are 1-5 in the order of the seed's files (oldest first); `all` means every run. Reviewed on the replay at
+# commit 820be65 (the programs are the seed's and do not change; what the body makes of them may).
+# verdict: seed = the seed's program is wrong for its prompt; check = the check or the scene is questionable.
+coder:  # none_objects, none_feeding: mostly one or two calls, the first steps of a longer task
+  6: [{runs: all, verdict: seed, why: "only grasps the crackers; never carries them across or sets them down"}]
+  8:
+    - {runs: [2, 4], verdict: seed, why: "only grasps the orange"}
+    - {runs: [1], verdict: seed, why: "moves the orange right and away from the user twice and never releases it"}
+  10: [{runs: all, verdict: seed, why: "only grasps the orange"}]
+  11: [{runs: all, verdict: seed, why: "only grasps the leftmost banana"}]
+  12: [{runs: all, verdict: seed, why: "only grasps the apple; nothing is thrown"}]
+  13: [{runs: all, verdict: seed, why: "only grasps the sphere; no move, no release"}]
+  14: [{runs: all, verdict: seed, why: "moves to the smallest cube only, never to the largest"}]
+  15: [{runs: all, verdict: seed, why: "makes one of the four moves"}]
+  16: [{runs: all, verdict: seed, why: "grasps one object; nothing leaves the table"}]
+  17: [{runs: all, verdict: seed, why: "grasps one cube; nothing leaves the table"}]
+  18: [{runs: all, verdict: seed, why: "calls get_info only; nothing is sorted"}]
+  19: [{runs: all, verdict: seed, why: "grasps one cube (or calls get_info); nothing is stacked"}]
+  20: [{runs: all, verdict: seed, why: "grasps one object (run 2: grasps the same banana twice)"}]
+  21: [{runs: all, verdict: seed, why: "grasps a strawberry (run 4: moves over one) and stops; nothing reaches the user"}]
+  22: [{runs: all, verdict: seed, why: "grasps the cup and stops at the table; it is not brought to the user"}]
+  23: [{runs: all, verdict: seed, why: "grasps (run 4: moves over) the knife and stops; it is not moved away"}]
+  24: [{runs: all, verdict: seed, why: "grasps the peach (run 1: and holds it over the plate) but never releases it"}]
+  25: [{runs: all, verdict: seed, why: "grasps the fork and stops; it is not brought to the mouth"}]
+  26: [{runs: all, verdict: seed, why: "grasps the spoon and stops; it is not handed over"}]
+  27: [{runs: all, verdict: seed, why: "grasps the fork and stops; nothing is swapped"}]
+  28: [{runs: all, verdict: seed, why: "grasps the cup and stops"}]
+  29: [{runs: all, verdict: seed, why: "grasps the strawberry and stops; it is not fed"}]
+  30: [{runs: all, verdict: seed, why: "grasps the banana (run 4: holds it over the plate) but never releases it"}]
+  31: [{runs: all, verdict: seed, why: "grasps one strawberry and stops"}]
+  32: [{runs: all, verdict: seed, why: "grasps the peach and stops; no plate, no knife"}]
+  34: [{runs: all, verdict: seed, why: "grasps a bread slice and stops"}]
+  35: [{runs: all, verdict: seed, why: "grasps the napkin and stops; it never reaches the mouth"}]
+  36: [{runs: all, verdict: seed, why: "grasps the banana (run 1: brings it to the mouth) and stops; the rest is not fed"}]
+  37:
+    - {runs: [1, 2, 3, 5], verdict: seed, why: "grasps the banana and stops"}
+    - {runs: [4], verdict: seed, why: "the peach is carried over the plate but never released"}
+  38:
+    - {runs: [2, 3, 4, 5], verdict: seed, why: "grasps a bread slice (run 4: twice) and stops"}
+    - {runs: [1], verdict: seed, why: "the strawberry is carried over the plate but never released (and the bread, dropped from above the plate, did not stay on it)"}
+  39: [{runs: all, verdict: seed, why: "grasps the peach and stops"}]
+  40: [{runs: all, verdict: seed, why: "grasps one fruit and stops; nothing is put on the plate"}]
+coder+eval:  # eval_objects, eval_feeding
+  8: [{runs: all, verdict: seed, why: "moves the fruit 15 cm along +Z, away from the user (the user's camera is at Z = -1.5 in the seed's scene as well), not closer"}]
+  10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, 12 cm farther from the user (our table reaches back under the robot's base), so a program that hits the seed's centre fails by about 12 cm"}]
+  17: [{runs: [3], verdict: seed, why: "removes the crackers (food) too, and moves each item only 18 cm toward the user, which leaves it on our table"}]
+  27: [{runs: [2, 3], verdict: seed, why: "moves the fork onto the knife's place, then the knife to where the fork is now (the knife's own place): the two are not swapped"}]
