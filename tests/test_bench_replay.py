@@ -261,12 +261,17 @@ def test_a_program_that_ran_to_its_end_takes_its_hand_review():
 # ------------------------------------------------------------------------------------------ through the session
 
 
+def _seed_schemas(ref: Path) -> None:
+    schemas = [{"name": fn, "parameters": {"properties": {k: {"default": v} for k, v in d.items()}}}
+               for fn, d in SEED_DEFAULTS.items()]
+    ref.mkdir(parents=True, exist_ok=True)
+    (ref / "primitive_schemas.json").write_text(json.dumps(schemas), encoding="utf-8")
+
+
 def _seed_reference(tmp_path: Path, rows: list[tuple[str, str]]) -> Path:
     ref = tmp_path / "reference"
     _write_csv(ref / "runs" / "eval_objects" / "eval_20260101_000000.csv", rows)
-    schemas = [{"name": fn, "parameters": {"properties": {k: {"default": v} for k, v in d.items()}}}
-               for fn, d in SEED_DEFAULTS.items()]
-    (ref / "primitive_schemas.json").write_text(json.dumps(schemas), encoding="utf-8")
+    _seed_schemas(ref)
     return ref
 
 
@@ -307,3 +312,31 @@ def test_the_released_programs_replay_from_the_shared_reference(tmp_path):
     assert sorted(e.run for e in eps) == [1, 2, 3, 4, 5]
     assert len({e.llm for e in eps}) == 5 and all(e.llm.startswith("seed-replay:eval_objects/") for e in eps)
     assert all(e.success for e in eps), [e.reason for e in eps]  # every run grasps the green cube
+
+
+def test_the_cli_replays_in_two_workers_resumes_and_refuses_bad_input(tmp_path, capsys):
+    from skillcomposer.cli import main
+
+    ref = tmp_path / "reference"
+    for k in range(5):  # five runs, as the seed's folders hold; run 3 grabs the wrong cube
+        cube = "Cube1" if k == 2 else "Cube3"
+        _write_csv(ref / "runs" / "eval_objects" / f"eval_2026010{k + 1}_000000.csv",
+                   [("Grab the green cube", f'{{"function": "grasp_object", "args": {{"name": "{cube}"}}}}')])
+    _seed_schemas(ref)
+    out = tmp_path / "out"
+    args = ["bench", "--replay-reference", "coder+eval", "--scenes", "objects", "--prompts", "1", "--jobs", "2",
+            "--reference", str(ref), "--out", str(out), "--no-progress"]
+    assert main(args) == 0
+    eps = sorted(EpisodeLog(out / "episodes.jsonl").load(), key=lambda e: e.run)
+    assert [e.success for e in eps] == [True, True, False, True, True]
+    report = (out / "replay.md").read_text()
+    assert "0.80 ± 0.00" in report and "run 3 (eval_objects/eval_20260103_000000.csv)" in report
+    assert (out / "table.md").exists()
+    assert main([*args, "--resume"]) == 0
+    assert len(EpisodeLog(out / "episodes.jsonl").load()) == 5
+    capsys.readouterr()
+    assert main(["bench", "--replay-reference", "full", "--reference", str(ref), "--out", str(tmp_path / "x")]) == 2
+    assert "replay-reference" in capsys.readouterr().err
+    assert main(["bench", "--replay-reference", "coder", "--reference", str(tmp_path / "none"),
+                 "--out", str(tmp_path / "y")]) == 2
+    assert "needs the seed's released runs" in capsys.readouterr().err
