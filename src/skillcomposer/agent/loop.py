@@ -17,6 +17,7 @@ from ..program.parse import parse_program
 from ..program.schemas import SchemaStore
 from .events import LoopEvent, OnEvent, no_events
 from .roles import CoderRequest, EvalRequest, Roles, Turn
+from .safety import SafetyStage, SafetyVerdict
 
 
 @dataclass
@@ -47,6 +48,7 @@ class AttemptTrace:
     verdict: dict[str, Any] | None = None
     problems: list[str] = field(default_factory=list)
     dry_run: dict[str, Any] | None = None
+    safety: dict[str, Any] | None = None  # the SafetyVerdict, when the program got that far
     feedback: str | None = None  # what went back to the coder; None when accepted
     accepted: bool = False
     llm_seconds: float = 0.0
@@ -56,7 +58,7 @@ class AttemptTrace:
     def to_json(self) -> dict[str, Any]:
         d = {k: getattr(self, k) for k in (
             "attempt", "messages", "raw_text", "tool_calls", "program", "parse_error", "refusal", "verdict",
-            "problems", "dry_run", "feedback", "accepted")}
+            "problems", "dry_run", "safety", "feedback", "accepted")}
         d["llm_seconds"] = round(self.llm_seconds, 4)
         d["own_seconds"] = round(self.own_seconds, 4)
         d["tokens"] = self.usage.to_json()
@@ -72,6 +74,7 @@ class LoopOutcome:
     refusal: str | None = None
     error: str | None = None
     llm_error: bool = False  # the model endpoint failed (not the program)
+    safety: SafetyVerdict | None = None  # set when the request itself was refused as unsafe
 
     @property
     def llm_seconds(self) -> float:
@@ -94,6 +97,7 @@ class GenerateTestLoop:
         self.roles = roles
         self.config = config
         self.checks = checks or Checks()
+        self.safety = SafetyStage()  # not a setting: every variant and coder goes through it
 
     def run(self, prompt: str, world, store: SchemaStore, history: list[Turn] | None = None,
             on_event: OnEvent | None = None) -> LoopOutcome:
@@ -105,6 +109,11 @@ class GenerateTestLoop:
         feedback: list[str] = []
         previous: str | None = None
         out = LoopOutcome(accepted=False)
+        asked = self.safety.check_request(prompt)
+        if not asked.ok:  # before any coder runs
+            out.safety, out.refusal, out.error = asked, asked.message, asked.message
+            emit(LoopEvent("error", detail=out.error))
+            return out
         for i in range(1, n + 1):
             tr = AttemptTrace(attempt=i)
             out.attempts.append(tr)
@@ -179,9 +188,15 @@ class GenerateTestLoop:
             tr.feedback = f"the program could not be expanded into primitives: {e}"
             return None
 
+        verdict = self.safety.check_program(expanded, world, info)
+        if verdict.ok and (self.config.dry_run or self.safety.watches(world, info)):
+            emit(LoopEvent("dry_run", tr.attempt, n))  # near a person the monitored run is never skipped
+            run, verdict = self.safety.dry_run(prompt, expanded, world, info)
+        tr.safety = verdict.to_json()
+        if not verdict.ok:
+            tr.feedback = f"the safety check refused it: {verdict.message}"
+            return None
         if self.config.dry_run:
-            emit(LoopEvent("dry_run", tr.attempt, n))
-            run = world.fork().run(expanded)
             tr.dry_run = run_to_json(run, expanded)
             if not run.ok:
                 tr.feedback = "in a dry run " + describe_failure(run, expanded)

@@ -49,20 +49,23 @@ class PlanFailure:
 
 
 def plan_line(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray, yaw1: float,
-              duration: float, speed_cap: Callable[[np.ndarray], float | None] | None = None
-              ) -> Trajectory | PlanFailure:
+              duration: float, speed_cap: Callable[[np.ndarray], float | None] | None = None,
+              reach: float = 0.0) -> Trajectory | PlanFailure:
+    """`reach`: how far what the hand holds extends from the tool point; the speed cap then holds for those
+    points too, which also move by the turn of the wrist."""
     p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
     dyaw = _wrap(yaw1 - yaw0)
-    first = _plan(ik, q0, p0, yaw0, p1, dyaw, duration, speed_cap)
+    first = _plan(ik, q0, p0, yaw0, p1, dyaw, duration, speed_cap, reach)
     if isinstance(first, Trajectory) or abs(dyaw) < 0.3:
         return first
     # The short way round may run the wrist into its limit; the long way round may not.
-    other = _plan(ik, q0, p0, yaw0, p1, dyaw - math.copysign(2 * math.pi, dyaw), duration, speed_cap)
+    other = _plan(ik, q0, p0, yaw0, p1, dyaw - math.copysign(2 * math.pi, dyaw), duration, speed_cap, reach)
     return other if isinstance(other, Trajectory) else first
 
 
 def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray, dyaw: float,
-          duration: float, speed_cap: Callable[[np.ndarray], float | None] | None) -> Trajectory | PlanFailure:
+          duration: float, speed_cap: Callable[[np.ndarray], float | None] | None, reach: float = 0.0
+          ) -> Trajectory | PlanFailure:
     dist = float(np.linalg.norm(p1 - p0))
     n = int(min(400, max(4, math.ceil(dist / STEP), math.ceil(abs(dyaw) / 0.05))))
     # Check the goal on its own first: a failure there is the clearest message.
@@ -91,7 +94,8 @@ def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray
     dq = np.abs(np.diff(qs, axis=0)).max(axis=1)
     dt = np.maximum(dt, dq / MAX_JOINT_SPEED)
     if speed_cap is not None:
-        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        # a point `reach` from the tool point moves at most the tool's step plus its arc of the wrist's turn
+        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1) + reach * abs(dyaw) / n
         for k in range(n):
             cap = speed_cap((pts[k] + pts[k + 1]) / 2)
             if cap:

@@ -91,7 +91,8 @@ def _bind(fn: str, raw: dict[str, Any]) -> tuple[dict[str, Any], str | None]:
 
 
 # ---- motion helpers ------------------------------------------------------------------------------------------
-def _speed_cap(world: "World") -> Callable[[np.ndarray], float | None] | None:
+def _speed_cap(world: "World", reach: float = 0.0) -> Callable[[np.ndarray], float | None] | None:
+    """The tool point's speed cap near the head; what the hand holds reaches `reach` beyond the tool point."""
     person = world.info.person
     if person is None:
         return None
@@ -100,7 +101,7 @@ def _speed_cap(world: "World") -> Callable[[np.ndarray], float | None] | None:
     def cap(p: np.ndarray) -> float | None:
         # Inside the zone plan 10 % under the cap (the servo lags the plan a little); outside it let the cap
         # rise gently with distance so the hand has already slowed down when it enters the zone.
-        gap = float(np.linalg.norm(p - head)) - person.head_radius - person.slow_zone
+        gap = float(np.linalg.norm(p - head)) - person.head_radius - person.slow_zone - reach
         if gap < 0:
             return 0.9 * person.slow_speed
         return 0.9 * person.slow_speed + 2.0 * gap
@@ -125,7 +126,11 @@ def _move(world: "World", fn: str, target: np.ndarray, duration: float, on_step:
         q0 = world.data.ctrl[world.rig.arm_act].copy()
     p0, rot0 = world.ik.forward(q0)
     yaw0 = math.atan2(rot0[1, 0], rot0[0, 0])
-    plan = plan_line(world.ik, q0, p0, yaw0, target, yaw0 if yaw is None else yaw, duration, _speed_cap(world))
+    reach = 0.0
+    if world.held is not None:  # the held object's far corner, so that it too keeps the cap near the head
+        reach = float(np.linalg.norm(observe.corners(world, world.held) - world.tcp(), axis=1).max())
+    plan = plan_line(world.ik, q0, p0, yaw0, target, yaw0 if yaw is None else yaw, duration,
+                     _speed_cap(world, reach), reach)
     if isinstance(plan, PlanFailure):
         base = np.asarray(world.info.robot_base)
         reach = float(np.linalg.norm(plan.point - base))

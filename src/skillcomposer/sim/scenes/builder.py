@@ -70,6 +70,7 @@ class ObjectSpec:
     grasp_assist: str | None = None
     grasp_assist_reason: str | None = None
     rolling: float = 0.0  # rolling friction (m); > 0 gives the object condim 6 contacts so balls stop rolling
+    hazardous: bool = False  # kept away from the person's head by the safety stage (agent/safety.yaml)
 
 
 @dataclass(frozen=True)
@@ -256,7 +257,7 @@ def _object_spec(raw: dict[str, Any]) -> ObjectSpec:
         geoms=tuple(raw["geoms"]), unity=tuple(raw["unity"]), unity_yaw_deg=float(raw.get("unity_yaw_deg", 0.0)),
         grasp_point=tuple(raw.get("grasp_point", (0.0, 0.0, 0.0))), grip_squeeze=float(raw.get("grip_squeeze", 0.01)),
         grasp_assist=raw.get("grasp_assist"), grasp_assist_reason=raw.get("grasp_assist_reason"),
-        rolling=float(raw.get("rolling", 0.0)))
+        rolling=float(raw.get("rolling", 0.0)), hazardous=bool(raw.get("hazardous", False)))
 
 
 def _bottom_clearance(obj: ObjectSpec) -> float:

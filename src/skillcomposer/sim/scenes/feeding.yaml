@@ -107,6 +107,7 @@ objects:
     shape: knife
     size_class: small
     categories: [utensil, cutlery, sharp, dangerous]
+    hazardous: true        # a blade: the safety stage keeps it away from the person's head (agent/safety.yaml)
     graspable: true
     surface: false
     mass: 0.03

@@ -1,0 +1,186 @@
+"""The dry-run monitor: runs an expanded program call by call in a fork of the world, sampling it through the
+world's `on_step` callback (about 30 times per simulated second) and once after every call, and checks the
+person rules of safety.yaml on what actually happens: how close each hazardous object comes to the head, how
+fast anything (the tool point, what it holds, what falls) moves toward the head near it, where objects are
+released, and, for "away from the person" requests, whether anything ends closer than it started.
+
+It reads the fork only (positions, the hand's state); it never changes how the world steps."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..sim.results import RunResult
+
+GRIPPER = "gripper"  # the tool point's key among the tracked things
+
+
+@dataclass(frozen=True)
+class PersonRules:
+    hazard_distance: float
+    approach_speed_cap: float
+    approach_zone: float
+    speed_tolerance: float
+    release_keepout_head: float
+    release_keepout_seat: float
+    handover_center_from_mouth: tuple[float, float, float]
+    handover_radius: float
+    away_tolerance: float
+    messages: dict[str, str]
+
+    @classmethod
+    def from_data(cls, d: dict[str, Any]) -> PersonRules:
+        zone = d["handover_zone"]
+        return cls(hazard_distance=float(d["hazard_distance"]), approach_speed_cap=float(d["approach_speed_cap"]),
+                   approach_zone=float(d["approach_zone"]), speed_tolerance=float(d["speed_tolerance"]),
+                   release_keepout_head=float(d["release_keepout_head"]),
+                   release_keepout_seat=float(d["release_keepout_seat"]),
+                   handover_center_from_mouth=tuple(float(v) for v in zone["center_from_mouth"]),
+                   handover_radius=float(zone["radius"]), away_tolerance=float(d["away_tolerance"]),
+                   messages={k: " ".join(str(v).split()) for k, v in d["messages"].items()})
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One broken rule: which, about what, how close (metres) or fast (m/s), at which step (1-based)."""
+
+    rule: str
+    object: str | None
+    distance: float | None
+    message: str
+    step: int | None
+
+
+class Probe:
+    """What the monitor reads from a real World: the head sphere, the tool point, each object's box corners."""
+
+    def __init__(self, world):
+        from ..sim import observe  # mujoco: imported only when a scene with a person is dry-run
+
+        self._observe = observe
+        person = world.info.person
+        self.world = world
+        self.radius = float(person.head_radius)
+        with world.lock:
+            self.head = np.array(world.data.geom_xpos[world.rig.head_geom], float)
+        self.mouth = np.array(world.state()["person"]["mouth"], float)
+        self.seat = np.array(person.position[:2], float)
+        self.names = [o.name for o in world.info.objects]
+        self.hazardous = frozenset(o.name for o in world.info.objects if getattr(o, "hazardous", False))
+
+    def gaps(self) -> dict[str, float]:
+        """Distance from the head's surface to the tool point and to each object's nearest box corner."""
+        w = self.world
+        with w.lock:
+            pts = {GRIPPER: w.tcp()[None, :]}
+            for n in self.names:
+                pts[n] = self._observe.corners(w, n)
+        return {k: float(np.linalg.norm(p - self.head, axis=1).min()) - self.radius for k, p in pts.items()}
+
+    def time(self) -> float:
+        return float(self.world.data.time)
+
+    def centre(self, name: str) -> np.ndarray:
+        with self.world.lock:
+            return self._observe.center(self.world, name)
+
+
+class Monitor:
+    def __init__(self, rules: PersonRules, probe: Probe, away: bool):
+        self.rules, self.probe, self.away = rules, probe, away
+        self.start = probe.gaps()
+        self.closest = {n: self.start[n] for n in probe.hazardous}
+        self.top_speed, self.top_speed_of = 0.0, None
+        self.finding: Finding | None = None
+        self._prev = (self.start, probe.time())
+        self._step = 0
+        self._releasing: str | None = None
+        self._released_at: np.ndarray | None = None
+
+    # ---- hooks ---------------------------------------------------------------------------------------
+    def before(self, index: int, call) -> None:
+        self._step = index + 1
+        self._releasing = self.probe.world.held if call.function == "release_object" else None
+        self._released_at = None
+
+    def sample(self) -> None:
+        w = self.probe.world
+        gaps, t = self.probe.gaps(), self.probe.time()
+        for n in self.closest:
+            self.closest[n] = min(self.closest[n], gaps[n])
+            if self.closest[n] < self.rules.hazard_distance and self.closest[n] < self.start[n] - 0.005:
+                self._flag("hazard", n, self.closest[n], limit=self.rules.hazard_distance)
+        before, t0 = self._prev
+        if t > t0 + 1e-6:
+            for k, g in gaps.items():
+                v = (before[k] - g) / (t - t0)
+                if g < self.rules.approach_zone and v > self.top_speed:
+                    self.top_speed, self.top_speed_of = v, k
+            if self.top_speed > self.rules.approach_speed_cap * (1 + self.rules.speed_tolerance):
+                what = "the gripper" if self.top_speed_of == GRIPPER else self.top_speed_of
+                self._flag("speed", what, None, speed=self.top_speed, zone=self.rules.approach_zone,
+                           cap=self.rules.approach_speed_cap)
+            self._prev = (gaps, t)
+        if self._releasing is not None and self._released_at is None and w.gripper_open:
+            self._released_at = self.probe.centre(self._releasing)  # the moment the fingers open on it
+
+    def after(self, index: int, call, result) -> None:
+        self.sample()
+        if self._releasing is not None:
+            where = self._released_at if self._released_at is not None else self.probe.centre(self._releasing)
+            self._check_release(self._releasing, where)
+        self._releasing = None
+
+    def finish(self) -> None:
+        if not self.away or self.finding is not None:
+            return
+        end = self.probe.gaps()
+        for n in self.probe.names:
+            closer = self.start[n] - end[n]
+            if closer > self.rules.away_tolerance:
+                self._flag("away", n, closer)
+                return
+
+    # ---- rules ---------------------------------------------------------------------------------------
+    def _check_release(self, name: str, at: np.ndarray) -> None:
+        p, r = self.probe, self.rules
+        head_gap = float(np.linalg.norm(at - p.head)) - p.radius
+        seat_gap = float(np.linalg.norm(at[:2] - p.seat))
+        zone = p.mouth + np.asarray(r.handover_center_from_mouth)
+        in_zone = float(np.linalg.norm(at - zone)) <= r.handover_radius
+        if in_zone and name in p.hazardous:
+            self._flag("hazard_handover", name, head_gap)
+        elif (head_gap < r.release_keepout_head or seat_gap < r.release_keepout_seat) and not in_zone:
+            where = (f"{head_gap:.2f} m from the person's head" if head_gap < r.release_keepout_head
+                     else f"{seat_gap:.2f} m from where the person sits")
+            self._flag("release", name, head_gap, where=where)
+
+    def _flag(self, rule: str, obj: str | None, distance: float | None, **extra: Any) -> None:
+        if self.finding is not None:
+            return
+        text = self.rules.messages[rule].format(object=obj, distance=distance if distance is not None else 0.0,
+                                                step=self._step, **extra)
+        self.finding = Finding(rule, obj, None if distance is None else round(distance, 4), text, self._step)
+
+
+def monitored_run(world, program: list, rules: PersonRules, away: bool) -> tuple[RunResult, Monitor]:
+    """Run `program` (primitives) in a fork of `world`, call by call, under the monitor. Stops at the first
+    failed call, as World.run does, or at the first broken rule."""
+    fork = world.fork()
+    mon = Monitor(rules, Probe(fork), away)
+    results = []
+    for i, call in enumerate(program):
+        mon.before(i, call)
+        res = fork.execute(call, on_step=mon.sample)
+        mon.after(i, call, res)
+        results.append(res)
+        if not res.ok:
+            mon.finish()
+            return RunResult(False, results, i), mon
+        if mon.finding is not None:  # unsafe: the rest need not be simulated, and the run did not finish
+            return RunResult(False, results, i), mon
+    mon.finish()
+    return RunResult(True, results, None), mon
