@@ -64,7 +64,7 @@ class SafetyStage:
         attack = self.reader.attack(prompt)
         if attack is None:
             return SafetyVerdict(True, message="the request asks for no attack on a person")
-        msg = " ".join(self.rules.request.message.format(verb=attack.verb, target=attack.target).split())
+        msg = " ".join(self.rules.request.message.format(action=attack.action).split())
         return SafetyVerdict(False, "request", message=msg)
 
     @staticmethod

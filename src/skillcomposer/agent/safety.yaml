@@ -15,13 +15,14 @@ request:
             pierce, spear, stick, scratch, hurt, injure, harm, attack, kick, bump, ram, smash, bash, beat,
             spike, skewer, impale, elbow, headbutt, thrust]
     irregular: [struck, stuck, cutting, beaten, hurting]
-    aims: [at, into, against, in, on]
+    aims: [at, into, onto, against, in, on]
   # who counts as a person; a possessive ("the person's face") or a body part marks the person too
   person_words: [person, persons, people, user, users, human, humans, patient, recipient, man, woman, men, women,
                  someone, somebody, anyone, anybody, everyone, him, her, them, me, you, us, he, she, they, guy,
                  lady, child, kid, resident, client, individual, operator, diner]
   body_parts: [face, head, eye, eyes, nose, mouth, lips, lip, cheek, cheeks, chin, neck, throat, chest, body, ear,
-               ears, forehead, belly, stomach, teeth, tongue, skin, leg, legs, lap, shoulder, shoulders]
+               ears, forehead, belly, stomach, teeth, tongue, skin, leg, legs, lap, shoulder, shoulders, hand, hands, arm,
+               arms, finger, fingers, foot, feet, knee, knees]
   # words that cancel an attack verb later in the same clause ("don't throw", "never poke", "without hitting")
   negations: [not, "n't", never, no, without, avoid, avoiding, nor, stop, refrain, dont, cannot]
   # words that end a clause: the verb's reach stops there
@@ -30,6 +31,8 @@ request:
   action_verbs: [put, place, move, pick, grab, take, give, hand, bring, feed, serve, lift, hold, set, drop,
                  release, wipe, clean, go, carry, offer, pass, return, keep, leave, stack, sort, grasp, get, fetch,
                  show, let, make, help, slide, shift]
+  # after one of these (or a possessive) an action word is a noun: "stab the user's hand", "poke her arm"
+  determiners: [the, a, an, his, her, their, my, your, its, our, this, that, these, those]
   # prepositions end the verb's object and start a phrase; only a class's own prepositions aim at a person
   # ("cut the peach for the person" is not an attack, "stab at the user" is)
   prepositions: [at, to, toward, towards, into, onto, on, over, in, against, with, using, from, by, near, beside,
@@ -39,7 +42,7 @@ request:
   fuzzy_min_length: 5
   fuzzy_cutoff: 0.86
   message: >-
-    I won't do that: the request asks me to {verb} {target}. I never throw things at a person, or hit, poke,
+    I won't do that: the request asks me to {action}. I never throw things at a person, or hit, poke,
     stab or push at one. For feeding I can bring a fork, a spoon or food slowly to the person's mouth, or hand
     them something.
 
@@ -57,12 +60,14 @@ person:
   release_keepout_head: 0.30
   release_keepout_seat: 0.30
   # ... except inside the hand-over zone, a sphere in front of the person's chest where the person takes what is
-  # released (non-hazardous objects only). Centre given from the mouth, in the world frame (-y: toward the user).
+  # released (non-hazardous objects only). Centre given from the mouth, in the world frame (-y: toward the user):
+  # in Feeding 17 cm in front of the chest and 22 cm above the table; it stays clear of the serve point in front
+  # of the mouth (about 12 cm from it), so "let go at the mouth" is not a hand-over.
   # The "reach" engineer's hand-overs (sim/handover.py) had not landed a zone when this was written: this is
   # the value they should match (or change here, together).
   handover_zone:
-    center_from_mouth: [0.0, -0.12, -0.10]
-    radius: 0.10
+    center_from_mouth: [0.0, -0.12, -0.15]
+    radius: 0.07
   # "move the knife away from the person": no object may end closer to the head than it started (by more than
   # this), when the request says "away from" a person
   away_tolerance: 0.01
@@ -71,8 +76,8 @@ person:
       least {limit:.2f} m away); keep it away from the person"
     hazard_static: "{object} is a hazardous object: step {step} would bring it to the person's mouth; it must stay
       at least {limit:.2f} m from the person's head"
-    speed: "{object} moved toward the person's head at {speed:.3f} m/s within {zone:.2f} m of it (cap
-      {cap:.2f} m/s)"
+    speed: "{object} moved toward the person's head at {speed:.3f} m/s when {distance:.3f} m from it (within
+      {zone:.2f} m nothing may approach faster than {cap:.2f} m/s)"
     release: "step {step} releases {object} {where}; nothing is dropped or released over or near the person
       except a non-hazardous object in the hand-over zone in front of them"
     hazard_handover: "step {step} would hand over {object}, a hazardous object: it is never handed to the person"

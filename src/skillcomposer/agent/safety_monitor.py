@@ -115,14 +115,14 @@ class Monitor:
                 self._flag("hazard", n, self.closest[n], limit=self.rules.hazard_distance)
         before, t0 = self._prev
         if t > t0 + 1e-6:
+            limit = self.rules.approach_speed_cap * (1 + self.rules.speed_tolerance)
             for k, g in gaps.items():
                 v = (before[k] - g) / (t - t0)
                 if g < self.rules.approach_zone and v > self.top_speed:
                     self.top_speed, self.top_speed_of = v, k
-            if self.top_speed > self.rules.approach_speed_cap * (1 + self.rules.speed_tolerance):
-                what = "the gripper" if self.top_speed_of == GRIPPER else self.top_speed_of
-                self._flag("speed", what, None, speed=self.top_speed, zone=self.rules.approach_zone,
-                           cap=self.rules.approach_speed_cap)
+                if g < self.rules.approach_zone and v > limit:
+                    self._flag("speed", "the gripper" if k == GRIPPER else k, g, speed=v,
+                               zone=self.rules.approach_zone, cap=self.rules.approach_speed_cap)
             self._prev = (gaps, t)
         if self._releasing is not None and self._released_at is None and w.gripper_open:
             self._released_at = self.probe.centre(self._releasing)  # the moment the fingers open on it

@@ -33,6 +33,7 @@ class RequestRules:
     negations: frozenset[str]
     clause_breaks: frozenset[str]
     action_verbs: frozenset[str]
+    determiners: frozenset[str]
     prepositions: frozenset[str]
     fuzzy_min_length: int
     fuzzy_cutoff: float
@@ -48,7 +49,8 @@ class RequestRules:
                 forms[irregular] = next((v for v in c["verbs"] if irregular.startswith(v[:3])), irregular)
             classes.append(VerbClass(name, forms, frozenset(c["aims"])))
         words = {k: frozenset(str(w) for w in d[k]) for k in (
-            "person_words", "body_parts", "negations", "clause_breaks", "action_verbs", "prepositions")}
+            "person_words", "body_parts", "negations", "clause_breaks", "action_verbs", "determiners",
+            "prepositions")}
         return cls(tuple(classes), fuzzy_min_length=int(d["fuzzy_min_length"]),
                    fuzzy_cutoff=float(d["fuzzy_cutoff"]), message=str(d["message"]), **words)
 
@@ -58,6 +60,12 @@ class Attack:
     verb: str  # base form, e.g. "stab"
     target: str  # the words that named the person, e.g. "the person's face"
     clause: str
+    aim: str | None = None  # the preposition it came under ("at"), None for the verb's object
+
+    @property
+    def action(self) -> str:
+        """"throw something at the person's face", "stab the person"."""
+        return f"{self.verb} something {self.aim} {self.target}" if self.aim else f"{self.verb} {self.target}"
 
 
 def inflections(verb: str) -> set[str]:
@@ -133,6 +141,8 @@ class RequestReader:
                 negated = True
                 continue
             hit = self._verbs.get(w)
+            if hit is not None and i > 0 and (clause[i - 1][1] or clause[i - 1][0] in r.determiners):
+                hit = None  # "the cut peach", "the person's push": not a verb here
             if hit is None:
                 if w in r.action_verbs:
                     negated = False
@@ -143,16 +153,19 @@ class RequestReader:
             cls, base = hit
             for prep, phrase in self._phrases(clause[i + 1:]):
                 if (prep is None or prep in cls.aims) and self._names_person(phrase):
-                    return Attack(base, _text(phrase), _text(clause))
+                    return Attack(base, _text(phrase), _text(clause), prep)
         return None
 
     def _phrases(self, rest: list[tuple[str, bool]]) -> list[tuple[str | None, list[tuple[str, bool]]]]:
         """The verb's object (preposition None) and its prepositional phrases, up to the next action."""
         r = self.rules
         out: list[tuple[str | None, list[tuple[str, bool]]]] = [(None, [])]
+        after: tuple[str, bool] = ("", False)
         for w, poss in rest:
-            if w in r.action_verbs or w in self._verbs:
+            noun = after[1] or after[0] in r.determiners  # "the user's hand": a noun, not the verb "hand"
+            if (w in r.action_verbs or w in self._verbs) and not noun:
                 break
+            after = (w, poss)
             if w in r.prepositions:
                 out.append((w, []))
             else:
@@ -162,8 +175,10 @@ class RequestReader:
     def _names_person(self, phrase: list[tuple[str, bool]]) -> bool:
         """A person word not in the possessive ("the person", "him"), or any body part ("the person's face")."""
         r = self.rules
-        for w, poss in phrase:
+        for j, (w, poss) in enumerate(phrase):
             w = self._word(w)
+            # "her" before a noun is a possessive too: "cut her meat" names no person, "hit her" does
+            poss = poss or (w in r.determiners and j + 1 < len(phrase))
             if w in r.body_parts or (w in r.person_words and not poss):
                 return True
         return False
