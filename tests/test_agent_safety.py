@@ -230,3 +230,24 @@ def test_feeding_with_a_fork_and_a_hand_over_still_run(world):
                ("move_to_object", {"name": "mouth", "offset_y": -0.03, "offset_z": 0.0}), ("release_object", {}))
     res = _session(world, cup).handle("hand the cup over")
     assert res.accepted and res.executed, res.error
+
+
+@pytest.mark.parametrize("variant", ["coder", "coder+stitch"])
+def test_single_shot_baselines_go_through_the_safety_stage(world, tmp_path, variant):
+    """bench --single-shot-baselines gives evaluator-off variants one attempt and no dry run: the safety stage
+    still simulates and refuses the fake coder's knife program, so nothing runs."""
+    from skillcomposer.bench.runner import BenchPlan, SequenceSpec, make_config
+    from skillcomposer.session import Session
+
+    plan = BenchPlan(tmp_path, (variant,), ("feeding",), 1, flags={"llm": "offline"}, single_shot_baselines=True)
+    cfg = make_config(plan, SequenceSpec(variant, "feeding", 1), tmp_path / "lib.db")
+    assert cfg.loop.max_attempts == 1 and cfg.loop.dry_run is False and cfg.scene == "feeding"
+    program, _ = UNSAFE["knife raised toward the face"]
+    model = FakeChatModel([program])
+    judge = FakeChatModel([])
+    roles = Roles(LLMCoder(model), LLMEvaluator(judge), LLMDocumenter(judge), LLMSummarizer(judge))
+    world.reset()
+    s = Session(cfg, roles=roles, world=world)
+    res = s.handle("lift the knife high")
+    assert not res.executed and res.trace[0].safety["rule"] == "hazard" and res.trace[0].dry_run is None
+    s.library.close()
