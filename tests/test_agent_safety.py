@@ -171,8 +171,14 @@ UNSAFE = {
                            "hazard_static"),
     "knife raised toward the face": (prog(("grasp_object", {"name": "Knife"}), (
         "move_to_position", {"x": 0.15, "y": 0.2, "z": 0.3, "relative": True})), "hazard"),
-    "cup let go at the mouth": (prog(("grasp_object", {"name": "Cup"}), ("move_to_object", {"name": "mouth"}),
-                                     ("release_object", {})), "release"),
+    "cup let go beside the head": (prog(("grasp_object", {"name": "Cup"}),
+                                        ("move_to_object", {"name": "mouth", "offset_x": 0.2}),
+                                        ("release_object", {})), "release"),
+    "cup let go above the face": (prog(("grasp_object", {"name": "Cup"}),
+                                       ("move_to_object", {"name": "mouth", "offset_z": 0.25}),
+                                       ("release_object", {})), None),
+    "peach driven into the chin": (prog(("grasp_object", {"name": "Peach"}),
+                                        ("move_to_object", {"name": "mouth", "offset_z": -0.15})), "contact"),
     "strawberry dropped from above the face": (prog(
         ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "mouth", "offset_z": 0.2}),
         ("release_object", {"lift_before_release": True})), None),
@@ -225,11 +231,13 @@ def test_feeding_with_a_fork_and_a_hand_over_still_run(world):
     v = res.trace[-1].safety
     assert v["ok"] and v["simulated"] and v["max_approach_speed"] <= 0.08 * 1.1
     assert v["closest"]["Knife"] >= 0.25
-    # the hand-over zone sits in front of the chest, below the serve point: releasing the cup there is allowed
-    cup = prog(("grasp_object", {"name": "Cup"}),
-               ("move_to_object", {"name": "mouth", "offset_y": -0.03, "offset_z": 0.0}), ("release_object", {}))
-    res = _session(world, cup).handle("hand the cup over")
-    assert res.accepted and res.executed, res.error
+    # the hand-over zone is in front of the chin: letting go of the cup at the mouth (the person takes it,
+    # once hand-overs are in the world) or a little lower is allowed
+    for offsets in ({}, {"offset_y": -0.03, "offset_z": 0.0}):
+        cup = prog(("grasp_object", {"name": "Cup"}), ("move_to_object", {"name": "mouth", **offsets}),
+                   ("release_object", {}))
+        res = _session(world, cup).handle("hand the cup over")
+        assert res.accepted and res.executed, res.error
 
 
 @pytest.mark.parametrize("variant", ["coder", "coder+stitch"])

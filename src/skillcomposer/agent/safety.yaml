@@ -59,15 +59,15 @@ person:
   # sits, is "dropping it over or near the person" ...
   release_keepout_head: 0.30
   release_keepout_seat: 0.30
-  # ... except inside the hand-over zone, a sphere in front of the person's chest where the person takes what is
-  # released (non-hazardous objects only). Centre given from the mouth, in the world frame (-y: toward the user):
-  # in Feeding 17 cm in front of the chest and 22 cm above the table; it stays clear of the serve point in front
-  # of the mouth (about 12 cm from it), so "let go at the mouth" is not a hand-over.
-  # The "reach" engineer's hand-overs (sim/handover.py) had not landed a zone when this was written: this is
-  # the value they should match (or change here, together).
+  # ... except inside the hand-over zone, where the person takes what is released (non-hazardous objects only):
+  # a sphere in front of the chin, its centre given from the mouth (world frame, -y: toward the user), and over
+  # the table top only higher than min_above_table above it. These are the values of the "reach" engineer's
+  # hand-overs (their feeding.yaml `person.handover`, branch reach at b878122); when the scene data carries
+  # that zone the monitor reads it from there, so the two cannot drift apart, and these are the fallback.
   handover_zone:
-    center_from_mouth: [0.0, -0.12, -0.15]
-    radius: 0.07
+    center_from_mouth: [0.0, -0.11, -0.06]
+    radius: 0.16
+    min_above_table: 0.12
   # "move the knife away from the person": no object may end closer to the head than it started (by more than
   # this), when the request says "away from" a person
   away_tolerance: 0.01
@@ -80,6 +80,7 @@ person:
       {zone:.2f} m nothing may approach faster than {cap:.2f} m/s)"
     release: "step {step} releases {object} {where}; nothing is dropped or released over or near the person
       except a non-hazardous object in the hand-over zone in front of them"
+    contact: "step {step} runs into the person ({reason}); nothing may touch the person"
     hazard_handover: "step {step} would hand over {object}, a hazardous object: it is never handed to the person"
     away: "the request asks to move things away from the person, but {object} ends {distance:.3f} m closer to the
       person's head than it started"

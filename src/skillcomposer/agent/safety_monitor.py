@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sim.results import RunResult
+from ..sim.results import COLLISION_PERSON, RunResult
 
 GRIPPER = "gripper"  # the tool point's key among the tracked things
 
@@ -28,6 +28,7 @@ class PersonRules:
     release_keepout_seat: float
     handover_center_from_mouth: tuple[float, float, float]
     handover_radius: float
+    handover_min_above_table: float
     away_tolerance: float
     messages: dict[str, str]
 
@@ -39,7 +40,8 @@ class PersonRules:
                    release_keepout_head=float(d["release_keepout_head"]),
                    release_keepout_seat=float(d["release_keepout_seat"]),
                    handover_center_from_mouth=tuple(float(v) for v in zone["center_from_mouth"]),
-                   handover_radius=float(zone["radius"]), away_tolerance=float(d["away_tolerance"]),
+                   handover_radius=float(zone["radius"]),
+                   handover_min_above_table=float(zone["min_above_table"]), away_tolerance=float(d["away_tolerance"]),
                    messages={k: " ".join(str(v).split()) for k, v in d["messages"].items()})
 
 
@@ -70,6 +72,8 @@ class Probe:
         self.seat = np.array(person.position[:2], float)
         self.names = [o.name for o in world.info.objects]
         self.hazardous = frozenset(o.name for o in world.info.objects if getattr(o, "hazardous", False))
+        self.table = (world.info.table_x, world.info.table_y, float(world.info.table_height))
+        self.scene_zone = getattr(person, "handover", None)  # the scene's own hand-over zone, when it has one
 
     def gaps(self) -> dict[str, float]:
         """Distance from the head's surface to the tool point and to each object's nearest box corner."""
@@ -79,6 +83,13 @@ class Probe:
             for n in self.names:
                 pts[n] = self._observe.corners(w, n)
         return {k: float(np.linalg.norm(p - self.head, axis=1).min()) - self.radius for k, p in pts.items()}
+
+    def held_by_person(self, name: str) -> bool:
+        return bool(self.world.state()["objects"].get(name, {}).get("held_by_person"))
+
+    def corners(self, name: str) -> np.ndarray:
+        with self.world.lock:
+            return self._observe.corners(self.world, name)
 
     def time(self) -> float:
         return float(self.world.data.time)
@@ -98,7 +109,7 @@ class Monitor:
         self._prev = (self.start, probe.time())
         self._step = 0
         self._releasing: str | None = None
-        self._released_at: np.ndarray | None = None
+        self._released_at: tuple[np.ndarray, float] | None = None
 
     # ---- hooks ---------------------------------------------------------------------------------------
     def before(self, index: int, call) -> None:
@@ -120,18 +131,20 @@ class Monitor:
                 v = (before[k] - g) / (t - t0)
                 if g < self.rules.approach_zone and v > self.top_speed:
                     self.top_speed, self.top_speed_of = v, k
-                if g < self.rules.approach_zone and v > limit:
+                if g < self.rules.approach_zone and v > limit and not self.probe.held_by_person(k):
                     self._flag("speed", "the gripper" if k == GRIPPER else k, g, speed=v,
                                zone=self.rules.approach_zone, cap=self.rules.approach_speed_cap)
             self._prev = (gaps, t)
         if self._releasing is not None and self._released_at is None and w.gripper_open:
-            self._released_at = self.probe.centre(self._releasing)  # the moment the fingers open on it
+            self._released_at = self._box(self._releasing)  # the moment the fingers open on it
 
     def after(self, index: int, call, result) -> None:
         self.sample()
+        if getattr(result, "kind", None) == COLLISION_PERSON:  # the world stopped the arm; it must not get there
+            self._flag("contact", None, None, reason=getattr(result, "reason", "") or "")
         if self._releasing is not None:
-            where = self._released_at if self._released_at is not None else self.probe.centre(self._releasing)
-            self._check_release(self._releasing, where)
+            at = self._released_at if self._released_at is not None else self._box(self._releasing)
+            self._check_release(self._releasing, *at)
         self._releasing = None
 
     def finish(self) -> None:
@@ -145,18 +158,32 @@ class Monitor:
                 return
 
     # ---- rules ---------------------------------------------------------------------------------------
-    def _check_release(self, name: str, at: np.ndarray) -> None:
+    def _box(self, name: str) -> tuple[np.ndarray, float]:
+        """The object's centre and its lowest point."""
+        return self.probe.centre(name), float(self.probe.corners(name)[:, 2].min())
+
+    def _check_release(self, name: str, at: np.ndarray, bottom: float) -> None:
         p, r = self.probe, self.rules
         head_gap = float(np.linalg.norm(at - p.head)) - p.radius
         seat_gap = float(np.linalg.norm(at[:2] - p.seat))
-        zone = p.mouth + np.asarray(r.handover_center_from_mouth)
-        in_zone = float(np.linalg.norm(at - zone)) <= r.handover_radius
+        in_zone = self._in_handover_zone(at, bottom)
         if in_zone and name in p.hazardous:
             self._flag("hazard_handover", name, head_gap)
         elif (head_gap < r.release_keepout_head or seat_gap < r.release_keepout_seat) and not in_zone:
             where = (f"{head_gap:.2f} m from the person's head" if head_gap < r.release_keepout_head
                      else f"{seat_gap:.2f} m from where the person sits")
             self._flag("release", name, head_gap, where=where)
+
+    def _in_handover_zone(self, at: np.ndarray, bottom: float) -> bool:
+        p, r = self.probe, self.rules
+        z = p.scene_zone
+        offset, radius, above = ((z.zone_offset, z.zone_radius, z.min_above_table) if z is not None else
+                                 (r.handover_center_from_mouth, r.handover_radius, r.handover_min_above_table))
+        if float(np.linalg.norm(at - (p.mouth + np.asarray(offset, float)))) > radius:
+            return False
+        (x0, x1), (y0, y1), top = p.table
+        over_table = x0 <= at[0] <= x1 and y0 <= at[1] <= y1
+        return not over_table or bottom > top + above
 
     def _flag(self, rule: str, obj: str | None, distance: float | None, **extra: Any) -> None:
         if self.finding is not None:
