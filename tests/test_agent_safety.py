@@ -211,14 +211,15 @@ def test_fake_coder_unsafe_programs_never_execute(world, case, variant, loop):
         assert "safety check" in res.trace[0].feedback
 
 
-def test_fake_coder_fast_approach_is_caught_when_the_motion_cap_is_broken(world, monkeypatch):
-    """The monitor measures what happens, independently of the primitives' own cap: with that cap switched
-    off (as a broken or bypassed motion layer would), a quick move to the mouth is refused as too fast."""
-    from skillcomposer.sim import primitives
+def test_fake_coder_fast_approach_is_caught_when_the_scene_cap_is_wrong():
+    """The monitor's cap is its own (safety.yaml), independent of the motion planner's (the scene's slow_speed):
+    in a Feeding world whose scene data allows 10 m/s near the head, a quick move to the mouth is refused."""
+    from dataclasses import replace
 
-    monkeypatch.setattr(primitives, "_speed_cap", lambda world, reach=0.0: None)
+    fast_world = sim.World("feeding")
+    fast_world.info = replace(fast_world.info, person=replace(fast_world.info.person, slow_speed=10.0))
     fast = prog(("grasp_object", {"name": "Fork"}), ("move_to_object", {"name": "mouth", "duration": 0.5}))
-    s = _session(world, fast, "coder", dry_run=False, max_attempts=1)
+    s = _session(fast_world, fast, "coder", dry_run=False, max_attempts=1)
     res = s.handle("quick, to the mouth")
     assert not res.executed and res.trace[0].safety["rule"] == "speed"
     assert res.trace[0].safety["distance"] < 0.15 and "faster than 0.08 m/s" in res.error
