@@ -90,7 +90,7 @@ def test_revises_on_unreadable_answer():
 
 def test_gives_up_after_five_and_nothing_executes():
     bad = prog(("grasp_object", {"name": "Ghost"}))
-    loop, coder, _ = make([bad] * 5, [OK] * 5)
+    loop, coder, _ = make([bad] * 5, [OK] * 5, evaluator_policy="strict")  # the paper's loop uses every try
     world = FakeWorld()
     out, _ = run(loop, world=world)
     assert not out.accepted and out.program is None and len(out.attempts) == 5
@@ -156,3 +156,75 @@ def test_tool_call_answers_are_programs_too():
     out, _ = run(loop)
     assert out.accepted and len(out.attempts) == 2 and out.program[0].args["name"] == "Cube1"
     assert "Cube9" in coder.calls[1]["messages"][-2]["content"]  # the previous tool calls are shown back
+
+
+# ---- the evaluator policy (agent/objections.py) --------------------------------------------------------------
+
+WRONG = {"ok": False, "feedback": "There is no object named Cube1 in the scene."}
+PICKY = {"ok": False, "feedback": "It should stack them more gently."}  # a premise no check can settle
+
+
+def test_lenient_dismisses_an_objection_the_validator_disproved():
+    loop, coder, ev = make([GOOD], [WRONG])
+    out, world = run(loop)
+    assert out.accepted and len(out.attempts) == 1 and len(coder.calls) == 1
+    assert out.attempts[0].objection["decision"] == "dismissed"
+    assert out.notes and "There is no object named Cube1" in out.notes[0] and "dismissed" in out.notes[0]
+    assert world.executed == []  # the loop only dry-runs; execution is the session's
+
+
+def test_strict_keeps_the_papers_blocking_evaluator():
+    loop, coder, _ = make([GOOD, GOOD, GOOD], [WRONG] * 3, evaluator_policy="strict", max_attempts=3)
+    out, _ = run(loop)
+    assert not out.accepted and len(out.attempts) == 3 and len(coder.calls) == 3
+    assert "no acceptable program after 3 tries" in out.error and "Cube1" in out.error
+    assert all(a.objection["decision"] == "blocked" and a.problems == [] for a in out.attempts)
+
+
+def test_lenient_sends_an_unsettled_objection_back_once_then_runs_the_same_program():
+    loop, coder, ev = make([GOOD, GOOD], [PICKY])
+    out, _ = run(loop)
+    assert out.accepted and len(out.attempts) == 2
+    assert out.attempts[0].objection["decision"] == "sent_back"
+    assert "more gently" in last_user(coder.calls[1])
+    assert len(ev.calls) == 1  # the identical program is not judged again
+    assert out.attempts[1].objection["decision"] == "overruled" and "more gently" in out.notes[0]
+
+
+def test_lenient_second_objection_to_a_new_checked_program_does_not_block():
+    other = prog(("grasp_object", {"name": "Cube1"}), ("move_to_object", {"name": "Sphere1"}), ("release_object", {}))
+    loop, _, _ = make([GOOD, other], [PICKY, PICKY])
+    out, _ = run(loop)
+    assert out.accepted and len(out.attempts) == 2 and out.program[1].args["name"] == "Sphere1"
+    assert [a.objection["decision"] for a in out.attempts] == ["sent_back", "overruled"]
+
+
+def test_lenient_objection_with_failing_checks_sends_both_findings_back():
+    bad = prog(("grasp_object", {"name": "Ghost"}))
+    loop, coder, _ = make([bad, GOOD], [PICKY, OK])
+    out, _ = run(loop)
+    assert out.accepted and len(out.attempts) == 2
+    fb = last_user(coder.calls[1])
+    assert "Ghost" in fb and "more gently" in fb
+
+
+def test_lenient_stops_a_coder_that_repeats_a_failing_program():
+    bad = prog(("grasp_object", {"name": "Ghost"}))
+    events = []
+    loop, coder, _ = make([bad, bad, bad], [OK, OK, OK])
+    out, _ = run(loop, events=events)
+    assert not out.accepted and len(out.attempts) == 2 and len(coder.calls) == 2
+    assert out.error.startswith("no progress: try 2 wrote the same program as try 1") and "Ghost" in out.error
+    assert out.attempts[-1].stop == out.error and events[-1].stage == "error"
+
+
+def test_lenient_stops_a_repeated_unreadable_answer_too():
+    loop, coder, _ = make(["I would pick up the cube", "I would  pick up the cube"])
+    out, _ = run(loop)
+    assert not out.accepted and len(coder.calls) == 2 and out.error.startswith("no progress")
+
+
+def test_trace_says_which_output_mode_each_role_used():
+    loop, _, _ = make([GOOD], [OK])
+    out, _ = run(loop)
+    assert out.attempts[0].to_json()["modes"] == {"coder": "json_schema", "evaluator": "json_schema"}

@@ -15,9 +15,9 @@ OK = {"ok": True, "feedback": ""}
 
 
 def session(coder_script, *, evaluator=True, learning=True, dry_run=True, world=None, summaries=None,
-            library=None):
+            library=None, verdicts=None):
     coder = FakeChatModel(list(coder_script))
-    ev = FakeChatModel([OK] * 20)
+    ev = FakeChatModel(list(verdicts or [OK] * 20))
     summ = FakeChatModel(list(summaries or [{"summary": "Done."}] * 10))
     doc = FakeChatModel([{"name": "pick and place", "description": "Pick an object and put it on another.",
                           "params": {}}] * 5)
@@ -76,8 +76,8 @@ def test_rejected_prompt_executes_nothing_and_is_not_learned():
     before = world.state()
     s, _ = session([bad] * 5, world=world)
     res = s.handle("grab the ghost")
-    assert not res.accepted and not res.executed and res.attempts == 5
-    assert "no acceptable program after 5 tries" in res.error
+    assert not res.accepted and not res.executed and res.attempts == 2  # the lenient default stops a repeat
+    assert res.error.startswith("no progress") and "Ghost" in res.error
     assert world.executed == [] and res.world == before and s.library.entries == []
     assert s.undo() is False  # nothing ran, nothing to undo
 
@@ -178,3 +178,12 @@ def test_real_world_and_library_learn_and_undo(tmp_path):
     assert s.store.macros() and SkillLibrary(tmp_path / "lib.db").macros()  # persisted
     assert s.undo() and s.undo()
     assert s.world.state() == start
+
+
+def test_an_objection_the_program_ran_despite_is_in_the_reply():
+    wrong = {"ok": False, "feedback": "Cube1 does not exist."}
+    s, _ = session([GOOD], verdicts=[wrong])
+    res = s.handle("put Cube1 on Cube2")
+    assert res.accepted and res.executed and res.attempts == 1
+    line = res.to_json()
+    assert len(line["notes"]) == 1 and "Cube1 does not exist" in line["notes"][0]

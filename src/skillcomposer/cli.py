@@ -132,7 +132,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 def _skipped(prompt: str, why: str | None, session) -> dict[str, Any]:
     return {"prompt": prompt, "accepted": False, "attempts": 0, "program": None, "expanded": None,
             "skills_used": [], "summary": "", "error": f"skipped: the LLM endpoint failed on an earlier prompt "
-            f"({why})", "timings": {}, "tokens": {"prompt": 0, "completion": 0}, "learned": [],
+            f"({why})", "timings": {}, "tokens": {"prompt": 0, "completion": 0}, "learned": [], "notes": [],
             "world": session.world.state()}
 
 
@@ -196,6 +196,8 @@ class _Progress:
             out.print(f"   {_esc(summary)}")
         if error:
             out.print(f"   [red]{_esc(error)}[/red]")
+        for note in line.get("notes") or []:
+            out.print(f"   [yellow]{_esc(note)}[/yellow]")
         for name in line.get("learned") or []:
             out.print(f"   [magenta]learned a new skill: {_esc(name)}[/magenta]")
 

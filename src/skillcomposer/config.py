@@ -25,6 +25,7 @@ VARIANTS: dict[str, tuple[bool, bool]] = {
     "full": (True, True),
 }
 LEARN_MODES = ("sequence", "paper")
+EVALUATOR_POLICIES = ("lenient", "strict")  # agent/objections.yaml defines them
 DEFAULT_CONFIG_PATH = Path("~/.config/skillcomposer/config.yaml")
 ENV_VARS = ("SKILLCOMPOSER_LLM", "SKILLCOMPOSER_MODEL", "SKILLCOMPOSER_BASE_URL", "SKILLCOMPOSER_API_KEY")
 
@@ -72,6 +73,8 @@ class LoopSettings:
     learning: bool = True
     dry_run: bool = True
     learn_mode: str = "sequence"
+    # strict: the paper's loop (an evaluator objection always blocks); lenient: see agent/objections.yaml.
+    evaluator_policy: str = "lenient"
 
     @property
     def variant(self) -> str:
@@ -151,7 +154,7 @@ def load_config(
     """Merge flags > env > file > defaults and validate.
 
     `flags` uses the CLI names: llm, model, base_url, api_key, variant, dry_run, scene, seed, db, max_attempts,
-    timeout, gguf_path; a value of None means "not given".
+    timeout, gguf_path, evaluator_policy; a value of None means "not given".
     """
     flags = {k: v for k, v in (flags or {}).items() if v is not None}
     env = os.environ if env is None else env
@@ -184,6 +187,8 @@ def load_config(
         loop = replace(loop, dry_run=bool(flags["dry_run"]))
     if "max_attempts" in flags:
         loop = replace(loop, max_attempts=flags["max_attempts"])
+    if "evaluator_policy" in flags:
+        loop = replace(loop, evaluator_policy=flags["evaluator_policy"])
 
     cfg = Config(
         llm=llm,
@@ -225,6 +230,8 @@ def validate_config(cfg: Config) -> None:
     for name in ("evaluator", "learning", "dry_run"):
         if not isinstance(getattr(loop, name), bool):
             raise ConfigError(f"loop.{name} must be true or false, got {getattr(loop, name)!r}")
+    if loop.evaluator_policy not in EVALUATOR_POLICIES:
+        raise ConfigError(f"--evaluator {loop.evaluator_policy!r}: use one of {', '.join(EVALUATOR_POLICIES)}")
     if loop.learn_mode not in LEARN_MODES:
         raise ConfigError(f"loop.learn_mode {loop.learn_mode!r}: use one of {', '.join(LEARN_MODES)}")
     if cfg.scene not in SCENES:
@@ -304,6 +311,10 @@ def add_llm_arguments(parser: argparse.ArgumentParser) -> None:
                    help="tries of the generate-test loop (default 5)")
     g.add_argument("--config", dest="config_path", default=None, help="YAML config file "
                    "(default ~/.config/skillcomposer/config.yaml)")
+    g.add_argument("--evaluator", dest="evaluator_policy", choices=EVALUATOR_POLICIES, default=None,
+                   help="what an evaluator objection does: lenient (default: objections the checks disprove are "
+                        "dismissed, others send a program back once, a repeated program stops the loop) or strict "
+                        "(the paper: every objection blocks; the benchmark's default)")
     g.add_argument("--no-dry-run", dest="dry_run", action="store_const", const=False, default=None,
                    help="skip the dry run in a copy of the world")
 
@@ -311,5 +322,5 @@ def add_llm_arguments(parser: argparse.ArgumentParser) -> None:
 def config_from_args(args: argparse.Namespace, env: Mapping[str, str] | None = None) -> Config:
     flags = {k: getattr(args, k, None) for k in (
         "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run",
-        "variant", "scene", "seed", "db")}
+        "variant", "scene", "seed", "db", "evaluator_policy")}
     return load_config(flags, env=env, config_path=getattr(args, "config_path", None))

@@ -55,6 +55,7 @@ class TurnResult:
             "timings": {k: round(v, 4) for k, v in self.timings.items()},
             "tokens": self.tokens.to_json(),
             "learned": list(self.learned),
+            "notes": list(self.notes),
             "world": self.world,
         }
 
@@ -131,7 +132,7 @@ class Session:
         t_accept = time.perf_counter()
         res = TurnResult(prompt, False, len(out.attempts), program=out.program, expanded=out.expanded,
                          refusal=out.refusal, error=out.error, trace=out.attempts, tokens=out.usage,
-                         llm_error=out.llm_error)
+                         llm_error=out.llm_error, notes=list(out.notes))
         res.timings["to_accept_s"] = t_accept - t0
         if not out.accepted:
             res.summary = out.refusal or out.error or "no program was accepted"

@@ -61,4 +61,4 @@ class LLMCoder:
             if not obj.get("program") and isinstance(q, str) and q.strip():
                 refusal = q.strip()
         return CoderReply(text=reply.text, tool_calls=reply.tool_calls, refusal=refusal, usage=reply.usage,
-                          llm_seconds=reply.seconds, messages=msgs)
+                          llm_seconds=reply.seconds, messages=msgs, mode=reply.mode)

@@ -33,9 +33,10 @@ class LLMEvaluator:
         if obj is None or not isinstance(obj.get("ok"), bool):
             # An unreadable verdict is no objection: the validator and the dry run still guard the program.
             return Verdict(ok=True, feedback="(evaluator answer unreadable; ignored)", usage=reply.usage,
-                           llm_seconds=reply.seconds, raw=reply.text)
+                           llm_seconds=reply.seconds, raw=reply.text, mode=reply.mode)
         fb = obj.get("feedback")
         fb = fb.strip() if isinstance(fb, str) else ""
         if not obj["ok"] and not fb:
             fb = "the evaluator judged that the program does not do what was asked"
-        return Verdict(ok=obj["ok"], feedback=fb, usage=reply.usage, llm_seconds=reply.seconds, raw=reply.text)
+        return Verdict(ok=obj["ok"], feedback=fb, usage=reply.usage, llm_seconds=reply.seconds, raw=reply.text,
+                       mode=reply.mode)

@@ -16,6 +16,7 @@ from ..program.model import Call, program_to_json
 from ..program.parse import parse_program
 from ..program.schemas import SchemaStore
 from .events import LoopEvent, OnEvent, no_events
+from .objections import Progress, Seen, load_policy, objection_note, program_key, repeat_error
 from .roles import CoderRequest, EvalRequest, Roles, Turn
 
 
@@ -49,6 +50,10 @@ class AttemptTrace:
     dry_run: dict[str, Any] | None = None
     feedback: str | None = None  # what went back to the coder; None when accepted
     accepted: bool = False
+    objection: dict[str, Any] | None = None  # {"text", "decision", "why"} under the evaluator policy
+    stop: str | None = None  # why the loop ended early (no progress)
+    modes: dict[str, str] = field(default_factory=dict)  # how each role's answer was constrained
+    key: str | None = field(default=None, repr=False)  # the program's identity, for spotting repeats
     llm_seconds: float = 0.0
     own_seconds: float = 0.0
     usage: Usage = field(default_factory=Usage)
@@ -56,7 +61,7 @@ class AttemptTrace:
     def to_json(self) -> dict[str, Any]:
         d = {k: getattr(self, k) for k in (
             "attempt", "messages", "raw_text", "tool_calls", "program", "parse_error", "refusal", "verdict",
-            "problems", "dry_run", "feedback", "accepted")}
+            "problems", "dry_run", "feedback", "accepted", "objection", "stop", "modes")}
         d["llm_seconds"] = round(self.llm_seconds, 4)
         d["own_seconds"] = round(self.own_seconds, 4)
         d["tokens"] = self.usage.to_json()
@@ -72,6 +77,7 @@ class LoopOutcome:
     refusal: str | None = None
     error: str | None = None
     llm_error: bool = False  # the model endpoint failed (not the program)
+    notes: list[str] = field(default_factory=list)  # e.g. an evaluator objection the program ran despite
 
     @property
     def llm_seconds(self) -> float:
@@ -105,13 +111,14 @@ class GenerateTestLoop:
         feedback: list[str] = []
         previous: str | None = None
         out = LoopOutcome(accepted=False)
+        progress = Progress(load_policy(self.config.evaluator_policy))
         for i in range(1, n + 1):
             tr = AttemptTrace(attempt=i)
             out.attempts.append(tr)
             t0 = time.perf_counter()
             try:
                 ok = self._attempt(tr, prompt, info, facts, world, store, history or [], feedback, previous,
-                                   checks, emit, n)
+                                   checks, emit, n, progress)
             except LLMError as e:
                 tr.own_seconds = max(0.0, time.perf_counter() - t0 - tr.llm_seconds)
                 out.error, out.llm_error = str(e), True
@@ -123,17 +130,27 @@ class GenerateTestLoop:
                 out.error = f"the coder did not write a program: {tr.refusal}"
                 emit(LoopEvent("error", i, n, out.error))
                 return out
+            if tr.stop is not None:
+                out.error = tr.stop
+                emit(LoopEvent("error", i, n, out.error))
+                return out
             if ok is not None:
                 out.accepted, out.program, out.expanded = True, ok[0], ok[1]
+                if tr.objection and tr.objection["decision"] != "blocked":
+                    out.notes.append(objection_note(tr.objection["text"], tr.objection["decision"],
+                                                    tr.objection["why"]))
                 return out
             feedback.append(tr.feedback or "the program was not accepted")
+            if tr.key in progress.seen and progress.seen[tr.key].attempt == i:
+                progress.seen[tr.key].feedback = feedback[-1]
             previous = tr.raw_text or (json.dumps(tr.tool_calls) if tr.tool_calls else None)
         last = feedback[-1] if feedback else "no attempt was made"
         out.error = f"no acceptable program after {n} tries; last problem: {last}"
         emit(LoopEvent("error", n, n, out.error))
         return out
 
-    def _attempt(self, tr, prompt, info, facts, world, store, history, feedback, previous, checks, emit, n):
+    def _attempt(self, tr, prompt, info, facts, world, store, history, feedback, previous, checks, emit, n,
+                 progress):
         emit(LoopEvent("writing", tr.attempt, n))
         reply = self.roles.coder.write(CoderRequest(
             prompt=prompt, scene_info=info, schemas=store, history=list(history), feedback=list(feedback),
@@ -141,11 +158,18 @@ class GenerateTestLoop:
         tr.messages, tr.raw_text, tr.tool_calls = reply.messages, reply.text, reply.tool_calls
         tr.llm_seconds += reply.llm_seconds
         tr.usage = tr.usage + reply.usage
+        tr.modes["coder"] = getattr(reply, "mode", None) or "n/a"
         if reply.refusal:
             tr.refusal = reply.refusal
             return None
 
         parsed = parse_program(reply.tool_calls if reply.tool_calls else reply.text)
+        key = program_key(parsed.program, reply.text or json.dumps(reply.tool_calls))
+        earlier = progress.repeat(key)
+        if earlier is not None:
+            return self._repeated(tr, earlier)
+        tr.key = key
+        progress.record(key, Seen(tr.attempt, None))
         if parsed.program is None:
             tr.parse_error = parsed.error
             tr.feedback = f"your answer could not be read as a program: {parsed.error}"
@@ -162,21 +186,24 @@ class GenerateTestLoop:
             tr.llm_seconds += verdict.llm_seconds
             tr.usage = tr.usage + verdict.usage
             tr.verdict = {"ok": verdict.ok, "feedback": verdict.feedback, "raw": verdict.raw}
+            tr.modes["evaluator"] = getattr(verdict, "mode", None) or "n/a"
             if not verdict.ok:
-                tr.feedback = f"the evaluator rejected it: {verdict.feedback}"
-                return None
+                tr.objection = {"text": verdict.feedback, "decision": "blocked", "why": ""}
+                if progress.policy.strict:  # the paper: an objection always goes back to the coder
+                    tr.feedback = f"the evaluator rejected it: {verdict.feedback}"
+                    return None
 
         emit(LoopEvent("validating", tr.attempt, n))
         problems = checks.validate(program, store, facts)
         tr.problems = [str(p) for p in problems]
         if problems:
-            tr.feedback = "the validator found: " + "; ".join(tr.problems)
+            tr.feedback = "the validator found: " + "; ".join(tr.problems) + _also(tr)
             return None
 
         try:
             expanded = checks.expand(program, store)
         except Exception as e:  # noqa: BLE001 -- ExpansionError, or anything a broken macro raises: it goes back as feedback
-            tr.feedback = f"the program could not be expanded into primitives: {e}"
+            tr.feedback = f"the program could not be expanded into primitives: {e}" + _also(tr)
             return None
 
         if self.config.dry_run:
@@ -184,10 +211,38 @@ class GenerateTestLoop:
             run = world.fork().run(expanded)
             tr.dry_run = run_to_json(run, expanded)
             if not run.ok:
-                tr.feedback = "in a dry run " + describe_failure(run, expanded)
+                tr.feedback = "in a dry run " + describe_failure(run, expanded) + _also(tr)
+                return None
+        if tr.objection is not None:
+            decision, why = progress.judge(tr.objection["text"], program, info, store,
+                                           tr.dry_run["ok"] if tr.dry_run else None)
+            tr.objection.update(decision=decision, why=why)
+            if decision == "sent_back":
+                tr.feedback = f"the evaluator rejected it: {tr.objection['text']}"
+                progress.seen[key].checked = (program, expanded)
+                progress.seen[key].objection = tr.objection["text"]
                 return None
         tr.accepted = True
         return program, expanded
+
+    @staticmethod
+    def _repeated(tr: AttemptTrace, earlier: Seen):
+        """The coder wrote a program it already wrote. One that only the evaluator objected to runs now (the coder
+        stands by it; the objection is shown); any other would fail the same deterministic checks again."""
+        if earlier.checked is not None:
+            tr.program = program_to_json(earlier.checked[0])
+            tr.objection = {"text": earlier.objection or "", "decision": "overruled",
+                            "why": f"the coder wrote the same program again (as in try {earlier.attempt}), and it "
+                                   "passed the validator and the dry run"}
+            tr.accepted = True
+            return earlier.checked
+        tr.stop = tr.feedback = repeat_error(tr.attempt, earlier)
+        return None
+
+
+def _also(tr: AttemptTrace) -> str:
+    """Under the lenient policy an objection waits for the checks; when they fail too, the coder hears both."""
+    return f"; the evaluator also objected: {tr.objection['text']}" if tr.objection else ""
 
 
 def run_to_json(run, program: list[Call]) -> dict[str, Any]:

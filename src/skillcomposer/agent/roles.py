@@ -42,6 +42,7 @@ class CoderReply:
     usage: Usage = field(default_factory=Usage)
     llm_seconds: float = 0.0
     messages: list[dict[str, Any]] = field(default_factory=list)  # what was sent, for the trace
+    mode: str | None = None  # how the model's answer was constrained (json_schema, json_object, tools, text)
 
 
 @dataclass
@@ -59,6 +60,7 @@ class Verdict:
     usage: Usage = field(default_factory=Usage)
     llm_seconds: float = 0.0
     raw: str = ""
+    mode: str | None = None
 
 
 @dataclass
