@@ -39,7 +39,7 @@ def test_schema_constrained_and_deterministic(smol):
     obj = json.loads(a.text)  # the grammar guarantees the shape even from a 135M model
     assert set(obj) == {"ok", "colour"} and isinstance(obj["ok"], bool) and obj["colour"] in ("red", "green")
     assert a.text == b.text  # context reset + temperature 0 + seed: same answer twice
-    assert a.mode == "json_schema" and a.usage.completion_tokens > 0 and a.seconds > 0
+    assert a.mode == "grammar" and a.usage.completion_tokens > 0 and a.seconds > 0
     assert smol.label.startswith("local:") and smol.label.endswith(".gguf")
 
 

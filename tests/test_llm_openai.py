@@ -123,3 +123,20 @@ def test_structured_setting_picks_tools_even_with_a_schema():
         model(srv.url, model="m", structured="text").chat(MSGS, tools=tools, json_schema=SCHEMA)
     assert "tools" in srv.requests[0] and "response_format" not in srv.requests[0]
     assert "tools" not in srv.requests[1] and "response_format" not in srv.requests[1]
+
+
+def test_a_request_refused_in_every_mode_does_not_turn_structured_output_off():
+    state = {"too_long": True}
+
+    def handler(body):
+        if state["too_long"]:
+            return 400, {"error": {"message": "the prompt is longer than the context", "type": "invalid_request"}}
+        return 200, completion('{"ok": true}')
+
+    with FakeOpenAIServer(handler) as srv:
+        m = model(srv.url, model="m")
+        with pytest.raises(LLMError, match="longer than the context"):
+            m.chat(MSGS, json_schema=SCHEMA)
+        state["too_long"] = False
+        r = m.chat(MSGS, json_schema=SCHEMA)
+    assert r.mode == "json_schema"  # the refusal was about the request, not the server's structured output

@@ -169,7 +169,7 @@ def load_config(
             llm_vals[key] = env[var]
     for key, flag in (("backend", "llm"), ("model", "model"), ("base_url", "base_url"),
                       ("api_key", "api_key"), ("timeout", "timeout"), ("gguf_path", "gguf_path"),
-                      ("max_tokens", "max_tokens"), ("max_retries", "max_retries")):
+                      ("max_tokens", "max_tokens"), ("max_retries", "max_retries"), ("structured", "structured")):
         if flag in flags:
             llm_vals[key] = flags[flag]
     if "backend" not in llm_vals and llm_vals.get("base_url"):
@@ -307,6 +307,9 @@ def add_llm_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--gguf", dest="gguf_path", default=None, help="GGUF file for --llm local")
     g.add_argument("--timeout", type=float, default=None, help="seconds per LLM request")
     g.add_argument("--max-tokens", dest="max_tokens", type=int, default=None, help="completion token cap")
+    g.add_argument("--structured", choices=("auto", "json_schema", "tools", "text"), default=None,
+                   help="how answers are constrained: auto (default: a JSON schema where the server takes one, "
+                        "else plain text), json_schema, tools, or text")
     g.add_argument("--max-attempts", dest="max_attempts", type=int, default=None,
                    help="tries of the generate-test loop (default 5)")
     g.add_argument("--config", dest="config_path", default=None, help="YAML config file "
@@ -322,5 +325,5 @@ def add_llm_arguments(parser: argparse.ArgumentParser) -> None:
 def config_from_args(args: argparse.Namespace, env: Mapping[str, str] | None = None) -> Config:
     flags = {k: getattr(args, k, None) for k in (
         "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run",
-        "variant", "scene", "seed", "db", "evaluator_policy")}
+        "variant", "scene", "seed", "db", "evaluator_policy", "structured")}
     return load_config(flags, env=env, config_path=getattr(args, "config_path", None))

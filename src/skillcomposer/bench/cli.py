@@ -55,7 +55,7 @@ def _csv(text: str, allowed: tuple[str, ...], what: str) -> tuple[str, ...]:
 
 def _flags(args: argparse.Namespace) -> dict:
     return {k: getattr(args, k, None) for k in (
-        "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run")} | {
+        "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run", "structured")} | {
         # The ablation is the paper's: an evaluator objection blocks unless --evaluator lenient is asked for.
         "evaluator_policy": getattr(args, "evaluator_policy", None) or "strict"}
 

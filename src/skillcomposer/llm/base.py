@@ -25,7 +25,7 @@ class ChatReply:
     tool_calls: list[dict[str, Any]] | None = None
     usage: Usage = field(default_factory=Usage)
     seconds: float = 0.0  # wall time waiting for the model
-    mode: str = "text"  # how the answer was constrained: tools | json_schema | text
+    mode: str = "text"  # json_schema | json_object | tools | grammar (in-process llama.cpp) | text
 
 
 class LLMError(RuntimeError):

@@ -69,8 +69,9 @@ class LocalChatModel:
         }
         mode = "text"
         if json_schema is not None and self.settings.structured != "text":
+            # llama-cpp-python turns the schema into a GBNF grammar: the sampler cannot leave the schema.
             kw["response_format"] = {"type": "json_object", "schema": json_schema}
-            mode = "json_schema"
+            mode = "grammar"
         t0 = time.perf_counter()
         try:
             self._llm.reset()

@@ -45,16 +45,20 @@ class OpenAIChatModel:
     def chat(self, messages, *, tools=None, json_schema=None) -> ChatReply:
         modes = self._modes(tools, json_schema)
         t0 = time.perf_counter()
+        refused: list[str] = []
         for mode in modes:
             kwargs = self._request(messages, mode, tools, json_schema)
             try:
                 resp = self._call(lambda kw=kwargs: self._client.chat.completions.create(**kw), mode)
             except _Rejected as rej:
                 if mode == "text":
+                    # Plain text was refused too: the request itself is wrong (e.g. too long), not the structured
+                    # mode, so nothing is remembered against the server.
                     raise LLMError(rej.message, endpoint=self.endpoint, kind="http") from None
-                self._rejected.add(mode)
+                refused.append(mode)
                 continue
             break
+        self._rejected.update(refused)
         seconds = time.perf_counter() - t0
         if not getattr(resp, "choices", None):
             raise LLMError(f"LLM endpoint {self.endpoint} sent a reply with no choices: check the server {_FIX}",
