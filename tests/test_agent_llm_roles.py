@@ -27,7 +27,7 @@ def test_coder_sends_schemas_scene_history_and_constrains_names():
     reply = LLMCoder(m).write(req)
     assert reply.refusal is None and reply.usage.prompt_tokens == 10 and len(reply.messages) == 2
     sys_msg, user_msg = reply.messages[0]["content"], reply.messages[1]["content"]
-    assert "move_to_position(" in sys_msg and "x points to the user's right" in sys_msg
+    assert "move_to_position(" in sys_msg and "x is the user's right" in sys_msg
     assert "Cube1: large green cube (toy)" in user_msg and "mouth" in user_msg and "User: hello" in user_msg
     schema = m.calls[0]["json_schema"]
     grasp = next(v for v in schema["properties"]["program"]["items"]["anyOf"]
@@ -114,8 +114,8 @@ def test_schema_without_scene_leaves_names_free_and_scene_text_is_compact():
     assert grasp["properties"]["args"]["properties"]["name"] == {"type": "string"}
     json.dumps(schema)  # JSON-able as sent
     text = scene_text(INFO)
-    assert "Gripper at [0, 0.400, 1.000], open, holding nothing" in text
-    assert "The user's mouth (target name 'mouth') is at [0.000, -0.300, 1.100]" in text
+    assert "Gripper at 0,0.4,1, open, holding nothing" in text
+    assert "The user's mouth (target name 'mouth') is at 0,-0.3,1.1" in text
 
 
 def _macro(name: str, description: str, target: str) -> FunctionSchema:
@@ -135,7 +135,7 @@ def test_coder_sees_only_the_most_relevant_macros_when_the_library_exceeds_the_b
     shown = [t["function"]["name"] for t in m.calls[0]["tools"]]
     assert "place_object_on_plate" in shown
     assert len([n for n in shown if n not in SchemaStore()]) == 3
-    assert "place_object_on_plate(" in m.calls[0]["messages"][0]["content"]
+    assert "place_object_on_plate(" in m.calls[0]["messages"][1]["content"]  # skills follow the stable part
 
 
 def test_coder_sees_every_macro_when_they_fit():
@@ -143,3 +143,34 @@ def test_coder_sees_every_macro_when_they_fit():
     m = FakeChatModel(["{}"])
     LLMCoder(m).write(CoderRequest("anything", INFO, store))
     assert len(m.calls[0]["tools"]) == len(store)
+
+
+def test_the_stable_prefix_is_byte_identical_across_calls():
+    """The system message (role, frame, primitives) does not change with the request, scene, conversation, try
+    or library, and a revision repeats the first call's messages as its prefix: a server's prefix cache keeps
+    them."""
+    other_info = {"objects": [{"name": "Banana7", "position": [0.3, 0.1, 0.8], "size": [0.1, 0.03, 0.03]}]}
+    library = SchemaStore().with_macros([_macro("place_object_on_plate", "Put it on the plate.", "Plate")])
+    m = FakeChatModel(["{}"] * 4)
+    coder = LLMCoder(m)
+    coder.write(CoderRequest("Grab the green cube", INFO, SchemaStore()))
+    coder.write(CoderRequest("Put the banana on the plate", other_info, library,
+                             history=[Turn("hello", PROGRAM, "picked it up")]))
+    coder.write(CoderRequest("Grab the green cube", INFO, SchemaStore(), feedback=["no such thing"], attempt=2,
+                             previous_text='{"program": []}'))
+    first, with_library, revision = (c["messages"] for c in m.calls[:3])
+    assert first[0] == with_library[0] == revision[0]
+    assert revision[:2] == first  # the revision only appends
+    assert "place_object_on_plate(" not in with_library[0]["content"]
+    assert "place_object_on_plate(" in with_library[1]["content"]
+
+    ev_model = FakeChatModel([{"ok": True, "feedback": ""}] * 2)
+    ev = LLMEvaluator(ev_model)
+    ev.judge(EvalRequest("Grab the green cube", PROGRAM, INFO, SchemaStore()))
+    ev.judge(EvalRequest("Put the banana on the plate", [Call("move_to_position", {"x": 0.1, "y": 0, "z": 1})],
+                         other_info, library))
+    a, b = (c["messages"] for c in ev_model.calls)
+    assert a[0] == b[0]
+    # the evaluator hears only of the functions the program calls
+    assert "grasp_object(" in a[1]["content"] and "move_to_position(" not in a[1]["content"]
+    assert "move_to_position(" in b[1]["content"] and "grasp_object(" not in b[1]["content"]

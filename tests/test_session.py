@@ -59,7 +59,8 @@ def test_learned_macro_is_offered_and_its_use_recorded():
     assert res3.accepted and res3.skills_used == ["fake_pick_and_place"]
     assert [c.function for c in res3.expanded] == ["grasp_object", "move_to_object", "release_object"]
     assert s.library.uses == [["fake_pick_and_place"]]
-    assert "[skill]" in coder.calls[2]["messages"][0]["content"]  # the coder saw the macro
+    assert "Learned skills" in coder.calls[2]["messages"][1]["content"]  # the coder saw the macro
+    assert "fake_pick_and_place(obj)" in coder.calls[2]["messages"][1]["content"]
 
 
 def test_learning_off_adds_nothing_and_hides_macros():

@@ -35,9 +35,12 @@ class LLMCoder:
     def messages(self, req: CoderRequest, schemas: SchemaStore | None = None) -> list[dict[str, Any]]:
         p = self.prompts
         schemas = schemas or self.shown_schemas(req)
+        macros = functions_text(schemas, kind="macro")
+        skills = render(p["skills"], skills=macros) + "\n" if macros else ""
         msgs = [
-            {"role": "system", "content": render(p["system"], functions=functions_text(schemas))},
-            {"role": "user", "content": render(p["user"], scene=scene_text(req.scene_info),
+            # Primitives only: the same bytes on every call, so a server's prefix cache keeps it.
+            {"role": "system", "content": render(p["system"], functions=functions_text(schemas, "primitive"))},
+            {"role": "user", "content": render(p["user"], skills=skills, scene=scene_text(req.scene_info),
                                                history=history_text(req.history), prompt=req.prompt)},
         ]
         if req.feedback:

@@ -4,53 +4,83 @@ schema that constrains a coder's answer to calls of known functions."""
 from __future__ import annotations
 
 import json
+from functools import lru_cache
 from typing import Any
 
 from ..program.model import Call, ParamRef
 from ..program.schemas import FunctionSchema, SchemaStore
+from ..prompts import load_data
 from .roles import Turn
 
 MAX_PROGRAM_CALLS = 24  # bound on the constrained output so a looping small model stops
 
 
 def signature(s: FunctionSchema) -> str:
+    """"- grasp_object(name, lift_height=0.15): pick the object up ..." — types only where no default shows them."""
     parts = []
     for p in s.params:
-        t = p.type if not p.enum else "|".join(map(str, p.enum))
-        parts.append(f"{p.name}: {t}" + (f" = {json.dumps(p.default)}" if p.has_default else ""))
-    tag = " [skill]" if s.kind == "macro" else ""
-    return f"- {s.name}({', '.join(parts)}){tag}: {s.description}"
+        if p.has_default:
+            parts.append(f"{p.name}={json.dumps(p.default)}")
+        elif p.enum:
+            parts.append(f"{p.name}: {'|'.join(map(str, p.enum))}")
+        else:
+            parts.append(p.name if p.type == "string" else f"{p.name}: {p.type}")
+    return f"- {s.name}({', '.join(parts)}): {_short_description(s)}"
 
 
-def functions_text(store: SchemaStore) -> str:
-    return "\n".join(signature(s) for s in store)
+def functions_text(store: SchemaStore, kind: str | None = None, only: set[str] | None = None) -> str:
+    """One line per function (of `kind`, primitive or macro, if given), in the store's order, minus the hidden."""
+    hidden = set(_functions_data().get("hidden") or ())
+    return "\n".join(signature(s) for s in store if (kind is None or s.kind == kind) and s.name not in hidden
+                     and (only is None or s.name in only))
 
 
-def scene_text(info: dict[str, Any]) -> str:
-    """A compact line per object; small models have small contexts."""
-    lines = []
+def _short_description(s: FunctionSchema) -> str:
+    """A primitive's line from functions.yaml (else its first sentence); a macro's own one-line description."""
+    short = (_functions_data().get("primitives") or {}).get(s.name) if s.kind != "macro" else None
+    if short:
+        return str(short).strip()
+    text = " ".join(s.description.split())
+    cut = text.find(". ") if s.kind != "macro" else -1
+    return text[:cut + 1] if cut > 0 else text
+
+
+@lru_cache(maxsize=1)
+def _functions_data() -> dict[str, Any]:
+    return load_data("functions") or {}
+
+
+def scene_text(info: dict[str, Any], *, sizes: bool = True, reach: bool = True) -> str:
+    """A short line per object (centre and size in metres, to the centimetre); small models have small contexts
+    and every digit is a token. The evaluator gets it without sizes and reach: the checks settle those."""
+    lines = ["Objects (on the table unless said):"]
     for o in info.get("objects", []):
         desc = " ".join(str(o[k]) for k in ("size_class", "color", "shape") if o.get(k))
         cats = ",".join(o.get("categories") or [])
         extra = []
-        if o.get("resting_on"):
+        if o.get("resting_on") and o["resting_on"] != "Table":
             extra.append(f"on {o['resting_on']}")
         if o.get("held"):
             extra.append("held")
         if o.get("graspable") is False:
             extra.append("not graspable")
+        size = f" size {_size(o.get('size'))}" if sizes and o.get("size") is not None else ""
         lines.append(f"- {o.get('name')}: {desc}{f' ({cats})' if cats else ''} at {_vec(o.get('position'))}"
-                     f" size {_vec(o.get('size'))}{'; ' + ', '.join(extra) if extra else ''}")
+                     f"{size}{'; ' + ', '.join(extra) if extra else ''}")
+    if len(lines) == 1:
+        lines = []
     g = info.get("gripper") or {}
     if g:
         lines.append(f"Gripper at {_vec(g.get('position'))}, {'open' if g.get('open') else 'closed'}, "
                      f"holding {g.get('holding') or 'nothing'}")
     t = info.get("table") or {}
-    if t:
-        lines.append(f"Table top z={t.get('height')}, x in {t.get('x_range')}, y in {t.get('y_range')}")
+    if t.get("height") is not None:
+        lines.append(f"Table top z={_num(t['height'])}")
     w = info.get("workspace") or {}
-    if w.get("lo") is not None and w.get("hi") is not None:
-        lines.append(f"The arm reaches absolute targets from {_vec(w['lo'])} to {_vec(w['hi'])}")
+    if reach and w.get("lo") is not None and w.get("hi") is not None:
+        lo, hi = w["lo"], w["hi"]
+        lines.append("The arm reaches " + ", ".join(f"{a} {_num(lo[i])}..{_num(hi[i])}"
+                                                  for i, a in enumerate("xyz")))
     p = info.get("person") or {}
     if p.get("mouth") is not None:
         lines.append(f"The user's mouth (target name 'mouth') is at {_vec(p['mouth'])}")
@@ -126,7 +156,23 @@ def program_json_schema(store: SchemaStore, info: dict[str, Any] | None = None) 
     }
 
 
+def _num(x: Any) -> str:
+    """Metres to the centimetre, no trailing zeros: 0.765 -> "0.77", 0.1 -> "0.1", -0.001 -> "0"."""
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        return str(x)
+    text = f"{round(float(x), 2):.2f}".rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "") else text
+
+
 def _vec(v: Any) -> str:
     if not isinstance(v, (list, tuple)):
         return str(v)
-    return "[" + ", ".join(f"{x:.3f}" if isinstance(x, float) else str(x) for x in v) + "]"
+    return ",".join(_num(x) for x in v)
+
+
+def _size(v: Any) -> str:
+    """One number for a cube-like size, else x*y*z."""
+    if not isinstance(v, (list, tuple)) or not v:
+        return str(v)
+    parts = [_num(x) for x in v]
+    return parts[0] if len(set(parts)) == 1 else "x".join(parts)
