@@ -107,5 +107,66 @@ def test_tiny_model_through_openai_backend_end_to_end(llama_server, tmp_path):
         assert line["world"] == json.loads(json.dumps(World("objects").state()))
     attempts = json.loads(trace.read_text().splitlines()[0])["attempts"]
     assert attempts and all(a["raw_text"] is not None for a in attempts)
+    # llama-cpp-python's server refuses the json_schema type and takes json_object with the schema
+    assert all(a["modes"]["coder"] in ("json_schema", "json_object") for a in attempts), attempts[0]["modes"]
     print(f"\naccepted={line['accepted']} attempts={line['attempts']} timings={line['timings']} "
           f"tokens={line['tokens']} error={line['error']}")
+
+
+def _conforms(value, schema) -> bool:
+    """`value` against the subset of JSON Schema the roles send (type, const, enum, anyOf, properties, required,
+    additionalProperties, items, maxItems): enough to check a server's constrained answer without a library."""
+    if "const" in schema and value != schema["const"]:
+        return False
+    if "enum" in schema and value not in schema["enum"]:
+        return False
+    if "anyOf" in schema and not any(_conforms(value, s) for s in schema["anyOf"]):
+        return False
+    types = schema.get("type")
+    if types is not None:
+        names = types if isinstance(types, list) else [types]
+        py = {"object": dict, "array": list, "string": str, "boolean": bool, "null": type(None),
+              "number": (int, float), "integer": int}
+        if not any(isinstance(value, py[t]) and not (t in ("number", "integer") and isinstance(value, bool))
+                   for t in names):
+            return False
+    if isinstance(value, dict) and "properties" in schema:
+        props = schema["properties"]
+        if any(k not in value for k in schema.get("required", [])):
+            return False
+        if schema.get("additionalProperties") is False and any(k not in props for k in value):
+            return False
+        if not all(_conforms(v, props[k]) for k, v in value.items() if k in props):
+            return False
+    if isinstance(value, list) and "items" in schema:
+        if len(value) > schema.get("maxItems", len(value)) or not all(_conforms(v, schema["items"]) for v in value):
+            return False
+    return True
+
+
+def test_structured_output_against_the_real_server(llama_server):
+    """The coder's and the evaluator's schemas go to llama.cpp server as response_format; whatever the tiny model
+    means, its answers are JSON that follows them (function and argument names from the primitives, object
+    names from the scene)."""
+    from skillcomposer.agent.coder import LLMCoder
+    from skillcomposer.agent.context import program_json_schema
+    from skillcomposer.agent.evaluator import VERDICT_SCHEMA, LLMEvaluator
+    from skillcomposer.agent.roles import CoderRequest, EvalRequest
+    from skillcomposer.config import LLMSettings
+    from skillcomposer.llm.openai_backend import OpenAIChatModel
+    from skillcomposer.program.model import Call
+    from skillcomposer.program.schemas import SchemaStore
+    from skillcomposer.sim.world import World
+
+    info = World("objects").get_info()
+    model = OpenAIChatModel(LLMSettings(backend="openai", base_url=llama_server, max_tokens=512, timeout=600,
+                                        max_retries=0))
+    reply = LLMCoder(model).write(CoderRequest("Grab the green cube", info, SchemaStore()))
+    verdict = LLMEvaluator(model).judge(EvalRequest("Grab the green cube", [Call("grasp_object", {"name": "Cube3"})],
+                                                    info, SchemaStore()))
+    print(f"\ncoder mode={reply.mode} text={reply.text!r}\nevaluator mode={verdict.mode} text={verdict.raw!r}")
+    assert reply.mode in ("json_schema", "json_object") and verdict.mode == reply.mode
+    # max_tokens can cut a long answer short; what was written must still be the schema's shape
+    coder_obj = json.loads(reply.text)
+    assert _conforms(coder_obj, program_json_schema(SchemaStore(), info)), reply.text
+    assert _conforms(json.loads(verdict.raw), VERDICT_SCHEMA), verdict.raw

@@ -233,7 +233,7 @@ class GenerateTestLoop:
             tr.program = program_to_json(earlier.checked[0])
             tr.objection = {"text": earlier.objection or "", "decision": "overruled",
                             "why": f"the coder wrote the same program again (as in try {earlier.attempt}), and it "
-                                   "passed the validator and the dry run"}
+                                   "had passed the checks"}
             tr.accepted = True
             return earlier.checked
         tr.stop = tr.feedback = repeat_error(tr.attempt, earlier)
