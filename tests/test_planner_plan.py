@@ -141,7 +141,7 @@ def test_sandwich_layers(planner):
 @pytest.mark.parametrize("text,words", [
     ("Florp the banana", "I don't understand 'florp'"),
     ("Pick up the torch", "I don't know an object called 'torch'"),
-    ("Move the banana 3 m to the left", "off the table"),
+    ("Move the orange 3 m to the left", "off the table"),
     ("Put the peach on the plate and use the knife to cut it", "I can't cut things"),
     ("Release it", "I'm not holding anything"),
     ("Move the gripper down by 60 cm", "into the table"),

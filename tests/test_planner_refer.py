@@ -49,10 +49,10 @@ def test_category_and_filter(planner):
     assert sorted(names) == ["Can", "Cube1", "Cube2", "Cube3", "Sphere"]
 
 
-def test_ambiguity_is_resolved_by_a_stated_rule(planner):
-    names, r = grasped(planner, "Grab the banana", "bananas")
-    assert names == ["Banana 2"]  # nearest the user (smallest y)
-    assert any("could be" in n and "closest to you" in n for n in r.notes)
+def test_an_ambiguous_definite_phrase_is_asked_about(planner):
+    r = planner.interpret("Grab the banana", scene("bananas"))
+    assert r.program is None and r.question
+    assert all(n in r.question for n in ("Banana 1", "Banana 2", "Banana 3")) and "grab the banana" in r.question
 
 
 def test_indefinite_says_any_would_do(planner):

@@ -7,11 +7,12 @@ from typing import Any
 
 from ..program.model import Call
 from ..program.schemas import SchemaStore
+from . import arrange, needs, phrasing
 from .frames import parse
 from .lexicon import Lexicon
 from .macros import apply_macros
 from .plan import CannotPlan, Planner, load_params
-from .refer import Context, Unresolvable
+from .refer import Ambiguous, Context, Unresolvable
 from .scene import Scene
 from .tokens import tag
 
@@ -25,6 +26,7 @@ class Interpretation:
     step_ends: list[int] = field(default_factory=list)  # steps[k] ends before primitive_program[step_ends[k]]
     primitive_program: list[Call] = field(default_factory=list)  # before macro substitution
     macros_used: list[str] = field(default_factory=list)
+    question: str | None = None  # set when refused to ask which of several readings was meant (also in refusal)
 
 
 class OfflinePlanner:
@@ -37,11 +39,16 @@ class OfflinePlanner:
     def interpret(self, prompt: str, scene_info: dict[str, Any], store: SchemaStore | None = None,
                   history_object: str | None = None, params: dict[str, float] | None = None) -> Interpretation:
         scene = Scene.from_info(scene_info)
-        toks = tag(prompt, self.lex, scene)
-        clauses = parse(toks)
+        prep = phrasing.prepare(prompt, self.lex, scene)
+        if prep.question:
+            return Interpretation(None, refusal=prep.question + " Nothing was run.", notes=prep.notes,
+                                  question=prep.question)
+        toks = arrange.rewrite(needs.mark(tag(prompt, self.lex, scene, prep.words)))
+        clauses = needs.apply(parse(toks))
         if not clauses:
             return Interpretation(None, refusal=f"I found nothing to do in '{prompt}'.")
         planner = Planner(self.lex, scene, params or self.params, Context(history_object=history_object))
+        planner.notes.extend(prep.notes)
         try:
             result = planner.plan(clauses)
         except (Unresolvable, CannotPlan) as exc:
@@ -50,7 +57,11 @@ class OfflinePlanner:
             if done:
                 msg += f" I understood: {done}."
             msg += " Nothing was run."
-            return Interpretation(None, refusal=msg, notes=list(planner.notes), steps=list(planner.steps))
+            question = None
+            if isinstance(exc, Ambiguous):
+                question = msg = f"{exc} (I understood: {planner.current.text}.) Nothing was run."
+            return Interpretation(None, refusal=msg, notes=list(planner.notes), steps=list(planner.steps),
+                                  question=question)
         if not result.program:
             return Interpretation(None, refusal=f"'{prompt}' needs no motion here. Nothing was run.",
                                   notes=result.notes, steps=result.steps)

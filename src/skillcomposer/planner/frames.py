@@ -391,7 +391,12 @@ def _parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
             i = j + 1
             if i < len(toks) and toks[i].text in ("side", "end", "one"):
                 i += 1
-    # post-modifiers: "closest to the ham", "nearest the can"
+    # post-modifiers: "closest to the ham", "nearest the can", "that is nearest to the blue cube"
+    k = i
+    while k < len(toks) and toks[k].only_stop:
+        k += 1
+    if k > i and k < len(toks) and toks[k].has("super") and toks[k].value("super") in ("closest", "farthest"):
+        i = k
     while i < len(toks) and toks[i].has("super") and toks[i].value("super") in ("closest", "farthest"):
         key = toks[i].value("super")
         j = i + 1

@@ -137,7 +137,7 @@ relations:
 
 # Places that are not objects. Keys are canonical.
 places:
-  user: [user, the user, human, person, me, patient, them, him, her, care recipient, recipient, mouth, face, lips,
+  user: [user, the user, human, person, me, patient, them, him, her, he, she, care recipient, recipient, mouth, face, lips,
     user's mouth, person's mouth, human's mouth, their mouth, his mouth, her mouth, my mouth, the user's mouth]
   table_center: [center of the table, centre of the table, middle of the table, table center, table centre,
     center, centre, middle]
@@ -295,6 +295,9 @@ near_synonyms:
   bread: [toast, slice]
   ham: [meat]
   cutlery: [fork, spoon, knife]
+  plate: [dish, bowl]
+  dish: [plate, bowl]
+  bowl: [plate, dish]
 
 # Properties one can sort or line up by.
 sort_keys:

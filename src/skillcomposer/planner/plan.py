@@ -64,6 +64,7 @@ class Planner:
     # -- public --------------------------------------------------------------------------------------------
     def plan(self, clauses: list[Clause]) -> PlanResult:
         for c in clauses:
+            self.current = c  # what a question or refusal says it understood
             self.clause(c)
         return PlanResult(self.calls, self.notes, self.steps, self.step_ends)
 
@@ -81,8 +82,8 @@ class Planner:
         self.ctx.last = [o.name for o in out]
         return out
 
-    def landmark(self, np: NP) -> Obj:
-        found = self.ref.resolve(np, self.ctx, landmark=True)
+    def landmark(self, np: NP, surface: bool = False) -> Obj:
+        found = self.ref.resolve(np, self.ctx, landmark=True, surface=surface)
         return found[0]
 
     def step(self, text: str) -> None:
@@ -172,6 +173,8 @@ class Planner:
                 raise Unresolvable(f"I couldn't find what to do in '{c.text}' (no action word I know).")
         if c.unknown:
             raise Unresolvable(f"I don't understand the word '{c.unknown[0]}' in '{c.text}'.")
+        if c.gripper and not c.objects and verb in ("pick", "move", "place", "goto"):
+            return self.gripper_motion(c)  # "hold the gripper 15 cm above the orange"
         if verb in ("feed",):
             if dest is not None and not is_user(dest) and dest.place != "gripper":
                 return self.place_all(c, dest)
@@ -390,7 +393,7 @@ class Planner:
             if spot is None:
                 raise CannotPlan(f"There is no room for {o.name} between {a.name} and {b.name}.")
             return spot, None, f"between {a.name} and {b.name}"
-        L = self.landmark(dest.landmarks[0])
+        L = self.landmark(dest.landmarks[0], surface=dest.rel == "on")
         if L.name == o.name:
             raise CannotPlan(f"I can't put {o.name} relative to itself.")
         lx, ly = L.position[0], L.position[1]

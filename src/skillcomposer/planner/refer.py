@@ -14,6 +14,15 @@ class Unresolvable(Exception):
     """The phrase names nothing here (or too little); the message says what and lists what there is."""
 
 
+class Ambiguous(Unresolvable):
+    """A definite phrase ("the banana") fits several objects: the message is the question naming them."""
+
+    def __init__(self, what: str, candidates: list[str]):
+        self.candidates = candidates
+        names = ", ".join(candidates[:-1]) + f" or {candidates[-1]}"
+        super().__init__(f"Which {what} do you mean: {names}?")
+
+
 @dataclass
 class Context:
     """What "it" and "them" refer to: the objects most recently mentioned, newest last."""
@@ -51,6 +60,22 @@ class Resolver:
         return bool(forms & {o.type, self.lex.singular(o.type), (o.shape or "").lower()}) or any(
             f in o.categories for f in forms)
 
+    def _noun_matches(self, pool: list[Obj], noun: str, np: NP) -> list[Obj]:
+        """Objects a noun names: those of that kind first, else those in that category, else that shape
+        ("the ball" is the ball, not the round fruit beside it), the first that the phrase's adjectives fit
+        ("the red ball" is then the round red fruit)."""
+        forms = {noun, self.lex.singular(noun)}
+        tiers = [t for t in ([o for o in pool if forms & {o.type, self.lex.singular(o.type)}],
+                             [o for o in pool if forms & set(o.categories)],
+                             [o for o in pool if (o.shape or "").lower() in forms]) if t]
+        for t in tiers:
+            try:
+                self._filter(np, t)
+                return t
+            except Unresolvable:
+                continue
+        return tiers[0] if tiers else []
+
     def catalogue(self) -> str:
         return ", ".join(o.describe() for o in self.scene.objects.values())
 
@@ -59,10 +84,10 @@ class Resolver:
         if kind == "name":
             return [self.scene.objects[value]]
         if kind == "noun":
-            found = [o for o in pool if self.is_noun(o, value)]
+            found = self._noun_matches(pool, value, np)
             if not found:
                 for alt in self.lex.near_synonyms(value):
-                    found = [o for o in pool if self.is_noun(o, alt)]
+                    found = self._noun_matches(pool, alt, np)
                     if found:
                         self.notes.append(f"There is no {value} here, so I used the {alt} "
                                           f"({', '.join(o.name for o in found)}).")
@@ -70,6 +95,8 @@ class Resolver:
             if not found:
                 raise Unresolvable(f"I don't know an object called '{value}'; objects here: {self.catalogue()}.")
             return found
+        if kind == "dish" and (named := [o for o in pool if self.is_noun(o, value)]):
+            return named  # "grab the snack" where something is a snack
         if kind == "unknown":
             raise Unresolvable(f"I don't know an object called '{value}'; objects here: {self.catalogue()}.")
         if kind == "category":
@@ -165,8 +192,10 @@ class Resolver:
     def you(self) -> str:
         return "the person" if self.scene.mouth is not None else "you"
 
-    def resolve(self, np: NP, ctx: Context | None = None, landmark: bool = False) -> list[Obj]:
-        """The objects `np` denotes (a list of one for a singular phrase)."""
+    def resolve(self, np: NP, ctx: Context | None = None, landmark: bool = False,
+                surface: bool = False) -> list[Obj]:
+        """The objects `np` denotes (a list of one for a singular phrase). `surface`: the phrase names where
+        something is put on, so of several candidates the one surface things are put on is meant."""
         kind, value = np.head
         if kind == "pron":
             return self._pronoun(np, ctx)
@@ -219,6 +248,15 @@ class Resolver:
             return sorted(found, key=lambda o: (o.position[0], o.position[1]))
         if len(found) == 1:
             return found
+        surfaces = [o for o in found if o.surface and not o.graspable] or [o for o in found if o.surface]
+        if surface and len(surfaces) == 1:
+            note = f"I read '{np.text}' as {surfaces[0].name}, the one that things are put on."
+            if note not in self.notes:
+                self.notes.append(note)
+            return surfaces
+        if np.det == "definite":
+            what = " ".join(w for w in np.text.split() if w not in ("the", "this", "that")) or "one"
+            raise Ambiguous(what, [o.name for o in sorted(found, key=lambda o: o.position[0])])
         chosen = self.by_user_distance(found)[0]
         names = ", ".join(o.name for o in found)
         if np.det == "indefinite":

@@ -51,10 +51,11 @@ def scene_phrases(lex: Lexicon, scene: Scene) -> dict[tuple[str, ...], list[Read
     return table
 
 
-def tag(text: str, lex: Lexicon, scene: Scene) -> list[Tok]:
+def tag(text: str, lex: Lexicon, scene: Scene, ws: list[str] | None = None) -> list[Tok]:
+    """Tokens of `text`, or of its words `ws` when a normalising pass (phrasing.py) already split them."""
     table = scene_phrases(lex, scene)
     max_len = max(len(k) for k in table)
-    ws = _split_unknown_hyphens(words(text), table, lex)
+    ws = _split_unknown_hyphens(words(text) if ws is None else ws, table, lex)
     out: list[Tok] = []
     i = 0
     while i < len(ws):

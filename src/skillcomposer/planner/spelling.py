@@ -1,0 +1,48 @@
+"""Spelling correction of words the planner does not know, against its own vocabulary and the scene's words.
+
+Distances are rapidfuzz's Damerau-Levenshtein (a swap of two neighbouring letters is one edit). Of the closest
+known words, a word the scene uses wins, then one with the same letters (a swap), then one with the same first
+letter; if several still remain the correction is ambiguous and the caller asks which was meant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from rapidfuzz import process
+from rapidfuzz.distance import DamerauLevenshtein
+
+
+@dataclass(frozen=True)
+class Correction:
+    word: str
+    best: str | None  # the correction, None when there is none or it is ambiguous
+    tied: tuple[str, ...] = ()  # the candidates when ambiguous
+
+
+class Speller:
+    def __init__(self, vocabulary: set[str], scene_words: set[str], min_length: int = 3, long_word: int = 8):
+        # only plain words are candidates: a correction to a number or a one-letter unit would change meaning
+        self.vocabulary = sorted(w for w in vocabulary if w.isalpha() and len(w) >= 2)
+        self.scene_words = scene_words
+        self.min_length = min_length
+        self.long_word = long_word
+
+    def correct(self, word: str) -> Correction:
+        if len(word) < self.min_length or not word.isalpha():
+            return Correction(word, None)
+        limit = 2 if len(word) >= self.long_word else 1
+        found = process.extract(word, self.vocabulary, scorer=DamerauLevenshtein.distance, score_cutoff=limit,
+                                limit=None)
+        if not found:
+            return Correction(word, None)
+        best = min(d for _, d, _ in found)
+        cands = [w for w, d, _ in found if d == best]
+        for prefer in (lambda w: w in self.scene_words, lambda w: sorted(w) == sorted(word),
+                       lambda w: w[0] == word[0]):
+            narrowed = [w for w in cands if prefer(w)]
+            if narrowed:
+                cands = narrowed
+            if len(cands) == 1:
+                return Correction(word, cands[0])
+        return Correction(word, None, tuple(cands))
