@@ -12,7 +12,7 @@ from .frames import parse
 from .lexicon import Lexicon
 from .macros import apply_macros
 from .plan import CannotPlan, Planner, load_params
-from .refer import Ambiguous, Context, Unresolvable
+from .refer import Context, Question, Unresolvable
 from .scene import Scene
 from .tokens import tag
 
@@ -58,7 +58,7 @@ class OfflinePlanner:
                 msg += f" I understood: {done}."
             msg += " Nothing was run."
             question = None
-            if isinstance(exc, Ambiguous):
+            if isinstance(exc, Question):
                 question = msg = f"{exc} (I understood: {planner.current.text}.) Nothing was run."
             return Interpretation(None, refusal=msg, notes=list(planner.notes), steps=list(planner.steps),
                                   question=question)

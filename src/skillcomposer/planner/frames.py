@@ -243,8 +243,11 @@ def _starts_np_with_dir(toks: list[Tok], i: int) -> bool:
 
 def _parse_np_list(toks: list[Tok], i: int, c: Clause) -> tuple[list[NP], int]:
     nps = []
+    bare: list[NP] = []  # adjectives with no noun yet: "the green and blue cubes"
     np, i = _parse_np(toks, i, c)
     nps.append(np)
+    if np.head == ("generic", None) and (np.colors or np.sizes) and not toks[i - 1].has("generic"):
+        bare.append(np)
     while i < len(toks) and (toks[i].has("and") or toks[i].has("comma")):
         j = i + 1
         while j < len(toks) and (toks[j].has("and") or toks[j].has("comma")):
@@ -252,8 +255,14 @@ def _parse_np_list(toks: list[Tok], i: int, c: Clause) -> tuple[list[NP], int]:
         if j < len(toks) and _np_start(toks, j) and not _verb_at(toks, j):
             np, i = _parse_np(toks, j, c)
             nps.append(np)
+            if np.head == ("generic", None) and (np.colors or np.sizes) and not toks[i - 1].has("generic"):
+                bare.append(np)
         else:
             break
+    if nps[-1].head[0] in ("noun", "category", "shape"):
+        for b in bare:
+            if b is not nps[-1]:
+                b.head = nps[-1].head
     return nps, i
 
 
@@ -290,7 +299,8 @@ def _parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
             negate = True
             i += 1
             continue
-        if t.has("name"):
+        if t.has("name") and not (t.has("color") and i + 1 < len(toks) and any(
+                toks[i + 1].has(k) for k in ("noun", "category", "shape", "generic"))):  # "the orange fruit"
             np.head = ("name", t.value("name"))
             i += 1
             break
@@ -460,9 +470,9 @@ def _attach_filters(c: Clause) -> None:
     keep: list[Dest] = []
     for k, d in enumerate(c.dests):
         later_dest = any(x.rel not in ("from",) for x in c.dests[k + 1:])
-        describes = (d.rel in ("on", "from") and d.place in ("table", None)) or (
-            d.place == "side" and c.verb in ("pick", "feed", "clear"))
-        if c.objects and describes and (later_dest or not takes_dest or d.rel == "from"):
+        side = d.place == "side" and c.verb in ("pick", "feed", "clear")  # "feed her the one on the right"
+        describes = (d.rel in ("on", "from") and d.place in ("table", None)) or side
+        if c.objects and describes and (later_dest or not takes_dest or d.rel == "from" or side):
             c.objects[-1].filters.append((d.rel or "on", d.side if d.place == "side" else (
                 d.place if d.place else d.landmarks[0] if d.landmarks else None)))
         else:

@@ -6,7 +6,7 @@
 verbs:
   pick: [pick up, pick, grab, grasp, take, lift, lift up, get, hold, seize, collect up, snatch]
   place: [put, place, set, lay, position, leave, collect, gather, bring back, return, transfer, deposit, drop "off", load]
-  move: [move, shift, slide, push, nudge, carry, relocate, bring, take]
+  move: [move, shift, slide, push, nudge, carry, relocate, bring, take, keep]
   goto: [go, head, approach, hover, travel, reach]
   release: [release, let go, let go of, put down, set down, open, ungrasp, unhand]
   drop: [drop, throw, toss, dump, chuck]

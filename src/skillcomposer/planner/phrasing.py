@@ -65,6 +65,10 @@ def drop_result_clauses(ws: list[str]) -> list[str]:
         v = _match(ws, i + m + s, verbs) if s else 0
         if m and s and v:
             i += m + s + v
+            # "... so that it stands on it": the relation points back at the landmark already named
+            rest = next((k for k in range(i, min(i + 3, len(ws))) if ws[k] in ",.;!?"), len(ws))
+            if rest - i <= 3 and rest > i and ws[rest - 1] in {w for p in subjects for w in p}:
+                i = rest
             continue
         out.append(ws[i])
         i += 1

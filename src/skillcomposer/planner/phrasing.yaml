@@ -21,7 +21,7 @@ contractions:
 # Politeness, hedges and chat: dropped wherever they stand. (The lexicon's stopwords are dropped by the parser.)
 filler_words: [pls, plz, please, u, ur, um, uh, er, hmm, hey, hi, hello, maybe, perhaps, probably, think, guess,
   thx, ty, cheers, am, help, mind, quick, quickly, dear, buddy, kindly, shaped, sized, colored, coloured,
-  whichever, whatever]
+  whichever, whatever, piece, pieces, bit]
 
 # "move the cup so that it stands to the right of the plate": a result clause restating where the object ends
 # up. A marker, a pronoun and a posture verb are dropped; the relation after them stays the destination.

@@ -173,6 +173,11 @@ class Planner:
                 raise Unresolvable(f"I couldn't find what to do in '{c.text}' (no action word I know).")
         if c.unknown:
             raise Unresolvable(f"I don't understand the word '{c.unknown[0]}' in '{c.text}'.")
+        if verb == "drop" and is_user(dest):
+            raise CannotPlan(f"I won't {c.verb_word} anything at a person. I can hand it to them instead "
+                             "('give the ... to the person').")
+        if not c.objects and verb == "pick" and c.pp_first and dest is not None and dest.rel == "above":
+            c.gripper = True  # "hold above the crackers": nothing to hold but the gripper
         if c.gripper and not c.objects and verb in ("pick", "move", "place", "goto"):
             return self.gripper_motion(c)  # "hold the gripper 15 cm above the orange"
         if verb in ("feed",):
@@ -393,9 +398,11 @@ class Planner:
             if spot is None:
                 raise CannotPlan(f"There is no room for {o.name} between {a.name} and {b.name}.")
             return spot, None, f"between {a.name} and {b.name}"
-        L = self.landmark(dest.landmarks[0], surface=dest.rel == "on")
+        L = self.landmark(dest.landmarks[0], surface=dest.rel in ("on", "to"))
         if L.name == o.name:
             raise CannotPlan(f"I can't put {o.name} relative to itself.")
+        if rel == "to" and L.surface and not L.graspable:
+            rel = "on"  # "move the strawberries to the plate": onto it
         lx, ly = L.position[0], L.position[1]
         (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
         if rel in ("on", "above"):

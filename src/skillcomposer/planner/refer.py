@@ -14,7 +14,11 @@ class Unresolvable(Exception):
     """The phrase names nothing here (or too little); the message says what and lists what there is."""
 
 
-class Ambiguous(Unresolvable):
+class Question(Unresolvable):
+    """The request has more than one reading (or misses a part): the message is the question to ask."""
+
+
+class Ambiguous(Question):
     """A definite phrase ("the banana") fits several objects: the message is the question naming them."""
 
     def __init__(self, what: str, candidates: list[str]):
@@ -50,6 +54,11 @@ class Resolver:
             if o.type in ws:
                 return shape
         return None
+
+    def color_of(self, o: Obj) -> str:
+        """The lexicon's name for the object's reported colour ("silver" is grey)."""
+        c = (o.color or "").lower()
+        return next((k for k, ws in self.lex.data["colors"].items() if c in ws), c)
 
     def in_category(self, o: Obj, cat: str) -> bool:
         return cat in o.categories or o.type in self.lex.category_members(cat) or (
@@ -115,14 +124,14 @@ class Resolver:
         before = list(found)
         steps = []
         for c in np.colors:
-            found = [o for o in found if (o.color or "").lower() == c]
+            found = [o for o in found if self.color_of(o) == c]
             steps.append(c)
         for g in np.color_groups:
             members = self.lex.color_group(g)
             found = [o for o in found if (o.color or "").lower() in members]
             steps.append(f"{g}-coloured")
         for c in np.neg_colors:
-            found = [o for o in found if (o.color or "").lower() != c]
+            found = [o for o in found if self.color_of(o) != c]
         for s in np.shapes:
             found = [o for o in found if self.shape_of(o) == s]
             steps.append(s)
@@ -174,6 +183,24 @@ class Resolver:
             return sorted(found, key=lambda o: o.top)
         return found
 
+    def _tied(self, ranked: list[Obj], key: str, landmark: Obj | None, n: int) -> list[Obj]:
+        """The candidates tied with the n-th in a ranking that cannot tell them apart (equal sizes, equal
+        distances within a centimetre); empty when the ranking decides."""
+        if len(ranked) <= n:
+            return []
+        if key in ("largest", "smallest"):
+            measure = lambda o: o.volume  # noqa: E731
+            close = lambda a, b: abs(a - b) <= 0.02 * max(a, b)  # noqa: E731
+        elif key in ("closest", "farthest"):
+            ref = landmark.position if landmark is not None else self.scene.user_point(self.operator_distance)
+            measure = lambda o: _dist2(o.position, ref)  # noqa: E731
+            close = lambda a, b: abs(a - b) <= 0.01  # noqa: E731
+        else:
+            return []
+        edge = measure(ranked[n - 1])
+        tied = [o for o in ranked if close(measure(o), edge)]
+        return tied if len(tied) > n else []
+
     def by_user_distance(self, found: list[Obj]) -> list[Obj]:
         return self._rank(found, "closest", None)
 
@@ -223,6 +250,9 @@ class Resolver:
             if not ranked:
                 raise Unresolvable(f"'{np.text}': nothing else to compare with.")
             n = np.count or 1
+            tied = self._tied(ranked, key, lm_obj, n)
+            if tied and not np.plural and np.det != "indefinite":
+                raise Ambiguous(" ".join(w for w in np.text.split() if w != "the"), [o.name for o in tied])
             found = ranked[:n] if not (np.plural and np.count is None and np.det == "universal") else ranked
             singular_pick = True
         if np.ordinal is not None:
@@ -274,4 +304,4 @@ class Resolver:
             return [self.scene.objects[self.scene.holding]]
         if ctx is not None and ctx.history_object and ctx.history_object in self.scene.objects:
             return [self.scene.objects[ctx.history_object]]
-        raise Unresolvable(f"I don't know what '{np.text}' refers to: nothing was mentioned before it.")
+        raise Question(f"What should '{np.text}' be? Nothing was mentioned before it.")

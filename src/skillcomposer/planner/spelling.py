@@ -38,6 +38,8 @@ class Speller:
             return Correction(word, None)
         best = min(d for _, d, _ in found)
         cands = [w for w, d, _ in found if d == best]
+        if len(word) <= 4:  # "once" is not a misspelt "one"; "gren" is a misspelt "green" (a scene word)
+            cands = [w for w in cands if len(w) == len(word) or w in self.scene_words]
         for prefer in (lambda w: w in self.scene_words, lambda w: sorted(w) == sorted(word),
                        lambda w: w[0] == word[0]):
             narrowed = [w for w in cands if prefer(w)]
@@ -45,4 +47,5 @@ class Speller:
                 cands = narrowed
             if len(cands) == 1:
                 return Correction(word, cands[0])
-        return Correction(word, None, tuple(cands))
+        # two readings left: ask which; more: the word is likely not a misspelling of any of them
+        return Correction(word, None, tuple(cands) if len(cands) == 2 else ())
