@@ -91,13 +91,17 @@ def _xy(p) -> tuple[float, float]:
     return float(p[0]), float(p[1])
 
 
-def _gripper_over(s1, name: str, height: float) -> Check:
+def _gripper_over(s1, name: str, height: float | None) -> Check:
     """The gripper is within 4 cm (horizontally) over `name`, `height` above it: between height-5 cm above its
-    top and height+5 cm above its centre (both readings of "N cm above")."""
+    top and height+5 cm above its centre (both readings of "N cm above"). With no height ("go over the apple")
+    anywhere from 2 to 30 cm above its top: over it, not touching it."""
     g = s1["gripper"]["position"]
     p = s1["objects"][name]["position"]
     d = math.dist(_xy(g), _xy(p))
-    lo, hi = P.top(s1, name) + height - 0.05, p[2] + height + 0.05
+    if height is None:
+        lo, hi = P.top(s1, name) + 0.02, P.top(s1, name) + 0.30
+    else:
+        lo, hi = P.top(s1, name) + height - 0.05, p[2] + height + 0.05
     return all_of(Check(d <= 0.04, f"gripper {d * 100:.1f} cm beside {name} (within 4 cm)"),
                   Check(lo <= g[2] <= hi, f"gripper {(g[2] - p[2]) * 100:.1f} cm above {name}'s centre "
                                           f"(wanted {(lo - p[2]) * 100:.0f}-{(hi - p[2]) * 100:.0f} cm)"))
@@ -148,7 +152,7 @@ def evaluate(term: list[Any], s0: dict, s1: dict, info: dict, calls: list) -> Ch
     if op == "handed":
         return all_of(P.held(s1, args[0]), P.near(s1, args[0], s0["person"]["mouth"], tol=0.25))
     if op == "gripper_over":
-        return _gripper_over(s1, args[0], float(args[1]))
+        return _gripper_over(s1, args[0], float(args[1]) if len(args) > 1 else None)
     if op == "gripper_moved":
         return _gripper_moved(s0, s1, [float(v) for v in args[0]])
     if op == "at_start_of":

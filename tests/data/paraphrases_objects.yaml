@@ -8,7 +8,7 @@
 # Terms are data read by tests/paraphrase_score.py (no code is evaluated):
 #   [held, A]  ["on", A, B] (quoted: YAML reads a bare on as true)  [on_table, A]  [off_table, A]  [stacked, [A, B, ...]]  [left_of, A, B]
 #   [right_of, A, B]  [in_front_of, A, B]  [behind, A, B]  [near, A, B]  [moved_by, A, [dx, dy]]  [still, A]
-#   [gripper_over, A, height]  [gripper_moved, [dx, dy, dz]]  [at_start_of, A, B]  [not, term]  [any, term, ...]
+#   [gripper_over, A, height] (no height: anywhere 2-30 cm above its top)  [gripper_moved, [dx, dy, dz]]  [at_start_of, A, B]  [not, term]  [any, term, ...]
 #   [bench, N]
 # [bench, N] is the benchmark's own success check for prompt N (the same intent in other words).
 # Objects here: Banana1, Banana2 (yellow), Cube1 (red, large), Cube2 (blue, medium), Cube3 (green, small),
@@ -177,8 +177,8 @@ cases:
 - {text: "raise the gripper by 5cm", check: [[gripper_moved, [0.0, 0.0, 0.05]]]}
 - {text: "move your hand 10 cm to the left", check: [[gripper_moved, [-0.10, 0.0, 0.0]]]}
 - {text: "Move the gripper 10cm down", check: [[gripper_moved, [0.0, 0.0, -0.10]]]}
-- {text: "go over the apple", check: [[gripper_over, Apple, 0.10]]}
-- {text: "move over to the crackers", check: [[gripper_over, Crackers, 0.10]]}
+- {text: "go over the apple", check: [[gripper_over, Apple]]}
+- {text: "move over to the crackers", check: [[gripper_over, Crackers]]}
 # --- clear, remove, sort, stack, group (prompts 16-20) -------------------------------------------------------
 - {text: "Clear the table", check: [[bench, 16]]}
 - {text: "clear everything off the table please", check: [[bench, 16]]}

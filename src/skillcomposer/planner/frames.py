@@ -153,6 +153,10 @@ def parse_clause(toks: list[Tok]) -> Clause:
             c.distance = t.value("num") * toks[i + 1].value("unit")
             i += 2
             continue
+        if t.has("num") and i + 2 < len(toks) and toks[i + 1].text in ("a", "an") and toks[i + 2].has("unit"):
+            c.distance = t.value("num") * toks[i + 2].value("unit")  # "half a metre"
+            i += 3
+            continue
         if t.has("by") and i + 1 < len(toks) and (toks[i + 1].has("num") or toks[i + 1].has("sort_key")):
             i += 1
             continue
@@ -493,6 +497,15 @@ def parse(toks: list[Tok]) -> list[Clause]:
                     c.objects = [NP(text="it", head=("pron", "singular"))]
             if not c.dests and not c.dirs and p.dests:
                 c.dests = p.dests
+    # "go to the smallest cube, then to the largest one": "one" stands for the noun of the phrase before it
+    head = None
+    for c in clauses:
+        for np in c.objects + [lm for d in c.dests for lm in d.landmarks if isinstance(lm, NP)]:
+            if np.head == ("generic", None) and np.text.split()[-1:] == ["one"] and head is not None \
+                    and (np.supers or np.colors or np.sizes):
+                np.head = head
+            elif np.head[0] in ("noun", "category", "shape"):
+                head = np.head
     # "put the banana first, then the peach on the plate": an earlier clause borrows a later destination
     for k in range(len(clauses) - 1, 0, -1):
         c, p = clauses[k], clauses[k - 1]

@@ -131,7 +131,8 @@ relations:
   next_to: [next to, beside, besides, by, near, close to, alongside, adjacent to, nearby, by the side of, together with]
   between: [between, in between]
   above: [above, over, on top]
-  away_from: [away from, far from, far away from, out of reach of, away]
+  away_from: [away from, far from, far away from, out of reach of, away, further away from, farther away from,
+    further from, farther from]
   to: [to, toward, towards, up to, at]
   from: [from, "off", off of, out of]
 
@@ -153,7 +154,7 @@ directions:
   toward_user: {words: [closer to me, nearer to me, toward me, towards me, closer, nearer, forward, forwards,
     toward the user, towards the user, to the front, front, closer to the user, nearer the user], vector: [0, -1, 0]}
   away_user: {words: [farther from me, further from me, away from me, farther, further, backward, backwards,
-    back, to the back, away from the user, farther away, further away], vector: [0, 1, 0]}
+    back, to the back, farther away, further away], vector: [0, 1, 0]}
   up: {words: [up, upward, upwards, higher, raise, up higher], vector: [0, 0, 1]}
   down: {words: [down, downward, downwards, lower, low], vector: [0, 0, -1]}
 

@@ -199,6 +199,8 @@ class Planner:
                 return self.group(c)
             if dest is not None:
                 return self.place_all(c, dest)
+            if verb == "place" and c.dirs == ["down"] and c.distance is None and self.held() is not None:
+                return self.release(c)  # "then put it down"
             if c.dirs or c.distance is not None:
                 return self.move_by(c)
             held = self.held()
@@ -407,7 +409,7 @@ class Planner:
         (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
         if rel in ("on", "above"):
             if L.surface and not L.graspable:  # a plate or tray: spread things over it
-                inside = L.radius - o.radius * 0.5
+                inside = min(hxl, hyl) - o.radius * 0.5  # centres stay over its footprint, round or square
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
