@@ -47,3 +47,13 @@ def test_corrections_are_announced(planner):
 def test_an_ambiguous_correction_is_a_question(planner):
     r = planner.interpret("move the red cube 10 cm loft", scene("objects"))
     assert r.program is None and r.question and "'left'" in r.question and "'lift'" in r.question
+
+
+def test_common_english_words_are_real_words_not_typos(planner):
+    from skillcomposer.planner.spelling import common_english
+    real = common_english(3_000_000)
+    assert {"mum", "once", "lady", "soda"} <= real and "teh" not in real and "gren" not in real
+    sp = Speller(VOCAB | {"mug"}, set(), real_words=real)
+    assert sp.correct("mum").best is None and sp.correct("teh").best == "the"
+    r = planner.interpret("my mum is hungry, give her a peach", scene("feeding"))
+    assert r.program is not None and not any("'mum'" in n for n in r.notes)

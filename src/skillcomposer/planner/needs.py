@@ -41,6 +41,8 @@ def apply(clauses: list[Clause]) -> list[Clause]:
         if not c.objects and acting:
             continue  # "I'm hungry, could you hand me the apple": the need is the reason, not a request
         c.verb, c.verb_word = "feed", "give"
+        # "the lady is thirsty": an unknown noun there is the person, not something to hand over
+        c.objects = [np for np in c.objects if np.head[0] != "unknown"]
         if not c.objects:
             c.objects = [NP(text=f"the {cat}", det="definite", head=("category", cat))]
         c.dests = [d for d in c.dests if d.place == "user"]

@@ -14,7 +14,7 @@ import yaml
 
 from .lexicon import Lexicon, words
 from .scene import Scene
-from .spelling import Speller
+from .spelling import Speller, common_english
 from .tokens import _single, _split_unknown_hyphens, scene_phrases
 
 
@@ -100,7 +100,8 @@ def prepare(text: str, lex: Lexicon, scene: Scene) -> Prepared:
     ws = drop_result_clauses([w for w in ws if w not in filler])
     vocab = vocabulary(lex, table)
     cfg = r["spelling"]
-    speller = Speller(vocab, scene_words(scene), int(cfg["min_length"]), int(cfg["long_word"]))
+    speller = Speller(vocab, scene_words(scene), int(cfg["min_length"]), int(cfg["long_word"]),
+                      common_english(int(cfg["english_min_count"])))
     out = Prepared([])
     for w in ws:
         if w in vocab or not w.isalpha() or _single(w, table, lex) is not None:

@@ -21,7 +21,7 @@ contractions:
 # Politeness, hedges and chat: dropped wherever they stand. (The lexicon's stopwords are dropped by the parser.)
 filler_words: [pls, plz, please, u, ur, um, uh, er, hmm, hey, hi, hello, maybe, perhaps, probably, think, guess,
   thx, ty, cheers, am, help, mind, quick, quickly, dear, buddy, kindly, shaped, sized, colored, coloured,
-  whichever, whatever, piece, pieces, bit]
+  whichever, whatever, piece, pieces, bit, my, our]
 
 # "move the cup so that it stands to the right of the plate": a result clause restating where the object ends
 # up. A marker, a pronoun and a posture verb are dropped; the relation after them stays the destination.
@@ -54,3 +54,6 @@ arrangement_links: [in, into, as, out of, of, with, from, using]
 spelling:
   min_length: 3          # shorter words are never corrected
   long_word: 8           # words at least this long may be off by two edits, shorter ones by one
+  # A word this common in English (symspellpy's frequency dictionary) is a real word, not a misspelling: "mum"
+  # is not a misspelt "mug", nor "once" "one"; rarer forms ("appel", "blu", "orang") may still be corrected.
+  english_min_count: 3000000

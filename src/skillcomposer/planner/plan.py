@@ -637,7 +637,7 @@ class Planner:
         if len(objs) + (1 if base else 0) < 2:
             raise CannotPlan(f"'{c.text}': there is only {objs[0].name if objs else 'nothing'}; "
                              "nothing to stack it on.")
-        objs = sorted(objs, key=lambda o: -o.volume)
+        objs = sorted(objs, key=lambda o: (self.shape_hint(o) == "sphere", -o.volume))  # round ones on top
         if base is None:
             base, objs = objs[0], objs[1:]
             self.notes.append(f"I stacked largest at the bottom: {base.name}, then "
