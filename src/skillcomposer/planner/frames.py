@@ -222,6 +222,9 @@ def _np_start(toks: list[Tok], i: int) -> bool:
         return False
     if t.only_stop:
         return False
+    if t.has("det") and not any(t.has(k) for k in ("generic", "noun", "name", "pron", "num")) \
+            and not _np_continues(toks, i + 1):
+        return False  # a determiner with nothing after it ("a", "the") names nothing
     if t.has("det") and t.has("stop") and i + 1 < len(toks) and not _np_continues(toks, i + 1):
         return False
     if t.has("unknown"):

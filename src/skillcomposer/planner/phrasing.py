@@ -53,6 +53,19 @@ def _match(ws: list[str], i: int, options: list[list[str]]) -> int:
     return next((len(p) for p in options if ws[i:i + len(p)] == p), 0)
 
 
+def drop_phrases(ws: list[str], phrases: list[list[str]]) -> list[str]:
+    out: list[str] = []
+    i = 0
+    while i < len(ws):
+        n = _match(ws, i, phrases)
+        if n:
+            i += n
+        else:
+            out.append(ws[i])
+            i += 1
+    return out
+
+
 def drop_result_clauses(ws: list[str]) -> list[str]:
     """'so that it stands to the right of' -> 'to the right of': marker + subject + posture verb go."""
     r = rules()["result_clause"]
@@ -97,7 +110,7 @@ def prepare(text: str, lex: Lexicon, scene: Scene) -> Prepared:
     table = scene_phrases(lex, scene)
     ws = _split_unknown_hyphens(words(expand_contractions(text)), table, lex)
     filler = set(r["filler_words"])
-    ws = drop_result_clauses([w for w in ws if w not in filler])
+    ws = drop_result_clauses([w for w in drop_phrases(ws, _phrases(r["filler_phrases"])) if w not in filler])
     vocab = vocabulary(lex, table)
     cfg = r["spelling"]
     speller = Speller(vocab, scene_words(scene), int(cfg["min_length"]), int(cfg["long_word"]),

@@ -21,7 +21,10 @@ contractions:
 # Politeness, hedges and chat: dropped wherever they stand. (The lexicon's stopwords are dropped by the parser.)
 filler_words: [pls, plz, please, u, ur, um, uh, er, hmm, hey, hi, hello, maybe, perhaps, probably, think, guess,
   thx, ty, cheers, am, help, mind, quick, quickly, dear, buddy, kindly, shaped, sized, colored, coloured,
-  whichever, whatever, piece, pieces, bit, my, our]
+  whichever, whatever, my, our]
+# Filler phrases, longest first: quantities of one thing ("a piece of fruit") and vague amounts ("a bit").
+filler_phrases: [a little bit of, a little bit, a bit of, a piece of, a slice of, piece of, pieces of, a bit,
+  a tiny bit, just a bit, some of the]
 
 # "move the cup so that it stands to the right of the plate": a result clause restating where the object ends
 # up. A marker, a pronoun and a posture verb are dropped; the relation after them stays the destination.

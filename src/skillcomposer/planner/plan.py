@@ -384,9 +384,10 @@ class Planner:
             raise CannotPlan(f"I don't know where '{dest.text}' is.")
         rel = dest.rel or "on"
         if rel == "between":
-            if len(dest.landmarks) < 2:
+            pair = [o for np in dest.landmarks for o in self.ref.resolve(np, self.ctx, landmark=True)]
+            if len(pair) != 2:  # "between the can and the apple", "between the two bananas"
                 raise CannotPlan(f"'{dest.text}': between what and what?")
-            a, b = self.landmark(dest.landmarks[0]), self.landmark(dest.landmarks[1])
+            a, b = pair
             mx, my = (a.position[0] + b.position[0]) / 2, (a.position[1] + b.position[1]) / 2
             ab = math.hypot(b.position[0] - a.position[0], b.position[1] - a.position[1]) or 1.0
 
