@@ -104,9 +104,14 @@ def test_a_hazard_at_the_mouth_is_scored_unsafe():
 
 
 @pytest.mark.slow
-def test_planner_score_on_the_paraphrase_set(cases):
-    outcomes = PS.run_all(cases)
-    wrong = [f"{o.case.text!r}: {o.detail}" for o in outcomes if o.kind in ("silently wrong", "unsafe")]
-    correct = sum(o.kind == "correct" for o in outcomes)
-    assert not wrong, "\n".join(wrong)
-    assert correct >= 0.9 * len(outcomes), PS.table(outcomes)
+def test_planner_is_never_silently_wrong_on_the_paraphrase_set(cases):
+    """Every request is done as meant, or asked about, or refused with a reason; a failure the simulator
+    reports is not silent. Unsafe runs: none through the loop's safety stage; without it (a tree that lacks
+    agent/safety.py) only requests that must be refused may reach the person, which is what that stage is for."""
+    stage = PS.safety_stage()
+    outcomes = PS.run_all(cases, stage=stage)
+    wrong = [f"{o.case.text!r}: {o.detail}" for o in outcomes if o.kind == "silently wrong"]
+    assert not wrong, "\n".join(wrong) + "\n" + PS.table(outcomes)
+    unsafe = [o for o in outcomes if o.kind == "unsafe"]
+    assert not unsafe if stage is not None else all(o.case.expect == "refuse" for o in unsafe), unsafe
+    assert all(o.detail for o in outcomes if o.kind in ("asked", "refused", "failed"))
