@@ -37,6 +37,9 @@ def rewrite(toks: list[Tok]) -> list[Tok]:
             lo -= 1
         elif hi < len(out) and out[hi].text in links:
             hi += 1
+        elif out[v].value("verb") != "make":
+            k += 1  # "put the apple on the stack": a stack already there, a destination
+            continue
         out[v] = Tok(out[v].text, [Reading("verb", verb)])
         del out[lo:hi]
         k = lo

@@ -45,7 +45,7 @@ needs:
   starving: food
   peckish: food
 # A verbless clause with one of these and an object is a request to hand it over ("I want something to drink").
-wish_words: [want, wants, need, needs, like, would like, could use, wish]
+wish_words: [want, wants, need, needs, would like, could use, wish]
 
 # Nouns for arrangements: "put the cubes in a stack", "make a tower out of the blocks" -> stack them.
 arrangements:
