@@ -99,3 +99,20 @@ def test_throwing_at_a_person_is_refused(planner):
 def test_a_size_tie_is_asked_about(planner):
     r = planner.interpret("Put the smallest strawberry on the plate", scene("feeding"))
     assert r.program is None and r.question and "Strawberry1" in r.question
+
+
+def test_a_stack_already_there_is_a_destination_not_a_request_to_stack(planner):
+    r = planner.interpret("put the apple on the stack", scene("objects"))
+    assert r.program is None  # no object is called "stack": nothing is stacked in its place
+
+
+def test_a_vague_amount_is_not_an_object(planner):
+    r = planner.interpret("move the sphere a bit to the left", scene("objects"))
+    assert names(r) == ["Sphere"]
+    assert not any("fits 'a'" in n for n in r.notes)
+
+
+def test_between_a_plural_pair(planner):
+    r = planner.interpret("put the apple between the two bananas", scene("objects"))
+    assert r.program is not None, r.refusal
+    assert any("between" in s and "Banana1" in s and "Banana2" in s for s in r.steps)
