@@ -153,6 +153,10 @@ def parse_clause(toks: list[Tok]) -> Clause:
             c.distance = t.value("num") * toks[i + 1].value("unit")
             i += 2
             continue
+        if t.has("num") and i + 2 < len(toks) and toks[i + 1].text in ("a", "an") and toks[i + 2].has("unit"):
+            c.distance = t.value("num") * toks[i + 2].value("unit")  # "half a metre"
+            i += 3
+            continue
         if t.has("by") and i + 1 < len(toks) and (toks[i + 1].has("num") or toks[i + 1].has("sort_key")):
             i += 1
             continue
@@ -218,6 +222,9 @@ def _np_start(toks: list[Tok], i: int) -> bool:
         return False
     if t.only_stop:
         return False
+    if t.has("det") and not any(t.has(k) for k in ("generic", "noun", "name", "pron", "num")) \
+            and not _np_continues(toks, i + 1):
+        return False  # a determiner with nothing after it ("a", "the") names nothing
     if t.has("det") and t.has("stop") and i + 1 < len(toks) and not _np_continues(toks, i + 1):
         return False
     if t.has("unknown"):
@@ -243,8 +250,11 @@ def _starts_np_with_dir(toks: list[Tok], i: int) -> bool:
 
 def _parse_np_list(toks: list[Tok], i: int, c: Clause) -> tuple[list[NP], int]:
     nps = []
+    bare: list[NP] = []  # adjectives with no noun yet: "the green and blue cubes"
     np, i = _parse_np(toks, i, c)
     nps.append(np)
+    if np.head == ("generic", None) and (np.colors or np.sizes) and not toks[i - 1].has("generic"):
+        bare.append(np)
     while i < len(toks) and (toks[i].has("and") or toks[i].has("comma")):
         j = i + 1
         while j < len(toks) and (toks[j].has("and") or toks[j].has("comma")):
@@ -252,8 +262,14 @@ def _parse_np_list(toks: list[Tok], i: int, c: Clause) -> tuple[list[NP], int]:
         if j < len(toks) and _np_start(toks, j) and not _verb_at(toks, j):
             np, i = _parse_np(toks, j, c)
             nps.append(np)
+            if np.head == ("generic", None) and (np.colors or np.sizes) and not toks[i - 1].has("generic"):
+                bare.append(np)
         else:
             break
+    if nps[-1].head[0] in ("noun", "category", "shape"):
+        for b in bare:
+            if b is not nps[-1]:
+                b.head = nps[-1].head
     return nps, i
 
 
@@ -290,7 +306,8 @@ def _parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
             negate = True
             i += 1
             continue
-        if t.has("name"):
+        if t.has("name") and not (t.has("color") and i + 1 < len(toks) and any(
+                toks[i + 1].has(k) for k in ("noun", "category", "shape", "generic"))):  # "the orange fruit"
             np.head = ("name", t.value("name"))
             i += 1
             break
@@ -391,7 +408,12 @@ def _parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
             i = j + 1
             if i < len(toks) and toks[i].text in ("side", "end", "one"):
                 i += 1
-    # post-modifiers: "closest to the ham", "nearest the can"
+    # post-modifiers: "closest to the ham", "nearest the can", "that is nearest to the blue cube"
+    k = i
+    while k < len(toks) and toks[k].only_stop:
+        k += 1
+    if k > i and k < len(toks) and toks[k].has("super") and toks[k].value("super") in ("closest", "farthest"):
+        i = k
     while i < len(toks) and toks[i].has("super") and toks[i].value("super") in ("closest", "farthest"):
         key = toks[i].value("super")
         j = i + 1
@@ -455,9 +477,9 @@ def _attach_filters(c: Clause) -> None:
     keep: list[Dest] = []
     for k, d in enumerate(c.dests):
         later_dest = any(x.rel not in ("from",) for x in c.dests[k + 1:])
-        describes = (d.rel in ("on", "from") and d.place in ("table", None)) or (
-            d.place == "side" and c.verb in ("pick", "feed", "clear"))
-        if c.objects and describes and (later_dest or not takes_dest or d.rel == "from"):
+        side = d.place == "side" and c.verb in ("pick", "feed", "clear")  # "feed her the one on the right"
+        describes = (d.rel in ("on", "from") and d.place in ("table", None)) or side
+        if c.objects and describes and (later_dest or not takes_dest or d.rel == "from" or side):
             c.objects[-1].filters.append((d.rel or "on", d.side if d.place == "side" else (
                 d.place if d.place else d.landmarks[0] if d.landmarks else None)))
         else:
@@ -478,6 +500,15 @@ def parse(toks: list[Tok]) -> list[Clause]:
                     c.objects = [NP(text="it", head=("pron", "singular"))]
             if not c.dests and not c.dirs and p.dests:
                 c.dests = p.dests
+    # "go to the smallest cube, then to the largest one": "one" stands for the noun of the phrase before it
+    head = None
+    for c in clauses:
+        for np in c.objects + [lm for d in c.dests for lm in d.landmarks if isinstance(lm, NP)]:
+            if np.head == ("generic", None) and np.text.split()[-1:] == ["one"] and head is not None \
+                    and (np.supers or np.colors or np.sizes):
+                np.head = head
+            elif np.head[0] in ("noun", "category", "shape"):
+                head = np.head
     # "put the banana first, then the peach on the plate": an earlier clause borrows a later destination
     for k in range(len(clauses) - 1, 0, -1):
         c, p = clauses[k], clauses[k - 1]

@@ -6,7 +6,7 @@
 verbs:
   pick: [pick up, pick, grab, grasp, take, lift, lift up, get, hold, seize, collect up, snatch]
   place: [put, place, set, lay, position, leave, collect, gather, bring back, return, transfer, deposit, drop "off", load]
-  move: [move, shift, slide, push, nudge, carry, relocate, bring, take]
+  move: [move, shift, slide, push, nudge, carry, relocate, bring, take, keep]
   goto: [go, head, approach, hover, travel, reach]
   release: [release, let go, let go of, put down, set down, open, ungrasp, unhand]
   drop: [drop, throw, toss, dump, chuck]
@@ -131,13 +131,14 @@ relations:
   next_to: [next to, beside, besides, by, near, close to, alongside, adjacent to, nearby, by the side of, together with]
   between: [between, in between]
   above: [above, over, on top]
-  away_from: [away from, far from, far away from, out of reach of, away]
+  away_from: [away from, far from, far away from, out of reach of, away, further away from, farther away from,
+    further from, farther from]
   to: [to, toward, towards, up to, at]
   from: [from, "off", off of, out of]
 
 # Places that are not objects. Keys are canonical.
 places:
-  user: [user, the user, human, person, me, patient, them, him, her, care recipient, recipient, mouth, face, lips,
+  user: [user, the user, human, person, me, patient, them, him, her, he, she, care recipient, recipient, mouth, face, lips,
     user's mouth, person's mouth, human's mouth, their mouth, his mouth, her mouth, my mouth, the user's mouth]
   table_center: [center of the table, centre of the table, middle of the table, table center, table centre,
     center, centre, middle]
@@ -153,7 +154,7 @@ directions:
   toward_user: {words: [closer to me, nearer to me, toward me, towards me, closer, nearer, forward, forwards,
     toward the user, towards the user, to the front, front, closer to the user, nearer the user], vector: [0, -1, 0]}
   away_user: {words: [farther from me, further from me, away from me, farther, further, backward, backwards,
-    back, to the back, away from the user, farther away, further away], vector: [0, 1, 0]}
+    back, to the back, farther away, further away], vector: [0, 1, 0]}
   up: {words: [up, upward, upwards, higher, raise, up higher], vector: [0, 0, 1]}
   down: {words: [down, downward, downwards, lower, low], vector: [0, 0, -1]}
 
@@ -295,6 +296,9 @@ near_synonyms:
   bread: [toast, slice]
   ham: [meat]
   cutlery: [fork, spoon, knife]
+  plate: [dish, bowl]
+  dish: [plate, bowl]
+  bowl: [plate, dish]
 
 # Properties one can sort or line up by.
 sort_keys:

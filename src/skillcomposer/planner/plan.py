@@ -67,6 +67,7 @@ class Planner:
     # -- public --------------------------------------------------------------------------------------------
     def plan(self, clauses: list[Clause]) -> PlanResult:
         for c in clauses:
+            self.current = c  # what a question or refusal says it understood
             self.clause(c)
         return PlanResult(self.calls, self.notes, self.steps, self.step_ends)
 
@@ -84,8 +85,8 @@ class Planner:
         self.ctx.last = [o.name for o in out]
         return out
 
-    def landmark(self, np: NP) -> Obj:
-        found = self.ref.resolve(np, self.ctx, landmark=True)
+    def landmark(self, np: NP, surface: bool = False) -> Obj:
+        found = self.ref.resolve(np, self.ctx, landmark=True, surface=surface)
         return found[0]
 
     def step(self, text: str) -> None:
@@ -175,6 +176,13 @@ class Planner:
                 raise Unresolvable(f"I couldn't find what to do in '{c.text}' (no action word I know).")
         if c.unknown:
             raise Unresolvable(f"I don't understand the word '{c.unknown[0]}' in '{c.text}'.")
+        if verb == "drop" and is_user(dest):
+            raise CannotPlan(f"I won't {c.verb_word} anything at a person. I can hand it to them instead "
+                             "('give the ... to the person').")
+        if not c.objects and verb == "pick" and c.pp_first and dest is not None and dest.rel == "above":
+            c.gripper = True  # "hold above the crackers": nothing to hold but the gripper
+        if c.gripper and not c.objects and verb in ("pick", "move", "place", "goto"):
+            return self.gripper_motion(c)  # "hold the gripper 15 cm above the orange"
         if verb in ("feed",):
             if dest is not None and not is_user(dest) and dest.place != "gripper":
                 return self.place_all(c, dest)
@@ -194,6 +202,8 @@ class Planner:
                 return self.group(c)
             if dest is not None:
                 return self.place_all(c, dest)
+            if verb == "place" and c.dirs == ["down"] and c.distance is None and self.held() is not None:
+                return self.release(c)  # "then put it down"
             if c.dirs or c.distance is not None:
                 return self.move_by(c)
             held = self.held()
@@ -379,9 +389,10 @@ class Planner:
             raise CannotPlan(f"I don't know where '{dest.text}' is.")
         rel = dest.rel or "on"
         if rel == "between":
-            if len(dest.landmarks) < 2:
+            pair = [o for np in dest.landmarks for o in self.ref.resolve(np, self.ctx, landmark=True)]
+            if len(pair) != 2:  # "between the can and the apple", "between the two bananas"
                 raise CannotPlan(f"'{dest.text}': between what and what?")
-            a, b = self.landmark(dest.landmarks[0]), self.landmark(dest.landmarks[1])
+            a, b = pair
             mx, my = (a.position[0] + b.position[0]) / 2, (a.position[1] + b.position[1]) / 2
             ab = math.hypot(b.position[0] - a.position[0], b.position[1] - a.position[1]) or 1.0
 
@@ -395,14 +406,16 @@ class Planner:
             if spot is None:
                 raise CannotPlan(f"There is no room for {o.name} between {a.name} and {b.name}.")
             return spot, None, f"between {a.name} and {b.name}"
-        L = self.landmark(dest.landmarks[0])
+        L = self.landmark(dest.landmarks[0], surface=dest.rel in ("on", "to"))
         if L.name == o.name:
             raise CannotPlan(f"I can't put {o.name} relative to itself.")
+        if rel == "to" and L.surface and not L.graspable:
+            rel = "on"  # "move the strawberries to the plate": onto it
         lx, ly = L.position[0], L.position[1]
         (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
         if rel in ("on", "above"):
             if L.surface and not L.graspable:  # a plate or tray: spread things over it
-                inside = L.radius - o.radius * 0.5
+                inside = min(hxl, hyl) - o.radius * 0.5  # centres stay over its footprint, round or square
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
@@ -634,7 +647,7 @@ class Planner:
         if len(objs) + (1 if base else 0) < 2:
             raise CannotPlan(f"'{c.text}': there is only {objs[0].name if objs else 'nothing'}; "
                              "nothing to stack it on.")
-        objs = sorted(objs, key=lambda o: -o.volume)
+        objs = sorted(objs, key=lambda o: (self.shape_hint(o) == "sphere", -o.volume))  # round ones on top
         if base is None:
             base, objs = objs[0], objs[1:]
             self.notes.append(f"I stacked largest at the bottom: {base.name}, then "

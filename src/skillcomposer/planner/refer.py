@@ -14,6 +14,19 @@ class Unresolvable(Exception):
     """The phrase names nothing here (or too little); the message says what and lists what there is."""
 
 
+class Question(Unresolvable):
+    """The request has more than one reading (or misses a part): the message is the question to ask."""
+
+
+class Ambiguous(Question):
+    """A definite phrase ("the banana") fits several objects: the message is the question naming them."""
+
+    def __init__(self, what: str, candidates: list[str]):
+        self.candidates = candidates
+        names = ", ".join(candidates[:-1]) + f" or {candidates[-1]}"
+        super().__init__(f"Which {what} do you mean: {names}?")
+
+
 @dataclass
 class Context:
     """What "it" and "them" refer to: the objects most recently mentioned, newest last."""
@@ -42,6 +55,11 @@ class Resolver:
                 return shape
         return None
 
+    def color_of(self, o: Obj) -> str:
+        """The lexicon's name for the object's reported colour ("silver" is grey)."""
+        c = (o.color or "").lower()
+        return next((k for k, ws in self.lex.data["colors"].items() if c in ws), c)
+
     def in_category(self, o: Obj, cat: str) -> bool:
         return cat in o.categories or o.type in self.lex.category_members(cat) or (
             cat.endswith("s") and cat[:-1] in o.categories)
@@ -51,6 +69,22 @@ class Resolver:
         return bool(forms & {o.type, self.lex.singular(o.type), (o.shape or "").lower()}) or any(
             f in o.categories for f in forms)
 
+    def _noun_matches(self, pool: list[Obj], noun: str, np: NP) -> list[Obj]:
+        """Objects a noun names: those of that kind first, else those in that category, else that shape
+        ("the ball" is the ball, not the round fruit beside it), the first that the phrase's adjectives fit
+        ("the red ball" is then the round red fruit)."""
+        forms = {noun, self.lex.singular(noun)}
+        tiers = [t for t in ([o for o in pool if forms & {o.type, self.lex.singular(o.type)}],
+                             [o for o in pool if forms & set(o.categories)],
+                             [o for o in pool if (o.shape or "").lower() in forms]) if t]
+        for t in tiers:
+            try:
+                self._filter(np, t)
+                return t
+            except Unresolvable:
+                continue
+        return tiers[0] if tiers else []
+
     def catalogue(self) -> str:
         return ", ".join(o.describe() for o in self.scene.objects.values())
 
@@ -59,10 +93,10 @@ class Resolver:
         if kind == "name":
             return [self.scene.objects[value]]
         if kind == "noun":
-            found = [o for o in pool if self.is_noun(o, value)]
+            found = self._noun_matches(pool, value, np)
             if not found:
                 for alt in self.lex.near_synonyms(value):
-                    found = [o for o in pool if self.is_noun(o, alt)]
+                    found = self._noun_matches(pool, alt, np)
                     if found:
                         self.notes.append(f"There is no {value} here, so I used the {alt} "
                                           f"({', '.join(o.name for o in found)}).")
@@ -70,6 +104,8 @@ class Resolver:
             if not found:
                 raise Unresolvable(f"I don't know an object called '{value}'; objects here: {self.catalogue()}.")
             return found
+        if kind == "dish" and (named := [o for o in pool if self.is_noun(o, value)]):
+            return named  # "grab the snack" where something is a snack
         if kind == "unknown":
             raise Unresolvable(f"I don't know an object called '{value}'; objects here: {self.catalogue()}.")
         if kind == "category":
@@ -88,14 +124,14 @@ class Resolver:
         before = list(found)
         steps = []
         for c in np.colors:
-            found = [o for o in found if (o.color or "").lower() == c]
+            found = [o for o in found if self.color_of(o) == c]
             steps.append(c)
         for g in np.color_groups:
             members = self.lex.color_group(g)
             found = [o for o in found if (o.color or "").lower() in members]
             steps.append(f"{g}-coloured")
         for c in np.neg_colors:
-            found = [o for o in found if (o.color or "").lower() != c]
+            found = [o for o in found if self.color_of(o) != c]
         for s in np.shapes:
             found = [o for o in found if self.shape_of(o) == s]
             steps.append(s)
@@ -147,6 +183,24 @@ class Resolver:
             return sorted(found, key=lambda o: o.top)
         return found
 
+    def _tied(self, ranked: list[Obj], key: str, landmark: Obj | None, n: int) -> list[Obj]:
+        """The candidates tied with the n-th in a ranking that cannot tell them apart (equal sizes, equal
+        distances within a centimetre); empty when the ranking decides."""
+        if len(ranked) <= n:
+            return []
+        if key in ("largest", "smallest"):
+            measure = lambda o: o.volume  # noqa: E731
+            close = lambda a, b: abs(a - b) <= 0.02 * max(a, b)  # noqa: E731
+        elif key in ("closest", "farthest"):
+            ref = landmark.position if landmark is not None else self.scene.user_point(self.operator_distance)
+            measure = lambda o: _dist2(o.position, ref)  # noqa: E731
+            close = lambda a, b: abs(a - b) <= 0.01  # noqa: E731
+        else:
+            return []
+        edge = measure(ranked[n - 1])
+        tied = [o for o in ranked if close(measure(o), edge)]
+        return tied if len(tied) > n else []
+
     def by_user_distance(self, found: list[Obj]) -> list[Obj]:
         return self._rank(found, "closest", None)
 
@@ -165,8 +219,10 @@ class Resolver:
     def you(self) -> str:
         return "the person" if self.scene.mouth is not None else "you"
 
-    def resolve(self, np: NP, ctx: Context | None = None, landmark: bool = False) -> list[Obj]:
-        """The objects `np` denotes (a list of one for a singular phrase)."""
+    def resolve(self, np: NP, ctx: Context | None = None, landmark: bool = False,
+                surface: bool = False) -> list[Obj]:
+        """The objects `np` denotes (a list of one for a singular phrase). `surface`: the phrase names where
+        something is put on, so of several candidates the one surface things are put on is meant."""
         kind, value = np.head
         if kind == "pron":
             return self._pronoun(np, ctx)
@@ -194,6 +250,9 @@ class Resolver:
             if not ranked:
                 raise Unresolvable(f"'{np.text}': nothing else to compare with.")
             n = np.count or 1
+            tied = self._tied(ranked, key, lm_obj, n)
+            if tied and not np.plural and np.det != "indefinite":
+                raise Ambiguous(" ".join(w for w in np.text.split() if w != "the"), [o.name for o in tied])
             found = ranked[:n] if not (np.plural and np.count is None and np.det == "universal") else ranked
             singular_pick = True
         if np.ordinal is not None:
@@ -219,6 +278,15 @@ class Resolver:
             return sorted(found, key=lambda o: (o.position[0], o.position[1]))
         if len(found) == 1:
             return found
+        surfaces = [o for o in found if o.surface and not o.graspable] or [o for o in found if o.surface]
+        if surface and len(surfaces) == 1:
+            note = f"I read '{np.text}' as {surfaces[0].name}, the one that things are put on."
+            if note not in self.notes:
+                self.notes.append(note)
+            return surfaces
+        if np.det == "definite":
+            what = " ".join(w for w in np.text.split() if w not in ("the", "this", "that")) or "one"
+            raise Ambiguous(what, [o.name for o in sorted(found, key=lambda o: o.position[0])])
         chosen = self.by_user_distance(found)[0]
         names = ", ".join(o.name for o in found)
         if np.det == "indefinite":
@@ -236,4 +304,4 @@ class Resolver:
             return [self.scene.objects[self.scene.holding]]
         if ctx is not None and ctx.history_object and ctx.history_object in self.scene.objects:
             return [self.scene.objects[ctx.history_object]]
-        raise Unresolvable(f"I don't know what '{np.text}' refers to: nothing was mentioned before it.")
+        raise Question(f"What should '{np.text}' be? Nothing was mentioned before it.")
