@@ -28,6 +28,7 @@ from typing import Any, Literal
 from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore
 from . import stitch_backend
+from .generalize import callers, generalize
 from .terms import (
     TERMINATOR,
     THEN,
@@ -44,6 +45,24 @@ from .terms import (
 
 Mode = Literal["paper", "sequence"]
 MODES: tuple[str, ...] = ("paper", "sequence")
+EXTRA_VALID = 4  # valid candidates fetched beyond the look-ahead width, for the generality rules to refuse
+
+
+@dataclass(frozen=True)
+class Rules:
+    """How strongly the learner prefers general macros (both off: Stitch's own choice, as the paper had it).
+
+    generalize: a constant that varies across the call sites becomes a variable when the corpus cost grows by at
+      most this fraction (None: never).
+    min_sources: a macro without parameters must be used by programs of at least this many different requests
+      (prompts; programs when none are given).
+    """
+
+    generalize: float | None = None
+    min_sources: int = 1
+
+
+PAPER_RULES = Rules()
 
 
 class LearnError(RuntimeError):
@@ -139,6 +158,9 @@ def learn(
     terminator: str | bool | None = None,
     exclude: frozenset[str] | set[str] = frozenset(),
     on_step: Any = None,
+    lookahead: int = 1,
+    rules: Rules | None = None,
+    sources: list[str] | None = None,
 ) -> LearnResult:
     """Learn up to `max_macros` valid macros from `corpus` (primitive programs) over the primitives in `store`.
 
@@ -152,13 +174,194 @@ def learn(
     if mode not in MODES:
         raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
     started = time.perf_counter()
+    rules = rules or PAPER_RULES
     if terminator is None:
         terminator = mode == "sequence"
     term_sym = TERMINATOR if terminator is True else (terminator or None)
+    enc = encode_corpus(corpus, store, term_sym)
+    originals, skipped, texts, where, single_cost = enc.originals, enc.skipped, list(enc.texts), enc.where, \
+        enc.single_cost
+    cost_before = cost_after = _corpus_cost(texts) + single_cost
+
+    prim_arity = {s.name: len(s.params) for s in store.primitives()}
+    prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
+    prim_types = {(s.name, p.name): p.type for s in store.primitives() for p in s.params}
+    ctx = _Judge(mode, term_sym, prim_arity, prim_params, prim_types, exclude)
+    chosen: list[LearnedMacro] = []
+    inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
+    steps: list[StepLog] = []
+    search = _Search(max_arity, candidates, max_candidates)
+    for it in range(iterations):
+        if len(chosen) >= max_macros or not texts:
+            break
+        step, valid, rejected = search.valid(texts, ctx, chosen, inlined, max(1, lookahead) + EXTRA_VALID)
+        if rules == PAPER_RULES and lookahead <= 1:
+            valid = valid[:1]  # Stitch's own choice, as before: stop when even it is not compressive
+        ready = []
+        for cand, macro in valid:
+            got = _prepare(cand, macro, texts, step, ctx, chosen, inlined, rules, where, sources, max_arity)
+            if isinstance(got, str):
+                rejected[got] = rejected.get(got, 0) + 1
+                continue
+            ready.append(got)
+            if len(ready) >= max(1, lookahead):
+                break
+        pick = None
+        if len(ready) > 1 and len(chosen) + 1 < max_macros:
+            pick = _look_ahead(texts, ready, search, ctx, chosen, inlined)
+        elif ready:
+            pick = ready[0]
+        steps.append(StepLog(it, len(step.candidates), pick[0].rank if pick else None, rejected))
+        if on_step is not None:
+            on_step(steps[-1])
+        if pick is None:
+            break  # no valid candidate that Stitch would use: nothing more to gain
+        cand, macro, texts = pick
+        chosen.append(macro)
+        inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), inlined, [cand.arity]))
+    cost_after = _corpus_cost(texts) + single_cost
+
+    programs: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in originals]
+    by_name = {m.stitch_name: m for m in chosen}
+    decoded: dict[str, list[Call]] = {}
+    for pos, text in enumerate(texts):
+        if text not in decoded:
+            try:
+                decoded[text] = decode_program(parse_term(text), by_name, term_sym, prim_params)
+            except (ValueError, TypeError, KeyError, IndexError) as exc:
+                raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
+        programs[where[pos]] = list(decoded[text])
+    chosen = _with_uses(chosen, programs)
+    return LearnResult(
+        mode=mode,
+        terminator=term_sym,
+        macros=chosen,
+        programs=programs,
+        originals=originals,
+        skipped=skipped,
+        cost_before=cost_before,
+        cost_after=cost_after,
+        steps=steps,
+        seconds=time.perf_counter() - started,
+    )
+
+
+
+@dataclass(frozen=True)
+class _Judge:
+    mode: str
+    term_sym: str | None
+    prim_arity: dict[str, int]
+    prim_params: dict[str, list[str]]
+    prim_types: dict[tuple[str, str], str]
+    exclude: frozenset[str] | set[str]
+
+    def judge(self, cand: stitch_backend.Candidate, inlined: dict[str, tuple[int, Term]],
+              chosen: list[LearnedMacro]) -> tuple[LearnedMacro | None, str]:
+        return _judge(cand, inlined, self.mode, self.term_sym, self.prim_arity, self.prim_params, self.prim_types,
+                      chosen, self.exclude)
+
+
+class _Search:
+    """Stitch's ranked candidates for a corpus, widened until enough valid ones are found (cached per corpus)."""
+
+    def __init__(self, max_arity: int, candidates: int, max_candidates: int):
+        self.max_arity, self.candidates, self.max_candidates = max_arity, candidates, max_candidates
+        self.last_rank = 0
+        self._cache: dict[tuple[int, int], tuple[int, stitch_backend.Step]] = {}
+
+    def valid(self, texts: list[str], ctx: _Judge, chosen: list[LearnedMacro],
+              inlined: dict[str, tuple[int, Term]], want: int):
+        # A wider list makes Stitch's search slower; consecutive steps pick at similar ranks, so start near there.
+        k = max(self.candidates, self.last_rank + 8)
+        while True:
+            step = self._step(texts, k, len(chosen))
+            rejected: dict[str, int] = {}
+            valid: list[tuple[stitch_backend.Candidate, LearnedMacro]] = []
+            for cand in step.candidates:
+                macro, reason = ctx.judge(cand, inlined, chosen)
+                if macro is not None:
+                    valid.append((cand, macro))
+                    if len(valid) >= want:
+                        break
+                else:
+                    rejected[reason] = rejected.get(reason, 0) + 1
+            if valid or len(step.candidates) < k or k >= self.max_candidates:
+                break
+            k = min(k * 4, self.max_candidates)
+        if valid:
+            self.last_rank = valid[0][0].rank
+        return step, valid, rejected
+
+    def _step(self, texts: list[str], k: int, previous: int) -> stitch_backend.Step:
+        key = (hash(tuple(texts)), previous)
+        hit = self._cache.get(key)
+        if hit is not None and hit[0] >= k:
+            return hit[1]
+        step = stitch_backend.candidates(texts, max_arity=self.max_arity, k=k, previous_abstractions=previous)
+        self._cache[key] = (k, step)
+        return step
+
+
+def _rewrite_with(texts: list[str], cand: stitch_backend.Candidate, step: stitch_backend.Step) -> list[str] | None:
+    if cand.rank == 0 and step.best_rewritten is not None:
+        return step.best_rewritten  # Stitch already rewrote the corpus with its own best
+    rewritten = stitch_backend.rewrite(texts, cand)
+    return rewritten.programs if rewritten.final_cost < rewritten.original_cost else None
+
+
+def _look_ahead(texts, ready, search: _Search, ctx: _Judge, chosen, inlined):
+    """Of the prepared candidates, the one whose corpus is smallest after it and the best valid one after it."""
+    best = None
+    for cand, macro, after in ready:
+        inl = dict(inlined)
+        inl[cand.name] = (cand.arity, _inline(parse_term(cand.body), inlined, [cand.arity]))
+        rank = search.last_rank
+        _, nxt, _ = search.valid(after, ctx, chosen + [macro], inl, 1)
+        search.last_rank = rank
+        cost = _corpus_cost(after) - (nxt[0][0].utility if nxt else 0)
+        if best is None or cost < best[0]:
+            best = (cost, (cand, macro, after))
+    return best[1] if best else None
+
+
+def _prepare(cand, macro, texts, step, ctx: _Judge, chosen, inlined, rules: Rules, where: list[int],
+             sources: list[str] | None, max_arity: int):
+    """(candidate, macro, rewritten corpus) after the generality rules, or the reason it is not taken."""
+    after = _rewrite_with(texts, cand, step)
+    if after is None:
+        return "not compressive when rewritten"
+    if rules.generalize is not None:
+        general, general_after = generalize(cand, texts, after, ctx.prim_params, ctx.prim_types, max_arity,
+                                            rules.generalize)
+        if general is not cand:
+            gm, _ = ctx.judge(general, inlined, chosen)
+            if gm is not None:
+                cand, macro, after = general, gm, general_after
+    if rules.min_sources > 1 and not macro.params:
+        users = callers(after, cand.name)
+        labels = {sources[where[i]] if sources is not None else str(where[i]) for i in users}
+        if len(labels) < rules.min_sources:
+            return "no parameters and serves too few requests"
+    return cand, macro, after
+
+
+@dataclass
+class Encoded:
+    """A corpus as Stitch terms: the programs of two or more calls go to Stitch, one-call programs only cost."""
+
+    originals: list[list[Call] | None]  # defaults filled; None where the program cannot be encoded
+    skipped: list[tuple[int, str]]
+    texts: list[str]  # programs of >= 2 calls, as Stitch text
+    where: list[int]  # position in `texts` -> corpus index
+    single_cost: int  # Stitch cost of the one-call programs (no macro can shorten them)
+
+
+def encode_corpus(corpus: list[list[Call]], store: SchemaStore, term_sym: str | None) -> Encoded:
     originals: list[list[Call] | None] = []
     skipped: list[tuple[int, str]] = []
     texts: list[str] = []
-    where: list[int] = []  # position in `texts` -> corpus index
+    where: list[int] = []
     single_cost = 0
     seen: dict[str, tuple[str, list[Call]] | str] = {}  # accepted corpora repeat programs; encode each once
     for i, program in enumerate(corpus):
@@ -183,81 +386,7 @@ def learn(
             continue
         texts.append(text)
         where.append(i)
-    # Every copy of a repeated program goes to Stitch: its `weights` would allow one copy each, but with weights
-    # stitch-core 0.1.29 panics on its own upper-bound check (measured on our corpora).
-    cost_before = cost_after = _corpus_cost(texts) + single_cost
-
-    prim_arity = {s.name: len(s.params) for s in store.primitives()}
-    prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
-    prim_types = {(s.name, p.name): p.type for s in store.primitives() for p in s.params}
-    chosen: list[LearnedMacro] = []
-    inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
-    steps: list[StepLog] = []
-    last_rank = 0
-    for it in range(iterations):
-        if len(chosen) >= max_macros or not texts:
-            break
-        # A wider list makes Stitch's search slower; consecutive steps pick at similar ranks, so start near there.
-        k = max(candidates, last_rank + 8)
-        while True:
-            step = stitch_backend.candidates(
-                texts, max_arity=max_arity, k=k, previous_abstractions=len(chosen)
-            )
-            rejected: dict[str, int] = {}
-            pick = None
-            for cand in step.candidates:
-                macro, reason = _judge(cand, inlined, mode, term_sym, prim_arity, prim_params, prim_types, chosen,
-                                       exclude)
-                if macro is not None:
-                    pick = (cand, macro)
-                    break
-                rejected[reason] = rejected.get(reason, 0) + 1
-            if pick is not None or len(step.candidates) < k or k >= max_candidates:
-                break
-            k = min(k * 4, max_candidates)
-        steps.append(StepLog(it, len(step.candidates), pick[0].rank if pick else None, rejected))
-        if on_step is not None:
-            on_step(steps[-1])
-        if pick is None:
-            break
-        cand, macro = pick
-        last_rank = cand.rank
-        if cand.rank == 0 and step.best_rewritten is not None:
-            new_texts = step.best_rewritten  # Stitch already rewrote the corpus with its own best
-        else:
-            rewritten = stitch_backend.rewrite(texts, cand)
-            if rewritten.final_cost >= rewritten.original_cost:
-                break  # Stitch would not use it after all; nothing more to gain
-            new_texts = rewritten.programs
-        texts = new_texts
-        chosen.append(macro)
-        inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), inlined, [cand.arity]))
-    cost_after = _corpus_cost(texts) + single_cost
-
-    programs: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in originals]
-    by_name = {m.stitch_name: m for m in chosen}
-    decoded: dict[str, list[Call]] = {}
-    for pos, text in enumerate(texts):
-        if text not in decoded:
-            try:
-                decoded[text] = _decode_program(parse_term(text), by_name, term_sym, prim_params)
-            except (ValueError, TypeError, KeyError, IndexError) as exc:
-                raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
-        programs[where[pos]] = list(decoded[text])
-    chosen = _with_uses(chosen, programs)
-    return LearnResult(
-        mode=mode,
-        terminator=term_sym,
-        macros=chosen,
-        programs=programs,
-        originals=originals,
-        skipped=skipped,
-        cost_before=cost_before,
-        cost_after=cost_after,
-        steps=steps,
-        seconds=time.perf_counter() - started,
-    )
-
+    return Encoded(originals, skipped, texts, where, single_cost)
 
 def _corpus_cost(texts: list[str]) -> int:
     return sum(stitch_cost(t) for t in texts)
@@ -425,7 +554,7 @@ def _substitute(body: Term, args: list[Term]) -> Term:
 # --- reading the rewritten corpus back ----------------------------------------------------------------------
 
 
-def _decode_program(
+def decode_program(
     term: Term,
     macros: dict[str, LearnedMacro],
     term_sym: str | None,

@@ -102,13 +102,19 @@ def candidates(
 
 def rewrite(programs: list[str], candidate: Candidate) -> Rewrite:
     """Rewrite `programs` with one abstraction (Stitch's own body, as found by `candidates`)."""
-    abstraction = stitch_core.Abstraction(candidate.name, candidate.body, candidate.arity)
+    return rewrite_all(programs, [candidate])
+
+
+def rewrite_all(programs: list[str], abstractions: list[Candidate]) -> Rewrite:
+    """Rewrite `programs` with several abstractions in order (a later body may call an earlier one)."""
+    objs = [stitch_core.Abstraction(a.name, a.body, a.arity) for a in abstractions]
     try:
-        result = stitch_core.rewrite(programs, [abstraction])
+        result = stitch_core.rewrite(programs, objs)
     except (KeyboardInterrupt, SystemExit):
         raise
     except BaseException as exc:  # noqa: BLE001 - as above: panics are BaseExceptions
-        raise StitchError(f"stitch rewrite with {candidate.name} failed: {_short(exc)}") from None
+        names = ", ".join(a.name for a in abstractions)
+        raise StitchError(f"stitch rewrite with {names} failed: {_short(exc)}") from None
     return Rewrite(list(result.rewritten), int(result.json["original_cost"]), int(result.json["final_cost"]))
 
 
