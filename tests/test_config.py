@@ -94,3 +94,23 @@ def test_loop_settings_from_file(tmp_path):
     f.write_text("loop: {max_attempts: 3, dry_run: 'off'}\nvariant: coder\n")
     c = cfg(path=f)
     assert (c.loop.max_attempts, c.loop.dry_run, c.loop.variant) == (3, False, "coder")
+
+
+def test_evaluator_policy_lenient_for_users_strict_for_the_benchmark(tmp_path):
+    import argparse
+
+    from skillcomposer.bench.cli import _flags
+    from skillcomposer.config import add_llm_arguments, config_from_args
+
+    assert cfg().loop.evaluator_policy == "lenient"
+    assert cfg({"evaluator_policy": "strict"}).loop.evaluator_policy == "strict"
+    f = tmp_path / "c.yaml"
+    f.write_text("loop: {evaluator_policy: strict}\n")
+    assert cfg(path=f).loop.evaluator_policy == "strict"
+    with pytest.raises(ConfigError, match="--evaluator 'sloppy'"):
+        cfg({"evaluator_policy": "sloppy"})
+    parser = argparse.ArgumentParser()
+    add_llm_arguments(parser)
+    assert config_from_args(parser.parse_args(["--evaluator", "strict"]), env={}).loop.evaluator_policy == "strict"
+    assert _flags(parser.parse_args([]))["evaluator_policy"] == "strict"  # the paper's loop in the ablation
+    assert _flags(parser.parse_args(["--evaluator", "lenient"]))["evaluator_policy"] == "lenient"
