@@ -165,7 +165,7 @@ PICKY = {"ok": False, "feedback": "It should stack them more gently."}  # a prem
 
 
 def test_lenient_dismisses_an_objection_the_validator_disproved():
-    loop, coder, ev = make([GOOD], [WRONG])
+    loop, coder, _ = make([GOOD], [WRONG])
     out, world = run(loop)
     assert out.accepted and len(out.attempts) == 1 and len(coder.calls) == 1
     assert out.attempts[0].objection["decision"] == "dismissed"

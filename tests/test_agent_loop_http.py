@@ -9,8 +9,8 @@ from http_fakes import FakeOpenAIServer, completion
 
 pytest.importorskip("skillcomposer.sim.world", reason="sim.world (World) has not landed yet")
 
-from skillcomposer.config import load_config  # noqa: E402
-from skillcomposer.session import Session  # noqa: E402
+from skillcomposer.config import load_config
+from skillcomposer.session import Session
 
 RIGHT = {"program": [{"function": "grasp_object", "args": {"name": "Cube3"}}]}
 WRONG = {"program": [{"function": "grasp_object", "args": {"name": "Cube9"}}]}

@@ -3,7 +3,7 @@ meaning (wrong object, wrong place, missing step) is not."""
 
 import pytest
 
-from skillcomposer.agent.objections import (Progress, contradiction, load_policy, program_key)
+from skillcomposer.agent.objections import Progress, contradiction, load_policy, program_key
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
 

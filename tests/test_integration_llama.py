@@ -138,10 +138,9 @@ def _conforms(value, schema) -> bool:
             return False
         if not all(_conforms(v, props[k]) for k, v in value.items() if k in props):
             return False
-    if isinstance(value, list) and "items" in schema:
-        if len(value) > schema.get("maxItems", len(value)) or not all(_conforms(v, schema["items"]) for v in value):
-            return False
-    return True
+    too_long = isinstance(value, list) and len(value) > schema.get("maxItems", len(value))
+    return not too_long and not (isinstance(value, list) and "items" in schema
+                                 and not all(_conforms(v, schema["items"]) for v in value))
 
 
 def test_structured_output_against_the_real_server(llama_server):

@@ -5,13 +5,13 @@ import pytest
 
 pytest.importorskip("llama_cpp", reason="llama-cpp-python (the [local] extra) is not installed")
 
-from skillcomposer.agent.coder import LLMCoder  # noqa: E402
-from skillcomposer.agent.evaluator import LLMEvaluator  # noqa: E402
-from skillcomposer.agent.roles import CoderRequest, EvalRequest  # noqa: E402
-from skillcomposer.llm.base import LLMError  # noqa: E402
-from skillcomposer.llm.fake import FakeChatModel  # noqa: E402
-from skillcomposer.program.model import Call  # noqa: E402
-from skillcomposer.program.schemas import SchemaStore  # noqa: E402
+from skillcomposer.agent.coder import LLMCoder
+from skillcomposer.agent.evaluator import LLMEvaluator
+from skillcomposer.agent.roles import CoderRequest, EvalRequest
+from skillcomposer.llm.base import LLMError
+from skillcomposer.llm.fake import FakeChatModel
+from skillcomposer.program.model import Call
+from skillcomposer.program.schemas import SchemaStore
 
 
 @pytest.fixture(scope="module")

@@ -171,7 +171,7 @@ def _vec(v: Any) -> str:
 
 
 def _size(v: Any) -> str:
-    """One number for a cube-like size, else x*y*z."""
+    """One number for a cube-like size, else XxYxZ."""
     if not isinstance(v, (list, tuple)) or not v:
         return str(v)
     parts = [_num(x) for x in v]
