@@ -174,3 +174,17 @@ def test_the_stable_prefix_is_byte_identical_across_calls():
     # the evaluator hears only of the functions the program calls
     assert "grasp_object(" in a[1]["content"] and "move_to_position(" not in a[1]["content"]
     assert "move_to_position(" in b[1]["content"] and "grasp_object(" not in b[1]["content"]
+
+
+def test_the_coders_schema_admits_shown_skills_with_their_own_argument_names():
+    store = SchemaStore().with_macros([_macro("place_object_on_plate", "Put it on the plate.", "Plate")])
+    m = FakeChatModel(["{}"])
+    LLMCoder(m).write(CoderRequest("Put the cube on the plate", INFO, store))
+    variants = {v["properties"]["function"]["const"]: v["properties"]["args"]
+                for v in m.calls[0]["json_schema"]["properties"]["program"]["items"]["anyOf"]}
+    assert set(variants) == {s.name for s in store}
+    macro = variants["place_object_on_plate"]
+    assert macro["required"] == ["name"] and macro["additionalProperties"] is False
+    # the parameter feeds grasp_object's name: held to the scene's object names like the primitive's
+    assert macro["properties"] == {"name": {"enum": ["Cube1"]}}
+    assert variants["release_object"]["additionalProperties"] is False

@@ -127,9 +127,10 @@ def program_json_schema(store: SchemaStore, info: dict[str, Any] | None = None) 
     variants = []
     for s in store:
         props = {}
+        fed = _fed_kinds(s, store)
         for p in s.params:
             ps: dict[str, Any] = {"type": [p.type, "null"] if p.nullable else p.type}
-            refers = getattr(p, "refers_to", None)
+            refers = getattr(p, "refers_to", None) or fed.get(p.name)
             if p.enum:
                 ps["enum"] = list(p.enum)
             elif objects and p.type == "string" and refers in ("object", "object_or_target"):
@@ -154,6 +155,26 @@ def program_json_schema(store: SchemaStore, info: dict[str, Any] | None = None) 
         "required": ["program"],
         "additionalProperties": False,
     }
+
+
+def _fed_kinds(s: FunctionSchema, store: SchemaStore, depth: int = 0) -> dict[str, str]:
+    """{macro parameter: what it names} for the parameters a macro passes straight to an argument that names an
+    object (grasp_object's name, ...), so a skill's object arguments are held to the scene's names too."""
+    if s.macro is None or depth > 8:
+        return {}
+    kinds: dict[str, str] = {}
+    for call in s.macro.body:
+        callee = store.get(call.function)
+        if callee is None:
+            continue
+        inner = _fed_kinds(callee, store, depth + 1)
+        for arg, value in call.args.items():
+            target = callee.param(arg)
+            refers = (getattr(target, "refers_to", None) or inner.get(arg)) if target is not None else None
+            if isinstance(value, ParamRef) and refers in ("object", "object_or_target"):
+                # a parameter feeding both kinds can only be an object
+                kinds[value.name] = "object" if kinds.get(value.name, refers) != refers else refers
+    return kinds
 
 
 def _num(x: Any) -> str:
