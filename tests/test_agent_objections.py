@@ -31,6 +31,14 @@ def test_false_claims_about_names_are_recognised(text):
 
 
 @pytest.mark.parametrize("text", [
+    "there is no object with that name",  # issue 16's Qwen2.5-Coder-1.5B evaluator, word for word
+    "That name does not exist.",
+])
+def test_false_claims_about_the_programs_own_names_are_recognised(text):
+    assert contradiction(text, GRASP, INFO, STORE, dry_run_ok=None).kind == "program_names"
+
+
+@pytest.mark.parametrize("text", [
     "The cube is out of reach of the arm.",
     "The robot cannot reach the plate.",
 ])

@@ -108,7 +108,8 @@ def contradiction(objection: str, program: list[Call], info: dict[str, Any], sto
             if claim.settled_by == "dry_run":
                 return Contradiction(claim.kind, "it expects the program to fail, but the dry run in a copy of "
                                                  "the world completed every step")
-            return Contradiction(claim.kind, "the validator checked what it doubts")
+            return Contradiction(claim.kind, "every name the program uses is in the scene or the function list "
+                                             "(the validator checked)")
     return None
 
 

@@ -33,6 +33,12 @@ claims:
       - "\\b(unknown|invalid|undefined|unrecognized|unrecognised) (object|name|function|argument|parameter)"
       - "\\bnot an? (valid|known|existing) (object|name|function|argument)"
       - "\\bthere (is|are) no\\b.{0,40}\\b(named|called|in the scene|on the table)\\b"
+  # "There is no object with that name": about the names the program uses, all of which the validator found.
+  program_names:
+    settled_by: validator
+    patterns:
+      - "\\b(no|not an?|unknown|invalid) (object|item|function)s? (with|by|of) (that|this|the|such an?|these|those) names?\\b"
+      - "\\b(that|this|the given) (object )?name (does not|doesn't|is not|isn't) (exist|valid|known|in the scene)"
   reach:
     settled_by: dry_run
     patterns:
