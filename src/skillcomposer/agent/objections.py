@@ -51,6 +51,7 @@ class Claim:
     settled_by: str  # validator | dry_run
     patterns: tuple[re.Pattern[str], ...]
     requires_call: str | None = None
+    needs_mention: bool = False  # settled only when the sentence names something the scene or functions have
 
 
 @dataclass(frozen=True)
@@ -81,7 +82,7 @@ def load_policy(name: str) -> LoopPolicy:
 @lru_cache(maxsize=1)
 def claims() -> tuple[Claim, ...]:
     return tuple(Claim(kind, c["settled_by"], tuple(re.compile(x, re.IGNORECASE) for x in c["patterns"]),
-                       c.get("requires_call"))
+                       c.get("requires_call"), bool(c.get("needs_mention", False)))
                  for kind, c in _data()["claims"].items())
 
 
@@ -99,7 +100,7 @@ def contradiction(objection: str, program: list[Call], info: dict[str, Any], sto
                 continue
             if not any(p.search(sentence) for p in claim.patterns):
                 continue
-            if claim.kind == "names":
+            if claim.needs_mention:
                 named = _mentioned(sentence, known)
                 if named:
                     return Contradiction(claim.kind, f"it says {', '.join(named)} does not exist, but the scene "

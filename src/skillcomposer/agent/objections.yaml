@@ -17,12 +17,13 @@ policies:
 
 # Kinds of factual premise an objection can rest on, each with the check that settles it and the phrasings
 # that state it (Python regular expressions, matched case-insensitively against the objection text).
-# A premise is contradicted only when its check passed; "names" also needs the objection to name something
-# the scene or the function list really has (so "the user asked for a blue ball, which is not in the scene"
+# A premise is contradicted only when its check passed; one with `needs_mention` also needs the sentence to
+# name something the scene or the function list really has (so "the user asked for a blue ball, which is not in the scene"
 # about an absent ball is not dismissed).
 claims:
   names:
     settled_by: validator
+    needs_mention: true
     patterns:
       - "\\b(does not|doesn't|do not|don't|did not) exist"
       - "\\bnon-?existent\\b"
