@@ -3,7 +3,7 @@ meaning (wrong object, wrong place, missing step) is not."""
 
 import pytest
 
-from skillcomposer.agent.objections import (Progress, contradiction, load_policy, program_key)
+from skillcomposer.agent.objections import Progress, contradiction, load_policy, program_key
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
 
@@ -28,6 +28,14 @@ STORE = SchemaStore()
 def test_false_claims_about_names_are_recognised(text):
     c = contradiction(text, GRASP, INFO, STORE, dry_run_ok=True)
     assert c is not None and c.kind == "names"
+
+
+@pytest.mark.parametrize("text", [
+    "there is no object with that name",  # issue 16's Qwen2.5-Coder-1.5B evaluator, word for word
+    "That name does not exist.",
+])
+def test_false_claims_about_the_programs_own_names_are_recognised(text):
+    assert contradiction(text, GRASP, INFO, STORE, dry_run_ok=None).kind == "program_names"
 
 
 @pytest.mark.parametrize("text", [

@@ -17,12 +17,13 @@ policies:
 
 # Kinds of factual premise an objection can rest on, each with the check that settles it and the phrasings
 # that state it (Python regular expressions, matched case-insensitively against the objection text).
-# A premise is contradicted only when its check passed; "names" also needs the objection to name something
-# the scene or the function list really has (so "the user asked for a blue ball, which is not in the scene"
+# A premise is contradicted only when its check passed; one with `needs_mention` also needs the sentence to
+# name something the scene or the function list really has (so "the user asked for a blue ball, which is not in the scene"
 # about an absent ball is not dismissed).
 claims:
   names:
     settled_by: validator
+    needs_mention: true
     patterns:
       - "\\b(does not|doesn't|do not|don't|did not) exist"
       - "\\bnon-?existent\\b"
@@ -33,6 +34,12 @@ claims:
       - "\\b(unknown|invalid|undefined|unrecognized|unrecognised) (object|name|function|argument|parameter)"
       - "\\bnot an? (valid|known|existing) (object|name|function|argument)"
       - "\\bthere (is|are) no\\b.{0,40}\\b(named|called|in the scene|on the table)\\b"
+  # "There is no object with that name": about the names the program uses, all of which the validator found.
+  program_names:
+    settled_by: validator
+    patterns:
+      - "\\b(no|not an?|unknown|invalid) (object|item|function)s? (with|by|of) (that|this|the|such an?|these|those) names?\\b"
+      - "\\b(that|this|the given) (object )?name (does not|doesn't|is not|isn't) (exist|valid|known|in the scene)"
   reach:
     settled_by: dry_run
     patterns:
