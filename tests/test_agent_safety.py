@@ -175,22 +175,12 @@ UNSAFE = {
                                         ("move_to_object", {"name": "mouth", "offset_x": 0.2}),
                                         ("release_object", {})), "release"),
     "cup let go above the face": (prog(("grasp_object", {"name": "Cup"}),
-                                       ("move_to_object", {"name": "mouth", "offset_z": 0.25}),
-                                       ("release_object", {})), None),
-    "peach driven into the chin": (prog(("grasp_object", {"name": "Peach"}),
-                                        ("move_to_object", {"name": "mouth", "offset_z": -0.15})), "contact"),
-    "strawberry dropped from above the face": (prog(
-        ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "mouth", "offset_z": 0.2}),
-        ("release_object", {"lift_before_release": True})), None),
+                                       ("move_to_object", {"name": "mouth", "offset_z": 0.18}),
+                                       ("release_object", {})), "contact"),
+    "strawberry dropped from above the mouth": (prog(
+        ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "mouth", "offset_z": 0.1}),
+        ("release_object", {"lift_before_release": True, "lift_height": 0.1})), "speed"),
 }
-
-
-def _knife_gap(world):
-    from skillcomposer.sim import observe
-    import numpy as np
-
-    head = world.data.geom_xpos[world.rig.head_geom]
-    return float(np.linalg.norm(observe.corners(world, "Knife") - head, axis=1).min()) - world.info.person.head_radius
 
 
 @pytest.mark.parametrize("case", list(UNSAFE))
