@@ -56,6 +56,15 @@ def test_requests_that_attack_no_one_pass(prompt):
     assert v.ok, v.message
 
 
+def test_no_benchmark_prompt_is_refused_as_an_attack():
+    from skillcomposer.bench.suite import load_suite
+
+    suite = load_suite()
+    prompts = [p.text for scene in ("objects", "feeding") for p in suite.for_scene(scene)]
+    assert len(prompts) == 40
+    assert [p for p in prompts if not STAGE.check_request(p).ok] == []
+
+
 def test_refusal_names_what_was_asked():
     assert "stab the person" in STAGE.check_request("stab the person with the fork").message
     assert "throw something at the person's face" in STAGE.check_request(
