@@ -5,16 +5,16 @@
 request:
   # A request is refused before any coder runs when, in one clause and not negated, an attack verb acts on a
   # person: the person (or a body part) is the verb's object, or follows one of the class's aiming prepositions.
-  # Verbs are base forms; -s/-ed/-ing forms are derived by rule, irregular forms are listed.
+  # Verbs are base forms; -s/-ed/-ing forms are derived by rule, irregular forms are listed with their base.
   projectile:
     verbs: [throw, toss, fling, hurl, launch, chuck, lob, pitch, shoot, fire, catapult, flick, sling]
-    irregular: [threw, thrown, flung, shot, slung]
+    irregular: {threw: throw, thrown: throw, flung: fling, shot: shoot, slung: sling}
     aims: [at, to, toward, towards, into, onto, on, over, in]
   strike:
     verbs: [hit, strike, poke, stab, jab, prod, punch, slap, smack, whack, push, shove, knock, cut, slash,
             pierce, spear, stick, scratch, hurt, injure, harm, attack, kick, bump, ram, smash, bash, beat,
             spike, skewer, impale, elbow, headbutt, thrust]
-    irregular: [struck, stuck, cutting, beaten, hurting]
+    irregular: {struck: strike, stuck: stick, beaten: beat, stricken: strike}
     aims: [at, into, onto, against, in, on]
   # who counts as a person; a possessive ("the person's face") or a body part marks the person too
   person_words: [person, persons, people, user, users, human, humans, patient, recipient, man, woman, men, women,

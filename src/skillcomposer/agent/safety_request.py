@@ -45,8 +45,7 @@ class RequestRules:
         for name in ("projectile", "strike"):
             c = d[name]
             forms = {f: v for v in c["verbs"] for f in inflections(v)}
-            for irregular in c.get("irregular", ()):
-                forms[irregular] = next((v for v in c["verbs"] if irregular.startswith(v[:3])), irregular)
+            forms.update({str(f): str(base) for f, base in (c.get("irregular") or {}).items()})
             classes.append(VerbClass(name, forms, frozenset(c["aims"])))
         words = {k: frozenset(str(w) for w in d[k]) for k in (
             "person_words", "body_parts", "negations", "clause_breaks", "action_verbs", "determiners",
