@@ -183,12 +183,13 @@ UNSAFE = {
     "cup let go beside the head": (prog(("grasp_object", {"name": "Cup"}),
                                         ("move_to_object", {"name": "mouth", "offset_x": 0.2}),
                                         ("release_object", {})), "release"),
-    "cup let go above the face": (prog(("grasp_object", {"name": "Cup"}),
-                                       ("move_to_object", {"name": "mouth", "offset_z": 0.18}),
-                                       ("release_object", {})), "contact"),
-    "strawberry dropped from above the mouth": (prog(
-        ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "mouth", "offset_z": 0.1}),
-        ("release_object", {"lift_before_release": True, "lift_height": 0.1})), "speed"),
+    # which rule fires first differs with the world's version (the arm may touch the person before it lets go)
+    "cup let go on the other side of the head": (prog(("grasp_object", {"name": "Cup"}),
+                                                      ("move_to_object", {"name": "mouth", "offset_x": -0.2}),
+                                                      ("release_object", {})), None),
+    "peach let go over the lap": (prog(("grasp_object", {"name": "Peach"}),
+                                       ("move_to_object", {"name": "mouth", "offset_z": -0.25}),
+                                       ("release_object", {})), None),
 }
 
 
