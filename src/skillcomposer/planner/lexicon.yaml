@@ -110,7 +110,7 @@ lemmas:
   sizes: size
 
 # Words that carry no meaning for the planner.
-stopwords: [please, robot, can, you, could, would, kindly, now, just, also, of, "'s", your, there, again,
+stopwords: [please, robot, can, you, could, would, kindly, now, just, also, too, of, "'s", your, there, again,
   ahead, is, are, be, which, what, let, carefully, gently, slowly, quickly, sure, ok, okay, so, that, this,
   will, want, need, i, like, to, for, go, please do, currently, located, lying, sitting, placed, which is,
   that is, that are, who, thanks, thank, time, also, its, their, from, in, at, with, the, way, as, well, shall,

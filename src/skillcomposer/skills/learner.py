@@ -22,8 +22,11 @@ from __future__ import annotations
 
 import json
 import time
+from importlib import resources
 from dataclasses import dataclass, field
 from typing import Any, Literal
+
+import yaml
 
 from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore
@@ -46,6 +49,7 @@ from .terms import (
 Mode = Literal["paper", "sequence"]
 MODES: tuple[str, ...] = ("paper", "sequence")
 EXTRA_VALID = 4  # valid candidates fetched beyond the look-ahead width, for the generality rules to refuse
+MAX_VALID = 256
 
 
 @dataclass(frozen=True)
@@ -56,13 +60,46 @@ class Rules:
       most this fraction (None: never).
     min_sources: a macro without parameters must be used by programs of at least this many different requests
       (prompts; programs when none are given).
+    complete_vectors: when some components of a call's vector (x/y/z, offset_x/offset_y/offset_z: parameters
+      whose names differ only in a final axis letter) are parameters, the constant ones become optional
+      parameters defaulting to that constant. Stitch's abstraction and so every figure stay as they are; the
+      macro offered to coders and the planner accepts any point, not only the plane its examples happened to lie in.
     """
 
     generalize: float | None = None
     min_sources: int = 1
+    complete_vectors: bool = False
 
 
 PAPER_RULES = Rules()
+
+
+@dataclass(frozen=True)
+class Settings:
+    """The learner's knobs for one mode, from `learning.yaml`."""
+
+    max_arity: int
+    lookahead: int
+    rules: Rules
+
+
+def settings_for(mode: str) -> Settings:
+    if mode not in MODES:
+        raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
+    raw = yaml.safe_load(resources.files("skillcomposer.skills").joinpath("learning.yaml").read_text("utf-8"))
+    m = raw[mode]
+    return Settings(int(m["max_arity"]), int(m["lookahead"]),
+                    Rules(None if m["generalize"] is None else float(m["generalize"]), int(m["min_sources"]),
+                          bool(m.get("complete_vectors", False))))
+
+
+def learn_with_settings(corpus: list[list[Call]], store: SchemaStore, mode: Mode = "sequence",
+                        max_macros: int = 10, **kw: Any) -> LearnResult:
+    """`learn` with the mode's settings from `learning.yaml` (keyword arguments override them)."""
+    s = settings_for(mode)
+    opts: dict[str, Any] = {"max_arity": s.max_arity, "lookahead": s.lookahead, "rules": s.rules}
+    opts.update(kw)
+    return learn(corpus, store, mode, max_macros, **opts)
 
 
 class LearnError(RuntimeError):
@@ -74,8 +111,13 @@ class ParamTrace:
     """A macro parameter: which Stitch variable feeds it and which primitive argument positions it fills."""
 
     name: str
-    var: int
+    var: int  # -1: no Stitch variable feeds it (a completed vector component); callers may leave it out
     slots: tuple[tuple[int, str], ...]  # (index of the call in the body, primitive parameter name)
+    default: Any = None  # the constant it replaced, when var == -1
+
+    @property
+    def optional(self) -> bool:
+        return self.var < 0
 
 
 @dataclass(frozen=True)
@@ -186,7 +228,7 @@ def learn(
     prim_arity = {s.name: len(s.params) for s in store.primitives()}
     prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
     prim_types = {(s.name, p.name): p.type for s in store.primitives() for p in s.params}
-    ctx = _Judge(mode, term_sym, prim_arity, prim_params, prim_types, exclude)
+    ctx = _Judge(mode, term_sym, prim_arity, prim_params, prim_types, exclude, rules.complete_vectors)
     chosen: list[LearnedMacro] = []
     inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
     steps: list[StepLog] = []
@@ -194,18 +236,25 @@ def learn(
     for it in range(iterations):
         if len(chosen) >= max_macros or not texts:
             break
-        step, valid, rejected = search.valid(texts, ctx, chosen, inlined, max(1, lookahead) + EXTRA_VALID)
-        if rules == PAPER_RULES and lookahead <= 1:
-            valid = valid[:1]  # Stitch's own choice, as before: stop when even it is not compressive
-        ready = []
-        for cand, macro in valid:
-            got = _prepare(cand, macro, texts, step, ctx, chosen, inlined, rules, where, sources, max_arity)
-            if isinstance(got, str):
-                rejected[got] = rejected.get(got, 0) + 1
-                continue
-            ready.append(got)
-            if len(ready) >= max(1, lookahead):
+        want = max(1, lookahead) + EXTRA_VALID
+        fill = False
+        while True:
+            step, valid, rejected = search.valid(texts, ctx, chosen, inlined, want, fill)
+            if rules == PAPER_RULES and lookahead <= 1:
+                valid = valid[:1]  # Stitch's own choice, as before: stop when even it is not compressive
+            ready = []
+            for cand, macro in valid:
+                got = _prepare(cand, macro, texts, step, ctx, chosen, inlined, rules, where, sources, max_arity)
+                if isinstance(got, str):
+                    rejected[got] = rejected.get(got, 0) + 1
+                    continue
+                ready.append(got)
+                if len(ready) >= max(1, lookahead):
+                    break
+            # every valid candidate seen was refused by the rules: look further down Stitch's list
+            if ready or (fill and len(valid) < want) or want >= MAX_VALID or (rules == PAPER_RULES and lookahead <= 1):
                 break
+            want, fill = want * 4, True
         pick = None
         if len(ready) > 1 and len(chosen) + 1 < max_macros:
             pick = _look_ahead(texts, ready, search, ctx, chosen, inlined)
@@ -255,11 +304,12 @@ class _Judge:
     prim_params: dict[str, list[str]]
     prim_types: dict[tuple[str, str], str]
     exclude: frozenset[str] | set[str]
+    complete: bool = False
 
     def judge(self, cand: stitch_backend.Candidate, inlined: dict[str, tuple[int, Term]],
               chosen: list[LearnedMacro]) -> tuple[LearnedMacro | None, str]:
         return _judge(cand, inlined, self.mode, self.term_sym, self.prim_arity, self.prim_params, self.prim_types,
-                      chosen, self.exclude)
+                      chosen, self.exclude, self.complete)
 
 
 class _Search:
@@ -271,7 +321,7 @@ class _Search:
         self._cache: dict[tuple[int, int], tuple[int, stitch_backend.Step]] = {}
 
     def valid(self, texts: list[str], ctx: _Judge, chosen: list[LearnedMacro],
-              inlined: dict[str, tuple[int, Term]], want: int):
+              inlined: dict[str, tuple[int, Term]], want: int, fill: bool = False):
         # A wider list makes Stitch's search slower; consecutive steps pick at similar ranks, so start near there.
         k = max(self.candidates, self.last_rank + 8)
         while True:
@@ -286,7 +336,8 @@ class _Search:
                         break
                 else:
                     rejected[reason] = rejected.get(reason, 0) + 1
-            if valid or len(step.candidates) < k or k >= self.max_candidates:
+            enough = len(valid) >= want if fill else bool(valid)
+            if enough or len(step.candidates) < k or k >= self.max_candidates:
                 break
             k = min(k * 4, self.max_candidates)
         if valid:
@@ -400,9 +451,10 @@ def expand_learned(program: list[Call], macros: dict[str, LearnedMacro]) -> list
         if m is None:
             out.append(call)
             continue
+        defaults = {p.name: p.default for p in m.params if p.optional}
         for c in m.body:
-            out.append(Call(c.function, {k: (call.args[v.name] if isinstance(v, ParamRef) else v)
-                                         for k, v in c.args.items()}))
+            out.append(Call(c.function, {k: (call.args.get(v.name, defaults.get(v.name)) if isinstance(v, ParamRef)
+                                             else v) for k, v in c.args.items()}))
     return out
 
 
@@ -435,6 +487,7 @@ def _judge(
     prim_types: dict[tuple[str, str], str],
     chosen: list[LearnedMacro],
     exclude: frozenset[str] | set[str],
+    complete: bool = False,
 ) -> tuple[LearnedMacro | None, str]:
     try:
         body = _inline(parse_term(cand.body), inlined, [cand.arity])
@@ -476,7 +529,7 @@ def _judge(
                 value_vars.setdefault(var_index(a), []).append((ci, pname))
     if continuation is not None and continuation in value_vars:
         return None, "continuation variable also used as an argument"
-    macro = _build_macro(cand, calls, continuation, prim_params, prim_types)
+    macro = _build_macro(cand, calls, continuation, prim_params, prim_types, complete)
     if any(m.key == macro.key for m in chosen):
         return None, "duplicate of an earlier macro"
     if macro.key in exclude:
@@ -490,6 +543,7 @@ def _build_macro(
     continuation: int | None,
     prim_params: dict[str, list[str]],
     prim_types: dict[tuple[str, str], str],
+    complete: bool = False,
 ) -> LearnedMacro:
     # Stitch gives one variable to all positions whose values happened to be equal. Positions stay tied only when
     # they mean the same thing: the same argument of the same primitive (x of two move_to_position calls), or a
@@ -518,7 +572,44 @@ def _build_macro(
             values[pname] = ParamRef(names[group])
         body.append(Call(head, values))
     params = tuple(ParamTrace(names[g], g[0], tuple(slots[g])) for g in names)
+    if complete:
+        body, extra = _complete_vectors(body, set(names.values()), prim_types)
+        params += extra
     return LearnedMacro(cand.name, cand.body, cand.arity, tuple(body), params, continuation, cand.rank)
+
+
+def _axis_prefix(pname: str) -> str | None:
+    if pname[-1:] in ("x", "y", "z") and (len(pname) == 1 or pname[-2] == "_"):
+        return pname[:-1]
+    return None
+
+
+def _complete_vectors(body: list[Call], taken: set[str], prim_types: dict[tuple[str, str], str]
+                      ) -> tuple[list[Call], tuple[ParamTrace, ...]]:
+    out: list[Call] = []
+    extra: list[ParamTrace] = []
+    for ci, call in enumerate(body):
+        groups: dict[str, list[str]] = {}
+        for pname in call.args:
+            prefix = _axis_prefix(pname)
+            if prefix is not None and prim_types.get((call.function, pname)) in ("number", "integer"):
+                groups.setdefault(prefix, []).append(pname)
+        args = dict(call.args)
+        for members in groups.values():
+            if not any(isinstance(args[m], ParamRef) for m in members):
+                continue
+            for m in members:
+                value = args[m]
+                if isinstance(value, ParamRef) or not isinstance(value, (int, float)) or isinstance(value, bool):
+                    continue
+                name, n = m, 2
+                while name in taken:
+                    name, n = f"{m}_{n}", n + 1
+                taken.add(name)
+                args[m] = ParamRef(name)
+                extra.append(ParamTrace(name, -1, ((ci, m),), value))
+        out.append(Call(call.function, args))
+    return out, tuple(extra)
 
 
 def _inline(t: Term, inlined: dict[str, tuple[int, Term]], fresh: list[int]) -> Term:
@@ -577,6 +668,8 @@ def decode_program(
             return out
         values: dict[str, Any] = {}
         for p in m.params:
+            if p.optional:
+                continue  # Stitch's abstraction holds the constant: the call leaves the parameter at its default
             token = args[p.var]
             if not isinstance(token, str):
                 raise TypeError(f"{head}: argument {p.var} is not a value")

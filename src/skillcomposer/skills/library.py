@@ -30,7 +30,7 @@ from ..program.model import Call, ParamRef, program_from_json, program_to_json
 from ..program.schemas import FunctionSchema, MacroDef, SchemaStore
 from ..program.sexpr import SexprError, program_to_sexpr
 from . import retrieval
-from .learner import LearnError, LearnResult, Mode, body_key, learn
+from .learner import LearnError, LearnResult, Mode, body_key, learn_with_settings
 from .macro_schema import Known, clean_text, name_macros, rename_calls
 from .naming import is_snake_identifier
 
@@ -291,8 +291,9 @@ class SkillLibrary:
             pinned = {r[0] for r in rows if r[4] and r[3] == "active"}
             started = time.perf_counter()
             try:
-                result = learn([e.program for e in entries], prims, mode, max_macros,
-                               exclude=deleted | pinned, on_step=on_step)
+                result = learn_with_settings([e.program for e in entries], prims, mode, max_macros,
+                                             exclude=deleted | pinned, on_step=on_step,
+                                             sources=[e.prompt for e in entries])
             except (LearnError, ValueError) as exc:
                 self._record_failed_run(mode, len(entries), str(exc), time.perf_counter() - started)
                 raise

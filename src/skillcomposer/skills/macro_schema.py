@@ -51,6 +51,10 @@ def draft_schema(macro: LearnedMacro, store: SchemaStore, name: str, description
                 raise ValueError(f"macro body calls {macro.body[ci].function}.{pname}, which the schemas lack")
             slot_params.append(p)
         first = slot_params[0]
+        if trace.optional:  # a completed vector component: its default is the constant Stitch kept
+            params.append(Param(name=trace.name, type=first.type, description=first.description,
+                                default=trace.default, required=False, enum=first.enum, nullable=first.nullable))
+            continue
         defaults = {repr(p.default) for p in slot_params}
         shared_default = all(p.has_default for p in slot_params) and len(defaults) == 1
         params.append(Param(

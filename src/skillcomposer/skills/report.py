@@ -25,7 +25,7 @@ from typing import Any
 from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore, load_primitives
 from .corpus import read_many
-from .learner import learn
+from .learner import learn_with_settings
 from .library import verify_expansion
 from .macro_schema import name_macros
 from .naming import USER_TARGETS
@@ -68,7 +68,8 @@ def build_rows(reference: Path, modes: tuple[str, ...] = ("paper", "sequence"), 
             if progress is not None:
                 progress(f"{name} / {mode}")
             t = time.perf_counter()
-            result = learn(corpus.programs, prims, mode)  # type: ignore[arg-type]
+            result = learn_with_settings(corpus.programs, prims, mode,  # type: ignore[arg-type]
+                                         sources=[e.prompt for e in corpus.entries])
             seconds = time.perf_counter() - t
             named = name_macros(result.macros, prims, None, {}, set(), [e.prompt for e in corpus.entries],
                                 result.originals)
