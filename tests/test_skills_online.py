@@ -1,0 +1,80 @@
+"""The online case: two placements on the plate teach a skill that the third request, about another object, uses.
+
+A fresh library; "Put the peach on the plate" and "Place the banana on the plate" are accepted and run; then "Now put
+the ham on the plate too" must be written with the learned macro and run in the real World (MuJoCo), once by the
+offline planner and once by a scripted fake LLM coder that writes whatever skill it is offered.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import pytest
+
+from skillcomposer.agent.coder import LLMCoder
+from skillcomposer.config import Config, LoopSettings
+from skillcomposer.llm.fake import FakeChatModel
+from skillcomposer.planner import make_roles
+from skillcomposer.session import Session
+from skillcomposer.sim import predicates as P
+from skillcomposer.skills.library import SkillLibrary
+
+pytestmark = pytest.mark.slow
+
+TEACH = ("Put the peach on the plate", "Place the banana on the plate")
+ASK = "Now put the ham on the plate too"
+
+
+def test_offline_planner_writes_the_third_request_with_the_learned_macro():
+    s = Session(Config(scene="feeding"), SkillLibrary(None), roles=make_roles())
+    for prompt in TEACH:
+        assert s.handle(prompt).accepted
+    macros = s.library.macros()
+    assert macros, "two placements on the plate should teach a macro"
+    assert all(m.params for m in macros), "a skill that replays one program has no place here"
+    r = s.handle(ASK)
+    assert r.accepted and r.executed and r.skills_used
+    assert all(c.function in r.skills_used for c in r.program)  # the whole request is one skill call
+    assert [c.args.get("name") for c in r.expanded if c.function == "grasp_object"] == ["Ham"]
+    assert r.world["gripper"]["holding"] is None and P.on_plate(r.world, "Ham")
+
+
+def _teach_program(obj: str, dx: float, dz: float) -> dict:
+    return {"program": [
+        {"function": "grasp_object", "args": {"name": obj}},
+        {"function": "move_to_object", "args": {"name": "Plate", "offset_x": dx, "offset_y": 0.0, "offset_z": dz,
+                                                "duration": 4.0}},
+        {"function": "release_object", "args": {}}]}
+
+
+def test_fake_llm_coder_writes_the_third_request_with_the_learned_macro():
+    lib = SkillLibrary(None)
+    offered: list[str] = []
+
+    def use_a_skill(messages):
+        # The fake coder takes the first skill it is shown that has a required string parameter (the object) and
+        # an offset_y parameter, and puts the ham on the plate's free side (peach and banana lie along x).
+        shown = messages[0]["content"]
+        for m in lib.macros():
+            if f"{m.name}(" not in shown:
+                continue
+            offered.append(m.name)
+            names = {p.name: p for p in m.params}
+            obj = next((p.name for p in m.params if p.required and p.type == "string"), None)
+            if obj is not None and "offset_y" in names:
+                return {"program": [{"function": m.name, "args": {obj: "Ham", "offset_y": -0.06,
+                                                                  "offset_z": 0.12}}]}
+        return {"program": []}
+
+    coder = FakeChatModel([_teach_program("Peach", 0.0, 0.133), _teach_program("Banana", -0.06, 0.129),
+                           use_a_skill])
+    roles = replace(make_roles(), coder=LLMCoder(coder))
+    cfg = Config(scene="feeding", loop=LoopSettings(evaluator=False))
+    s = Session(cfg, lib, roles=roles)
+    for prompt in TEACH:
+        assert s.handle(prompt).accepted
+    r = s.handle(ASK)
+    assert offered, "the learned skill should be in the coder's prompt"
+    assert r.accepted and r.executed and r.skills_used == [r.program[0].function]
+    assert [c.function for c in r.expanded] == ["grasp_object", "move_to_object", "release_object"]
+    assert r.world["gripper"]["holding"] is None and P.on_plate(r.world, "Ham")
