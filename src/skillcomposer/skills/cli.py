@@ -71,6 +71,12 @@ def _build(p: argparse.ArgumentParser) -> None:
                        help="the seed's reference folder (default ../shared/reference next to the checkout)")
     table.add_argument("--out", default=None, metavar="FILE", help="also write the Markdown table here")
     table.add_argument("--modes", default="paper,sequence", help="comma-separated validity modes")
+    table.add_argument("--no-heldout", action="store_true",
+                       help="leave out the held-out evaluation (learn on some runs, rewrite the others)")
+    table.add_argument("--rules", action="store_true",
+                       help="also the held-out figures under the alternative learning rules that were tried")
+    table.add_argument("--no-benchmark", action="store_true",
+                       help="leave out the corpus from our own offline benchmark (it needs the simulator)")
     for sp, fn in ((lst, _list), (show, _show), (exp, _export), (imp, _import), (dele, _delete), (learn, _learn),
                    (table, _table)):
         sp.set_defaults(func=fn)
@@ -250,13 +256,28 @@ def _table(args: argparse.Namespace) -> int:
     if bad or not modes:
         print(f"error: unknown mode(s) {', '.join(bad) or '(none)'}; use {', '.join(MODES)}", file=sys.stderr)
         return 2
-    rows = build_rows(reference, modes, progress=lambda what: print(f"learning: {what}", file=sys.stderr))
+    def progress(what: str) -> None:
+        print(f"learning: {what}", file=sys.stderr)
+
+    rows = build_rows(reference, modes, progress=progress)
     text = markdown(rows, reference)
+    held_ok = True
+    if not args.no_heldout:
+        from . import heldout_report as H
+
+        splits = H.seed_splits(reference) + ([] if args.no_benchmark else H.bench_splits())
+        held = []
+        for sp in splits:
+            progress(f"held-out: {sp.corpus} {sp.split}")
+            held.append(H.evaluate_split(sp))
+        study = H.rule_rows(splits, progress) if args.rules else []
+        text += "\n" + H.markdown(held, study)
+        held_ok = all(r.verified for r in held + study)
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out).write_text(text, encoding="utf-8")
     print(text)
-    return 0 if all(r.verified for r in rows) else 1
+    return 0 if all(r.verified for r in rows) and held_ok else 1
 
 
 def _default_reference() -> Path:
