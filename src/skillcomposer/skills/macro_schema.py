@@ -16,10 +16,10 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from ..agent.roles import DocExample, DocRequest, Documenter, MacroDoc
-from ..program.model import Call
+from ..program.model import Call, ParamRef
 from ..program.schemas import FunctionSchema, MacroDef, Param, SchemaStore
 from .learner import LearnedMacro
-from .naming import derive_description, derive_name, is_snake_identifier, unique_name
+from .naming import derive_description, derive_name, is_snake_identifier, snake, unique_name
 
 MAX_EXAMPLES = 4
 MAX_DESCRIPTION = 600
@@ -105,7 +105,8 @@ def document(
     description = derive_description(body)
     param_docs: dict[str, str] = {}
     if isinstance(doc, MacroDoc):
-        if is_snake_identifier(doc.name) and doc.name not in taken:
+        if is_snake_identifier(doc.name) and doc.name not in taken and \
+                not names_a_parameter_value(doc.name, draft, examples):
             name, origin = doc.name, "documenter"
         if isinstance(doc.description, str) and doc.description.strip():
             description = clean_text(doc.description) or description
@@ -113,6 +114,27 @@ def document(
             param_docs = {k: clean_text(v) for k, v in doc.param_descriptions.items()
                           if isinstance(k, str) and isinstance(v, str) and clean_text(v)}
     return apply_docs(draft, name, description, param_docs), origin
+
+
+def names_a_parameter_value(name: str, draft: FunctionSchema, examples: list[DocExample]) -> bool:
+    """True when `name` holds an object that a parameter chose in the examples but the body does not fix.
+
+    Such a name ("place_peach_on_plate" for a skill whose object is a parameter) tells the coder the skill is
+    about the peach, when it is about any object."""
+    assert draft.macro is not None
+    fixed = {snake(v) for c in draft.macro.body for v in c.args.values() if isinstance(v, str)
+             and not isinstance(v, ParamRef)}
+    words = set(name.split("_"))
+    for ex in examples:
+        for call in ex.program:
+            for v in call.args.values():
+                if isinstance(v, str) and not isinstance(v, ParamRef):
+                    w = snake(v)
+                    kind = w.rstrip("0123456789").rstrip("_")
+                    if w not in fixed and (w in words or (len(kind) >= 3 and kind in words and kind not in
+                                                          {snake(f).rstrip("0123456789") for f in fixed})):
+                        return True
+    return False
 
 
 def apply_docs(draft: FunctionSchema, name: str, description: str, param_docs: dict[str, str]) -> FunctionSchema:
