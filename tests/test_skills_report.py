@@ -56,8 +56,11 @@ def test_table_command_on_a_small_copy_of_the_reference(tmp_path, capsys):
         dst.mkdir(parents=True)
         shutil.copy(src, dst / src.name)
     out = tmp_path / "skills.md"
-    assert main(["table", "--reference", str(tmp_path), "--out", str(out)]) == 0
-    text = out.read_text()
+    assert main(["table", "--reference", str(tmp_path), "--out", str(out), "--no-benchmark"]) == 0
+    text, held = out.read_text().split("## Held-out evaluation")
     rows = [line for line in text.splitlines() if line.startswith(("| objects", "| feeding", "| both"))]
     assert len(rows) == 6 and all(line.split("|")[10].strip() == "yes" for line in rows)
+    # one run per scene in the copy: learning on run 1 and testing on runs 4-5 finds nothing to test, honestly
+    held_rows = [line for line in held.splitlines() if line.startswith(("| objects", "| feeding", "| both"))]
+    assert len(held_rows) == 6 and all(line.split("|")[10].strip() == "yes" for line in held_rows)
     assert main(["table", "--reference", str(tmp_path / "nope")]) == 2
