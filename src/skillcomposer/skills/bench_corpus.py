@@ -34,7 +34,9 @@ def bench_prompts() -> list[BenchPrompt]:
 
 def bench_corpus(env: str, seeds: tuple[int, ...], ids: set[int] | None = None) -> Corpus:
     """The planner's programs for the prompts of `env` (all, or those in `ids`), once per seed."""
-    from ..planner.core import OfflinePlanner  # the planner and the simulator only when this corpus is asked for
+    from ..planner.core import (
+        OfflinePlanner,  # the planner and the simulator only when this corpus is asked for
+    )
     from ..sim.world import World
 
     planner = OfflinePlanner()

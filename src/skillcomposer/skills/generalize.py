@@ -16,6 +16,7 @@ than one request.
 from __future__ import annotations
 
 from dataclasses import replace
+
 from . import stitch_backend
 from .terms import Term, decode_token, format_term, is_var, parse_term, stitch_cost
 

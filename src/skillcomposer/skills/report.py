@@ -139,8 +139,10 @@ def markdown(rows: list[Row], reference: Path) -> str:
         "",
         ("Produced by `skillcomposer skills table` (module `skillcomposer.skills.report`) from "
         f"`{reference}`: the seed's primitive-only runs (`runs/none_*` and `runs/eval_*`, every `eval_*.csv`), "
-        "read with the seed's own primitive schemas; stitch-core 0.1.29, at most 20 iterations, arity <= 5, "
-        "at most 10 valid macros, our outer loop. Ratio = Stitch's corpus cost before / after; calls = "
+        "read with the seed's own primitive schemas; stitch-core 0.1.29, at most 20 iterations, at most 10 "
+        "valid macros, our outer loop with each mode's settings from `skills/learning.yaml` (paper: arity <= 5, "
+        "Stitch's choice as the paper had it; sequence: arity <= 7, a macro without parameters must serve two "
+        "different requests, vector components completed as optional parameters). Ratio = Stitch's corpus cost before / after; calls = "
         "primitive calls before -> calls after rewriting. Paper mode writes programs as the paper did (last call "
         "in the last `then` slot); sequence mode ends every chain in a terminator symbol and allows a "
         "continuation variable."),
