@@ -214,3 +214,31 @@ def test_relevant_returns_all_within_budget_and_the_best_matches_beyond():
         picked = lib.relevant("put the banana on the plate", RetrievalConfig(budget=1))
         assert [m.name for m in picked] == ["place_object_on_plate"]
         assert lib.relevant("x", RetrievalConfig(budget=0)) == []
+
+
+def test_relearning_after_a_few_new_programs_replays_the_last_runs_macros():
+    from skillcomposer.skills import incremental
+
+    lib = SkillLibrary(None)
+    objs = ["Cube1", "Cube2", "Cube3", "Apple", "Peach", "Can", "Fork", "Spoon", "Cup", "Bowl", "Ham", "Bread"]
+    for i, obj in enumerate(objs[:11]):
+        lib.add_accepted(f"put the {obj.lower()} on the plate {i}", [
+            Call("grasp_object", {"name": obj}), Call("move_to_object", {"name": "Plate", "offset_z": 0.1 + i / 100}),
+            Call("release_object", {})])
+    first = lib.relearn(mode="sequence")
+    assert not first.incremental and first.names
+    lib.add_accepted("put the bread on the plate", [
+        Call("grasp_object", {"name": "Bread"}), Call("move_to_object", {"name": "Plate", "offset_z": 0.2}),
+        Call("release_object", {})])
+    second = lib.relearn(mode="sequence")  # 12 programs <= 11 * 1.1: replayed, not searched
+    assert second.incremental and second.names == first.names
+    assert any(len(p) == 1 for p in second.result.programs[-1:])  # the new program is rewritten with the macro
+    scratch = incremental.replay(incremental.Memo.from_json(
+        lib._query("SELECT value FROM meta WHERE key = 'learn_memo'")[0][0]),
+        [e.program for e in lib.corpus()], lib.primitives)
+    assert scratch.ratio == second.result.ratio
+    for _ in range(2):
+        lib.add_accepted("put the cup on the plate", [
+            Call("grasp_object", {"name": "Cup"}), Call("move_to_object", {"name": "Plate", "offset_z": 0.1}),
+            Call("release_object", {})])
+    assert not lib.relearn(mode="sequence").incremental  # grown by more than the refresh fraction: full run

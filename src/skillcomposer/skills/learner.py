@@ -86,6 +86,7 @@ class Settings:
     max_arity: int
     lookahead: int
     rules: Rules
+    refresh: float = 0.0  # replay the last full run's macros while the corpus grew by at most this fraction
 
 
 def settings_for(mode: str) -> Settings:
@@ -95,7 +96,7 @@ def settings_for(mode: str) -> Settings:
     m = raw[mode]
     return Settings(int(m["max_arity"]), int(m["lookahead"]),
                     Rules(None if m["generalize"] is None else float(m["generalize"]), int(m["min_sources"]),
-                          bool(m.get("complete_vectors", False))))
+                          bool(m.get("complete_vectors", False))), float(m.get("refresh", 0.0)))
 
 
 def learn_with_settings(corpus: list[list[Call]], store: SchemaStore, mode: Mode = "sequence",

@@ -29,10 +29,11 @@ from ..program.expand import ExpansionError, expand
 from ..program.model import Call, ParamRef, program_from_json, program_to_json
 from ..program.schemas import FunctionSchema, MacroDef, SchemaStore
 from ..program.sexpr import SexprError, program_to_sexpr
-from . import retrieval
+from . import incremental, retrieval
 from .learner import LearnError, LearnResult, Mode, body_key, learn_with_settings
 from .macro_schema import Known, clean_text, name_macros, rename_calls
 from .naming import is_snake_identifier
+from .stitch_backend import StitchError
 
 SCHEMA_VERSION = 1
 EXPORT_FORMAT = "skillcomposer-skills"
@@ -117,6 +118,7 @@ class RelearnReport:
     new: list[str] = field(default_factory=list)
     documented: int = 0  # documentation calls made
     retired: list[str] = field(default_factory=list)
+    incremental: bool = False  # the last full run's macros replayed on the grown corpus (no search)
 
 
 class SkillLibrary:
@@ -290,10 +292,20 @@ class SkillLibrary:
             deleted = {r[0] for r in rows if r[3] == "deleted"}
             pinned = {r[0] for r in rows if r[4] and r[3] == "active"}
             started = time.perf_counter()
+            memo_rows = self._query("SELECT value FROM meta WHERE key = 'learn_memo'")
+            memo = incremental.Memo.from_json(memo_rows[0][0] if memo_rows else None)
+            result = None
+            if incremental.reusable(memo, mode, len(entries), deleted | pinned, max_macros):
+                try:
+                    result = incremental.replay(memo, [e.program for e in entries], prims, deleted | pinned)
+                except (LearnError, StitchError, ValueError):
+                    result = None  # the remembered macros do not fit any more: search from scratch
+            full = result is None
             try:
-                result = learn_with_settings([e.program for e in entries], prims, mode, max_macros,
-                                             exclude=deleted | pinned, on_step=on_step,
-                                             sources=[e.prompt for e in entries])
+                if result is None:
+                    result = learn_with_settings([e.program for e in entries], prims, mode, max_macros,
+                                                 exclude=deleted | pinned, on_step=on_step,
+                                                 sources=[e.prompt for e in entries])
             except (LearnError, ValueError) as exc:
                 self._record_failed_run(mode, len(entries), str(exc), time.perf_counter() - started)
                 raise
@@ -339,6 +351,9 @@ class SkillLibrary:
                         db.execute("UPDATE macros SET status = 'retired', updated = ? WHERE key = ?", (now, key))
                         _event(db, key, "retired", {"name": name})
                         retired.append(name)
+                if full:
+                    db.execute("INSERT OR REPLACE INTO meta(key, value) VALUES ('learn_memo', ?)",
+                               (incremental.memo_of(result, len(entries), deleted | pinned, max_macros).to_json(),))
                 cur = db.execute(
                     "INSERT INTO runs(at, mode, corpus_size, ratio, call_ratio, macros, seconds, status) "
                     "VALUES (?, ?, ?, ?, ?, ?, ?, 'ok')",
@@ -346,7 +361,7 @@ class SkillLibrary:
                      json.dumps([s.name for s in schemas]), time.perf_counter() - started))
                 run_id = int(cur.lastrowid or 0)
             new = [s.name for s, m in zip(schemas, result.macros) if m.key not in existing]
-            return RelearnReport(run_id, result, [s.name for s in schemas], new, documented, retired)
+            return RelearnReport(run_id, result, [s.name for s in schemas], new, documented, retired, not full)
 
     def _record_failed_run(self, mode: str, size: int, error: str, seconds: float) -> None:
         with self._write() as db:

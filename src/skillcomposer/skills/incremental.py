@@ -1,0 +1,102 @@
+"""Incremental relearning: after a few new programs, reuse the last full run's abstractions instead of searching.
+
+A full learning run costs one Stitch search per macro; rewriting a corpus with known abstractions costs one
+`rewrite`. After every accepted prompt the corpus grows by one program, which rarely changes what the best ten
+macros are, so the library keeps the abstractions of its last full run (`Memo`, in its meta table) and, while the
+corpus has grown by at most `refresh` (a fraction, `learning.yaml`) since then, with the same mode and the same
+excluded bodies, replays them on the whole corpus (`replay`): same macros, the new programs rewritten with them.
+Past that growth a full run searches again. Replaying judges every abstraction again, so it can only give macros
+the full run could have chosen; they are verified by expansion like any others.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import Any
+
+from ..program.model import Call
+from ..program.schemas import SchemaStore
+from . import stitch_backend
+from .judge import LearnedMacro, _inline
+from .learner import (
+    TERMINATOR,
+    LearnError,
+    LearnResult,
+    _Judge,
+    _with_uses,
+    decode_program,
+    encode_corpus,
+    settings_for,
+)
+from .terms import parse_term, stitch_cost
+
+
+@dataclass(frozen=True)
+class Memo:
+    mode: str
+    corpus_size: int
+    exclude: tuple[str, ...]
+    abstractions: tuple[tuple[str, str, int], ...]  # (stitch name, Stitch body, arity), in the order chosen
+    max_macros: int = 10
+
+    def to_json(self) -> str:
+        return json.dumps({"mode": self.mode, "corpus_size": self.corpus_size, "exclude": list(self.exclude),
+                           "abstractions": [list(a) for a in self.abstractions], "max_macros": self.max_macros})
+
+    @staticmethod
+    def from_json(text: str | None) -> Memo | None:
+        try:
+            d = json.loads(text or "")
+            return Memo(str(d["mode"]), int(d["corpus_size"]), tuple(d["exclude"]),
+                        tuple((str(n), str(b), int(a)) for n, b, a in d["abstractions"]), int(d["max_macros"]))
+        except (ValueError, KeyError, TypeError):
+            return None  # no memo, or one this build cannot read: the next run is a full one
+
+
+def memo_of(result: LearnResult, corpus_size: int, exclude: set[str] | frozenset[str], max_macros: int) -> Memo:
+    return Memo(result.mode, corpus_size, tuple(sorted(exclude)),
+                tuple((m.stitch_name, m.stitch_body, m.arity) for m in result.macros), max_macros)
+
+
+def reusable(memo: Memo | None, mode: str, corpus_size: int, exclude: set[str] | frozenset[str],
+             max_macros: int) -> bool:
+    if memo is None or not memo.abstractions or memo.mode != mode or set(memo.exclude) != set(exclude) \
+            or memo.max_macros != max_macros:
+        return False
+    refresh = settings_for(mode).refresh
+    return refresh > 0 and memo.corpus_size <= corpus_size <= memo.corpus_size * (1 + refresh)
+
+
+def replay(memo: Memo, corpus: list[list[Call]], store: SchemaStore, exclude: set[str] | frozenset[str] = frozenset()
+           ) -> LearnResult:
+    """The learning result of rewriting `corpus` with the memo's abstractions (no search)."""
+    settings = settings_for(memo.mode)
+    term_sym = TERMINATOR if memo.mode == "sequence" else None
+    enc = encode_corpus(corpus, store, term_sym)
+    prims = store.primitives()
+    ctx = _Judge(memo.mode, term_sym, {s.name: len(s.params) for s in prims},
+                 {s.name: [p.name for p in s.params] for s in prims},
+                 {(s.name, p.name): p.type for s in prims for p in s.params}, exclude,
+                 settings.rules.complete_vectors)
+    chosen: list[LearnedMacro] = []
+    inlined: dict[str, Any] = {}
+    cands = []
+    for name, body, arity in memo.abstractions:
+        cand = stitch_backend.Candidate(len(chosen), name, arity, body, 0, 0, 0)
+        macro, reason = ctx.judge(cand, inlined, chosen)
+        if macro is None:
+            raise LearnError(f"a remembered abstraction no longer holds ({reason}); relearn from scratch")
+        chosen.append(macro)
+        cands.append(cand)
+        inlined[name] = (arity, _inline(parse_term(body), inlined, [arity]))
+    texts = stitch_backend.rewrite_all(enc.texts, cands).programs if cands and enc.texts else list(enc.texts)
+    prim_params = ctx.prim_params
+    by_name = {m.stitch_name: m for m in chosen}
+    programs: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in enc.originals]
+    for pos, text in enumerate(texts):
+        programs[enc.where[pos]] = decode_program(parse_term(text), by_name, term_sym, prim_params)
+    before = sum(stitch_cost(t) for t in enc.texts) + enc.single_cost
+    after = sum(stitch_cost(t) for t in texts) + enc.single_cost
+    return LearnResult(mode=memo.mode, terminator=term_sym, macros=_with_uses(chosen, programs), programs=programs,
+                       originals=enc.originals, skipped=enc.skipped, cost_before=before, cost_after=after)
