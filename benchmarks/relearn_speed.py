@@ -1,13 +1,17 @@
-"""Relearning time at 40, 200 and 1,000 programs (goal: <= 0.1 s at 40, <= 1 s at 1,000).
+"""Relearning time at 40, 200 and 1,000 programs (goal: <= 0.1 s at 40, <= 1 s at 1,000), and on the seed's corpora.
 
 The corpora are synthetic but shaped like accepted programs in our scenes (seeded, reproducible): one to three
 tasks per program drawn from pick-and-place onto an object or the plate, handing an object to the user's mouth,
 moving above an object, and relative nudges, over a dozen object names and a few offsets, sometimes preceded by
 get_info. Timed: `learner.learn` (Stitch + our outer loop, sequence mode, the default) and the whole
 `SkillLibrary.relearn` on a file database (corpus read, learning, offline naming, verification by expansion,
-one write transaction), best of `--repeat` runs each.
+one write transaction), best of `--repeat` runs each. "next" is the relearn after one more accepted program (the
+session's case): with incremental relearning (skills/incremental.py) the last full run's macros are replayed on the
+grown corpus; its ratio is set beside a full run's on the same corpus ("full ratio"), to show what it costs.
+With `--reference DIR` the same is done on the seed's primitive-only corpora (objects, feeding, both).
 
     .venv/bin/python benchmarks/relearn_speed.py [--sizes 40,200,1000] [--repeat 3] [--mode sequence] [--json]
+        [--reference ../shared/reference]
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ from pathlib import Path
 
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
-from skillcomposer.skills.learner import learn
+from skillcomposer.skills.learner import learn_with_settings
 from skillcomposer.skills.library import SkillLibrary
 
 OBJECTS = ["Cube1", "Cube2", "Cube3", "Banana1", "Banana2", "Apple", "Can", "Sphere", "Cup", "Fork", "Spoon", "Peach"]
@@ -74,39 +78,68 @@ def best_of(fn, repeat: int) -> tuple[float, float, object]:
     return best, best_cpu, value
 
 
+def seed_corpora(reference: Path) -> list[tuple[str, list[tuple[str, list[Call]]], SchemaStore]]:
+    from skillcomposer.program.schemas import load_primitives
+    from skillcomposer.skills.corpus import read_many
+    from skillcomposer.skills.report import corpus_files
+
+    prims = SchemaStore(load_primitives(str(reference / "primitive_schemas.json")))
+    files = {env: corpus_files(reference, env) for env in ("objects", "feeding")}
+    files["both"] = files["objects"] + files["feeding"]
+    return [(f"seed {name}", [(e.prompt, e.program) for e in read_many(fs).entries], prims)
+            for name, fs in files.items()]
+
+
+def measure(name: str, entries: list[tuple[str, list[Call]]], store: SchemaStore, args: argparse.Namespace) -> dict:
+    programs = [p for _, p in entries]
+    prompts = [q for q, _ in entries]
+    t_learn, cpu_learn, result = best_of(
+        lambda: learn_with_settings(programs, store, args.mode, sources=prompts), args.repeat)
+    with tempfile.TemporaryDirectory() as tmp:
+        lib = SkillLibrary(Path(tmp) / "lib.db", store)
+        for q, p in entries:
+            lib.add_accepted(q, p, "objects")
+        t_relearn, cpu_relearn, _ = best_of(lambda: lib.relearn(mode=args.mode), args.repeat)
+        q, p = entries[len(entries) // 2]  # one more accepted program, as after a prompt
+        lib.add_accepted(q, p, "objects")
+        c = time.process_time()
+        nxt = lib.relearn(mode=args.mode)
+        cpu_next = time.process_time() - c
+        lib.close()
+    full = learn_with_settings(programs + [p], store, args.mode, sources=prompts + [q])
+    return {"corpus": name, "programs": len(entries), "learn_s": round(t_learn, 4), "learn_cpu_s": round(cpu_learn, 4),
+            "relearn_s": round(t_relearn, 4), "relearn_cpu_s": round(cpu_relearn, 4),
+            "next_cpu_s": round(cpu_next, 4), "next_incremental": nxt.incremental,
+            "macros": len(result.macros), "ratio": round(result.ratio, 3), "next_ratio": round(nxt.result.ratio, 3),
+            "full_ratio": round(full.ratio, 3), "call_ratio": round(result.call_ratio, 3),
+            "steps": len(result.steps), "chosen_ranks": [s.chosen_rank for s in result.steps]}
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--sizes", default="40,200,1000")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--mode", default="sequence", choices=("sequence", "paper"))
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--reference", default=None, help="the seed's reference folder: also its corpora")
     args = ap.parse_args(argv)
     store = SchemaStore()
-    rows = []
-    for n in [int(s) for s in args.sizes.split(",")]:
-        programs = corpus(n)
-        t_learn, cpu_learn, result = best_of(lambda p=programs: learn(p, store, args.mode), args.repeat)
-        with tempfile.TemporaryDirectory() as tmp:
-            lib = SkillLibrary(Path(tmp) / "lib.db")
-            for i, p in enumerate(programs):
-                lib.add_accepted(f"prompt {i}", p, "objects")
-            t_relearn, cpu_relearn, _ = best_of(lambda lib=lib: lib.relearn(mode=args.mode), args.repeat)
-            lib.close()
-        rows.append({"programs": n, "learn_s": round(t_learn, 4), "learn_cpu_s": round(cpu_learn, 4),
-                     "relearn_s": round(t_relearn, 4), "relearn_cpu_s": round(cpu_relearn, 4),
-                     "macros": len(result.macros), "ratio": round(result.ratio, 3),
-                     "call_ratio": round(result.call_ratio, 3), "steps": len(result.steps),
-                     "chosen_ranks": [s.chosen_rank for s in result.steps]})
+    corpora = [(f"synthetic {n}", [(f"prompt {i}", p) for i, p in enumerate(corpus(n))], store)
+               for n in [int(s) for s in args.sizes.split(",")]]
+    if args.reference:
+        corpora += seed_corpora(Path(args.reference))
+    rows = [measure(name, entries, st, args) for name, entries, st in corpora]
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
         load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
         print(f"load average {load:.1f} on {os.cpu_count()} cores; best of {args.repeat}; {args.mode} mode")
-        print(f"{'programs':>8} {'learn s':>8} {'(cpu)':>7} {'relearn s':>10} {'(cpu)':>7} {'macros':>6} {'ratio':>6}"
-              "  chosen ranks")
+        print(f"{'corpus':>15} {'programs':>8} {'learn cpu s':>11} {'relearn cpu s':>13} {'next cpu s':>10} "
+              f"{'macros':>6} {'ratio':>6} {'next ratio':>10} {'full ratio':>10}")
         for r in rows:
-            print(f"{r['programs']:>8} {r['learn_s']:>8.3f} {r['learn_cpu_s']:>7.3f} {r['relearn_s']:>10.3f} "
-                  f"{r['relearn_cpu_s']:>7.3f} {r['macros']:>6} {r['ratio']:>6.2f}  {r['chosen_ranks']}")
+            print(f"{r['corpus']:>15} {r['programs']:>8} {r['learn_cpu_s']:>11.3f} {r['relearn_cpu_s']:>13.3f} "
+                  f"{r['next_cpu_s']:>10.3f} {r['macros']:>6} {r['ratio']:>6.2f} {r['next_ratio']:>10.2f} "
+                  f"{r['full_ratio']:>10.2f}")
     return 0
 
 
