@@ -73,3 +73,17 @@ def test_held_out_on_the_seed_objects_corpus():
     ho = evaluate(result, test.programs, prims)
     assert not ho.problems and ho.programs == len(test.programs)
     assert ho.ratio > 1.5 and ho.programs_using > ho.multi_call / 2
+
+
+def test_benchmark_corpus_is_the_planners_programs_per_seed():
+    from skillcomposer.skills.bench_corpus import bench_corpus, bench_prompts
+
+    prompts = [p for p in bench_prompts() if p.env == "feeding"]
+    assert len(prompts) == 20
+    one, other = bench_corpus("feeding", (1,)), bench_corpus("feeding", (2,))
+    assert len(one.entries) + len(one.problems) == 20  # every prompt gives a program or says why not
+    assert all(c.function in {"get_info", "move_to_object", "grasp_object", "release_object", "move_to_position"}
+               for e in one.entries for c in e.program)
+    assert {e.prompt for e in one.entries} <= {p.prompt for p in prompts}
+    # another seed jitters the poses, so some coordinates the planner writes differ
+    assert [e.program for e in one.entries] != [e.program for e in other.entries]
