@@ -18,7 +18,8 @@ from pathlib import Path
 from ..program.model import Call
 from ..program.schemas import SchemaStore
 from . import stitch_backend
-from .learner import LearnError, LearnResult, decode_program, encode_corpus, expand_learned
+from .judge import LearnedMacro
+from .learner import Encoded, LearnError, LearnResult, decode_program, encode_corpus, expand_learned
 from .terms import parse_term, stitch_cost
 
 RUNS_PER_BATCH = 5
@@ -54,20 +55,8 @@ def evaluate(result: LearnResult, corpus: list[list[Call]], store: SchemaStore) 
     """Rewrite `corpus` (primitive programs the learner did not see) with `result`'s macros."""
     enc = encode_corpus(corpus, store, result.terminator)
     cost_before = sum(stitch_cost(t) for t in enc.texts) + enc.single_cost
-    texts = enc.texts
-    if result.macros and texts:
-        abstractions = [stitch_backend.Candidate(0, m.stitch_name, m.arity, m.stitch_body, 0, 0, 0)
-                        for m in result.macros]
-        texts = stitch_backend.rewrite_all(texts, abstractions).programs
-    prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
+    texts, rewritten = rewrite_encoded(result.macros, result.terminator, enc, store)
     by_name = {m.stitch_name: m for m in result.macros}
-    rewritten: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None
-                                          for p in enc.originals]
-    for pos, text in enumerate(texts):
-        try:
-            rewritten[enc.where[pos]] = decode_program(parse_term(text), by_name, result.terminator, prim_params)
-        except (ValueError, TypeError, KeyError, IndexError) as exc:
-            raise LearnError(f"could not read Stitch's rewrite of held-out program {text[:120]!r}: {exc}") from None
     uses = {m.stitch_name: 0 for m in result.macros}
     problems = []
     for i, (orig, prog) in enumerate(zip(enc.originals, rewritten)):
@@ -91,6 +80,24 @@ def evaluate(result: LearnResult, corpus: list[list[Call]], store: SchemaStore) 
         rewritten=rewritten,
         problems=problems,
     )
+
+
+def rewrite_encoded(macros: list[LearnedMacro], terminator: str | None, enc: Encoded, store: SchemaStore
+                    ) -> tuple[list[str], list[list[Call] | None]]:
+    """An encoded corpus rewritten by Stitch with `macros` (in order), as text and read back as calls."""
+    texts = list(enc.texts)
+    if macros and texts:
+        abstractions = [stitch_backend.Candidate(0, m.stitch_name, m.arity, m.stitch_body, 0, 0, 0) for m in macros]
+        texts = stitch_backend.rewrite_all(texts, abstractions).programs
+    prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
+    by_name = {m.stitch_name: m for m in macros}
+    rewritten: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in enc.originals]
+    for pos, text in enumerate(texts):
+        try:
+            rewritten[enc.where[pos]] = decode_program(parse_term(text), by_name, terminator, prim_params)
+        except (ValueError, TypeError, KeyError, IndexError) as exc:
+            raise LearnError(f"could not read Stitch's rewrite of {text[:120]!r}: {exc}") from None
+    return texts, rewritten
 
 
 def runs_of(files: list[Path]) -> dict[int, list[Path]]:

@@ -18,6 +18,7 @@ from typing import Any
 from ..program.model import Call
 from ..program.schemas import SchemaStore
 from . import stitch_backend
+from .heldout import rewrite_encoded
 from .judge import LearnedMacro, _inline
 from .learner import (
     TERMINATOR,
@@ -25,7 +26,6 @@ from .learner import (
     LearnResult,
     _Judge,
     _with_uses,
-    decode_program,
     encode_corpus,
     settings_for,
 )
@@ -81,21 +81,14 @@ def replay(memo: Memo, corpus: list[list[Call]], store: SchemaStore, exclude: se
                  settings.rules.complete_vectors)
     chosen: list[LearnedMacro] = []
     inlined: dict[str, Any] = {}
-    cands = []
     for name, body, arity in memo.abstractions:
         cand = stitch_backend.Candidate(len(chosen), name, arity, body, 0, 0, 0)
         macro, reason = ctx.judge(cand, inlined, chosen)
         if macro is None:
             raise LearnError(f"a remembered abstraction no longer holds ({reason}); relearn from scratch")
         chosen.append(macro)
-        cands.append(cand)
         inlined[name] = (arity, _inline(parse_term(body), inlined, [arity]))
-    texts = stitch_backend.rewrite_all(enc.texts, cands).programs if cands and enc.texts else list(enc.texts)
-    prim_params = ctx.prim_params
-    by_name = {m.stitch_name: m for m in chosen}
-    programs: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in enc.originals]
-    for pos, text in enumerate(texts):
-        programs[enc.where[pos]] = decode_program(parse_term(text), by_name, term_sym, prim_params)
+    texts, programs = rewrite_encoded(chosen, term_sym, enc, store)
     before = sum(stitch_cost(t) for t in enc.texts) + enc.single_cost
     after = sum(stitch_cost(t) for t in texts) + enc.single_cost
     return LearnResult(mode=memo.mode, terminator=term_sym, macros=_with_uses(chosen, programs), programs=programs,
