@@ -78,3 +78,15 @@ def test_fake_llm_coder_writes_the_third_request_with_the_learned_macro():
     assert r.accepted and r.executed and r.skills_used == [r.program[0].function]
     assert [c.function for c in r.expanded] == ["grasp_object", "move_to_object", "release_object"]
     assert r.world["gripper"]["holding"] is None and P.on_plate(r.world, "Ham")
+
+
+def test_stacking_twice_teaches_a_parameterised_skill_not_a_replay():
+    # The UI case: "Stack all the cubes" twice used to give place_cube2_on_cube1_then_place_cube3_on_cube2()
+    # with no parameters, a macro that can only replay that one program.
+    s = Session(Config(scene="objects"), SkillLibrary(None), roles=make_roles())
+    for _ in range(2):
+        assert s.handle("Stack all the cubes").accepted
+        s.reset()
+    macros = s.library.macros()
+    assert macros and all(any(p.required for p in m.params) for m in macros)
+    assert not any("cube" in m.name for m in macros)  # the objects are parameters, so the name does not hold them
