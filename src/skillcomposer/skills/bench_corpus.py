@@ -3,7 +3,8 @@
 Each prompt is planned from its scene's start state (the world built with a given seed, whose small jitter of the
 object poses changes the coordinates the planner writes), so seeds play the part of the seed's runs: "runs 1-3"
 are seeds 1-3. Prompts the planner refuses give no program. The prompts are read from the benchmark's data file
-(`bench/data/prompts.yaml`); nothing of `bench` is imported (it sits above this layer).
+(`bench/data/prompts.yaml`, through the package's resources: its empty `__init__` runs, none of its
+modules, which sit above this layer).
 """
 
 from __future__ import annotations
