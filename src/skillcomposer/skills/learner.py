@@ -15,7 +15,13 @@ Validity modes:
 Parameters are per position: one Stitch variable that fills unrelated arguments (Stitch ties `relative=false`
 and `lift_before_release=false` because they are equal) becomes one macro parameter per position; positions stay
 tied only for the same argument of the same primitive, or a string argument of the same name (the object
-`name`). Constants stay constants.
+`name`). Constants stay constants (judging and building a macro: `judge`).
+
+`Rules` make the loop prefer general macros (off in paper mode, so the paper's system stays as it was): a valid
+candidate they refuse (a macro without parameters that serves one request only) gives way to the next valid one;
+varying constants may become variables (`generalize`); with `lookahead` > 1 the best of the first few valid
+candidates is the one that leaves the smallest corpus after it and the best next step. Each mode's settings live
+in `learning.yaml` (`learn_with_settings`); they were chosen on held-out figures (docs/results/skills.md).
 """
 
 from __future__ import annotations
@@ -23,12 +29,16 @@ from __future__ import annotations
 import json
 import time
 from dataclasses import dataclass, field
+from importlib import resources
 from typing import Any, Literal
+
+import yaml
 
 from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore
 from . import stitch_backend
 from .generalize import callers, generalize
+from .judge import LearnedMacro, ParamTrace, _inline, _judge, body_key  # noqa: F401 - re-exported
 from .terms import (
     TERMINATOR,
     THEN,
@@ -37,15 +47,14 @@ from .terms import (
     decode_token,
     encode_program,
     format_term,
-    is_var,
     parse_term,
     stitch_cost,
-    var_index,
 )
 
 Mode = Literal["paper", "sequence"]
 MODES: tuple[str, ...] = ("paper", "sequence")
 EXTRA_VALID = 4  # valid candidates fetched beyond the look-ahead width, for the generality rules to refuse
+MAX_VALID = 256
 
 
 @dataclass(frozen=True)
@@ -56,43 +65,51 @@ class Rules:
       most this fraction (None: never).
     min_sources: a macro without parameters must be used by programs of at least this many different requests
       (prompts; programs when none are given).
+    complete_vectors: when some components of a call's vector (x/y/z, offset_x/offset_y/offset_z: parameters
+      whose names differ only in a final axis letter) are parameters, the constant ones become optional
+      parameters defaulting to that constant. Stitch's abstraction and so every figure stay as they are; the
+      macro offered to coders and the planner accepts any point, not only the plane its examples happened to lie in.
     """
 
     generalize: float | None = None
     min_sources: int = 1
+    complete_vectors: bool = False
 
 
 PAPER_RULES = Rules()
 
 
+@dataclass(frozen=True)
+class Settings:
+    """The learner's knobs for one mode, from `learning.yaml`."""
+
+    max_arity: int
+    lookahead: int
+    rules: Rules
+    refresh: float = 0.0  # replay the last full run's macros while the corpus grew by at most this fraction
+
+
+def settings_for(mode: str) -> Settings:
+    if mode not in MODES:
+        raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
+    raw = yaml.safe_load(resources.files("skillcomposer.skills").joinpath("learning.yaml").read_text("utf-8"))
+    m = raw[mode]
+    return Settings(int(m["max_arity"]), int(m["lookahead"]),
+                    Rules(None if m["generalize"] is None else float(m["generalize"]), int(m["min_sources"]),
+                          bool(m.get("complete_vectors", False))), float(m.get("refresh", 0.0)))
+
+
+def learn_with_settings(corpus: list[list[Call]], store: SchemaStore, mode: Mode = "sequence",
+                        max_macros: int = 10, **kw: Any) -> LearnResult:
+    """`learn` with the mode's settings from `learning.yaml` (keyword arguments override them)."""
+    s = settings_for(mode)
+    opts: dict[str, Any] = {"max_arity": s.max_arity, "lookahead": s.lookahead, "rules": s.rules}
+    opts.update(kw)
+    return learn(corpus, store, mode, max_macros, **opts)
+
+
 class LearnError(RuntimeError):
     """Learning could not run (Stitch failed, or a result did not decode); the corpus itself is untouched."""
-
-
-@dataclass(frozen=True)
-class ParamTrace:
-    """A macro parameter: which Stitch variable feeds it and which primitive argument positions it fills."""
-
-    name: str
-    var: int
-    slots: tuple[tuple[int, str], ...]  # (index of the call in the body, primitive parameter name)
-
-
-@dataclass(frozen=True)
-class LearnedMacro:
-    stitch_name: str  # "fn_k": also the function name used in `LearnResult.programs`
-    stitch_body: str
-    arity: int
-    body: tuple[Call, ...]  # primitives only; arguments are constants or ParamRef(param.name)
-    params: tuple[ParamTrace, ...]
-    continuation: int | None  # Stitch variable of the rest of the program (sequence mode), else None
-    rank: int  # Stitch's rank of the candidate when it was chosen
-    uses: int = 0
-    used_in: tuple[int, ...] = ()  # corpus indices of programs that call it
-
-    @property
-    def key(self) -> str:
-        return body_key(self.body)
 
 
 @dataclass(frozen=True)
@@ -137,14 +154,6 @@ class LearnResult:
         return next((m for m in self.macros if m.stitch_name == stitch_name), None)
 
 
-def body_key(body: tuple[Call, ...] | list[Call]) -> str:
-    """Canonical form of a macro body; parameter names are derived from the body, so equal bodies give equal keys.
-
-    Whether the macro was found with a continuation does not matter: to a caller the same body is the same skill.
-    """
-    return json.dumps([c.to_json() for c in body], sort_keys=True, separators=(",", ":"))
-
-
 def learn(
     corpus: list[list[Call]],
     store: SchemaStore,
@@ -186,26 +195,34 @@ def learn(
     prim_arity = {s.name: len(s.params) for s in store.primitives()}
     prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
     prim_types = {(s.name, p.name): p.type for s in store.primitives() for p in s.params}
-    ctx = _Judge(mode, term_sym, prim_arity, prim_params, prim_types, exclude)
+    ctx = _Judge(mode, term_sym, prim_arity, prim_params, prim_types, exclude, rules.complete_vectors)
     chosen: list[LearnedMacro] = []
     inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
     steps: list[StepLog] = []
     search = _Search(max_arity, candidates, max_candidates)
+    stitch_only = rules == PAPER_RULES and lookahead <= 1
     for it in range(iterations):
         if len(chosen) >= max_macros or not texts:
             break
-        step, valid, rejected = search.valid(texts, ctx, chosen, inlined, max(1, lookahead) + EXTRA_VALID)
-        if rules == PAPER_RULES and lookahead <= 1:
-            valid = valid[:1]  # Stitch's own choice, as before: stop when even it is not compressive
-        ready = []
-        for cand, macro in valid:
-            got = _prepare(cand, macro, texts, step, ctx, chosen, inlined, rules, where, sources, max_arity)
-            if isinstance(got, str):
-                rejected[got] = rejected.get(got, 0) + 1
-                continue
-            ready.append(got)
-            if len(ready) >= max(1, lookahead):
+        want = max(1, lookahead) + EXTRA_VALID
+        fill = False
+        while True:
+            step, valid, rejected = search.valid(texts, ctx, chosen, inlined, want, fill)
+            if stitch_only:
+                valid = valid[:1]  # Stitch's own choice, as before: stop when even it is not compressive
+            ready = []
+            for cand, macro in valid:
+                got = _prepare(cand, macro, texts, step, ctx, chosen, inlined, rules, where, sources, max_arity)
+                if isinstance(got, str):
+                    rejected[got] = rejected.get(got, 0) + 1
+                    continue
+                ready.append(got)
+                if len(ready) >= max(1, lookahead):
+                    break
+            # every valid candidate seen was refused by the rules: look further down Stitch's list
+            if ready or stitch_only or (fill and len(valid) < want) or want >= MAX_VALID:
                 break
+            want, fill = want * 4, True
         pick = None
         if len(ready) > 1 and len(chosen) + 1 < max_macros:
             pick = _look_ahead(texts, ready, search, ctx, chosen, inlined)
@@ -245,8 +262,6 @@ def learn(
         seconds=time.perf_counter() - started,
     )
 
-
-
 @dataclass(frozen=True)
 class _Judge:
     mode: str
@@ -255,11 +270,12 @@ class _Judge:
     prim_params: dict[str, list[str]]
     prim_types: dict[tuple[str, str], str]
     exclude: frozenset[str] | set[str]
+    complete: bool = False
 
     def judge(self, cand: stitch_backend.Candidate, inlined: dict[str, tuple[int, Term]],
               chosen: list[LearnedMacro]) -> tuple[LearnedMacro | None, str]:
         return _judge(cand, inlined, self.mode, self.term_sym, self.prim_arity, self.prim_params, self.prim_types,
-                      chosen, self.exclude)
+                      chosen, self.exclude, self.complete)
 
 
 class _Search:
@@ -271,7 +287,7 @@ class _Search:
         self._cache: dict[tuple[int, int], tuple[int, stitch_backend.Step]] = {}
 
     def valid(self, texts: list[str], ctx: _Judge, chosen: list[LearnedMacro],
-              inlined: dict[str, tuple[int, Term]], want: int):
+              inlined: dict[str, tuple[int, Term]], want: int, fill: bool = False):
         # A wider list makes Stitch's search slower; consecutive steps pick at similar ranks, so start near there.
         k = max(self.candidates, self.last_rank + 8)
         while True:
@@ -286,7 +302,8 @@ class _Search:
                         break
                 else:
                     rejected[reason] = rejected.get(reason, 0) + 1
-            if valid or len(step.candidates) < k or k >= self.max_candidates:
+            enough = len(valid) >= want if fill else bool(valid)
+            if enough or len(step.candidates) < k or k >= self.max_candidates:
                 break
             k = min(k * 4, self.max_candidates)
         if valid:
@@ -358,6 +375,8 @@ class Encoded:
 
 
 def encode_corpus(corpus: list[list[Call]], store: SchemaStore, term_sym: str | None) -> Encoded:
+    # Every copy of a repeated program goes to Stitch: its `weights` would allow one copy each, but with weights
+    # stitch-core 0.1.29 panics on its own upper-bound check (measured on our corpora).
     originals: list[list[Call] | None] = []
     skipped: list[tuple[int, str]] = []
     texts: list[str] = []
@@ -388,6 +407,7 @@ def encode_corpus(corpus: list[list[Call]], store: SchemaStore, term_sym: str | 
         where.append(i)
     return Encoded(originals, skipped, texts, where, single_cost)
 
+
 def _corpus_cost(texts: list[str]) -> int:
     return sum(stitch_cost(t) for t in texts)
 
@@ -400,9 +420,10 @@ def expand_learned(program: list[Call], macros: dict[str, LearnedMacro]) -> list
         if m is None:
             out.append(call)
             continue
+        defaults = {p.name: p.default for p in m.params if p.optional}
         for c in m.body:
-            out.append(Call(c.function, {k: (call.args[v.name] if isinstance(v, ParamRef) else v)
-                                         for k, v in c.args.items()}))
+            out.append(Call(c.function, {k: (call.args.get(v.name, defaults.get(v.name)) if isinstance(v, ParamRef)
+                                             else v) for k, v in c.args.items()}))
     return out
 
 
@@ -420,135 +441,6 @@ def verify(result: LearnResult) -> list[str]:
         if expanded != orig:
             problems.append(f"program {i}: expands to {len(expanded)} calls that differ from the original")
     return problems
-
-
-# --- judging a candidate -------------------------------------------------------------------------------------
-
-
-def _judge(
-    cand: stitch_backend.Candidate,
-    inlined: dict[str, tuple[int, Term]],
-    mode: str,
-    term_sym: str | None,
-    prim_arity: dict[str, int],
-    prim_params: dict[str, list[str]],
-    prim_types: dict[tuple[str, str], str],
-    chosen: list[LearnedMacro],
-    exclude: frozenset[str] | set[str],
-) -> tuple[LearnedMacro | None, str]:
-    try:
-        body = _inline(parse_term(cand.body), inlined, [cand.arity])
-    except ValueError:
-        return None, "unreadable body"
-    calls: list[Term] = []
-    t = body
-    continuation: int | None = None
-    while True:
-        if isinstance(t, list) and t and t[0] == THEN:
-            if len(t) != 3:
-                return None, "then with other than two parts"
-            calls.append(t[1])
-            t = t[2]
-            continue
-        if term_sym is not None and t == term_sym:
-            break
-        if is_var(t):
-            if mode != "sequence":
-                return None, "variable in a sequence position"
-            continuation = var_index(t)
-            break
-        calls.append(t)  # the last call of a chain without a terminator
-        break
-    if len(calls) < 2:
-        return None, "fewer than two calls"
-    value_vars: dict[int, list[tuple[int, str]]] = {}
-    for ci, c in enumerate(calls):
-        head = c[0] if isinstance(c, list) else c
-        args = c[1:] if isinstance(c, list) else []
-        if not isinstance(head, str) or head not in prim_arity:
-            return None, "calls something other than a primitive"
-        if len(args) != prim_arity[head]:
-            return None, "wrong number of arguments"
-        for pname, a in zip(prim_params[head], args):
-            if not isinstance(a, str):
-                return None, "non-value in an argument position"
-            if is_var(a):
-                value_vars.setdefault(var_index(a), []).append((ci, pname))
-    if continuation is not None and continuation in value_vars:
-        return None, "continuation variable also used as an argument"
-    macro = _build_macro(cand, calls, continuation, prim_params, prim_types)
-    if any(m.key == macro.key for m in chosen):
-        return None, "duplicate of an earlier macro"
-    if macro.key in exclude:
-        return None, "excluded (deleted by the user)"
-    return macro, ""
-
-
-def _build_macro(
-    cand: stitch_backend.Candidate,
-    calls: list[Term],
-    continuation: int | None,
-    prim_params: dict[str, list[str]],
-    prim_types: dict[tuple[str, str], str],
-) -> LearnedMacro:
-    # Stitch gives one variable to all positions whose values happened to be equal. Positions stay tied only when
-    # they mean the same thing: the same argument of the same primitive (x of two move_to_position calls), or a
-    # string argument of the same name (the object `name` that move_to_object and grasp_object both take).
-    # Anything else gets a parameter per position (grasp's lift_height is not release's lift_height; relative is
-    # not lift_before_release). Named in source order: name, name_2, offset_z, ...
-    names: dict[tuple[int, str, str], str] = {}
-    slots: dict[tuple[int, str, str], list[tuple[int, str]]] = {}
-    body: list[Call] = []
-    for ci, c in enumerate(calls):
-        head = c[0] if isinstance(c, list) else c
-        args = c[1:] if isinstance(c, list) else []
-        values: dict[str, Any] = {}
-        for pname, a in zip(prim_params[head], args):
-            if not is_var(a):
-                values[pname] = decode_token(a)
-                continue
-            shared = prim_types.get((head, pname)) == "string"
-            group = (var_index(a), pname, "" if shared else head)
-            if group not in names:
-                name, n = pname, 2
-                while name in names.values():
-                    name, n = f"{pname}_{n}", n + 1
-                names[group] = name
-            slots.setdefault(group, []).append((ci, pname))
-            values[pname] = ParamRef(names[group])
-        body.append(Call(head, values))
-    params = tuple(ParamTrace(names[g], g[0], tuple(slots[g])) for g in names)
-    return LearnedMacro(cand.name, cand.body, cand.arity, tuple(body), params, continuation, cand.rank)
-
-
-def _inline(t: Term, inlined: dict[str, tuple[int, Term]], fresh: list[int]) -> Term:
-    """Replace calls of earlier abstractions by their (already inlined) bodies.
-
-    `fresh[0]` is the next unused variable number: a partial application gets fresh variables for the arguments
-    it lacks, so it is judged as the function of them it denotes.
-    """
-    if isinstance(t, str):
-        if t in inlined:
-            return _inline([t], inlined, fresh)
-        return t
-    if not t:
-        raise ValueError("empty application")
-    head = t[0]
-    args = [_inline(a, inlined, fresh) for a in t[1:]]
-    if isinstance(head, str) and head in inlined:
-        arity, body = inlined[head]
-        while len(args) < arity:
-            args.append(f"#{fresh[0]}")
-            fresh[0] += 1
-        out = _substitute(body, args[:arity])
-        return [out, *args[arity:]] if len(args) > arity else out
-    return [_inline(head, inlined, fresh), *args] if isinstance(head, list) else [head, *args]
-
-
-def _substitute(body: Term, args: list[Term]) -> Term:
-    if isinstance(body, str):
-        return args[var_index(body)] if is_var(body) else body
-    return [_substitute(x, args) for x in body]
 
 
 # --- reading the rewritten corpus back ----------------------------------------------------------------------
@@ -577,6 +469,8 @@ def decode_program(
             return out
         values: dict[str, Any] = {}
         for p in m.params:
+            if p.optional:
+                continue  # Stitch's abstraction holds the constant: the call leaves the parameter at its default
             token = args[p.var]
             if not isinstance(token, str):
                 raise TypeError(f"{head}: argument {p.var} is not a value")

@@ -25,7 +25,7 @@ from typing import Any
 from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore, load_primitives
 from .corpus import read_many
-from .learner import learn
+from .learner import learn_with_settings
 from .library import verify_expansion
 from .macro_schema import name_macros
 from .naming import USER_TARGETS
@@ -68,7 +68,8 @@ def build_rows(reference: Path, modes: tuple[str, ...] = ("paper", "sequence"), 
             if progress is not None:
                 progress(f"{name} / {mode}")
             t = time.perf_counter()
-            result = learn(corpus.programs, prims, mode)  # type: ignore[arg-type]
+            result = learn_with_settings(corpus.programs, prims, mode,  # type: ignore[arg-type]
+                                         sources=[e.prompt for e in corpus.entries])
             seconds = time.perf_counter() - t
             named = name_macros(result.macros, prims, None, {}, set(), [e.prompt for e in corpus.entries],
                                 result.originals)
@@ -138,8 +139,10 @@ def markdown(rows: list[Row], reference: Path) -> str:
         "",
         ("Produced by `skillcomposer skills table` (module `skillcomposer.skills.report`) from "
         f"`{reference}`: the seed's primitive-only runs (`runs/none_*` and `runs/eval_*`, every `eval_*.csv`), "
-        "read with the seed's own primitive schemas; stitch-core 0.1.29, at most 20 iterations, arity <= 5, "
-        "at most 10 valid macros, our outer loop. Ratio = Stitch's corpus cost before / after; calls = "
+        "read with the seed's own primitive schemas; stitch-core 0.1.29, at most 20 iterations, at most 10 "
+        "valid macros, our outer loop with each mode's settings from `skills/learning.yaml` (paper: arity <= 5, "
+        "Stitch's choice as the paper had it; sequence: arity <= 7, a macro without parameters must serve two "
+        "different requests, vector components completed as optional parameters). Ratio = Stitch's corpus cost before / after; calls = "
         "primitive calls before -> calls after rewriting. Paper mode writes programs as the paper did (last call "
         "in the last `then` slot); sequence mode ends every chain in a terminator symbol and allows a "
         "continuation variable."),
