@@ -256,6 +256,9 @@ def test_a_program_that_ran_to_its_end_takes_its_hand_review():
     unreviewed = replace(ep, prompt_id=7, prompt="Move rightmost banana to the left of the can")
     assert failure_cause(unreviewed, ran)[0] == "check"
     assert "the seed's run asked" in failure_cause(unreviewed, ran)[1]  # its wording differs from the prompt's
+    slid = replace(ep, prompt_id=38, run=1, prompt="Make a small snack by placing bread, ham, and a strawberry on "
+                   "the plate", reason="no bread is on the plate")
+    assert failure_cause(slid, ran)[0] == "release misplaced"
 
 
 # ------------------------------------------------------------------------------------------ through the session
@@ -331,6 +334,7 @@ def test_the_cli_replays_in_two_workers_resumes_and_refuses_bad_input(tmp_path, 
     assert [e.success for e in eps] == [True, True, False, True, True]
     report = (out / "replay.md").read_text()
     assert "0.80 ± 0.00" in report and "run 3 (eval_objects/eval_20260103_000000.csv)" in report
+    assert "its episodes ran at" in report
     assert (out / "table.md").exists()
     assert main([*args, "--resume"]) == 0
     assert len(EpisodeLog(out / "episodes.jsonl").load()) == 5

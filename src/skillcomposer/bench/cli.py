@@ -179,6 +179,7 @@ def _cmd_replay(args: argparse.Namespace, suite, out: Path, ref_dir: Path) -> in
     print(f"bench: replaying the seed's programs, {len(plan.sequences())} sequences, {total} episodes, "
           f"{args.jobs} job(s) -> {out}", file=sys.stderr)
     command, load0, started = _command(), os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
+    commit = _git_head()  # now: the code these episodes run
     previous = signal.signal(signal.SIGTERM, _sigterm)
     try:
         stats = _run_with_progress(plan, args, total, factory=ReplayFactory(str(ref_dir)))
@@ -190,14 +191,13 @@ def _cmd_replay(args: argparse.Namespace, suite, out: Path, ref_dir: Path) -> in
     episodes = [e for e in EpisodeLog(out / "episodes.jsonl").load() if e.variant in systems
                 and e.scene in scenes and (ids is None or e.prompt_id in ids)]
     missing = {k for k in missing_rows(ref_dir, systems, scenes, suite) if ids is None or k[3] in ids}
-    commit = _git_head()
-    written = write_results(out, suite, [e for e in episodes if e.key not in missing], command,
-                            note="Replay of the seed's released programs (no LLM); see replay.md.")
-    written.append(write_replay_report(out, suite, episodes, missing, command, commit))
     cpu = sum(float(e.extra.get("cpu_s", 0.0)) for e in episodes)
     _append_run_record(out, {"command": command, "commit": commit, "started": started, "jobs": args.jobs, **stats,
                              "episodes_cpu_s": round(cpu, 2), "loadavg_start": load0,
                              "loadavg_end": os.getloadavg(), "cpus": os.cpu_count()})
+    written = write_results(out, suite, [e for e in episodes if e.key not in missing], command,
+                            note="Replay of the seed's released programs (no LLM); see replay.md.")
+    written.append(write_replay_report(out, suite, episodes, missing, command, commit))
     ok = sum(e.success for e in episodes if e.key not in missing)
     print(f"bench: replay {stats['recorded']} episodes run, {stats['skipped']} skipped as done, "
           f"{stats['wall_s']:.1f} s wall ({cpu:.1f} s CPU in turns); success {ok}/"

@@ -20,8 +20,10 @@ from .suite import Suite
 
 # Failure causes, in the order the report lists them. The first seven are the body's and the seed's; the last
 # ones are what is left.
-CAUSES = ("slip", "one-finger", "refused placement", "reach", "hand-over", "grasp missed", "check",
-          "seed program wrong", "other")
+CAUSES = ("slip", "one-finger", "refused placement", "reach", "hand-over", "grasp missed", "release misplaced",
+          "check", "seed program wrong", "other")
+_VERDICTS = {"seed": ("seed program wrong", "(reviewed)"), "check": ("check", "(check questioned)"),
+             "body": ("release misplaced", "(reviewed: the program is right)")}
 TARGETS = {"coder": 0.15, "coder+eval": 0.10}  # issue 13's "done when": within this of the paper per category
 
 
@@ -56,8 +58,8 @@ def failure_cause(ep: Episode, trace: dict[str, Any] | None) -> tuple[str, str]:
     prompt is added where it differs from ours (its earlier runs asked for an apple and an orange)."""
     cause, detail = _cause(ep, trace)
     if cause == "check" and (r := reviewed(ep.variant, ep.prompt_id, ep.run)) is not None:
-        cause, detail = ("seed program wrong", f"(reviewed) {r['why']}; the check says: {detail}") \
-            if r["verdict"] == "seed" else ("check", f"(check questioned) {r['why']}; the check says: {detail}")
+        cause, tag = _VERDICTS[r["verdict"]]
+        detail = f"{tag} {r['why']}; the check says: {detail}"
     asked = _seed_prompt(trace)
     if asked and _plain(asked) != _plain(ep.prompt):
         detail = f'{detail} [the seed\'s run asked: "{asked}"]'
@@ -115,6 +117,8 @@ def _run_cause(kind: str | None, reason: str, where: str) -> tuple[str, str]:
         return "seed program wrong", detail
     if kind == "grasp_missed" or "closed on nothing" in low or "missed" in low:
         return "grasp missed", detail
+    if kind == "already_holding" or "already holds" in low:
+        return "seed program wrong", detail + " (the program grasps again with the hand full)"
     if kind == "nothing_held" or "not holding anything" in low:
         return "seed program wrong", detail + " (the program releases with nothing in the hand)"
     return "other", detail
@@ -208,9 +212,11 @@ def write_replay_report(out: Path, suite: Suite, episodes: list[Episode], missin
     causes = {e.key: failure_cause(e, load_trace(out, e)) for e in kept if not e.success}
     runs = sorted({e.run for e in kept})
     rate = statistics.fmean(1.0 if e.success else 0.0 for e in kept) if kept else 0.0
+    ran_at = _episode_commits(out)
     parts = [
         "# The seed's released programs, replayed here\n",
-        f"Command: `{command}`" + (f" at commit `{commit}`" if commit else "") + "\n",
+        f"Command: `{command}`" + (f"; this report written at commit `{commit}`" if commit else "")
+        + (f"; its episodes ran at {', '.join(f'`{c}`' for c in ran_at)}" if ran_at else "") + "\n",
         (f"{len(kept)} episodes ({len(runs)} runs × prompts with a seed row; {len(missing)} seed rows missing, "
          f"left out); {sum(e.success for e in kept)} succeed ({rate:.2f}). Coder: a script replaying the seed's "
          "GPT programs (no LLM), mapped into our frame by bench/frame_map.py; one attempt, validator, dry run, "
@@ -223,8 +229,9 @@ def write_replay_report(out: Path, suite: Suite, episodes: list[Episode], missin
          "run, and why; *hand-over*: released at the mouth and the check still fails; *check*: the program ran "
          "to its end and the check says the prompt is not done. Such programs were reviewed by hand "
          "(bench/data/replay_review.yaml): *seed program wrong* where the program does not do what its prompt "
-         "asks (or names objects the scene lacks, or holds no program), *check (check questioned)* where the "
-         "check or our scene is in doubt.\n"),
+         "asks (or names objects the scene lacks, or holds no program), *release misplaced* where the program "
+         "is right but a released object did not stay where it was set (slid or fell off), *check (check "
+         "questioned)* where the check or our scene is in doubt.\n"),
         cause_table(kept, causes, systems),
         "## Per prompt\n",
         per_prompt_list(suite, kept, causes, missing, systems),
@@ -233,6 +240,24 @@ def write_replay_report(out: Path, suite: Suite, episodes: list[Episode], missin
     path = out / "replay.md"
     path.write_text("\n".join(parts), encoding="utf-8")
     return path
+
+
+def _episode_commits(out: Path) -> list[str]:
+    """The commits recorded by the invocations that ran episodes into `out` (runs.jsonl)."""
+    found: list[str] = []
+    try:
+        lines = (out / "runs.jsonl").read_text(encoding="utf-8").splitlines()
+    except OSError:
+        return found
+    for line in lines:
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            continue
+        c = rec.get("commit") if isinstance(rec, dict) and rec.get("recorded") else None
+        if c and c not in found:
+            found.append(c)
+    return found
 
 
 def _clip(text: str, limit: int = 300) -> str:

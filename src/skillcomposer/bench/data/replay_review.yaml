@@ -4,7 +4,8 @@
 # that fails earlier (a slip, a refused placement) is reported by that cause instead.
 # Runs are 1-5 in the order of the seed's files (oldest first); `all` means every run. Reviewed on the replay at
 # commit 820be65 (the programs are the seed's and do not change; what the body makes of them may).
-# verdict: seed = the seed's program is wrong for its prompt; check = the check or the scene is questionable.
+# verdict: seed = the seed's program is wrong for its prompt; check = the check or the scene is questionable;
+# body = the program is right but what it released did not stay where it was set (reported as "release misplaced").
 coder:  # none_objects, none_feeding: mostly one or two calls, the first steps of a longer task
   6: [{runs: all, verdict: seed, why: "only grasps the crackers; never carries them across or sets them down"}]
   8:
@@ -48,4 +49,7 @@ coder+eval:  # eval_objects, eval_feeding
   8: [{runs: all, verdict: seed, why: "moves the fruit 15 cm along +Z, away from the user (the user's camera is at Z = -1.5 in the seed's scene as well), not closer"}]
   10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, 12 cm farther from the user (our table reaches back under the robot's base), so a program that hits the seed's centre fails by about 12 cm"}]
   17: [{runs: [3], verdict: seed, why: "removes the crackers (food) too, and moves each item only 18 cm toward the user, which leaves it on our table"}]
+  19: [{runs: [1], verdict: body, why: "stacks the cubes in a sensible place but drops the large cube from 5 cm onto the middle one (the seed's release drops by default); it falls off"}]
   27: [{runs: [2, 3], verdict: seed, why: "moves the fork onto the knife's place, then the knife to where the fork is now (the knife's own place): the two are not swapped"}]
+  34: [{runs: [3], verdict: body, why: "sets bread, ham, bread on the plate centre; the first slice slid 6 cm on landing, so the ham is beside it"}]
+  38: [{runs: [1, 2, 5], verdict: body, why: "bread, ham and a strawberry are each carried over the plate and dropped from 5 cm; the bread slid off the plate (it ends 13 cm away, the plate pushed 2 cm)"}]
