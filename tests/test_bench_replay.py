@@ -334,7 +334,10 @@ def test_the_cli_replays_in_two_workers_resumes_and_refuses_bad_input(tmp_path, 
     assert [e.success for e in eps] == [True, True, False, True, True]
     report = (out / "replay.md").read_text()
     assert "0.80 ± 0.00" in report and "run 3 (eval_objects/eval_20260103_000000.csv)" in report
-    assert "its episodes ran at" in report
+    from skillcomposer.bench.cli import _git_head
+
+    if _git_head():  # a git checkout: the report names the commit the episodes ran at
+        assert "its episodes ran at" in report
     assert (out / "table.md").exists()
     assert main([*args, "--resume"]) == 0
     assert len(EpisodeLog(out / "episodes.jsonl").load()) == 5

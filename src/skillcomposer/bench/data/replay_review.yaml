@@ -47,7 +47,7 @@ coder:  # none_objects, none_feeding: mostly one or two calls, the first steps o
   40: [{runs: all, verdict: seed, why: "grasps one fruit and stops; nothing is put on the plate"}]
 coder+eval:  # eval_objects, eval_feeding
   8: [{runs: all, verdict: seed, why: "moves the fruit 15 cm along +Z, away from the user (the user's camera is at Z = -1.5 in the seed's scene as well), not closer"}]
-  10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, 12 cm farther from the user (our table reaches back under the robot's base), so a program that hits the seed's centre fails by about 12 cm"}]
+  10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, which lies off the origin wherever our table is not centred on it (at 820be65 it was 12 cm farther from the user, the table reaching back under the robot's base)"}]
   17: [{runs: [3], verdict: seed, why: "removes the crackers (food) too, and moves each item only 18 cm toward the user, which leaves it on our table"}]
   19: [{runs: [1], verdict: body, why: "stacks the cubes in a sensible place but drops the large cube from 5 cm onto the middle one (the seed's release drops by default); it falls off"}]
   27: [{runs: [2, 3], verdict: seed, why: "moves the fork onto the knife's place, then the knife to where the fork is now (the knife's own place): the two are not swapped"}]
