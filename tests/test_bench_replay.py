@@ -243,6 +243,15 @@ def test_failure_causes_from_the_trace(attempt, cause):
     assert failure_cause(ep, {"attempts": [attempt]})[0] == cause
 
 
+def test_a_safety_refusal_is_its_own_cause_not_a_hand_over():
+    from skillcomposer.bench.episodes import Episode
+
+    err = ("no acceptable program after 1 tries; last problem: the safety check refused it: Knife ends 0.144 m "
+           "closer to the person's head than it started")
+    ep = Episode("coder", "feeding", 1, 23, "p", "c", False, "why", False, 1, 0, 0, 0.0, 0.0, error=err)
+    assert failure_cause(ep, {"attempts": [{"program": [{}], "feedback": "x"}]})[0] == "safety refused"
+
+
 def test_a_program_that_ran_to_its_end_takes_its_hand_review():
     from skillcomposer.bench.episodes import Episode
 

@@ -21,7 +21,7 @@ from .suite import Suite
 # Failure causes, in the order the report lists them. The first seven are the body's and the seed's; the last
 # ones are what is left.
 CAUSES = ("slip", "one-finger", "refused placement", "reach", "hand-over", "grasp missed", "release misplaced",
-          "check", "seed program wrong", "other")
+          "safety refused", "check", "seed program wrong", "other")
 _VERDICTS = {"seed": ("seed program wrong", "(reviewed)"), "check": ("check", "(check questioned)"),
              "body": ("release misplaced", "(reviewed: the program is right)")}
 TARGETS = {"coder": 0.15, "coder+eval": 0.10}  # issue 13's "done when": within this of the paper per category
@@ -103,6 +103,8 @@ def _cause(ep: Episode, trace: dict[str, Any] | None) -> tuple[str, str]:
 def _run_cause(kind: str | None, reason: str, where: str) -> tuple[str, str]:
     detail = f"{where}: {reason}"
     low = reason.lower()
+    if "safety check refused" in low:  # the loop's safety stage, before anything moved
+        return "safety refused", detail
     if "slipped" in low:
         return "slip", detail
     if "one finger" in low or "did not close on" in low:
