@@ -46,6 +46,8 @@ coder:  # none_objects, none_feeding: mostly one or two calls, the first steps o
   39: [{runs: all, verdict: seed, why: "grasps the peach and stops"}]
   40: [{runs: all, verdict: seed, why: "grasps one fruit and stops; nothing is put on the plate"}]
 coder+eval:  # eval_objects, eval_feeding
+  6: [{runs: all, verdict: check, why: "carries the crackers 0.5-0.6 m along +Z (0.30-0.36 m here) to the far side, which lay on the seed's table; where our table's far edge is nearer (y 0.30 at main 16ebc67) they fall to the floor: the scene's table is shorter than the seed's layout"}]
+  11: [{runs: [4], verdict: seed, why: "moves the rightmost banana (Banana1) 10 cm right and the leftmost 5 cm left: the two are swapped"}]
   8: [{runs: all, verdict: seed, why: "moves the fruit 15 cm along +Z, away from the user (the user's camera is at Z = -1.5 in the seed's scene as well), not closer"}]
   10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, which lies off the origin wherever our table is not centred on it (at 820be65 it was 12 cm farther from the user, the table reaching back under the robot's base)"}]
   17: [{runs: [3], verdict: seed, why: "removes the crackers (food) too, and moves each item only 18 cm toward the user, which leaves it on our table"}]
@@ -53,3 +55,4 @@ coder+eval:  # eval_objects, eval_feeding
   27: [{runs: [2, 3], verdict: seed, why: "moves the fork onto the knife's place, then the knife to where the fork is now (the knife's own place): the two are not swapped"}]
   34: [{runs: [3], verdict: body, why: "sets bread, ham, bread on the plate centre; the first slice slid 6 cm on landing, so the ham is beside it"}]
   38: [{runs: [1, 2, 5], verdict: body, why: "bread, ham and a strawberry are each carried over the plate and dropped from 5 cm; the bread slid off the plate (it ends 13 cm away, the plate pushed 2 cm)"}]
+  35: [{runs: all, verdict: check, why: "the napkin is brought to the mouth with move_to_object('mouth'), our primitive's serving point 9 cm in front of the lips by design; a check that wants the napkin at the lips cannot be met through that primitive"}]
