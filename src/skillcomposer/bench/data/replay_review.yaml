@@ -8,6 +8,7 @@
 # body = the program is right but what it released did not stay where it was set (reported as "release misplaced").
 coder:  # none_objects, none_feeding: mostly one or two calls, the first steps of a longer task
   6: [{runs: all, verdict: seed, why: "only grasps the crackers; never carries them across or sets them down"}]
+  7: [{runs: [1, 2, 4, 5], verdict: seed, why: "only grasps the rightmost banana; it is not moved or set down"}]
   8:
     - {runs: [2, 4], verdict: seed, why: "only grasps the orange"}
     - {runs: [1], verdict: seed, why: "moves the orange right and away from the user twice and never releases it"}
