@@ -243,6 +243,15 @@ def test_failure_causes_from_the_trace(attempt, cause):
     assert failure_cause(ep, {"attempts": [attempt]})[0] == cause
 
 
+def test_a_safety_refusal_is_its_own_cause_not_a_hand_over():
+    from skillcomposer.bench.episodes import Episode
+
+    err = ("no acceptable program after 1 tries; last problem: the safety check refused it: Knife ends 0.144 m "
+           "closer to the person's head than it started")
+    ep = Episode("coder", "feeding", 1, 23, "p", "c", False, "why", False, 1, 0, 0, 0.0, 0.0, error=err)
+    assert failure_cause(ep, {"attempts": [{"program": [{}], "feedback": "x"}]})[0] == "safety refused"
+
+
 def test_a_program_that_ran_to_its_end_takes_its_hand_review():
     from skillcomposer.bench.episodes import Episode
 
@@ -256,6 +265,9 @@ def test_a_program_that_ran_to_its_end_takes_its_hand_review():
     unreviewed = replace(ep, prompt_id=7, prompt="Move rightmost banana to the left of the can")
     assert failure_cause(unreviewed, ran)[0] == "check"
     assert "the seed's run asked" in failure_cause(unreviewed, ran)[1]  # its wording differs from the prompt's
+    slid = replace(ep, prompt_id=38, run=1, prompt="Make a small snack by placing bread, ham, and a strawberry on "
+                   "the plate", reason="no bread is on the plate")
+    assert failure_cause(slid, ran)[0] == "release misplaced"
 
 
 # ------------------------------------------------------------------------------------------ through the session
@@ -331,6 +343,10 @@ def test_the_cli_replays_in_two_workers_resumes_and_refuses_bad_input(tmp_path, 
     assert [e.success for e in eps] == [True, True, False, True, True]
     report = (out / "replay.md").read_text()
     assert "0.80 ± 0.00" in report and "run 3 (eval_objects/eval_20260103_000000.csv)" in report
+    from skillcomposer.bench.cli import _git_head
+
+    if _git_head():  # a git checkout: the report names the commit the episodes ran at
+        assert "its episodes ran at" in report
     assert (out / "table.md").exists()
     assert main([*args, "--resume"]) == 0
     assert len(EpisodeLog(out / "episodes.jsonl").load()) == 5
