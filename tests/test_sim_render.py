@@ -138,6 +138,35 @@ def test_fast_detail_draws_the_robot_from_its_collision_shapes(world, renderer):
         R.Renderer(world, detail="ultra")
 
 
+def test_reduced_detail_draws_the_same_picture_with_fewer_triangles(world, renderer):
+    from skillcomposer.sim import meshlod
+
+    m = world.model
+    before = (m.mesh_face.copy(), m.mesh_facenum.copy())
+    small = meshlod.reduced_model(m, R.REDUCED_CELL_M)
+    assert meshlod.face_count(small) < 0.7 * meshlod.face_count(m)
+    visual = set(meshlod.visual_mesh_ids(m))
+    others = [i for i in range(m.nmesh) if i not in visual]
+    assert others and all(small.mesh_facenum[i] == m.mesh_facenum[i] for i in others)  # collision meshes kept
+    assert np.array_equal(m.mesh_face, before[0]) and np.array_equal(m.mesh_facenum, before[1])  # world's untouched
+    with R.Renderer(world, width=160, height=120, detail="reduced") as reduced, \
+            R.Renderer(world, width=160, height=120, detail="fast") as fast:
+        full, red, rough = renderer.render("main"), reduced.render("main"), fast.render("main")
+    clear = lambda a, b: float(np.mean(np.abs(a.astype(int) - b.astype(int)).max(axis=-1) > 40))  # noqa: E731
+    assert clear(full, red) < 0.25 * clear(full, rough)  # close to full detail, unlike the collision shapes
+
+
+def test_cluster_faces_drops_collapsed_and_duplicate_faces():
+    from skillcomposer.sim.meshlod import cluster_faces
+
+    verts = np.array([[0, 0, 0], [0.001, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], dtype=float)
+    faces = np.array([[0, 1, 2], [0, 2, 3], [1, 2, 3], [2, 4, 3]])  # face 0 collapses; face 2 becomes face 1
+    kept, new = cluster_faces(verts, faces, 0.01)
+    assert kept.tolist() == [1, 3] and new.tolist() == [[0, 2, 3], [2, 4, 3]]
+    with pytest.raises(ValueError, match="positive"):
+        cluster_faces(verts, faces, 0.0)
+
+
 def test_unknown_camera_names_the_choices(renderer):
     with pytest.raises(R.RenderError, match="main.*top.*front"):
         renderer.render("ceiling")
@@ -193,6 +222,13 @@ def test_a_replaced_model_is_refused_not_read(scene_world):
 def test_jpeg_encoding_round_trips(renderer):
     jpeg = R.encode_jpeg(renderer.render("main"))
     assert Image.open(io.BytesIO(jpeg)).size == (160, 120)
+    assert R.jpeg_comment(jpeg) is None
+    tagged = R.encode_jpeg(renderer.render("main"), comment="sc n=7 m=0 d=full")
+    assert R.jpeg_comment(tagged) == "sc n=7 m=0 d=full"
+    decoded = Image.open(io.BytesIO(tagged))
+    assert decoded.size == (160, 120) and decoded.info.get("comment") == b"sc n=7 m=0 d=full"
+    with pytest.raises(ValueError, match="250"):
+        R.encode_jpeg(renderer.render("main"), comment="x" * 300)
 
 
 # ------------------------------------------------------------------- FrameStreamer
@@ -214,6 +250,7 @@ def test_streamer_delivers_new_frames_while_the_world_moves(world):
         assert counts == sorted(set(counts))  # strictly increasing
         assert s.backend in ("egl", "osmesa")
         assert s.stats()["frames"] == counts[-1]
+        assert R.jpeg_comment(jpeg).startswith(f"sc n={counts[-1]} m=")  # the page reads the number from it
 
 
 def test_streamer_does_not_redraw_an_unchanged_world(world):
@@ -271,15 +308,41 @@ def test_streamer_follows_a_new_world(world):
         assert n2 > n and s.error is None
 
 
-def test_auto_detail_drops_to_fast_when_drawing_cannot_keep_up(world):
-    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full detail.
+def test_auto_detail_steps_down_to_fast_when_drawing_cannot_keep_up(world):
+    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full, then reduced detail.
     with R.FrameStreamer(world, "main", fps=1000, width=64, height=48) as s:
         assert s.detail == "full"
         n, _ = s.wait_for_frame(0, timeout=30)
-        for _ in range(R.AUTO_WINDOW + 1):
+        seen = []
+        for _ in range(2 * R.AUTO_WINDOW + 2):
             teleport(world, "Cube1", 0.002)
-            n, _ = s.wait_for_frame(n, timeout=30)
+            n, jpeg = s.wait_for_frame(n, timeout=30)
+            seen.append(R.jpeg_comment(jpeg).rsplit("d=", 1)[1])
         assert s.stats()["detail"] == "fast" and s.error is None
+        assert sorted(set(seen), key=seen.index) == ["full", "reduced", "fast"]  # in that order, each once
+
+
+def test_ticks_the_renderer_could_not_serve_while_the_world_moved_are_counted(world):
+    # The world changes all the time and a 1 ms period is far shorter than any draw of the Panda's meshes:
+    # every frame leaves ticks unserved. An unchanging world leaves none (nothing was asked for).
+    stop = threading.Event()
+
+    def mover() -> None:
+        while not stop.is_set():
+            teleport(world, "Cube1", 1e-5)
+
+    with R.FrameStreamer(world, "main", fps=1000, width=64, height=48, detail="full") as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        still = s.stats()["missed"]
+        t = threading.Thread(target=mover, daemon=True)
+        t.start()
+        try:
+            n2, jpeg = s.wait_for_frame(n + 5, timeout=60)
+        finally:
+            stop.set()
+            t.join()
+        tagged = int(R.jpeg_comment(jpeg).split("m=")[1].split()[0])
+        assert still == 0 and n2 > n + 5 and 0 < tagged <= s.stats()["missed"]
     with R.FrameStreamer(world, "main", fps=1000, width=64, height=48, detail="full") as s:
         n, _ = s.wait_for_frame(0, timeout=30)
         for _ in range(R.AUTO_WINDOW + 1):

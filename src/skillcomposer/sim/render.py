@@ -197,8 +197,12 @@ def orbit_from_model_camera(model: Any, data: Any, name: str, distance: float | 
 
 
 Camera = str | OrbitCamera
-DETAILS = ("full", "fast")  # fast: the robot drawn with its collision shapes, about 3x less CPU per frame
-AUTO_WINDOW = 10  # frames a FrameStreamer with detail="auto" looks at before deciding full detail is too slow
+# full: menagerie's visual meshes as shipped; reduced: the same meshes clustered on a REDUCED_CELL_M grid (about
+# half the triangles, the same picture to within a few pixels); fast: the robot drawn with its collision shapes
+# (about 3x less CPU per frame than full, and it looks like it). A FrameStreamer's "auto" walks down this list.
+DETAILS = ("full", "reduced", "fast")
+REDUCED_CELL_M = 0.004
+AUTO_WINDOW = 10  # frames a FrameStreamer with detail="auto" looks at before deciding a detail is too slow
 
 
 # ---------------------------------------------------------------- renderer
@@ -221,6 +225,13 @@ class Renderer:
         self._mj = mujoco
         self._world = world
         self._model = world.model
+        # The model the GL context draws: the world's own, or a copy of the same sizes with lighter meshes.
+        self._draw_model = world.model
+        if detail == "reduced":
+            from .meshlod import reduced_model
+
+            with world.lock:
+                self._draw_model = reduced_model(world.model, REDUCED_CELL_M)
         self._owner = threading.get_ident()
         self.width, self.height = int(width), int(height)
         self.backend = gl_backend()
@@ -248,13 +259,13 @@ class Renderer:
     def _make_renderer(self, msaa: bool) -> Any:
         # The offscreen buffer size and MSAA sample count are read from the model when the GL context is made;
         # set them for this context and put the model's values back, so the World's model is left as it was.
-        vis = self._model.vis
+        vis = self._draw_model.vis
         saved = (vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples)
         vis.global_.offwidth = max(saved[0], self.width)
         vis.global_.offheight = max(saved[1], self.height)
         vis.quality.offsamples = saved[2] if msaa else 0
         try:
-            return self._mj.Renderer(self._model, self.height, self.width)
+            return self._mj.Renderer(self._draw_model, self.height, self.width)
         except Exception as e:  # GL errors come as ImportError, RuntimeError or ctypes errors depending on backend
             raise RenderError(f"cannot create a {self.backend} rendering context: {e}. "
                               "Try MUJOCO_GL=osmesa, or call select_gl_backend() before importing mujoco.") from e
@@ -319,10 +330,13 @@ class Renderer:
             eye.frustum_top *= k
             eye.frustum_bottom *= k
 
-    def draw(self) -> np.ndarray:
-        """Draw the last updated scene: (height, width, 3) uint8. No lock: the scene is our own copy."""
+    def draw(self, out: np.ndarray | None = None) -> np.ndarray:
+        """Draw the last updated scene: (height, width, 3) uint8. No lock: the scene is our own copy.
+
+        `out`, when given, receives the pixels (no new array per frame); it is what is returned.
+        """
         self._check_thread()
-        return self._renderer.render()
+        return self._renderer.render(out=out)
 
     def render(self, camera: Camera | None = None) -> np.ndarray:
         self.update_scene(camera)
@@ -342,12 +356,28 @@ class Renderer:
         self.close()
 
 
-def encode_jpeg(image: np.ndarray, quality: int = 80) -> bytes:
+def encode_jpeg(image: np.ndarray, quality: int = 80, comment: str | None = None) -> bytes:
+    """JPEG bytes (Pillow's libjpeg-turbo). `comment` goes in a COM segment right after SOI, where a page can
+    read it from the first bytes of the data URI (the stream puts the frame's number there)."""
     from PIL import Image
 
     buf = io.BytesIO()
     Image.fromarray(image).save(buf, format="JPEG", quality=quality)
-    return buf.getvalue()
+    jpeg = buf.getvalue()
+    if comment is None:
+        return jpeg
+    text = comment.encode("ascii")
+    if len(text) > 250:
+        raise ValueError("a JPEG comment for the stream must be at most 250 bytes")
+    return jpeg[:2] + b"\xff\xfe" + (len(text) + 2).to_bytes(2, "big") + text + jpeg[2:]
+
+
+def jpeg_comment(jpeg: bytes) -> str | None:
+    """The COM segment encode_jpeg put right after SOI, if any."""
+    if len(jpeg) < 6 or jpeg[:4] != b"\xff\xd8\xff\xfe":
+        return None
+    n = int.from_bytes(jpeg[4:6], "big")
+    return jpeg[6:4 + n].decode("ascii", "replace")
 
 
 # ---------------------------------------------------------------- streamer
@@ -361,8 +391,13 @@ def _fingerprint(data: Any) -> bytes:
 class FrameStreamer:
     """Renders a world in its own thread at up to `fps`, only when the world or the camera changed.
 
-    detail: "full", "fast" (see Renderer), or "auto": full until the median draw time of the last 10 frames
-    exceeds the frame budget (1/fps), then fast for the rest of the streamer's life (`detail` says which).
+    detail: "full", "reduced", "fast" (see Renderer), or "auto": full until the median draw time of the last 10
+    frames exceeds the frame budget (1/fps), then the next level down (reduced, then fast) for the rest of the
+    streamer's life (`detail` says which).
+
+    Each JPEG carries "sc n=<frame> m=<missed> d=<detail>" in a comment segment: a page that counts the frames
+    it draws can tell those it never drew (gaps in n) from ticks the renderer could not serve while the world
+    kept changing (m, also in stats()).
 
     Other threads read `latest_jpeg()`, `frame_count`, `fps`, or block in `wait_for_frame(after)`. Camera
     controls (set_camera, orbit, zoom, reset_camera) may be called from any thread. The constructor returns once
@@ -393,6 +428,9 @@ class FrameStreamer:
         self._dirty = True
         self._jpeg: bytes | None = None
         self._frames = 0
+        self._missed = 0  # frame ticks the world changed in but no frame was drawn (rendering fell behind)
+        self._last_change: float | None = None  # when the previous frame of an unbroken run of changes began
+        self._pixels: np.ndarray | None = None  # the readback buffer, reused frame after frame
         self._stamps: deque[float] = deque(maxlen=30)
         self._timings: dict[str, float] = {}
         self._error: str | None = None
@@ -433,8 +471,9 @@ class FrameStreamer:
         with self._cond:
             timings = dict(self._timings)
             frames, error = self._frames, self._error
-        return {"frames": frames, "fps": round(self.fps, 1), "backend": self.backend, "detail": self.detail,
-                "error": error,
+            missed = self._missed
+        return {"frames": frames, "missed": missed, "fps": round(self.fps, 1), "backend": self.backend,
+                "detail": self.detail, "error": error,
                 **{k: round(v * 1000, 1) for k, v in timings.items()}}
 
     @property
@@ -504,9 +543,9 @@ class FrameStreamer:
         self.backend = renderer.backend
         return renderer
 
-    def _too_slow_for_full_detail(self) -> bool:
+    def _too_slow_for_this_detail(self) -> bool:
         d = self._draw_times
-        return (self._auto and self.detail == "full" and len(d) == d.maxlen
+        return (self._auto and self.detail != DETAILS[-1] and len(d) == d.maxlen
                 and statistics.median(d) > self._period)
 
     def _run(self) -> None:
@@ -531,10 +570,13 @@ class FrameStreamer:
                     world, camera, version, dirty = self._world, self._camera, self._camera_version, self._dirty
                     self._dirty = False
                 with world.lock:
-                    if self._too_slow_for_full_detail():
-                        log.info("drawing takes %.0f ms, over the %.0f ms frame budget: switching to fast detail",
-                                 statistics.median(self._draw_times) * 1000, self._period * 1000)
-                        self.detail = "fast"
+                    if self._too_slow_for_this_detail():
+                        lower = DETAILS[DETAILS.index(self.detail) + 1]
+                        log.info("drawing takes %.0f ms, over the %.0f ms frame budget: %s detail -> %s",
+                                 statistics.median(self._draw_times) * 1000, self._period * 1000, self.detail,
+                                 lower)
+                        self.detail = lower
+                        self._draw_times.clear()
                         renderer.close()
                         renderer = self._make_renderer(world)
                         dirty = True
@@ -549,6 +591,8 @@ class FrameStreamer:
                 if changed:
                     last_print, last_camera = fp, version
                     self._publish(renderer, started)
+                else:
+                    self._last_change = None
                 self._wake.wait(max(0.0, self._period - (time.monotonic() - started)))
         except Exception as e:
             log.exception("render thread stopped")
@@ -560,15 +604,28 @@ class FrameStreamer:
             if renderer is not None:
                 renderer.close()
 
+    def _count_missed(self, started: float) -> int:
+        """Whole frame periods since the last frame of this run of changes that got no frame of their own."""
+        last, self._last_change = self._last_change, started
+        if last is None:
+            return 0
+        return max(0, int((started - last) / self._period + 0.5) - 1)
+
     def _publish(self, renderer: Renderer, started: float) -> None:
+        missed = self._count_missed(started)
         t0 = time.monotonic()
-        image = renderer.draw()
+        shape = (renderer.height, renderer.width, 3)
+        if self._pixels is None or self._pixels.shape != shape:
+            self._pixels = np.empty(shape, dtype=np.uint8)
+        image = renderer.draw(out=self._pixels)
         t1 = time.monotonic()
-        jpeg = encode_jpeg(image, self._quality)
+        with self._cond:
+            n, missed = self._frames + 1, self._missed + missed
+        jpeg = encode_jpeg(image, self._quality, comment=f"sc n={n} m={missed} d={self.detail}")
         t2 = time.monotonic()
         with self._cond:
             self._jpeg = jpeg
-            self._frames += 1
+            self._frames, self._missed = n, missed
             self._stamps.append(t2)
             self._timings = {"update_ms": t0 - started, "draw_ms": t1 - t0, "encode_ms": t2 - t1}
             self._cond.notify_all()

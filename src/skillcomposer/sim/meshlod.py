@@ -1,0 +1,68 @@
+"""A cheaper copy of a model's visual meshes for drawing: vertex clustering, made at run time from the shipped meshes.
+
+Why: on llvmpipe the Panda's visual meshes (about 135k triangles, menagerie's geom group 2) are most of a
+frame's CPU; lighting is per vertex, so it scales with them too. Clustering vertices on a grid of a few
+millimetres keeps the silhouette and shading at 640x480 (benchmarks/render_fps.py prints the pixel difference)
+with about half the triangles.
+
+How: the copy has the same sizes as the original (same bodies, geoms, arrays), so it can draw the original's
+MjData; only each visual mesh's face list is rewritten in place and its face count lowered. A face keeps its
+original corner normals and texture coordinates, which is what keeps the shading smooth. Collision meshes and
+the physics model are never touched: the copy is for a renderer's GL context only.
+"""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+import numpy as np
+
+VISUAL_GROUP = 2  # menagerie's convention: group 2 holds the detailed visual meshes
+
+
+def visual_mesh_ids(model: Any, group: int = VISUAL_GROUP) -> list[int]:
+    """Meshes used by geoms of `group` (the ones drawn at full detail and not used for contacts)."""
+    import mujoco
+
+    geoms = np.flatnonzero((model.geom_group == group) & (model.geom_type == mujoco.mjtGeom.mjGEOM_MESH))
+    return sorted({int(model.geom_dataid[g]) for g in geoms if model.geom_dataid[g] >= 0})
+
+
+def cluster_faces(vertices: np.ndarray, faces: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray]:
+    """(kept, new_faces): the indices of the faces to keep, and their corners moved to one vertex per grid cell.
+
+    Each vertex is replaced by the first vertex of its cell (an existing vertex, so no vertex array changes);
+    faces that collapse to a line or a point, and duplicates of a face already kept, are dropped.
+    """
+    if not cell > 0:
+        raise ValueError(f"cell size must be positive, got {cell}")
+    keys = np.floor(vertices / cell).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    moved = first[inverse.ravel()][faces]
+    proper = (moved[:, 0] != moved[:, 1]) & (moved[:, 1] != moved[:, 2]) & (moved[:, 0] != moved[:, 2])
+    _, unique = np.unique(np.sort(moved, axis=1), axis=0, return_index=True)
+    keep = np.zeros(len(faces), dtype=bool)
+    keep[unique] = True
+    kept = np.flatnonzero(keep & proper)
+    return kept, moved[kept]
+
+
+def reduced_model(model: Any, cell: float, group: int = VISUAL_GROUP) -> Any:
+    """A copy of `model` whose visual meshes are clustered on a `cell`-metre grid (see module doc)."""
+    out = copy.copy(model)
+    for mid in visual_mesh_ids(model, group):
+        va, nv = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
+        fa, nf = int(model.mesh_faceadr[mid]), int(model.mesh_facenum[mid])
+        kept, faces = cluster_faces(model.mesh_vert[va:va + nv], model.mesh_face[fa:fa + nf], cell)
+        k = len(kept)
+        out.mesh_face[fa:fa + k] = faces
+        out.mesh_facenormal[fa:fa + k] = model.mesh_facenormal[fa:fa + nf][kept]
+        if model.mesh_texcoordadr[mid] >= 0:
+            out.mesh_facetexcoord[fa:fa + k] = model.mesh_facetexcoord[fa:fa + nf][kept]
+        out.mesh_facenum[mid] = k
+    return out
+
+
+def face_count(model: Any, group: int = VISUAL_GROUP) -> int:
+    return int(sum(int(model.mesh_facenum[m]) for m in visual_mesh_ids(model, group)))
