@@ -1,9 +1,12 @@
-"""Render speed at 640x480 for the objects scene's main camera: scene update, draw+readback and JPEG encode timed
-separately, then the FrameStreamer's achieved rate while physics runs in another thread.
+"""Render cost at 640x480 for the objects scene's main camera, first as CPU time per streamed frame (scene update,
+draw + readback, JPEG encode, base64 data URI: all the server does per frame) for today's way and each cheaper
+level, interleaved round by round in one run so a loaded machine weighs on all of them alike, printed as ratios;
+then wall-clock breakdowns and the FrameStreamer's achieved rate per detail while physics runs in another thread.
 
-    MUJOCO_GL=egl .venv/bin/python benchmarks/render_fps.py [--frames 200] [--scene objects] [--quality 80]
+    MUJOCO_GL=egl .venv/bin/python benchmarks/render_fps.py [--frames 150] [--scene objects] [--quality 80]
 
-Prints figures only; nothing here is asserted (speed does not belong in tests).
+CPU time is the process's (time.process_time), which includes llvmpipe's raster threads; nothing else runs in
+the process during the CPU rounds. Prints figures only; nothing here is asserted (speed does not belong in tests).
 """
 
 from __future__ import annotations
@@ -19,7 +22,20 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported
 
 import mujoco
 
-from skillcomposer.sim.render import FrameStreamer, Renderer, encode_jpeg, gl_backend
+import numpy as np
+
+from skillcomposer.sim import meshlod
+from skillcomposer.sim.render import REDUCED_CELL_M, FrameStreamer, Renderer, encode_jpeg, gl_backend
+from skillcomposer.ui.stream import data_uri
+
+# (label, Renderer options, lights kept incl. the headlight or None for all, reuse the readback buffer, tag)
+WAYS = (
+    ("today: full detail, all lights, new array", {"detail": "full"}, None, False, False),
+    ("full detail, buffer reused, tagged", {"detail": "full"}, None, True, True),
+    ("reduced meshes", {"detail": "reduced"}, None, True, True),
+    ("reduced meshes, 2 lights (darker)", {"detail": "reduced"}, 2, True, True),
+    ("fast (collision shapes)", {"detail": "fast"}, None, True, True),
+)
 
 
 def load_world(scene: str):
@@ -86,45 +102,44 @@ def time_renderer(world, camera: str, frames: int, quality: int, **options) -> d
     return t
 
 
-def breakdown(world, camera: str, frames: int = 15) -> None:
-    """Where the draw time goes on llvmpipe: CPU per frame with parts of the scene left out (raw mujoco)."""
-    m, d = world.model, world.data
-    saved = m.vis.quality.offsamples
-    m.vis.quality.offsamples = 0
-    try:
-        r = mujoco.Renderer(m, 480, 640)
-    finally:
-        m.vis.quality.offsamples = saved
-    r.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
-    r.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
-    every = mujoco.MjvOption()
-    no_visual_meshes = mujoco.MjvOption()
-    no_visual_meshes.geomgroup[2] = 0
-
-    def cpu_ms(option, lights: int | None) -> float:
-        def once() -> None:
-            with world.lock:
-                r.update_scene(d, camera, option)
-            if lights is not None:
-                r.scene.nlight = min(lights, r.scene.nlight)
-            r.render()
-
-        once()
-        c = time.process_time()
-        for _ in range(frames):
-            once()
-        return (time.process_time() - c) / frames * 1000
-
-    with world.lock:
-        r.update_scene(d, camera, every)
-    nlight = r.scene.nlight
-    faces = int(m.mesh_facenum.sum()) if m.nmesh else 0
-    print(f"breakdown (CPU ms per frame, all threads; {m.ngeom} geoms, {m.nmesh} meshes with {faces} faces, "
-          f"{nlight} lights incl. headlight):")
-    print(f"  as rendered:                     {cpu_ms(every, None):6.1f}")
-    print(f"  without geom group 2 meshes:     {cpu_ms(no_visual_meshes, None):6.1f}")
-    print(f"  with 1 light:                    {cpu_ms(every, 1):6.1f}")
-    r.close()
+def pipeline_cpu(world, camera: str, frames: int, quality: int, rounds: int = 5) -> None:
+    """CPU ms per streamed frame for each of WAYS, interleaved: `rounds` rounds of frames/rounds frames each."""
+    renderers = [Renderer(world, 640, 480, **opts) for _, opts, *_ in WAYS]
+    pictures = []
+    for r, (_, _, lights, _, _) in zip(renderers, WAYS, strict=True):
+        r.update_scene(camera)  # warm-up: the first frame uploads meshes and textures
+        if lights is not None:
+            r._renderer.scene.nlight = min(lights, r._renderer.scene.nlight)  # a measurement, not an API
+        pictures.append(r.draw().astype(int))
+    cpu = [[] for _ in WAYS]
+    buffers = [np.empty((480, 640, 3), np.uint8) for _ in WAYS]
+    n = 0
+    per_round = max(1, frames // rounds)
+    for _ in range(rounds):
+        for i, (r, (_, _, lights, reuse, tag)) in enumerate(zip(renderers, WAYS, strict=True)):
+            for _ in range(per_round):
+                step_world(world, 2)
+                c0 = time.process_time()
+                r.update_scene(camera)
+                if lights is not None:
+                    r._renderer.scene.nlight = min(lights, r._renderer.scene.nlight)
+                img = r.draw(out=buffers[i] if reuse else None)
+                n += 1
+                data_uri(encode_jpeg(img, quality, comment=f"sc n={n} m=0 d=x" if tag else None))
+                cpu[i].append(time.process_time() - c0)
+    for r in renderers:
+        r.close()
+    base = statistics.median(cpu[0])
+    faces_full, faces_reduced = meshlod.face_count(world.model), meshlod.face_count(
+        meshlod.reduced_model(world.model, REDUCED_CELL_M))
+    print(f"CPU per streamed frame (update + draw + JPEG q{quality} + base64), {rounds} interleaved rounds of "
+          f"{per_round} frames; visual triangles full {faces_full}, reduced {faces_reduced} "
+          f"(cell {REDUCED_CELL_M * 1000:.0f} mm):")
+    for (label, *_), samples, pic in zip(WAYS, cpu, pictures, strict=True):
+        med = statistics.median(samples)
+        clear = float(np.mean(np.abs(pic - pictures[0]).max(axis=-1) > 40))
+        print(f"  {label:45s} {med * 1000:6.1f} ms median  x{med / base:4.2f} of today  "
+              f"({1 / med:5.1f} fps of CPU; pixels clearly unlike full: {clear * 100:4.1f}%)")
 
 
 def report(label: str, t: dict[str, list[float]]) -> None:
@@ -139,7 +154,7 @@ def report(label: str, t: dict[str, list[float]]) -> None:
     print(f"  fps incl. JPEG encode:           {len(total) / sum(total):6.1f}")
 
 
-def streamer_fps(world, camera: str, seconds: float, target: float, quality: int) -> None:
+def streamer_fps(world, camera: str, seconds: float, target: float, quality: int, detail: str = "auto") -> None:
     stop = threading.Event()
 
     def physics() -> None:  # keeps the world changing, so every tick has something new to draw
@@ -150,13 +165,13 @@ def streamer_fps(world, camera: str, seconds: float, target: float, quality: int
     stepper = threading.Thread(target=physics, daemon=True)
     stepper.start()
     try:
-        with FrameStreamer(world, camera, fps=target, quality=quality) as s:
+        with FrameStreamer(world, camera, fps=target, quality=quality, detail=detail) as s:
             n0, _ = s.wait_for_frame(0, timeout=30)
             t0 = time.monotonic()
             time.sleep(seconds)
             n1 = s.frame_count
             elapsed = time.monotonic() - t0
-            print(f"FrameStreamer (target {target:.0f} fps, physics stepping in another thread): "
+            print(f"FrameStreamer detail={detail} (target {target:.0f} fps, physics stepping in another thread): "
                   f"{(n1 - n0) / elapsed:.1f} fps over {elapsed:.1f} s; last frame {s.stats()}")
     finally:
         stop.set()
@@ -171,7 +186,7 @@ def main() -> None:
     ap.add_argument("--quality", type=int, default=80)
     ap.add_argument("--stream-seconds", type=float, default=5.0)
     ap.add_argument("--skip-slow", action="store_true", help="skip the shadows+MSAA comparison")
-    ap.add_argument("--breakdown", action="store_true", help="also time the scene without meshes / lights")
+    ap.add_argument("--walls", action="store_true", help="also the wall-clock breakdown per detail")
     args = ap.parse_args()
 
     world, what = load_world(args.scene)
@@ -179,16 +194,16 @@ def main() -> None:
     print(f"scene: {what}; camera {args.camera!r}; 640x480; backend {gl_backend()}; "
           f"{os.cpu_count()} CPUs ({platform.processor() or platform.machine()}); "
           f"load average {load[0]:.2f}; mujoco {mujoco.__version__}")
-    report(f"default (shadows, reflections, MSAA off), {args.frames} frames",
-           time_renderer(world, args.camera, args.frames, args.quality))
-    report(f"detail='fast' (robot drawn from its collision shapes), {args.frames} frames",
-           time_renderer(world, args.camera, args.frames, args.quality, detail="fast"))
+    pipeline_cpu(world, args.camera, args.frames, args.quality)
+    if args.walls:
+        for detail in ("full", "reduced", "fast"):
+            report(f"detail={detail!r}, wall clock, {args.frames} frames",
+                   time_renderer(world, args.camera, args.frames, args.quality, detail=detail))
     if not args.skip_slow:
         report("shadows + reflections + MSAA on, 10 frames",
                time_renderer(world, args.camera, 10, args.quality, shadows=True, reflections=True, msaa=True))
-    streamer_fps(world, args.camera, args.stream_seconds, 30.0, args.quality)
-    if args.breakdown:
-        breakdown(world, args.camera)
+    for detail in ("full", "reduced", "auto"):
+        streamer_fps(world, args.camera, args.stream_seconds, 30.0, args.quality, detail)
     print(f"load average at the end: {os.getloadavg()[0]:.2f}")
 
 

@@ -156,6 +156,21 @@ def test_reduced_detail_draws_the_same_picture_with_fewer_triangles(world, rende
     assert clear(full, red) < 0.25 * clear(full, rough)  # close to full detail, unlike the collision shapes
 
 
+def test_the_draw_copy_follows_colour_changes_and_leaves_the_world_model_alone(world, renderer):
+    m = world.model
+    floor_grid = m.geom_size[m.geom_type == mujoco.mjtGeom.mjGEOM_PLANE, 2].copy()
+    before = renderer.render("main")
+    gid = m.geom("table_top").id
+    saved = m.geom_rgba[gid].copy()
+    try:
+        m.geom_rgba[gid] = (0.0, 0.9, 0.0, 1.0)  # what a "colours changed" notify() is for
+        after = renderer.render("main")
+    finally:
+        m.geom_rgba[gid] = saved
+    assert differs(before, after) > 0.05
+    assert np.array_equal(m.geom_size[m.geom_type == mujoco.mjtGeom.mjGEOM_PLANE, 2], floor_grid)
+
+
 def test_cluster_faces_drops_collapsed_and_duplicate_faces():
     from skillcomposer.sim.meshlod import cluster_faces
 

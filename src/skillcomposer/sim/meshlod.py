@@ -19,6 +19,9 @@ from typing import Any
 import numpy as np
 
 VISUAL_GROUP = 2  # menagerie's convention: group 2 holds the detailed visual meshes
+# MuJoCo draws a plane as a grid of quads size[2] apart (for per-vertex lighting): the 6 m floor at 5 cm is 29k
+# triangles, about 1 ms a frame on llvmpipe. At 10 cm no pixel moves by more than 8 levels of 255 (measured).
+PLANE_GRID_M = 0.1
 
 
 def visual_mesh_ids(model: Any, group: int = VISUAL_GROUP) -> list[int]:
@@ -46,6 +49,17 @@ def cluster_faces(vertices: np.ndarray, faces: np.ndarray, cell: float) -> tuple
     keep[unique] = True
     kept = np.flatnonzero(keep & proper)
     return kept, moved[kept]
+
+
+def draw_model(model: Any, cell: float | None = None) -> Any:
+    """The copy a renderer draws: planes' lighting grids at least PLANE_GRID_M apart, and, when `cell` is given,
+    the visual meshes clustered on a `cell`-metre grid."""
+    import mujoco
+
+    out = reduced_model(model, cell) if cell is not None else copy.copy(model)
+    planes = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
+    out.geom_size[planes, 2] = np.maximum(model.geom_size[planes, 2], PLANE_GRID_M)
+    return out
 
 
 def reduced_model(model: Any, cell: float, group: int = VISUAL_GROUP) -> Any:

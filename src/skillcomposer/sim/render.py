@@ -225,13 +225,12 @@ class Renderer:
         self._mj = mujoco
         self._world = world
         self._model = world.model
-        # The model the GL context draws: the world's own, or a copy of the same sizes with lighter meshes.
-        self._draw_model = world.model
-        if detail == "reduced":
-            from .meshlod import reduced_model
+        # The GL context draws a copy of the same sizes (so it draws the world's MjData) with cheaper planes and,
+        # at "reduced", lighter meshes; the world's own model is never changed.
+        from .meshlod import draw_model
 
-            with world.lock:
-                self._draw_model = reduced_model(world.model, REDUCED_CELL_M)
+        with world.lock:
+            self._draw_model = draw_model(world.model, REDUCED_CELL_M if detail == "reduced" else None)
         self._owner = threading.get_ident()
         self.width, self.height = int(width), int(height)
         self.backend = gl_backend()
@@ -258,19 +257,17 @@ class Renderer:
 
     def _make_renderer(self, msaa: bool) -> Any:
         # The offscreen buffer size and MSAA sample count are read from the model when the GL context is made;
-        # set them for this context and put the model's values back, so the World's model is left as it was.
+        # the draw model is our own copy, so they are set on it.
         vis = self._draw_model.vis
-        saved = (vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples)
-        vis.global_.offwidth = max(saved[0], self.width)
-        vis.global_.offheight = max(saved[1], self.height)
-        vis.quality.offsamples = saved[2] if msaa else 0
+        vis.global_.offwidth = max(vis.global_.offwidth, self.width)
+        vis.global_.offheight = max(vis.global_.offheight, self.height)
+        if not msaa:
+            vis.quality.offsamples = 0
         try:
             return self._mj.Renderer(self._draw_model, self.height, self.width)
         except Exception as e:  # GL errors come as ImportError, RuntimeError or ctypes errors depending on backend
             raise RenderError(f"cannot create a {self.backend} rendering context: {e}. "
                               "Try MUJOCO_GL=osmesa, or call select_gl_backend() before importing mujoco.") from e
-        finally:
-            vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples = saved
 
     @property
     def world(self) -> Any:
@@ -318,6 +315,9 @@ class Renderer:
             if self._world.model is not self._model:
                 # A scene built for another model would read past the ends of this one's arrays.
                 raise RenderError("the world's model was replaced; make a new Renderer for it")
+            # The draw model is a copy: carry over what a program may change at run time for the picture.
+            self._draw_model.geom_rgba[:] = self._model.geom_rgba
+            self._draw_model.mat_rgba[:] = self._model.mat_rgba
             self._renderer.update_scene(self._world.data, cam, self._option)
         if isinstance(camera, OrbitCamera) and camera.fovy is not None:
             self._set_fovy(camera.fovy)
