@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 from ui_server import ui_server
 
+from skillcomposer.ui.stream import dropped_frames
+
 pytestmark = pytest.mark.browser
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -135,8 +137,11 @@ def run_prompt(page, text: str) -> dict:
         exec_end = page.evaluate("performance.now()")
     times = page.evaluate("window.__scFrameTimes")
     drawn = [x for x in times if exec_start is not None and exec_start <= x <= exec_end]
+    tags = [f for f in page.evaluate("window.__scFrameInfo")
+            if exec_start is not None and exec_start <= f["t"] <= exec_end]
     return {"stages": stages, "frames": len(drawn), "seconds": ((exec_end - exec_start) / 1000.0
-                                                                   if exec_start is not None else 0.0)}
+                                                                   if exec_start is not None else 0.0),
+            "tags": tags}
 
 
 # ---- the tests
@@ -156,9 +161,16 @@ def test_stack_learn_undo_and_frame_rate(server, browser, capsys):
         assert first["frames"] >= 10, f"the camera barely changed while the arm moved: {first}"
         fps = first["frames"] / first["seconds"]
         cores = os.cpu_count()
-        with capsys.disabled():  # the figure belongs in the test log even without -s
+        # Every drawn frame carries the renderer's tag, which the page read back (not a speed: a behaviour).
+        assert len(first["tags"]) == first["frames"], "the page could not read the frame tags"
+        drops = dropped_frames(first["tags"])
+        details = sorted({t["d"] for t in first["tags"]})
+        with capsys.disabled():  # the figures belong in the test log even without -s
             print(f"\nbrowser drew {fps:.1f} fps at 640x480 while the arm moved ({first['frames']} frames in "
-                  f"{first['seconds']:.1f} s; {cores} CPU cores, load average {os.getloadavg()[0]:.1f})")
+                  f"{first['seconds']:.1f} s; {cores} CPU cores, load average {os.getloadavg()[0]:.1f}); "
+                  f"dropped {drops['dropped_rate'] * 100:.1f}% ({drops['not_drawn']} rendered but not drawn, "
+                  f"{drops['not_rendered']} ticks not rendered, of {drops['rendered'] + drops['not_rendered']}); "
+                  f"detail {'/'.join(details)}")
         stacked = settled_frame(page)
         assert changed(start, stacked) > 0.003, "the picture did not change after stacking"
 

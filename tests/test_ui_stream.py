@@ -1,6 +1,8 @@
 import asyncio
 import base64
 
+import pytest
+
 from ui_fakes import FakeStreamer, FakeWorld
 
 from skillcomposer.ui import stream
@@ -43,3 +45,22 @@ def test_message_uri_is_an_svg_with_the_text_escaped():
 def test_template_keeps_one_img_and_js_counts_loads():
     assert stream.TEMPLATE.count("<img") == 1 and "${value}" in stream.TEMPLATE
     assert "__scFrames" in stream.camera_js()
+
+
+def test_dropped_frames_counts_gaps_and_unrendered_ticks():
+    drawn = [{"n": 10, "m": 3}, {"n": 11, "m": 3}, {"n": 14, "m": 5}, {"n": 15, "m": 7}]
+    r = stream.dropped_frames(drawn)
+    # 6 frames rendered (10..15), 4 drawn, and 4 ticks the server could not render: 6 of 10 owed were lost
+    assert r == {"drawn": 4, "rendered": 6, "not_drawn": 2, "not_rendered": 4, "dropped_rate": 0.6}
+    assert stream.dropped_frames([{"n": 1, "m": 0}, {"n": 2, "m": 0}])["dropped_rate"] == 0.0
+    assert stream.dropped_frames([])["drawn"] == 0
+
+
+def test_dropped_frames_refuses_tags_from_two_streams():
+    with pytest.raises(ValueError, match="one stream"):
+        stream.dropped_frames([{"n": 50, "m": 0}, {"n": 2, "m": 0}])
+
+
+def test_camera_js_reads_the_frame_tag_the_renderer_writes():
+    js = stream.camera_js()
+    assert "__scFrameInfo" in js and "0xfe" in js and "sc n=" in js

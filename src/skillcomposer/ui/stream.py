@@ -54,6 +54,26 @@ async def frames(current: Callable[[], FrameSource | None], alive: Callable[[], 
         await asyncio.sleep(poll)
 
 
+def dropped_frames(drawn: list[dict]) -> dict[str, float]:
+    """What a page missed, from the tags ({n, m, ...}, see camera.js) of the frames it drew, oldest first.
+
+    Between the first and the last frame drawn the server rendered last.n - first.n + 1 frames (the page drew
+    `drawn` of them) and could not render last.m - first.m ticks while the world kept changing; the dropped
+    rate counts both against all the frames the stream owed the page.
+    """
+    if not drawn:
+        return {"drawn": 0, "rendered": 0, "not_drawn": 0, "not_rendered": 0, "dropped_rate": 0.0}
+    first, last = drawn[0], drawn[-1]
+    if last["n"] < first["n"] or last["m"] < first["m"]:
+        raise ValueError("frame tags must come from one stream, oldest first (a new scene restarts the count)")
+    rendered = last["n"] - first["n"] + 1
+    not_drawn = max(0, rendered - len({d["n"] for d in drawn}))
+    not_rendered = last["m"] - first["m"]
+    owed = rendered + not_rendered
+    return {"drawn": len(drawn), "rendered": rendered, "not_drawn": not_drawn, "not_rendered": not_rendered,
+            "dropped_rate": (not_drawn + not_rendered) / owed}
+
+
 def camera_js() -> str:
     """The js_on_load of the camera: counts drawn frames and shows the fps over the image."""
     return resources.files("skillcomposer.ui").joinpath("assets/camera.js").read_text(encoding="utf-8")
