@@ -28,9 +28,10 @@ from skillcomposer.sim import meshlod
 from skillcomposer.sim.render import REDUCED_CELL_M, FrameStreamer, Renderer, encode_jpeg, gl_backend
 from skillcomposer.ui.stream import data_uri
 
-# (label, Renderer options, lights kept incl. the headlight or None for all, reuse the readback buffer, tag)
+# (label, Renderer options or None for today's, lights kept incl. the headlight or None for all, reuse the
+# readback buffer, tag the JPEG)
 WAYS = (
-    ("today: full detail, all lights, new array", {"detail": "full"}, None, False, False),
+    ("today (dfd6278): world's model, new array", None, None, False, False),
     ("full detail, buffer reused, tagged", {"detail": "full"}, None, True, True),
     ("reduced meshes", {"detail": "reduced"}, None, True, True),
     ("reduced meshes, 2 lights (darker)", {"detail": "reduced"}, 2, True, True),
@@ -102,9 +103,39 @@ def time_renderer(world, camera: str, frames: int, quality: int, **options) -> d
     return t
 
 
+class TodayRenderer:
+    """What Renderer did at dfd6278: mujoco's Renderer on the world's own model, no MSAA, shadows or reflections,
+    a new pixel array per frame."""
+
+    def __init__(self, world) -> None:
+        self._world = world
+        vis = world.model.vis
+        saved = (vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples)
+        vis.global_.offwidth, vis.global_.offheight = max(saved[0], 640), max(saved[1], 480)
+        vis.quality.offsamples = 0
+        try:
+            self._renderer = mujoco.Renderer(world.model, 480, 640)
+        finally:
+            vis.global_.offwidth, vis.global_.offheight, vis.quality.offsamples = saved
+        self._renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+        self._renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
+        self._option = mujoco.MjvOption()
+
+    def update_scene(self, camera: str) -> None:
+        with self._world.lock:
+            self._renderer.update_scene(self._world.data, camera, self._option)
+
+    def draw(self, out=None):
+        return self._renderer.render(out=out)
+
+    def close(self) -> None:
+        self._renderer.close()
+
+
 def pipeline_cpu(world, camera: str, frames: int, quality: int, rounds: int = 5) -> None:
     """CPU ms per streamed frame for each of WAYS, interleaved: `rounds` rounds of frames/rounds frames each."""
-    renderers = [Renderer(world, 640, 480, **opts) for _, opts, *_ in WAYS]
+    renderers = [TodayRenderer(world) if opts is None else Renderer(world, 640, 480, **opts)
+                 for _, opts, *_ in WAYS]
     pictures = []
     for r, (_, _, lights, _, _) in zip(renderers, WAYS, strict=True):
         r.update_scene(camera)  # warm-up: the first frame uploads meshes and textures

@@ -51,31 +51,43 @@ def cluster_faces(vertices: np.ndarray, faces: np.ndarray, cell: float) -> tuple
     return kept, moved[kept]
 
 
-def draw_model(model: Any, cell: float | None = None) -> Any:
+def draw_model(model: Any, cell: float | None = None, lock: Any = None) -> Any:
     """The copy a renderer draws: planes' lighting grids at least PLANE_GRID_M apart, and, when `cell` is given,
-    the visual meshes clustered on a `cell`-metre grid."""
+    the visual meshes clustered on a `cell`-metre grid. `lock` (the world's) is held for the copy only, not for
+    the clustering, so physics is not held up."""
     import mujoco
 
-    out = reduced_model(model, cell) if cell is not None else copy.copy(model)
-    planes = np.flatnonzero(model.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
-    out.geom_size[planes, 2] = np.maximum(model.geom_size[planes, 2], PLANE_GRID_M)
+    if lock is None:
+        out = copy.copy(model)
+    else:
+        with lock:
+            out = copy.copy(model)
+    if cell is not None:
+        _reduce_in_place(out, cell)
+    planes = np.flatnonzero(out.geom_type == mujoco.mjtGeom.mjGEOM_PLANE)
+    out.geom_size[planes, 2] = np.maximum(out.geom_size[planes, 2], PLANE_GRID_M)
     return out
 
 
 def reduced_model(model: Any, cell: float, group: int = VISUAL_GROUP) -> Any:
     """A copy of `model` whose visual meshes are clustered on a `cell`-metre grid (see module doc)."""
     out = copy.copy(model)
-    for mid in visual_mesh_ids(model, group):
-        va, nv = int(model.mesh_vertadr[mid]), int(model.mesh_vertnum[mid])
-        fa, nf = int(model.mesh_faceadr[mid]), int(model.mesh_facenum[mid])
-        kept, faces = cluster_faces(model.mesh_vert[va:va + nv], model.mesh_face[fa:fa + nf], cell)
-        k = len(kept)
-        out.mesh_face[fa:fa + k] = faces
-        out.mesh_facenormal[fa:fa + k] = model.mesh_facenormal[fa:fa + nf][kept]
-        if model.mesh_texcoordadr[mid] >= 0:
-            out.mesh_facetexcoord[fa:fa + k] = model.mesh_facetexcoord[fa:fa + nf][kept]
-        out.mesh_facenum[mid] = k
+    _reduce_in_place(out, cell, group)
     return out
+
+
+def _reduce_in_place(m: Any, cell: float, group: int = VISUAL_GROUP) -> None:
+    for mid in visual_mesh_ids(m, group):
+        va, nv = int(m.mesh_vertadr[mid]), int(m.mesh_vertnum[mid])
+        fa, nf = int(m.mesh_faceadr[mid]), int(m.mesh_facenum[mid])
+        kept, faces = cluster_faces(m.mesh_vert[va:va + nv], m.mesh_face[fa:fa + nf], cell)
+        k = len(kept)
+        # Fancy indexing copies, so each right-hand side is read in full before its slice is overwritten.
+        m.mesh_face[fa:fa + k] = faces
+        m.mesh_facenormal[fa:fa + k] = m.mesh_facenormal[fa:fa + nf][kept]
+        if m.mesh_texcoordadr[mid] >= 0:
+            m.mesh_facetexcoord[fa:fa + k] = m.mesh_facetexcoord[fa:fa + nf][kept]
+        m.mesh_facenum[mid] = k
 
 
 def face_count(model: Any, group: int = VISUAL_GROUP) -> int:

@@ -229,14 +229,12 @@ class Renderer:
         # at "reduced", lighter meshes; the world's own model is never changed.
         from .meshlod import draw_model
 
-        with world.lock:
-            self._draw_model = draw_model(world.model, REDUCED_CELL_M if detail == "reduced" else None)
+        self._draw_model = draw_model(self._model, REDUCED_CELL_M if detail == "reduced" else None, world.lock)
         self._owner = threading.get_ident()
         self.width, self.height = int(width), int(height)
         self.backend = gl_backend()
         self._renderer = None
-        with world.lock:
-            self._renderer = self._make_renderer(msaa)
+        self._renderer = self._make_renderer(msaa)  # uploads our copy's meshes: no world lock needed
         flags = self._renderer.scene.flags
         flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
         flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = reflections
@@ -569,21 +567,26 @@ class FrameStreamer:
                         break
                     world, camera, version, dirty = self._world, self._camera, self._camera_version, self._dirty
                     self._dirty = False
+                # A new renderer (another detail, another world) is made outside world.lock: building its
+                # model copy and uploading meshes takes a while, and physics must not wait for it.
+                if self._too_slow_for_this_detail():
+                    lower = DETAILS[DETAILS.index(self.detail) + 1]
+                    log.info("drawing takes %.0f ms, over the %.0f ms frame budget: %s detail -> %s",
+                             statistics.median(self._draw_times) * 1000, self._period * 1000, self.detail, lower)
+                    self.detail = lower
+                    self._draw_times.clear()
+                    renderer.close()
+                    renderer = self._make_renderer(world)
+                    dirty = True
+                if not renderer.is_current_for(world):
+                    renderer.close()
+                    renderer = self._make_renderer(world)
+                    dirty = True
                 with world.lock:
-                    if self._too_slow_for_this_detail():
-                        lower = DETAILS[DETAILS.index(self.detail) + 1]
-                        log.info("drawing takes %.0f ms, over the %.0f ms frame budget: %s detail -> %s",
-                                 statistics.median(self._draw_times) * 1000, self._period * 1000, self.detail,
-                                 lower)
-                        self.detail = lower
-                        self._draw_times.clear()
-                        renderer.close()
-                        renderer = self._make_renderer(world)
-                        dirty = True
-                    if not renderer.is_current_for(world):
-                        renderer.close()
-                        renderer = self._make_renderer(world)
-                        dirty = True
+                    if not renderer.is_current_for(world):  # the model was replaced meanwhile: next tick
+                        with self._cond:
+                            self._dirty = True
+                        continue
                     fp = _fingerprint(world.data)
                     changed = dirty or fp != last_print or version != last_camera
                     if changed:
