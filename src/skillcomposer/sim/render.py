@@ -389,8 +389,8 @@ def _fingerprint(data: Any) -> bytes:
 class FrameStreamer:
     """Renders a world in its own thread at up to `fps`, only when the world or the camera changed.
 
-    detail: "full", "reduced", "fast" (see Renderer), or "auto": full until the median draw time of the last 10
-    frames exceeds the frame budget (1/fps), then the next level down (reduced, then fast) for the rest of the
+    detail: "full", "reduced", "fast" (see Renderer), or "auto": full until the median time of the last 10 frames
+    (update, draw, encode) exceeds the frame budget (1/fps), then the next level down (reduced, then fast) for the rest of the
     streamer's life (`detail` says which).
 
     Each JPEG carries "sc n=<frame> m=<missed> d=<detail>" in a comment segment: a page that counts the frames
@@ -632,7 +632,7 @@ class FrameStreamer:
             self._stamps.append(t2)
             self._timings = {"update_ms": t0 - started, "draw_ms": t1 - t0, "encode_ms": t2 - t1}
             self._cond.notify_all()
-        self._draw_times.append(t1 - t0)
+        self._draw_times.append(t2 - started)  # the whole frame's work: keeping up means all of it fits
 
     def close(self, timeout: float = 10.0) -> None:
         """Stop the thread, which frees its GL context, and wait for it."""

@@ -17,6 +17,7 @@ function frameTag(src) {
   return m ? { n: Number(m[1]), m: Number(m[2]), d: m[3] } : null;
 }
 let recent = [];
+let detail = "";  // the detail of the last drawn frame, shown beside the fps: a step down is not hidden
 element.addEventListener("load", (ev) => {
   if (!ev.target || !ev.target.classList || !ev.target.classList.contains("sc-camimg")) return;
   const src = ev.target.src;
@@ -27,6 +28,7 @@ element.addEventListener("load", (ev) => {
   if (window.__scFrameTimes.length > 5000) window.__scFrameTimes.splice(0, 1000);
   const tag = frameTag(src);
   if (tag) {
+    detail = tag.d;
     window.__scFrameInfo.push({ t: now, ...tag });
     if (window.__scFrameInfo.length > 5000) window.__scFrameInfo.splice(0, 1000);
   }
@@ -38,5 +40,6 @@ setInterval(() => {
   while (recent.length && now - recent[0] > 2000) recent.shift();
   const fps = recent.length > 1 ? (recent.length - 1) * 1000 / (recent[recent.length - 1] - recent[0]) : 0;
   const idle = !recent.length || now - recent[recent.length - 1] > 500;
-  element.style.setProperty("--sc-fps", idle ? '"idle"' : `"${fps.toFixed(0)} fps"`);
+  const shown = detail && detail !== "full" ? ` · ${detail} meshes` : "";
+  element.style.setProperty("--sc-fps", idle ? '"idle"' : `"${fps.toFixed(0)} fps${shown}"`);
 }, 500);
