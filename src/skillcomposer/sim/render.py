@@ -18,7 +18,6 @@ import io
 import logging
 import math
 import os
-import statistics
 import subprocess
 import sys
 import threading
@@ -28,6 +27,8 @@ from dataclasses import dataclass, replace
 from typing import Any, Self
 
 import numpy as np
+
+from .detail import DetailLadder
 
 log = logging.getLogger(__name__)
 
@@ -390,8 +391,8 @@ class FrameStreamer:
     """Renders a world in its own thread at up to `fps`, only when the world or the camera changed.
 
     detail: "full", "reduced", "fast" (see Renderer), or "auto": full until the median time of the last 10 frames
-    (update, draw, encode) exceeds the frame budget (1/fps), then the next level down (reduced, then fast) for the rest of the
-    streamer's life (`detail` says which).
+    (update, draw, encode) exceeds the frame budget (1/fps), then the next level down, and back up when the
+    level above is predicted to fit (sim/detail.py); `detail` says which is drawn now.
 
     Each JPEG carries "sc n=<frame> m=<missed> d=<detail>" in a comment segment: a page that counts the frames
     it draws can tell those it never drew (gaps in n) from ticks the renderer could not serve while the world
@@ -408,10 +409,10 @@ class FrameStreamer:
             raise ValueError(f"fps must be positive, got {fps}")
         if detail not in (*DETAILS, "auto"):
             raise ValueError(f"detail must be one of {', '.join(DETAILS)}, auto; got {detail!r}")
-        # auto: start with full detail and drop to fast for good if drawing cannot keep up with the target fps.
-        self._auto = detail == "auto"
-        self.detail = "full" if self._auto else detail
-        self._draw_times: deque[float] = deque(maxlen=AUTO_WINDOW)
+        # auto: start with full detail, step down when frames do not fit the period, back up when they would.
+        self._ladder = DetailLadder(DETAILS, 1.0 / fps, AUTO_WINDOW) if detail == "auto" else None
+        self.detail = "full" if self._ladder else detail
+        self._switch_to: str | None = None
         self._world = world
         self._period = 1.0 / fps
         self._size = (width, height)
@@ -541,11 +542,6 @@ class FrameStreamer:
         self.backend = renderer.backend
         return renderer
 
-    def _too_slow_for_this_detail(self) -> bool:
-        d = self._draw_times
-        return (self._auto and self.detail != DETAILS[-1] and len(d) == d.maxlen
-                and statistics.median(d) > self._period)
-
     def _run(self) -> None:
         renderer = None
         try:
@@ -569,12 +565,10 @@ class FrameStreamer:
                     self._dirty = False
                 # A new renderer (another detail, another world) is made outside world.lock: building its
                 # model copy and uploading meshes takes a while, and physics must not wait for it.
-                if self._too_slow_for_this_detail():
-                    lower = DETAILS[DETAILS.index(self.detail) + 1]
-                    log.info("drawing takes %.0f ms, over the %.0f ms frame budget: %s detail -> %s",
-                             statistics.median(self._draw_times) * 1000, self._period * 1000, self.detail, lower)
-                    self.detail = lower
-                    self._draw_times.clear()
+                if self._switch_to is not None:
+                    log.info("camera detail %s -> %s (frame budget %.0f ms)", self.detail, self._switch_to,
+                             self._period * 1000)
+                    self.detail, self._switch_to = self._switch_to, None
                     renderer.close()
                     renderer = self._make_renderer(world)
                     dirty = True
@@ -632,7 +626,8 @@ class FrameStreamer:
             self._stamps.append(t2)
             self._timings = {"update_ms": t0 - started, "draw_ms": t1 - t0, "encode_ms": t2 - t1}
             self._cond.notify_all()
-        self._draw_times.append(t2 - started)  # the whole frame's work: keeping up means all of it fits
+        if self._ladder is not None:  # the whole frame's work counts: keeping up means all of it fits
+            self._switch_to = self._ladder.record(t2 - started)
 
     def close(self, timeout: float = 10.0) -> None:
         """Stop the thread, which frees its GL context, and wait for it."""

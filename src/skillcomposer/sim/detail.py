@@ -1,0 +1,66 @@
+"""When a camera stream should draw less (or again more) detail: a pure decision on measured frame times.
+
+The stream wants every frame done within its period (1/fps). Full detail is kept while it fits. When the median
+of the last `window` frames does not fit, the ladder steps one level down. It steps back up only when the upper
+level is predicted to fit with room to spare: the prediction scales today's median by the ratio the two levels
+showed when the step down happened (the same machine's own measurement, not a constant), and a level is held
+for at least `hold_s` seconds, so a loaded machine does not flap between levels (each switch rebuilds a GL
+context, which itself costs frames).
+"""
+
+from __future__ import annotations
+
+import statistics
+from collections import deque
+from collections.abc import Callable
+
+UP_MARGIN = 0.7  # step up only when the upper level is predicted to take at most this part of the period
+
+
+class DetailLadder:
+    """levels: best first, e.g. ("full", "reduced", "fast"). `record(seconds)` after each frame returns the level
+    to switch to, or None to stay."""
+
+    def __init__(self, levels: tuple[str, ...], period: float, window: int = 10, hold_s: float = 5.0,
+                 clock: Callable[[], float] | None = None) -> None:
+        if not levels:
+            raise ValueError("a detail ladder needs at least one level")
+        if not period > 0 or window < 1:
+            raise ValueError(f"period must be positive and window at least 1, got {period}, {window}")
+        import time
+
+        self.levels, self.period, self.hold_s = levels, period, hold_s
+        self._clock = clock or time.monotonic
+        self._times: deque[float] = deque(maxlen=window)
+        self._index = 0
+        self._since = self._clock()
+        self._ratios: dict[int, float] = {}  # level i -> (median at i) / (median at i + 1), measured at the switch
+        self._down_from: float | None = None  # the median that made us step down, until the lower one is known
+
+    @property
+    def level(self) -> str:
+        return self.levels[self._index]
+
+    def record(self, seconds: float) -> str | None:
+        self._times.append(seconds)
+        if len(self._times) < self._times.maxlen:
+            return None
+        median = statistics.median(self._times)
+        if self._down_from is not None:  # the first full window at the lower level: the ratio of the two
+            self._ratios[self._index - 1] = self._down_from / max(median, 1e-6)
+            self._down_from = None
+        if median > self.period and self._index < len(self.levels) - 1:
+            self._down_from = median
+            return self._move(+1)
+        upper = self._index - 1
+        held = self._clock() - self._since < self.hold_s
+        if upper >= 0 and not held and upper in self._ratios \
+                and median * self._ratios[upper] <= UP_MARGIN * self.period:
+            return self._move(-1)
+        return None
+
+    def _move(self, step: int) -> str:
+        self._index += step
+        self._times.clear()
+        self._since = self._clock()
+        return self.level
