@@ -21,7 +21,6 @@ import time
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported
 
 import mujoco
-
 import numpy as np
 
 from skillcomposer.sim import meshlod

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from skillcomposer.sim.detail import UP_MARGIN, DetailLadder
+from skillcomposer.sim.detail import UP_MARGIN, DetailLadder, settings
 
 LEVELS = ("full", "reduced", "fast")
 
@@ -65,3 +65,9 @@ def test_rejects_nonsense():
         DetailLadder((), period=0.1)
     with pytest.raises(ValueError, match="period"):
         DetailLadder(LEVELS, period=0.0)
+
+
+def test_settings_come_from_the_data_file_with_every_key():
+    cfg = settings()
+    assert 0 < cfg.reduced_cell_m < 0.02 and cfg.auto_window >= 1 and 0 < cfg.up_margin < 1 and cfg.hold_s >= 0
+    assert DetailLadder(LEVELS, period=0.033).record(0.1) is None  # defaults from the file: a window to fill

@@ -152,7 +152,7 @@ def test_reduced_detail_draws_the_same_picture_with_fewer_triangles(world, rende
     with R.Renderer(world, width=160, height=120, detail="reduced") as reduced, \
             R.Renderer(world, width=160, height=120, detail="fast") as fast:
         full, red, rough = renderer.render("main"), reduced.render("main"), fast.render("main")
-    clear = lambda a, b: float(np.mean(np.abs(a.astype(int) - b.astype(int)).max(axis=-1) > 40))  # noqa: E731
+    clear = lambda a, b: float(np.mean(np.abs(a.astype(int) - b.astype(int)).max(axis=-1) > 40))
     assert clear(full, red) < 0.25 * clear(full, rough)  # close to full detail, unlike the collision shapes
 
 

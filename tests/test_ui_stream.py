@@ -2,7 +2,6 @@ import asyncio
 import base64
 
 import pytest
-
 from ui_fakes import FakeStreamer, FakeWorld
 
 from skillcomposer.ui import stream

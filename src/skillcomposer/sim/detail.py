@@ -5,7 +5,7 @@ of the last `window` frames does not fit, the ladder steps one level down. It st
 level is predicted to fit with room to spare: the prediction scales today's median by the ratio the two levels
 showed when the step down happened (the same machine's own measurement, not a constant), and a level is held
 for at least `hold_s` seconds, so a loaded machine does not flap between levels (each switch rebuilds a GL
-context, which itself costs frames).
+context, which itself costs frames). The numbers (and the other camera-stream numbers) live in render.yaml.
 """
 
 from __future__ import annotations
@@ -13,16 +13,46 @@ from __future__ import annotations
 import statistics
 from collections import deque
 from collections.abc import Callable
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
 
-UP_MARGIN = 0.7  # step up only when the upper level is predicted to take at most this part of the period
+DATA = Path(__file__).with_name("render.yaml")
+
+
+@dataclass(frozen=True)
+class RenderSettings:
+    """The camera stream's numbers, from render.yaml (why each is what it is: there)."""
+
+    reduced_cell_m: float
+    plane_grid_m: float
+    auto_window: int
+    up_margin: float
+    hold_s: float
+
+
+@cache
+def settings() -> RenderSettings:
+    import yaml
+
+    raw = yaml.safe_load(DATA.read_text(encoding="utf-8"))
+    fields = set(RenderSettings.__dataclass_fields__)
+    if set(raw) != fields:
+        raise ValueError(f"{DATA.name}: expected the keys {sorted(fields)}, got {sorted(raw)}")
+    return RenderSettings(**raw)
+
+
+UP_MARGIN = settings().up_margin  # step up only when the upper level is predicted to take at most this part
 
 
 class DetailLadder:
     """levels: best first, e.g. ("full", "reduced", "fast"). `record(seconds)` after each frame returns the level
     to switch to, or None to stay."""
 
-    def __init__(self, levels: tuple[str, ...], period: float, window: int = 10, hold_s: float = 5.0,
-                 clock: Callable[[], float] | None = None) -> None:
+    def __init__(self, levels: tuple[str, ...], period: float, window: int | None = None,
+                 hold_s: float | None = None, clock: Callable[[], float] | None = None) -> None:
+        window = settings().auto_window if window is None else window
+        hold_s = settings().hold_s if hold_s is None else hold_s
         if not levels:
             raise ValueError("a detail ladder needs at least one level")
         if not period > 0 or window < 1:

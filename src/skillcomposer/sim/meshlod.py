@@ -18,10 +18,12 @@ from typing import Any
 
 import numpy as np
 
+from .detail import settings
+
 VISUAL_GROUP = 2  # menagerie's convention: group 2 holds the detailed visual meshes
 # MuJoCo draws a plane as a grid of quads size[2] apart (for per-vertex lighting): the 6 m floor at 5 cm is 29k
 # triangles, about 1 ms a frame on llvmpipe. At 10 cm no pixel moves by more than 8 levels of 255 (measured).
-PLANE_GRID_M = 0.1
+PLANE_GRID_M = settings().plane_grid_m
 
 
 def visual_mesh_ids(model: Any, group: int = VISUAL_GROUP) -> list[int]:

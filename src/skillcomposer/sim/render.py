@@ -28,7 +28,7 @@ from typing import Any, Self
 
 import numpy as np
 
-from .detail import DetailLadder
+from .detail import DetailLadder, settings
 
 log = logging.getLogger(__name__)
 
@@ -202,8 +202,8 @@ Camera = str | OrbitCamera
 # half the triangles, the same picture to within a few pixels); fast: the robot drawn with its collision shapes
 # (about 3x less CPU per frame than full, and it looks like it). A FrameStreamer's "auto" walks down this list.
 DETAILS = ("full", "reduced", "fast")
-REDUCED_CELL_M = 0.004
-AUTO_WINDOW = 10  # frames a FrameStreamer with detail="auto" looks at before deciding a detail is too slow
+REDUCED_CELL_M = settings().reduced_cell_m  # render.yaml says why
+AUTO_WINDOW = settings().auto_window  # frames a FrameStreamer with detail="auto" looks at before deciding
 
 
 # ---------------------------------------------------------------- renderer
