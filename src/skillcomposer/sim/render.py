@@ -200,7 +200,7 @@ def orbit_from_model_camera(model: Any, data: Any, name: str, distance: float | 
 Camera = str | OrbitCamera
 # full: menagerie's visual meshes as shipped; reduced: the same meshes clustered on a REDUCED_CELL_M grid (about
 # half the triangles, the same picture to within a few pixels); fast: the robot drawn with its collision shapes
-# (about 3x less CPU per frame than full, and it looks like it). A FrameStreamer's "auto" walks down this list.
+# (about 3x less CPU per frame than full, and it looks like it). "auto" moves along this list both ways.
 DETAILS = ("full", "reduced", "fast")
 REDUCED_CELL_M = settings().reduced_cell_m  # render.yaml says why
 AUTO_WINDOW = settings().auto_window  # frames a FrameStreamer with detail="auto" looks at before deciding
