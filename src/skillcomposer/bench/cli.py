@@ -25,7 +25,13 @@ def register(subparsers) -> None:
                    "coder+stitch,full (default: all four)")
     p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated: objects,feeding (default both)")
     p.add_argument("--runs", type=int, default=1, help="runs per variant and scene (the paper: 5)")
-    p.add_argument("--jobs", type=int, default=1, help="worker processes; one per (variant, scene, run)")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes; one per (variant, scene, run) (with "
+                   "--backend ray and no --ray-address: the local Ray instance's CPUs)")
+    p.add_argument("--backend", choices=("pool", "ray"), default="pool",
+                   help="pool: local worker processes (default); ray: each sequence a Ray task (the cluster extra)")
+    p.add_argument("--ray-address", default=None, metavar="ADDR",
+                   help="with --backend ray: join this cluster (e.g. auto, ray://head:10001) instead of starting "
+                        "a local instance; --out must then be on a filesystem every node mounts at that path")
     p.add_argument("--out", default="bench-out", help="output directory (default ./bench-out)")
     p.add_argument("--resume", action="store_true", help="continue an interrupted run in --out, skipping "
                    "recorded episodes")
@@ -120,7 +126,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     total = sum(len(plan.prompts(s.scene)) for s in plan.sequences())
     command = _command()
     print(f"bench: {len(plan.sequences())} sequences, {total} episodes, coder {config.llm.label}, "
-          f"{args.jobs} job(s) -> {out}", file=sys.stderr)
+          f"{args.jobs} job(s), {args.backend} backend -> {out}", file=sys.stderr)
     load0, started = os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
     previous = signal.signal(signal.SIGTERM, _sigterm)  # a kill stops the workers too, as Ctrl-C does
     try:
@@ -140,7 +146,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     written = write_results(out, suite, episodes, command, ref=ref)
     ok = sum(e.success for e in episodes)
     cpu = sum(float(e.extra.get("cpu_s", 0.0)) for e in episodes)
-    _append_run_record(out, {"command": command, "started": started, "jobs": args.jobs, **stats,
+    _append_run_record(out, {"command": command, "started": started, "jobs": args.jobs, "backend": args.backend,
+                             **stats,
                              "episodes_cpu_s": round(cpu, 2), "loadavg_start": load0, "loadavg_end": os.getloadavg(),
                              "cpus": os.cpu_count()})
     print(f"bench: {stats['recorded']} episodes run, {stats['skipped']} skipped as done, "
@@ -226,12 +233,29 @@ def _git_head() -> str:
     return head + ("+dirty" if git("status", "--porcelain", "--untracked-files=no") else "")
 
 
+def _backend(args: argparse.Namespace):
+    from .backends import BackendConfig, make_backend
+
+    try:
+        config = BackendConfig(kind=getattr(args, "backend", "pool"), jobs=args.jobs,
+                               ray_address=getattr(args, "ray_address", None))
+    except ValueError as e:
+        raise ConfigError(str(e)) from None
+    if config.kind == "ray":
+        try:
+            import ray  # noqa: F401 -- fail fast, before any sequence starts
+        except ImportError:
+            raise ConfigError("--backend ray needs Ray: pip install 'skillcomposer[cluster]'") from None
+    return make_backend(config)
+
+
 def _run_with_progress(plan, args, total: int, factory=None) -> dict:
     from .runner import default_session_factory, run_plan
 
     factory = factory or default_session_factory
+    backend = _backend(args)
     if args.no_progress:
-        return run_plan(plan, jobs=args.jobs, resume=args.resume, factory=factory)
+        return run_plan(plan, resume=args.resume, factory=factory, backend=backend)
     from rich.progress import (
         BarColumn,
         MofNCompleteColumn,
@@ -256,7 +280,7 @@ def _run_with_progress(plan, args, total: int, factory=None) -> dict:
             progress.update(bar, advance=1, ok=f"{wins[0]}/{wins[1]} ok",
                             description=f"{msg.get('sequence')} p{msg.get('prompt_id')}")
 
-        return run_plan(plan, jobs=args.jobs, resume=args.resume, on_episode=on_episode, factory=factory)
+        return run_plan(plan, resume=args.resume, on_episode=on_episode, factory=factory, backend=backend)
 
 
 def _command() -> str:

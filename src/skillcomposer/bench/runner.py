@@ -2,7 +2,8 @@
 macro learning accumulates as in the paper; each sequence starts from a fresh, empty skill library.
 
 Before every prompt the world (and the conversation) is reset to the scene's start, so each prompt is scored
-from the same initial state; only the skill library carries over. Sequences run in parallel worker processes.
+from the same initial state; only the skill library carries over. Sequences run in parallel worker processes
+or as Ray tasks (bench/backends.py).
 
 Resuming: each episode is appended to episodes.jsonl only after its trace and a snapshot of the sequence's
 library (as it stands after that episode) are on disk. `--resume` skips recorded episodes and continues a
@@ -13,14 +14,11 @@ from __future__ import annotations
 
 import json
 import os
-import queue as queue_mod
-import signal
 import sqlite3
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
-from multiprocessing import get_context
 from pathlib import Path
 from typing import Any
 
@@ -274,14 +272,12 @@ def _drop_old_snapshots(lib_dir: Path, name: str, keep: int) -> None:
 # ------------------------------------------------------------------------------------------ the whole plan
 
 
-def _worker(plan: BenchPlan, spec: SequenceSpec, done: set[int], queue,
-            factory: SessionFactory = default_session_factory) -> int:
-    return run_sequence(plan, spec, done, report=queue.put if queue is not None else None, factory=factory)
-
-
 def run_plan(plan: BenchPlan, jobs: int = 1, resume: bool = False, on_episode: Callable[[dict], None] | None = None,
-             factory: SessionFactory = default_session_factory) -> dict[str, Any]:
-    """Run every sequence of the plan (skipping recorded episodes on resume); returns counts and wall time."""
+             factory: SessionFactory = default_session_factory, backend=None) -> dict[str, Any]:
+    """Run every sequence of the plan (skipping recorded episodes on resume); returns counts and wall time.
+    `backend` (bench/backends.py) runs the sequences; None: a process pool of `jobs` workers."""
+    from .backends import BackendConfig, make_backend
+
     log = EpisodeLog(plan.out / "episodes.jsonl")
     if log.path.exists() and not resume:
         raise FileExistsError(f"{plan.out} already holds episodes.jsonl: pass --resume to continue it, or choose "
@@ -296,57 +292,7 @@ def run_plan(plan: BenchPlan, jobs: int = 1, resume: bool = False, on_episode: C
         skipped += len(have)
         if have != ids:
             todo.append((spec, have))
+    backend = backend or make_backend(BackendConfig(jobs=jobs))
     t0 = time.perf_counter()
-    recorded = 0
-    if jobs <= 1 or len(todo) <= 1:
-        for spec, have in todo:
-            recorded += run_sequence(plan, spec, have, on_episode, factory)
-    else:
-        recorded = _run_parallel(plan, todo, jobs, on_episode, factory)
+    recorded = backend.run(plan, todo, on_episode, factory)
     return {"recorded": recorded, "skipped": skipped, "sequences": len(todo), "wall_s": time.perf_counter() - t0}
-
-
-def _run_parallel(plan: BenchPlan, todo, jobs: int, on_episode, factory: SessionFactory) -> int:
-    # `factory` goes to the workers by pickle: a module-level function or a picklable object.
-    ctx = get_context("spawn")  # no fork: the parent has threads (the progress bar), MuJoCo/EGL state
-    with ctx.Manager() as manager:
-        queue = manager.Queue()
-        pool = ctx.Pool(processes=min(jobs, len(todo)), initializer=_worker_init)
-        try:
-            pending = [pool.apply_async(_worker, (plan, spec, have, queue, factory)) for spec, have in todo]
-            recorded = 0
-            while pending:
-                time.sleep(0.2)
-                _drain(queue, on_episode)
-                still = []
-                for r in pending:
-                    if r.ready():
-                        recorded += r.get()  # a worker's exception is raised here
-                    else:
-                        still.append(r)
-                pending = still
-            _drain(queue, on_episode)
-            pool.close()
-        except BaseException:
-            # Interrupted (Ctrl-C, SIGTERM) or a sequence failed: stop the other workers too; every episode
-            # they finished is on disk, so --resume continues from there.
-            pool.terminate()
-            raise
-        finally:
-            pool.join()
-    return recorded
-
-
-def _worker_init() -> None:
-    # Ctrl-C is the parent's to handle: it terminates the workers, so they do not print tracebacks of their own.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _drain(queue, on_episode) -> None:
-    while True:
-        try:
-            msg = queue.get_nowait()
-        except queue_mod.Empty:
-            return
-        if on_episode is not None:
-            on_episode(msg)
