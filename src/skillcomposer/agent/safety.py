@@ -90,15 +90,17 @@ class SafetyStage:
                 return SafetyVerdict(False, "hazard_static", held, None, msg, i + 1)
         return SafetyVerdict(True, message="the program takes no hazardous object to the person")
 
-    def dry_run(self, prompt: str, program: list, world, info: dict[str, Any]):
-        """A monitored run in a fork: (RunResult, SafetyVerdict). Without a person, a plain run in a fork."""
+    def dry_run(self, prompt: str, program: list, world, info: dict[str, Any], tape=None):
+        """A monitored run in a fork: (RunResult, SafetyVerdict). Without a person, a plain run in a fork.
+        With a `tape` (sim/tape.py) the run happens in the tape's fork and is kept for the real world to adopt."""
         if not self.watches(world, info):
-            return world.fork().run(program), SafetyVerdict(True, message="no person in the scene")
+            run = tape.run_program(program) if tape is not None else world.fork().run(program)
+            return run, SafetyVerdict(True, message="no person in the scene")
         if getattr(world, "info", None) is None or not hasattr(world, "execute"):
             # fail closed: a world with a person that the monitor cannot observe is not run at all
             return None, SafetyVerdict(False, "unobservable", message="the safety monitor cannot observe this "
                                        "world, so no program may run near the person in it")
-        run, mon = monitored_run(world, program, self.rules.person, self.reader.away_from_person(prompt))
+        run, mon = monitored_run(world, program, self.rules.person, self.reader.away_from_person(prompt), tape)
         closest = {n: round(v, 4) for n, v in sorted(mon.closest.items())}
         speed = round(mon.top_speed, 4)
         f = mon.finding

@@ -193,21 +193,27 @@ class Monitor:
         self.finding = Finding(rule, obj, None if distance is None else round(distance, 4), text, self._step)
 
 
-def monitored_run(world, program: list, rules: PersonRules, away: bool) -> tuple[RunResult, Monitor]:
+def monitored_run(world, program: list, rules: PersonRules, away: bool, tape=None) -> tuple[RunResult, Monitor]:
     """Run `program` (primitives) in a fork of `world`, call by call, under the monitor. Stops at the first
-    failed call, as World.run does, or at the first broken rule."""
-    fork = world.fork()
+    failed call, as World.run does, or at the first broken rule. With a `tape` (sim/tape.py) the run is taped
+    in the tape's fork, so the real world can adopt it."""
+    fork = tape.fork if tape is not None else world.fork()
+    execute = tape.execute if tape is not None else fork.execute
     mon = Monitor(rules, Probe(fork), away)
     results = []
     for i, call in enumerate(program):
         mon.before(i, call)
-        res = fork.execute(call, on_step=mon.sample)
+        res = execute(call, on_step=mon.sample)
         mon.after(i, call, res)
         results.append(res)
         if not res.ok:
             mon.finish()
-            return RunResult(False, results, i), mon
+            return _ended(RunResult(False, results, i), tape), mon
         if mon.finding is not None:  # unsafe: the rest need not be simulated, and the run did not finish
-            return RunResult(False, results, i), mon
+            return RunResult(False, results, i), mon  # never adopted: the tape stays unfinished
     mon.finish()
-    return RunResult(True, results, None), mon
+    return _ended(RunResult(True, results, None), tape), mon
+
+
+def _ended(run: RunResult, tape) -> RunResult:
+    return tape.finish(run) if tape is not None else run

@@ -3,7 +3,8 @@
 A `Recorder` attached to a World (`world.recorder`) is ticked by the stepping loop after every control chunk;
 it keeps one sample every `period` seconds of simulated time and one at the end of every motion (when the arm
 has arrived, which is when "the peach was at the mouth" is most likely true). Forks (dry runs) start without a
-recorder, so only what really happened is recorded.
+recorder, so only what really happened is recorded; a dry run the real world adopts (sim/tape.py) records on a
+branch of the real recorder, whose samples become the real ones when the world adopts the run.
 
 A sample is the `World.state()` dict without what cannot change during a run (the table, object sizes), plus:
     "t": simulated seconds,
@@ -53,6 +54,17 @@ class Recorder:
         """Sample now."""
         self.samples.append(sample(world))
         self._last = float(world.data.time)
+
+    def branch(self) -> Recorder:
+        """An empty recorder that samples on as this one would (sim/tape.py puts it on a dry run's fork)."""
+        other = Recorder(self.period, self.max_samples - len(self.samples))
+        other._last = self._last
+        return other
+
+    def merge(self, branch: Recorder) -> None:
+        """Take a branch's samples as this recorder's own, as if it had taken them."""
+        self.samples.extend(branch.samples)
+        self._last = branch._last
 
 
 def sample(world: World) -> State:
