@@ -72,6 +72,9 @@ class LoopSettings:
     evaluator: bool = True
     learning: bool = True
     dry_run: bool = True
+    # Simulate once: the real world adopts the accepted program's dry run (sim/tape.py) instead of running it
+    # again; false (--second-run) runs it a second time for real.
+    replay_dry_run: bool = True
     learn_mode: str = "sequence"
     # strict: the paper's loop (an evaluator objection always blocks); lenient: see agent/objections.yaml.
     evaluator_policy: str = "lenient"
@@ -154,7 +157,7 @@ def load_config(
     """Merge flags > env > file > defaults and validate.
 
     `flags` uses the CLI names: llm, model, base_url, api_key, variant, dry_run, scene, seed, db, max_attempts,
-    timeout, gguf_path, evaluator_policy; a value of None means "not given".
+    timeout, gguf_path, evaluator_policy, second_run; a value of None means "not given".
     """
     flags = {k: v for k, v in (flags or {}).items() if v is not None}
     env = os.environ if env is None else env
@@ -185,6 +188,8 @@ def load_config(
         loop = apply_variant(loop, str(variant))
     if "dry_run" in flags:
         loop = replace(loop, dry_run=bool(flags["dry_run"]))
+    if flags.get("second_run"):
+        loop = replace(loop, replay_dry_run=False)
     if "max_attempts" in flags:
         loop = replace(loop, max_attempts=flags["max_attempts"])
     if "evaluator_policy" in flags:
@@ -227,7 +232,7 @@ def validate_config(cfg: Config) -> None:
     _check_int(llm.max_tokens, "llm.max_tokens", lo=16)
     _check_int(llm.n_ctx, "llm.n_ctx", lo=512)
     _check_int(loop.max_attempts, "max_attempts", lo=1, hi=20)
-    for name in ("evaluator", "learning", "dry_run"):
+    for name in ("evaluator", "learning", "dry_run", "replay_dry_run"):
         if not isinstance(getattr(loop, name), bool):
             raise ConfigError(f"loop.{name} must be true or false, got {getattr(loop, name)!r}")
     if loop.evaluator_policy not in EVALUATOR_POLICIES:
@@ -320,10 +325,13 @@ def add_llm_arguments(parser: argparse.ArgumentParser) -> None:
                         "(the paper: every objection blocks; the benchmark's default)")
     g.add_argument("--no-dry-run", dest="dry_run", action="store_const", const=False, default=None,
                    help="skip the dry run in a copy of the world")
+    g.add_argument("--second-run", dest="second_run", action="store_const", const=True, default=None,
+                   help="run an accepted program again in the real world instead of adopting its dry run (the "
+                        "same end state, twice the physics)")
 
 
 def config_from_args(args: argparse.Namespace, env: Mapping[str, str] | None = None) -> Config:
     flags = {k: getattr(args, k, None) for k in (
         "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run",
-        "variant", "scene", "seed", "db", "evaluator_policy", "structured")}
+        "variant", "scene", "seed", "db", "evaluator_policy", "structured", "second_run")}
     return load_config(flags, env=env, config_path=getattr(args, "config_path", None))

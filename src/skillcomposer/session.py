@@ -40,6 +40,7 @@ class TurnResult:
     failed_step: int | None = None  # 0-based index into `expanded` of the real-world failure
     llm_error: bool = False
     notes: list[str] = field(default_factory=list)  # e.g. learning failed (the turn itself still counts)
+    replayed: bool = False  # the real world adopted the dry run instead of simulating the program again
 
     def to_json(self) -> dict[str, Any]:
         """The `skillcomposer run --json` line (the contract in docs/ARCHITECTURE.md), plus tokens/learned."""
@@ -56,6 +57,7 @@ class TurnResult:
             "tokens": self.tokens.to_json(),
             "learned": list(self.learned),
             "notes": list(self.notes),
+            "replayed": self.replayed,
             "world": self.world,
         }
 
@@ -144,7 +146,10 @@ class Session:
         del self._undo[:-MAX_UNDO]
         emit(LoopEvent("executing", detail=f"{len(out.expanded)} primitive calls"))
         t_ex = time.perf_counter()
-        run = self.world.run(out.expanded, on_step=on_step)
+        run = self._adopt(out, on_step)
+        res.replayed = run is not None
+        if run is None:  # no dry run kept (--second-run, --no-dry-run, a repeated program): simulate it
+            run = self.world.run(out.expanded, on_step=on_step)
         res.timings["execute_s"] = time.perf_counter() - t_ex
         res.executed = True
         outcome = _outcome(run, out.expanded)
@@ -164,6 +169,16 @@ class Session:
         res.timings["summary_s"] = time.perf_counter() - t_sum
         self.history.append(Turn(prompt, out.program, res.summary))
         return self._finish(res, t0, out, emit)
+
+    def _adopt(self, out: LoopOutcome, on_step: Callable[[], None] | None):
+        """The accepted dry run as the real run (sim/tape.py), its frames played through `on_step`; None when
+        there is none to adopt or it no longer starts where the world is."""
+        tape, out.tape = out.tape, None  # adopted once; the fork's memory goes with the turn
+        if tape is None or not self.config.loop.replay_dry_run:
+            return None
+        from .sim.tape import adopt
+
+        return adopt(self.world, tape, on_step)
 
     def _learn(self, prompt: str, expanded: list[Call], res: TurnResult, emit: OnEvent) -> list[str]:
         emit(LoopEvent("learning"))

@@ -56,6 +56,7 @@ class AttemptTrace:
     stop: str | None = None  # why the loop ended early (no progress)
     modes: dict[str, str] = field(default_factory=dict)  # how each role's answer was constrained
     key: str | None = field(default=None, repr=False)  # the program's identity, for spotting repeats
+    tape: Any = field(default=None, repr=False)  # the accepted dry run, taped (sim/tape.py); not in the trace
     llm_seconds: float = 0.0
     own_seconds: float = 0.0
     usage: Usage = field(default_factory=Usage)
@@ -81,6 +82,7 @@ class LoopOutcome:
     llm_error: bool = False  # the model endpoint failed (not the program)
     safety: SafetyVerdict | None = None  # set when the request itself was refused as unsafe
     notes: list[str] = field(default_factory=list)  # e.g. an evaluator objection the program ran despite
+    tape: Any = None  # the accepted program's taped dry run, for the session to adopt (None: simulate it)
 
     @property
     def llm_seconds(self) -> float:
@@ -144,7 +146,7 @@ class GenerateTestLoop:
                 emit(LoopEvent("error", i, n, out.error))
                 return out
             if ok is not None:
-                out.accepted, out.program, out.expanded = True, ok[0], ok[1]
+                out.accepted, out.program, out.expanded, out.tape = True, ok[0], ok[1], tr.tape
                 if tr.objection and tr.objection["decision"] != "blocked":
                     out.notes.append(objection_note(tr.objection["text"], tr.objection["decision"],
                                                     tr.objection["why"]))
@@ -218,7 +220,9 @@ class GenerateTestLoop:
         verdict = self.safety.check_program(expanded, world, info)
         if verdict.ok and (self.config.dry_run or self.safety.watches(world, info)):
             emit(LoopEvent("dry_run", tr.attempt, n))  # near a person the monitored run is never skipped
-            run, verdict = self.safety.dry_run(prompt, expanded, world, info)
+            tape = _tape(world) if self.config.replay_dry_run else None  # kept for the real world to adopt
+            run, verdict = self.safety.dry_run(prompt, expanded, world, info, tape=tape)
+            tr.tape = tape if verdict.ok else None
         tr.safety = verdict.to_json()
         if not verdict.ok:
             tr.feedback = f"the safety check refused it: {verdict.message}"
@@ -226,6 +230,7 @@ class GenerateTestLoop:
         if self.config.dry_run:
             tr.dry_run = run_to_json(run, expanded)
             if not run.ok:
+                tr.tape = None
                 tr.feedback = "in a dry run " + describe_failure(run, expanded) + _also(tr)
                 return None
         if tr.objection is not None:
@@ -233,6 +238,7 @@ class GenerateTestLoop:
                                            tr.dry_run["ok"] if tr.dry_run else None)
             tr.objection.update(decision=decision, why=why)
             if decision == "sent_back":
+                tr.tape = None
                 tr.feedback = f"the evaluator rejected it: {tr.objection['text']}"
                 progress.seen[key].checked = (program, expanded)
                 progress.seen[key].objection = tr.objection["text"]
@@ -253,6 +259,12 @@ class GenerateTestLoop:
             return earlier.checked
         tr.stop = tr.feedback = repeat_error(tr.attempt, earlier)
         return None
+
+
+def _tape(world):
+    from ..sim.tape import tape_for
+
+    return tape_for(world)
 
 
 def _also(tr: AttemptTrace) -> str:

@@ -65,7 +65,8 @@ def _csv(text: str, allowed: tuple[str, ...], what: str) -> tuple[str, ...]:
 
 def _flags(args: argparse.Namespace) -> dict:
     return {k: getattr(args, k, None) for k in (
-        "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run", "structured")} | {
+        "llm", "model", "base_url", "gguf_path", "timeout", "max_tokens", "max_attempts", "dry_run", "structured",
+        "second_run")} | {
         # The ablation is the paper's: an evaluator objection blocks unless --evaluator lenient is asked for.
         "evaluator_policy": getattr(args, "evaluator_policy", None) or "strict"}
 

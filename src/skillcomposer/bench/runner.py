@@ -149,7 +149,7 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
         # This process's CPU time for the turn: with other load on the machine, wall time overstates our cost.
         extra={**{k: round(float(v), 4) for k, v in timings.items() if isinstance(v, (int, float))},
                "cpu_s": round(cpu, 4), "wall_s": round(wall, 4), "program_from": program_from,
-               "trajectory_samples": len(samples),
+               "trajectory_samples": len(samples), "replayed": bool(turn.get("replayed")),
                # Feeding: the world's care-recipient monitor over this turn's real execution (max tool speed
                # near the head, contacts with the person); the world resets it with the scene.
                **({"safety": dict(session.world.safety)} if isinstance(getattr(session.world, "safety", None), dict)

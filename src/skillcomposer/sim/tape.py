@@ -68,12 +68,20 @@ class Tape:
 
     def finish(self, run: RunResult) -> RunResult:
         self.final, self.run, self.last_guard = self.fork.snapshot(), run, self.fork.last_guard
+        self.fork.recorder = None  # what adoption needs is kept; the fork itself may go
         return run
 
     @property
     def seconds(self) -> float:
         """Simulated seconds the taped run took."""
         return float(self.final.state[0] - self.start.state[0]) if self.final is not None else 0.0
+
+
+def tape_for(world) -> Tape | None:
+    """A tape for a real World; None for anything else (a test's stand-in world simulates nothing to keep)."""
+    from skillcomposer.sim.world import World
+
+    return Tape(world) if isinstance(world, World) else None
 
 
 def starts_at(world, snap) -> bool:
