@@ -32,7 +32,7 @@ def _run(out: Path, variants, prompts, second: bool) -> list:
 
 def _p90(xs: list[float]) -> float:
     xs = sorted(xs)
-    return xs[min(len(xs) - 1, int(round(0.9 * (len(xs) - 1))))]
+    return xs[min(len(xs) - 1, round(0.9 * (len(xs) - 1)))]
 
 
 def _programs(out: Path, eps) -> dict:

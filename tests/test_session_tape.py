@@ -4,6 +4,8 @@ the benchmark's checks; the UI's pacer sees the taped frames at real speed. Real
 
 from __future__ import annotations
 
+from itertools import pairwise
+
 import numpy as np
 import pytest
 
@@ -64,7 +66,7 @@ def test_the_ui_pacer_plays_the_taped_frames_at_real_speed():
     assert res.accepted and res.replayed
     times = [t for t, _ in seen]
     duration = times[-1] - t0
-    assert duration > 1.0 and all(b > a for a, b in zip(times, times[1:]))
+    assert duration > 1.0 and all(b > a for a, b in pairwise(times))
     assert len(seen) == pytest.approx(duration * 30, rel=0.06)  # the camera's 30 frames per second
     assert len({q for _, q in seen}) > 0.8 * len(seen)  # each frame shows the arm somewhere new
     assert sum(slept) == pytest.approx(duration - (times[0] - t0), rel=0.01)  # the viewer waits real time
