@@ -70,3 +70,26 @@ def test_the_ui_pacer_plays_the_taped_frames_at_real_speed():
     assert len(seen) == pytest.approx(duration * 30, rel=0.06)  # the camera's 30 frames per second
     assert len({q for _, q in seen}) > 0.8 * len(seen)  # each frame shows the arm somewhere new
     assert sum(slept) == pytest.approx(duration - (times[0] - t0), rel=0.01)  # the viewer waits real time
+
+
+def test_the_camera_streams_the_adopted_run():
+    """The page's real FrameStreamer, drawing the session's world while the pacer plays the taped frames (at 4x
+    real speed to keep the test short): it draws the arm moving, not only the start and the end."""
+    from skillcomposer.sim.render import FrameStreamer
+
+    session = _session()
+    with FrameStreamer(session.world, "main", fps=30, width=160, height=120, detail="fast") as cam:
+        cam.wait_for_frame(0, timeout=30)
+        drawn: list[int] = []
+        pacer = Pacer(lambda: float(session.world.data.time), speed=4.0)
+
+        def on_step() -> None:
+            pacer()
+            drawn.append(cam.frame_count)
+
+        first = cam.latest_jpeg()
+        res, _ = _turn(session, PROMPT, on_step)
+        assert res.accepted and res.replayed
+        cam.wait_for_frame(drawn[-1], timeout=30)
+        assert drawn[-1] - drawn[0] >= 3, "frames drawn while the taped run played"
+        assert cam.latest_jpeg() != first
