@@ -52,6 +52,7 @@ def test_ray_backend_records_the_same_episodes_as_the_process_pool(tmp_path, cap
     assert "| SkillComposer |" in (ray_out / "table.md").read_text()
     assert sorted(p.name for p in (ray_out / "libraries").glob("*.after*.db")) == \
         sorted(p.name for p in (pool_out / "libraries").glob("*.after*.db"))
+    assert sorted(p.name for p in ray_out.iterdir()) == sorted(p.name for p in pool_out.iterdir())
     record = json.loads((ray_out / "runs.jsonl").read_text().splitlines()[-1])
     assert record["backend"] == "ray" and record["recorded"] == 2
 

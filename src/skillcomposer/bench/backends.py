@@ -150,8 +150,10 @@ class RayBackend:
         started = not ray.is_initialized()
         if started:
             ray.init(**kwargs)
-        (Path(plan.out) / _MARK).write_text(str(Path(plan.out).resolve()), encoding="utf-8")
+        mark = Path(plan.out) / _MARK
+        mark.write_text(str(Path(plan.out).resolve()), encoding="utf-8")
         refs: list = []
+        queue = None
         try:
             queue = Queue()
             task = ray.remote(num_cpus=1, max_retries=0)(_ray_sequence)
@@ -162,8 +164,11 @@ class RayBackend:
                 ray.cancel(r, force=True)
             raise
         finally:
+            mark.unlink(missing_ok=True)
             if started:
                 ray.shutdown()
+            elif queue is not None:  # an instance we joined keeps running: leave no actor of ours in it
+                queue.shutdown(force=True)
 
 
 def _ray_sequence(plan, spec, done: set[int], queue, factory) -> int:
