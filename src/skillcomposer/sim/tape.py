@@ -78,10 +78,14 @@ class Tape:
 
 
 def tape_for(world) -> Tape | None:
-    """A tape for a real World; None for anything else (a test's stand-in world simulates nothing to keep)."""
+    """A tape for a real World; None for anything else (a test's stand-in world simulates nothing to keep), or
+    when the world's recorder cannot branch (its samples could not be handed over)."""
     from skillcomposer.sim.world import World
 
-    return Tape(world) if isinstance(world, World) else None
+    recorder = getattr(world, "recorder", None)
+    if not isinstance(world, World) or (recorder is not None and not hasattr(recorder, "branch")):
+        return None
+    return Tape(world)
 
 
 def starts_at(world, snap) -> bool:
