@@ -9,7 +9,7 @@ from itertools import pairwise
 import numpy as np
 import pytest
 
-from skillcomposer.config import load_config
+from skillcomposer.config import ConfigError, load_config
 from skillcomposer.session import Session
 from skillcomposer.sim.trajectory import recording
 from skillcomposer.ui.pacing import Pacer
@@ -93,3 +93,14 @@ def test_the_camera_streams_the_adopted_run():
         cam.wait_for_frame(drawn[-1], timeout=30)
         assert drawn[-1] - drawn[0] >= 3, "frames drawn while the taped run played"
         assert cam.latest_jpeg() != first
+
+
+def test_without_a_dry_run_the_program_is_simulated_and_the_setting_reads_from_a_file(tmp_path):
+    res, samples = _turn(_session(dry_run=False), PROMPT)
+    assert res.accepted and not res.replayed and samples  # nothing was taped: it ran for real, and recorded
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("loop: {replay_dry_run: false}\n")
+    assert load_config({"llm": "offline"}, config_path=cfg).loop.replay_dry_run is False
+    cfg.write_text("loop: {replay_dry_run: maybe}\n")
+    with pytest.raises(ConfigError, match="replay_dry_run must be a bool"):
+        load_config({"llm": "offline"}, config_path=cfg)
