@@ -173,7 +173,9 @@ class Session:
     def _adopt(self, out: LoopOutcome, on_step: Callable[[], None] | None):
         """The accepted dry run as the real run (sim/tape.py), its frames played through `on_step`; None when
         there is none to adopt or it no longer starts where the world is."""
-        tape, out.tape = out.tape, None  # adopted once; the fork's memory goes with the turn
+        tape, out.tape = out.tape, None  # adopted once; its frames go with the turn
+        for attempt in out.attempts:
+            attempt.tape = None
         if tape is None or not self.config.loop.replay_dry_run:
             return None
         from .sim.tape import adopt

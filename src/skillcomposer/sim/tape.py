@@ -68,7 +68,7 @@ class Tape:
 
     def finish(self, run: RunResult) -> RunResult:
         self.final, self.run, self.last_guard = self.fork.snapshot(), run, self.fork.last_guard
-        self.fork.recorder = None  # what adoption needs is kept; the fork itself may go
+        self.fork.recorder, self.fork = None, None  # adoption needs only what is kept above: free the copy
         return run
 
     @property
