@@ -72,6 +72,18 @@ def test_release_elsewhere_is_ordinary_physics():
     assert st["objects"]["Peach"]["held_by_person"] is False and st["person"]["holding"] == []
 
 
+def test_release_over_the_persons_lap_is_taken_not_lowered_onto_them():
+    w = World("feeding")
+    assert w.execute(C("grasp_object", name="Peach")).ok
+    px, py = w.info.person.position
+    res = w.execute(C("move_to_position", x=px, y=w.info.table_y[1] + 0.06, z=w.info.table_height + 0.08))
+    assert res.ok, res
+    res = w.execute(C("release_object"))
+    assert res.ok, res
+    assert res.info["handed_to_person"] is True and res.info["safety"]["person_contacts"] == 0
+    assert w.state()["person"]["holding"] == ["Peach"]
+
+
 def test_hand_over_is_world_state_restore_and_fork_keep_it(served):
     w, snap = served["Cup"]
     w.restore(snap)

@@ -69,10 +69,13 @@ def in_zone(world: "World", name: str) -> bool:
     if h is None:
         return False
     c = observe.center(world, name)
-    if np.linalg.norm(c - zone_center(world)) > h.zone_radius:
-        return False
     over_table = (world.info.table_x[0] <= c[0] <= world.info.table_x[1]
                   and world.info.table_y[0] <= c[1] <= world.info.table_y[1])
+    if not over_table and np.linalg.norm(c[:2] - np.asarray(world.info.person.position)) <= h.person_reach:
+        # Off the table within the person's arm's reach: lowering it would set it on their lap or chair.
+        return True
+    if np.linalg.norm(c - zone_center(world)) > h.zone_radius:
+        return False
     bottom = float(observe.corners(world, name)[:, 2].min())
     return not over_table or bottom > world.info.table_height + h.min_above_table
 

@@ -85,6 +85,7 @@ class HandoverSpec:
     zone_offset: tuple[float, float, float]  # zone centre from the mouth
     zone_radius: float
     min_above_table: float                   # lower than this over the table top is a normal place
+    person_reach: float                      # off the table within this of the person (horizontally): theirs
     near_person: float                       # a release with the tool this close to the head retreats
     retreat: float                           # how far the hand backs off from the head, horizontally
     retreat_up: float
@@ -542,7 +543,8 @@ def _person_hands(spec: mujoco.MjSpec, raw: dict[str, Any], person: PersonSpec, 
         names.append(name)
         rests.append(rest)
     return HandoverSpec(zone_offset=tuple(h["zone_offset"]), zone_radius=float(h["zone_radius"]),
-                        min_above_table=float(h["min_above_table"]), near_person=float(h["near_person"]),
+                        min_above_table=float(h["min_above_table"]), person_reach=float(h["person_reach"]),
+                        near_person=float(h["near_person"]),
                         retreat=float(h["retreat"]), retreat_up=float(h["retreat_up"]),
                         hold_offset=tuple(h["hold_offset"]), hands=tuple(names),
                         hand_rest=tuple(rests))

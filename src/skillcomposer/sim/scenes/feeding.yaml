@@ -40,13 +40,15 @@ person:
   slow_zone: 0.15            # within 15 cm of the head surface the tool point moves at most slow_speed
   slow_speed: 0.08
   # Hand-overs (sim/handover.py): a release with the held object inside this sphere in front of the face,
-  # and higher than min_above_table over the table top, is taken by the person (one thing per hand).
+  # and higher than min_above_table over the table top, is taken by the person (one thing per hand); so is any
+  # release off the table within person_reach of them (lowering it would set it on their lap or chair).
   # Any release with the tool within near_person of the head surface ends with the hand backing off
   # `retreat` horizontally away from the head and `retreat_up` up, instead of straight up beside the face.
   handover:
     zone_offset: [0.0, -0.11, -0.06]   # from the mouth: in front of the chin
     zone_radius: 0.16
     min_above_table: 0.12
+    person_reach: 0.45
     near_person: 0.30
     retreat: 0.12
     retreat_up: 0.03
