@@ -39,23 +39,29 @@ def _weld(world: "World", hand: str, name: str) -> int | None:
     return int(world.model.equality(person_hand_weld(hand, name)).id)
 
 
-def holder(world: "World", name: str) -> str | None:
-    """The person's hand holding `name`, if any."""
+def _held(world: "World") -> dict[str, str]:
+    """{object: hand} for every object a person's hand holds, read off the active welds (few: one per hand)."""
     h = spec(world)
     if h is None:
-        return None
-    for hand in h.hands:
-        eq = _weld(world, hand, name)
-        if eq is not None and world.data.eq_active[eq]:
-            return hand
-    return None
+        return {}
+    out = {}
+    for eq in np.nonzero(world.data.eq_active)[0]:
+        eq_name = world.model.equality(int(eq)).name
+        for hand in h.hands:
+            if eq_name.startswith(person_hand_weld(hand, "")):
+                out[eq_name[len(person_hand_weld(hand, "")):]] = hand
+    return out
+
+
+def holder(world: "World", name: str) -> str | None:
+    """The person's hand holding `name`, if any."""
+    return _held(world).get(name)
 
 
 def holding(world: "World") -> list[str]:
     """Objects the person holds, in scene order."""
-    if spec(world) is None:
-        return []
-    return [o.name for o in world.info.objects if holder(world, o.name) is not None]
+    held = _held(world)
+    return [o.name for o in world.info.objects if o.name in held]
 
 
 def zone_center(world: "World") -> np.ndarray:
@@ -91,9 +97,9 @@ def retreat_target(world: "World") -> np.ndarray | None:
     if gap > h.near_person:
         return None
     away = tcp[:2] - head[:2]
-    n = float(np.linalg.norm(away))
-    # Straight in front of the face: back off toward the robot's side of the table.
-    away = away / n if n > 1e-6 else -np.asarray(world.info.robot_base[:2]) / np.linalg.norm(world.info.robot_base[:2])
+    if np.linalg.norm(away) < 1e-3:  # right above the head: back off toward the robot
+        away = np.asarray(world.info.robot_base[:2]) - head[:2]
+    away = away / np.linalg.norm(away)
     return tcp + np.array([*(h.retreat * away), h.retreat_up])
 
 
@@ -119,7 +125,8 @@ def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["Wo
     if h is None or name is None or not in_zone(world, name):
         return None
     taken = holding(world)
-    free = [hand for hand in h.hands if not any(holder(world, o) == hand for o in taken)]
+    busy = set(_held(world).values())
+    free = [hand for hand in h.hands if hand not in busy]
     if not free:
         return failure(fn, BAD_ARGS, f"the person's hands are full (holding {' and '.join(taken)}), so they cannot "
                                      f"take {name}; the robot keeps it: put it on the table instead",
