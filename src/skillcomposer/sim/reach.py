@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import itertools
 import math
+
 import numpy as np
 
 from skillcomposer.sim.ik import ArmIK, top_down_rotation
