@@ -37,6 +37,7 @@ class IKResult:
         return self.pos_error <= pos_tol and self.rot_error <= rot_tol
 
 
+RAIL_WEIGHT = 0.3
 RAIL_GAIN = 0.2  # the carriage's pull toward its rest position: stronger than the joints', it is cheap to move
 
 
@@ -60,6 +61,11 @@ class ArmIK:
         self.rail = rail
         self.wrist = 6  # the arm vector's last Panda joint (joint7) turns the tool about its pointing axis
         self.max_speed = None if max_speed is None else np.asarray(max_speed, float)
+        # Joint weights of the least-squares step: the heavy carriage takes little of a small correction (its
+        # servo tracks worst), the arm the rest; the carriage still travels by its pull toward its rest position.
+        self.weight = np.ones(len(qpos_ids))
+        if rail is not None:
+            self.weight[rail.index] = RAIL_WEIGHT
         self.data = mujoco.MjData(model)
         self.qpos_ids = np.asarray(qpos_ids)
         self.dof_ids = np.asarray(dof_ids)
@@ -80,19 +86,24 @@ class ArmIK:
         return self.data.site_xpos[self.site_id].copy(), self.data.site_xmat[self.site_id].reshape(3, 3).copy()
 
     def solve(self, q_init: np.ndarray, pos: np.ndarray, rot: np.ndarray, iterations: int = 60,
-              damping: float = 0.03, rest_gain: float = 0.02) -> IKResult:
+              damping: float = 0.03, rest_gain: float = 0.02, rail_rest: float | None = None) -> IKResult:
+        """`rail_rest` overrides where the carriage is pulled to (a planner spreading its travel along a path);
+        by default it is in front of the target."""
         pos = np.asarray(pos, dtype=float)
         rest = self._rest_for(pos)
+        ideal = rest.copy()
         gain = np.full(len(rest), rest_gain)
         if self.rail is not None:
             gain[self.rail.index] = RAIL_GAIN
+            if rail_rest is not None:
+                rest[self.rail.index] = rail_rest
         res = self._solve(np.asarray(q_init, dtype=float), pos, rot, rest, gain, iterations, damping)
         if res.ok() or self.rail is None:
             return res
         # From far along the rail the arm alone may stretch into a dead end before the carriage follows;
         # starting with the carriage already in front of the target does not.
         q = np.asarray(q_init, dtype=float).copy()
-        q[self.rail.index] = rest[self.rail.index]
+        q[self.rail.index] = rest[self.rail.index] = ideal[self.rail.index]
         other = self._solve(q, pos, rot, rest, gain, iterations, damping)
         return other if other.pos_error + other.rot_error < res.pos_error + res.rot_error else res
 
@@ -110,7 +121,8 @@ class ArmIK:
             jac = np.vstack([self._jacp[:, self.dof_ids], self._jacr[:, self.dof_ids]])
             free = np.ones(len(q), bool)
             for _ in range(3):
-                dq = _dls_step(jac * free, err, damping, free * gain * (rest - q))
+                w = self.weight * free
+                dq = w * _dls_step(jac * w, err, damping, free * gain * (rest - q) / self.weight)
                 # A joint at its limit that the step pushes further is taken out and the step recomputed:
                 # clipping it instead loses its share of the motion and stalls the solve there (the rail at
                 # its end stop, reaching past the table's end).
@@ -124,6 +136,16 @@ class ArmIK:
             q = np.clip(q + dq, self.lo, self.hi)
         p, r = self.forward(q)
         return IKResult(q, float(np.linalg.norm(pos - p)), float(np.linalg.norm(_rotation_error(rot, r))))
+
+    def rail_budget(self, q0: np.ndarray, pos: np.ndarray, travel: float) -> float | None:
+        """The carriage position a move of `travel` metres from q0 toward `pos` pulls to: in front of the target,
+        but no farther from where it is than the tool itself travels. Internal motion (carriage one way, arm the
+        other, tool still) is what the servos track worst; a short move near the face must not bring on a long one."""
+        if self.rail is None:
+            return None
+        k = self.rail.index
+        ideal = float(self._rest_for(np.asarray(pos, float))[k])
+        return float(q0[k] + np.clip(ideal - q0[k], -travel, travel))
 
     def _rest_for(self, pos: np.ndarray) -> np.ndarray:
         if self.rail is None:

@@ -17,6 +17,7 @@ import numpy as np
 from skillcomposer.sim.ik import ArmIK, top_down_rotation
 
 MAX_JOINT_SPEED = 1.0  # rad/s: faster joint moves saturate the 87 N·m shoulder servos, which then limit-cycle at 4 ms steps
+JOINT_LEVER = 0.3  # metres: a joint's speed times this stays under a speed cap (see _plan)
 CAP_LAG = 0.04  # metres of path the tool may trail its plan by, for speed caps (see _lagged_caps)
 STEP = 0.02  # metres between IK waypoints (joint-space interpolation between them stays within 1 mm)
 _TAU = np.linspace(0.0, 1.0, 401)
@@ -66,15 +67,16 @@ def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray
           duration: float, speed_cap: Callable[[np.ndarray], float | None] | None) -> Trajectory | PlanFailure:
     dist = float(np.linalg.norm(p1 - p0))
     n = int(min(400, max(4, math.ceil(dist / STEP), math.ceil(abs(dyaw) / 0.05))))
+    rail_goal = ik.rail_budget(np.asarray(q0, float), p1, dist)
     # Check the goal on its own first: a failure there is the clearest message.
-    goal = ik.solve(q0, p1, top_down_rotation(yaw0 + dyaw), iterations=200)
+    goal = ik.solve(q0, p1, top_down_rotation(yaw0 + dyaw), iterations=200, rail_rest=rail_goal)
     if not goal.ok() and abs(dyaw) > 0.3:
         # A half turn of the tool is ambiguous to the solver (it may turn the wrist the way that hits its
         # limit); seeding with the wrist already turned picks this plan's way round. With the tool pointing
         # down, a positive wrist turn turns the tool's yaw the negative way.
         seed = np.asarray(q0, float).copy()
         seed[ik.wrist] -= dyaw
-        turned = ik.solve(seed, p1, top_down_rotation(yaw0 + dyaw), iterations=200)
+        turned = ik.solve(seed, p1, top_down_rotation(yaw0 + dyaw), iterations=200, rail_rest=rail_goal)
         goal = turned if turned.ok() else goal
     if not goal.ok():
         return PlanFailure(p1, goal.pos_error)
@@ -97,7 +99,10 @@ def _plan(ik: ArmIK, q0: np.ndarray, p0: np.ndarray, yaw0: float, p1: np.ndarray
         caps = _lagged_caps(speed_cap, pts, seg)
         for k in range(n):
             if caps[k] is not None:
-                dt[k] = max(dt[k], seg[k] / caps[k])
+                # Internal motion (joints moving while the tool point barely does) is tracked worst: under a
+                # cap, each joint also moves no faster than the cap over a JOINT_LEVER arm.
+                dq = float(np.abs(qs[k + 1] - qs[k]).max())
+                dt[k] = max(dt[k], seg[k] / caps[k], dq * JOINT_LEVER / caps[k])
     times = np.concatenate([[0.0], np.cumsum(dt)])
     return Trajectory(times, qs, pts)
 
@@ -109,10 +114,12 @@ def _waypoints(ik: ArmIK, q0: np.ndarray, q_goal: np.ndarray, s: np.ndarray, pts
     qs[0] = q = q0
     for k in range(1, len(s)):
         blend = q0 + s[k] * (q_goal - q0)
+        # The carriage (if any) is pulled along the blend too: its travel spread evenly over the path.
+        rail = None if ik.rail is None else float(blend[ik.rail.index])
         seeds = ((blend, 200, True), (q, 40, False)) if blend_first else ((q, 40, False), (blend, 200, True))
         res = None
         for seed, iterations, far_seed in seeds:
-            res = ik.solve(seed, pts[k], rots[k], iterations=iterations)
+            res = ik.solve(seed, pts[k], rots[k], iterations=iterations, rail_rest=rail)
             # From the blend seed only a solution near the previous waypoint will do: a jump would whip the
             # wrist round mid-path.
             if res.ok(pos_tol=0.008, rot_tol=0.08) and not (far_seed and np.abs(res.q - q).max() > 0.3):
