@@ -8,6 +8,8 @@ import pytest
 
 from skillcomposer.program.model import Call
 from skillcomposer.sim import handover
+from skillcomposer.sim.scenes import feeding
+from skillcomposer.sim.scenes.builder import build_from_data, load_scene_data
 from skillcomposer.sim.world import World
 
 
@@ -105,10 +107,21 @@ def test_taking_it_back_from_the_person(served):
     assert st["person"]["holding"] == []
 
 
-def test_full_hands_refuse_a_third_hand_over_and_keep_it(served):
-    w, snap = served["Cup"]
-    w.restore(snap)
-    assert w.execute(C("release_object")).ok
+def _world_with_two_holds() -> World:
+    data = load_scene_data(feeding.DATA)
+    data["person"]["handover"]["holds"] = data["person"]["handover"]["holds"][:2]
+    built = build_from_data(data)
+    w = World.__new__(World)
+    w._setup("feeding", 0, built.model, built.info)
+    w.reset()
+    return w
+
+
+def test_full_hands_refuse_another_hand_over_and_keep_it():
+    w = _world_with_two_holds()
+    assert len(w.info.person.handover.hands) == 2
+    for call in (C("grasp_object", name="Cup"), C("move_to_object", name="mouth"), C("release_object")):
+        assert w.execute(call).ok
     for name in ("Spoon", "Peach"):
         for call in (C("grasp_object", name=name), C("move_to_object", name="mouth")):
             assert w.execute(call).ok

@@ -128,7 +128,7 @@ def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["Wo
     busy = set(_held(world).values())
     free = [hand for hand in h.hands if hand not in busy]
     if not free:
-        return failure(fn, BAD_ARGS, f"the person's hands are full (holding {' and '.join(taken)}), so they cannot "
+        return failure(fn, BAD_ARGS, f"the person's hands are full (holding {', '.join(taken)}), so they cannot "
                                      f"take {name}; the robot keeps it: put it on the table instead",
                        person_holding=taken)
     hand = free[0]
@@ -160,13 +160,12 @@ def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["Wo
 
 
 def held_pose(world: "World", hand: str) -> np.ndarray:
-    """Where a hand holds what it took: in front of the person's chest on its own side, above the table edge."""
+    """Where a hand keeps what it took: in front of the person, above the table's far edge (feeding.yaml)."""
     h = spec(world)
     assert h is not None
     px, py = world.info.person.position
-    side = -1.0 if h.hands.index(hand) == 0 else 1.0  # the first hand is the right one (-x: they face -y)
-    dx, dy, dz = h.hold_offset
-    return np.array([px + side * dx, py + dy, world.info.table_height + dz])
+    dx, dy, dz = h.holds[h.hands.index(hand)]
+    return np.array([px + dx, py + dy, world.info.table_height + dz])
 
 
 def _draw_in(world: "World", hand: str, on_step: OnStep, duration: float = 0.8):

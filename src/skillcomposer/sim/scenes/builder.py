@@ -89,8 +89,9 @@ class HandoverSpec:
     near_person: float                       # a release with the tool this close to the head retreats
     retreat: float                           # how far the hand backs off from the head, horizontally
     retreat_up: float
-    hold_offset: tuple[float, float, float]  # a hand's held pose: (sideways, toward -y, above the table top)
-    hands: tuple[str, ...]                   # body names of the person's hands (mocap bodies)
+    holds: tuple[tuple[float, float, float], ...]  # where each held thing is kept: (x, y) from the person, z
+    #                                                  above the table top; one person hand (mocap body) each
+    hands: tuple[str, ...]                   # body names of those hands, in the order of `holds`
     hand_rest: tuple[tuple[float, float, float], ...]  # where each hand rests, world frame
 
 
@@ -517,7 +518,8 @@ def person_hand_weld(hand: str, obj: str) -> str:
 
 def _person_hands(spec: mujoco.MjSpec, raw: dict[str, Any], person: PersonSpec, objects: tuple[ObjectSpec, ...],
                   th: float) -> HandoverSpec:
-    """The person's hands: mocap bodies resting at the ends of their arms, each with an inactive weld to every
+    """The person's hands, one per place a held thing is kept (`holds`: a person feeding on many things keeps
+    each in front of them): mocap bodies resting at the ends of their arms, each with an inactive weld to every
     graspable object. A hand-over moves a free hand to the object and turns its weld on; the weld's relative
     pose is fixed here (the object's frame on the hand's), so taking it writes state only, never the model.
     The hands are visual: they never collide with the robot or the table."""
@@ -526,8 +528,9 @@ def _person_hands(spec: mujoco.MjSpec, raw: dict[str, Any], person: PersonSpec, 
     seat_z = th - 0.30
     skin = [0.87, 0.7, 0.58, 1]
     names, rests = [], []
-    for side, sx in (("right", -1), ("left", 1)):
-        name = PERSON_HAND_PREFIX + side
+    for i, held in enumerate(h["holds"]):
+        name = f"{PERSON_HAND_PREFIX}{i}"
+        sx = -1 if held[0] < 0 else 1  # resting at the end of the arm on that side
         rest = (px + sx * 0.2, py + 0.02, seat_z + 0.15)
         hand = spec.worldbody.add_body(name=name, pos=list(rest), mocap=True)
         # A palm under the object's centre with the thumb beside it (object frame: the held thing is upright).
@@ -546,5 +549,5 @@ def _person_hands(spec: mujoco.MjSpec, raw: dict[str, Any], person: PersonSpec, 
                         min_above_table=float(h["min_above_table"]), person_reach=float(h["person_reach"]),
                         near_person=float(h["near_person"]),
                         retreat=float(h["retreat"]), retreat_up=float(h["retreat_up"]),
-                        hold_offset=tuple(h["hold_offset"]), hands=tuple(names),
+                        holds=tuple(tuple(float(v) for v in held) for held in h["holds"]), hands=tuple(names),
                         hand_rest=tuple(rests))

@@ -40,7 +40,7 @@ person:
   slow_zone: 0.15            # within 15 cm of the head surface the tool point moves at most slow_speed
   slow_speed: 0.08
   # Hand-overs (sim/handover.py): a release with the held object inside this sphere in front of the face,
-  # and higher than min_above_table over the table top, is taken by the person (one thing per hand); so is any
+  # and higher than min_above_table over the table top, is taken by the person (one thing per `holds` place); so is any
   # release off the table within person_reach of them (lowering it would set it on their lap or chair).
   # Any release with the tool within near_person of the head surface ends with the hand backing off
   # `retreat` horizontally away from the head and `retreat_up` up, instead of straight up beside the face.
@@ -52,9 +52,25 @@ person:
     near_person: 0.30
     retreat: 0.12
     retreat_up: 0.03
-    # Then the person draws it in: the hand holds it 15 cm to its side, 20 cm in front of them (just past the
-    # table's far edge) and 15 cm above the table top, clear of the serving zone and of their own body.
-    hold_offset: [0.15, -0.20, 0.15]
+    # Then the person draws it in and keeps it at the next free one of these places: (x, y) from the person,
+    # z above the table top; two rows 20 cm in front of them (just past the table's far edge), below the
+    # serving zone and clear of their own body. One place for each graspable thing in the scene ("feed all the food",
+    # then the drink), so a hand-over is never refused for want of a free hand here.
+    holds:
+      - [-0.15, -0.20, 0.15]
+      - [0.15, -0.20, 0.15]
+      - [-0.22, -0.20, 0.15]
+      - [0.22, -0.20, 0.15]
+      - [-0.29, -0.20, 0.15]
+      - [0.29, -0.20, 0.15]
+      - [-0.36, -0.20, 0.15]
+      - [-0.15, -0.20, 0.06]
+      - [0.15, -0.20, 0.06]
+      - [-0.22, -0.20, 0.06]
+      - [0.22, -0.20, 0.06]
+      - [-0.29, -0.20, 0.06]
+      - [0.29, -0.20, 0.06]
+      - [-0.36, -0.20, 0.06]
 cameras:
   - {name: main, pos: [0.55, -0.75, 1.45], look_at: [0.0, 0.1, 0.85], fovy: 50}   # over the robot's shoulder
   - {name: top, pos: [0.0, 0.05, 2.1], look_at: [0.0, 0.051, 0.75], fovy: 50}
