@@ -8,6 +8,8 @@ import pytest
 
 from skillcomposer.program.model import Call
 from skillcomposer.sim import handover
+from skillcomposer.sim.scenes import feeding
+from skillcomposer.sim.scenes.builder import build_from_data, load_scene_data
 from skillcomposer.sim.world import World
 
 
@@ -72,6 +74,18 @@ def test_release_elsewhere_is_ordinary_physics():
     assert st["objects"]["Peach"]["held_by_person"] is False and st["person"]["holding"] == []
 
 
+def test_release_over_the_persons_lap_is_taken_not_lowered_onto_them():
+    w = World("feeding")
+    assert w.execute(C("grasp_object", name="Peach")).ok
+    px, py = w.info.person.position
+    res = w.execute(C("move_to_position", x=px, y=w.info.table_y[1] + 0.06, z=w.info.table_height + 0.08))
+    assert res.ok, res
+    res = w.execute(C("release_object"))
+    assert res.ok, res
+    assert res.info["handed_to_person"] is True and res.info["safety"]["person_contacts"] == 0
+    assert w.state()["person"]["holding"] == ["Peach"]
+
+
 def test_hand_over_is_world_state_restore_and_fork_keep_it(served):
     w, snap = served["Cup"]
     w.restore(snap)
@@ -93,10 +107,21 @@ def test_taking_it_back_from_the_person(served):
     assert st["person"]["holding"] == []
 
 
-def test_full_hands_refuse_a_third_hand_over_and_keep_it(served):
-    w, snap = served["Cup"]
-    w.restore(snap)
-    assert w.execute(C("release_object")).ok
+def _world_with_two_holds() -> World:
+    data = load_scene_data(feeding.DATA)
+    data["person"]["handover"]["holds"] = data["person"]["handover"]["holds"][:2]
+    built = build_from_data(data)
+    w = World.__new__(World)
+    w._setup("feeding", 0, built.model, built.info)
+    w.reset()
+    return w
+
+
+def test_full_hands_refuse_another_hand_over_and_keep_it():
+    w = _world_with_two_holds()
+    assert len(w.info.person.handover.hands) == 2
+    for call in (C("grasp_object", name="Cup"), C("move_to_object", name="mouth"), C("release_object")):
+        assert w.execute(call).ok
     for name in ("Spoon", "Peach"):
         for call in (C("grasp_object", name=name), C("move_to_object", name="mouth")):
             assert w.execute(call).ok

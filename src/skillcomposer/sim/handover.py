@@ -39,23 +39,29 @@ def _weld(world: "World", hand: str, name: str) -> int | None:
     return int(world.model.equality(person_hand_weld(hand, name)).id)
 
 
-def holder(world: "World", name: str) -> str | None:
-    """The person's hand holding `name`, if any."""
+def _held(world: "World") -> dict[str, str]:
+    """{object: hand} for every object a person's hand holds, read off the active welds (few: one per hand)."""
     h = spec(world)
     if h is None:
-        return None
-    for hand in h.hands:
-        eq = _weld(world, hand, name)
-        if eq is not None and world.data.eq_active[eq]:
-            return hand
-    return None
+        return {}
+    out = {}
+    for eq in np.nonzero(world.data.eq_active)[0]:
+        eq_name = world.model.equality(int(eq)).name
+        for hand in h.hands:
+            if eq_name.startswith(person_hand_weld(hand, "")):
+                out[eq_name[len(person_hand_weld(hand, "")):]] = hand
+    return out
+
+
+def holder(world: "World", name: str) -> str | None:
+    """The person's hand holding `name`, if any."""
+    return _held(world).get(name)
 
 
 def holding(world: "World") -> list[str]:
     """Objects the person holds, in scene order."""
-    if spec(world) is None:
-        return []
-    return [o.name for o in world.info.objects if holder(world, o.name) is not None]
+    held = _held(world)
+    return [o.name for o in world.info.objects if o.name in held]
 
 
 def zone_center(world: "World") -> np.ndarray:
@@ -69,10 +75,13 @@ def in_zone(world: "World", name: str) -> bool:
     if h is None:
         return False
     c = observe.center(world, name)
-    if np.linalg.norm(c - zone_center(world)) > h.zone_radius:
-        return False
     over_table = (world.info.table_x[0] <= c[0] <= world.info.table_x[1]
                   and world.info.table_y[0] <= c[1] <= world.info.table_y[1])
+    if not over_table and np.linalg.norm(c[:2] - np.asarray(world.info.person.position)) <= h.person_reach:
+        # Off the table within the person's arm's reach: lowering it would set it on their lap or chair.
+        return True
+    if np.linalg.norm(c - zone_center(world)) > h.zone_radius:
+        return False
     bottom = float(observe.corners(world, name)[:, 2].min())
     return not over_table or bottom > world.info.table_height + h.min_above_table
 
@@ -88,9 +97,9 @@ def retreat_target(world: "World") -> np.ndarray | None:
     if gap > h.near_person:
         return None
     away = tcp[:2] - head[:2]
-    n = float(np.linalg.norm(away))
-    # Straight in front of the face: back off toward the robot's side of the table.
-    away = away / n if n > 1e-6 else -np.asarray(world.info.robot_base[:2]) / np.linalg.norm(world.info.robot_base[:2])
+    if np.linalg.norm(away) < 1e-3:  # right above the head: back off toward the robot
+        away = np.asarray(world.info.robot_base[:2]) - head[:2]
+    away = away / np.linalg.norm(away)
     return tcp + np.array([*(h.retreat * away), h.retreat_up])
 
 
@@ -116,9 +125,10 @@ def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["Wo
     if h is None or name is None or not in_zone(world, name):
         return None
     taken = holding(world)
-    free = [hand for hand in h.hands if not any(holder(world, o) == hand for o in taken)]
+    busy = set(_held(world).values())
+    free = [hand for hand in h.hands if hand not in busy]
     if not free:
-        return failure(fn, BAD_ARGS, f"the person's hands are full (holding {' and '.join(taken)}), so they cannot "
+        return failure(fn, BAD_ARGS, f"the person's hands are full (holding {', '.join(taken)}), so they cannot "
                                      f"take {name}; the robot keeps it: put it on the table instead",
                        person_holding=taken)
     hand = free[0]
@@ -150,13 +160,12 @@ def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["Wo
 
 
 def held_pose(world: "World", hand: str) -> np.ndarray:
-    """Where a hand holds what it took: in front of the person's chest on its own side, above the table edge."""
+    """Where a hand keeps what it took: in front of the person, above the table's far edge (feeding.yaml)."""
     h = spec(world)
     assert h is not None
     px, py = world.info.person.position
-    side = -1.0 if h.hands.index(hand) == 0 else 1.0  # the first hand is the right one (-x: they face -y)
-    dx, dy, dz = h.hold_offset
-    return np.array([px + side * dx, py + dy, world.info.table_height + dz])
+    dx, dy, dz = h.holds[h.hands.index(hand)]
+    return np.array([px + dx, py + dy, world.info.table_height + dz])
 
 
 def _draw_in(world: "World", hand: str, on_step: OnStep, duration: float = 0.8):
