@@ -116,3 +116,12 @@ def test_between_a_plural_pair(planner):
     r = planner.interpret("put the apple between the two bananas", scene("objects"))
     assert r.program is not None, r.refusal
     assert any("between" in s and "Banana1" in s and "Banana2" in s for s in r.steps)
+
+
+@pytest.mark.parametrize("text", ["put the knife far away from her face", "Take the knife further away from the person",
+                                  "move the knife farther from the human"])
+def test_away_from_the_person_is_never_toward_them(planner, text):
+    r = planner.interpret(text, scene("feeding"))
+    assert r.program is not None, r.refusal
+    assert not any(c.args.get("name") == "mouth" for c in r.program)
+    assert any("away from the person" in s for s in r.steps)

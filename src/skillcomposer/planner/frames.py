@@ -185,6 +185,10 @@ def parse_clause(toks: list[Tok]) -> Clause:
         if t.has("place") and not (t.has("pron") and c.verb not in ("feed",)):
             if not (c.objects or c.gripper):
                 c.pp_first = True
+            if prev is not None and prev.value("place") == t.value("place") and c.dests \
+                    and c.dests[-1].place == t.value("place"):
+                i += 1  # "give her face ...": the same place again
+                continue
             c.dests.append(Dest(None, place=t.value("place"), text=t.text))
             i += 1
             continue
@@ -452,7 +456,10 @@ def _parse_pp(toks: list[Tok], i: int, c: Clause) -> tuple[Dest | None, int]:
         return d, i + 1
     if i < len(toks) and toks[i].has("place") and not toks[i].has("name"):
         place = toks[i].value("place")
-        return Dest(rel, place=place, text=" ".join(x.text for x in toks[start:i + 1])), i + 1
+        i += 1
+        while i < len(toks) and toks[i].value("place") == place and not toks[i].has("name"):
+            i += 1  # "away from her face": one place in two words
+        return Dest(rel, place=place, text=" ".join(x.text for x in toks[start:i])), i
     if i < len(toks) and toks[i].has("together"):
         return Dest("next_to", place="together", text=toks[i].text), i + 1
     if i < len(toks) and toks[i].has("gripper"):
