@@ -30,8 +30,10 @@ def test_a_scene_word_wins_a_tie():
 
 
 def test_real_words_are_not_bent_into_others():
-    sp = Speller(VOCAB, set())
+    from skillcomposer.planner.spelling import common_english
+    sp = Speller(VOCAB, set(), real_words=common_english(3_000_000))
     assert sp.correct("once").best is None  # not "one"
+    assert Speller(VOCAB | {"other"}, set()).correct("othr").best == "other"  # a dropped letter
     assert sp.correct("nor") == sp.correct("nor") and sp.correct("nor").best is None
     assert sp.correct("nor").tied == ()  # four candidates: no guess and no question
     assert sp.correct("pineapple").best is None

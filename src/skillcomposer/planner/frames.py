@@ -497,6 +497,9 @@ def _attach_filters(c: Clause) -> None:
 def parse(toks: list[Tok]) -> list[Clause]:
     """Clauses in order, with verbless ones ("then the banana") given the verb and arguments they lack."""
     clauses = [parse_clause(part) for part in split_clauses(toks)]
+    for c in clauses:
+        if c.verb == "pick" and not c.objects and c.pp_first and any(d.rel == "above" for d in c.dests):
+            c.gripper = True  # "hold above the crackers": nothing to hold but the gripper
     for k, c in enumerate(clauses):
         if c.verb is None and not c.unsupported and k > 0:
             p = clauses[k - 1]

@@ -18,7 +18,7 @@ import yaml
 from ..program.model import Call
 from .frames import NP, Clause, Dest
 from .lexicon import Lexicon
-from .refer import Context, Resolver, Unresolvable
+from .refer import Context, Question, Resolver, Unresolvable
 from .scene import Obj, Scene
 
 DEFAULT_LIFT = 0.15
@@ -176,8 +176,6 @@ class Planner:
         if verb == "drop" and is_user(dest):
             raise CannotPlan(f"I won't {c.verb_word} anything at a person. I can hand it to them instead "
                              "('give the ... to the person').")
-        if not c.objects and verb == "pick" and c.pp_first and dest is not None and dest.rel == "above":
-            c.gripper = True  # "hold above the crackers": nothing to hold but the gripper
         if c.gripper and not c.objects and verb in ("pick", "move", "place", "goto"):
             return self.gripper_motion(c)  # "hold the gripper 15 cm above the orange"
         if verb in ("feed",):
@@ -278,7 +276,11 @@ class Planner:
         self.step(f"hold {o.name} at the user's mouth")
 
     def place_all(self, c: Clause, dest: Dest) -> None:
-        for o in self.objs(c):
+        objs = self.objs(c)
+        if len(objs) > 1 and dest.rel == "on" and dest.landmarks:
+            # one request, one surface: the largest first, so the small ones fit round it
+            objs = sorted(objs, key=lambda o: -o.size[0] * o.size[1])
+        for o in objs:
             self.place(o, dest)
 
     def place(self, o: Obj, dest: Dest, drop: bool = False) -> None:
@@ -414,6 +416,11 @@ class Planner:
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
+                    under = [s for s in self.scene.supported_by(L.name) if s.name != o.name
+                             and math.hypot(s.position[0] - lx, s.position[1] - ly) < s.radius]
+                    if any(self.shape_hint(s) == "sphere" for s in under):  # it would roll off, not pile up
+                        raise CannotPlan(f"There is no room left on {L.name} for {o.name}, and "
+                                         f"{under[0].name} in its middle is round.")
                     self.notes.append(f"{L.name} is full, so I set {o.name} on top of what is in its centre.")
                     spot = (lx, ly)
                 return spot, L, f"on {L.name}"
@@ -506,6 +513,7 @@ class Planner:
                         f"x {self.scene.x_range[0]:.2f}..{self.scene.x_range[1]:.2f} m, "
                         f"y {self.scene.y_range[0]:.2f}..{self.scene.y_range[1]:.2f} m).")
                 if not self.scene.is_free(tx, ty, o.half_extents, 0.0, ignore={o.name}):
+                    self.blocked(o, tx, ty, v)
                     self.notes.append(f"The spot {self.describe_vector(v)} of where {o.name} was is close to "
                                       "another object; it may touch it.")
             self.emit("move_to_position", x=v[0], y=v[1], z=v[2], relative=True,
@@ -517,6 +525,16 @@ class Planner:
                 self.step(f"move {o.name} {self.describe_vector(v)}")
             else:
                 self.step(f"carry {o.name} {self.describe_vector(v)} (still holding it)")
+
+    def blocked(self, o: Obj, tx: float, ty: float, v) -> None:
+        """Ask when the spot is certainly taken: centres closer than the two objects' thinnest half-sizes (box
+        footprints of diagonal or curved things are mostly air, so a footprint overlap alone is no proof)."""
+        for x in self.scene.objects.values():
+            if x.name == o.name or x.held or x.surface and not x.graspable:
+                continue
+            if math.hypot(x.position[0] - tx, x.position[1] - ty) < min(o.size[:2]) / 2 + min(x.size[:2]) / 2:
+                raise Question(f"{x.name} stands where {o.name} would go {self.describe_vector(v)}. "
+                               f"Should I move {x.name} first, or put {o.name} somewhere else?")
 
     def describe_vector(self, v) -> str:
         parts = []
@@ -839,7 +857,7 @@ class Planner:
                                "Tell me which objects to put where.")
         recipe = self.lex.dish(dish_np.head[1])
         sc = self.scene
-        surface_dest = dest
+        surface_dest = dest if dest is None or dest.place != "user" else None  # "make her a sandwich": for her
         if surface_dest is None:
             plates = [o for o in sc.objects.values() if o.type == "plate" or (o.surface and o.type != "table")]
             surface_dest = Dest("on", [NP(text=plates[0].name, head=("name", plates[0].name))],

@@ -54,7 +54,7 @@ class Speller:
             return Correction(word, None)
         best = min(d for _, d, _ in found)
         cands = [w for w, d, _ in found if d == best]
-        if len(word) <= 4:  # "once" is not a misspelt "one"; "gren" is a misspelt "green" (a scene word)
+        if len(word) <= 3:  # too short to tell a dropped letter from another word ("cb": "cub"? "cab"?)
             cands = [w for w in cands if len(w) == len(word) or w in self.scene_words]
         for prefer in (lambda w: w in self.scene_words, lambda w: sorted(w) == sorted(word),
                        lambda w: w[0] == word[0]):
