@@ -17,6 +17,7 @@ import yaml
 
 from ..program.model import Call
 from .frames import NP, Clause, Dest
+from .guards import round_in_middle, taken_by
 from .lexicon import Lexicon
 from .refer import Context, Question, Resolver, Unresolvable
 from .scene import Obj, Scene
@@ -416,11 +417,9 @@ class Planner:
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
-                    under = [s for s in self.scene.supported_by(L.name) if s.name != o.name
-                             and math.hypot(s.position[0] - lx, s.position[1] - ly) < s.radius]
-                    if any(self.shape_hint(s) == "sphere" for s in under):  # it would roll off, not pile up
-                        raise CannotPlan(f"There is no room left on {L.name} for {o.name}, and "
-                                         f"{under[0].name} in its middle is round.")
+                    if (ball := round_in_middle(self.scene, L, o, self.shape_hint)) is not None:
+                        raise CannotPlan(f"There is no room left on {L.name} for {o.name}, and {ball.name} in "
+                                         "its middle is round.")
                     self.notes.append(f"{L.name} is full, so I set {o.name} on top of what is in its centre.")
                     spot = (lx, ly)
                 return spot, L, f"on {L.name}"
@@ -513,7 +512,9 @@ class Planner:
                         f"x {self.scene.x_range[0]:.2f}..{self.scene.x_range[1]:.2f} m, "
                         f"y {self.scene.y_range[0]:.2f}..{self.scene.y_range[1]:.2f} m).")
                 if not self.scene.is_free(tx, ty, o.half_extents, 0.0, ignore={o.name}):
-                    self.blocked(o, tx, ty, v)
+                    if (x := taken_by(self.scene, o, tx, ty)) is not None:
+                        raise Question(f"{x.name} stands where {o.name} would go {self.describe_vector(v)}. "
+                                       f"Should I move {x.name} first, or put {o.name} somewhere else?")
                     self.notes.append(f"The spot {self.describe_vector(v)} of where {o.name} was is close to "
                                       "another object; it may touch it.")
             self.emit("move_to_position", x=v[0], y=v[1], z=v[2], relative=True,
@@ -525,16 +526,6 @@ class Planner:
                 self.step(f"move {o.name} {self.describe_vector(v)}")
             else:
                 self.step(f"carry {o.name} {self.describe_vector(v)} (still holding it)")
-
-    def blocked(self, o: Obj, tx: float, ty: float, v) -> None:
-        """Ask when the spot is certainly taken: centres closer than the two objects' thinnest half-sizes (box
-        footprints of diagonal or curved things are mostly air, so a footprint overlap alone is no proof)."""
-        for x in self.scene.objects.values():
-            if x.name == o.name or x.held or x.surface and not x.graspable:
-                continue
-            if math.hypot(x.position[0] - tx, x.position[1] - ty) < min(o.size[:2]) / 2 + min(x.size[:2]) / 2:
-                raise Question(f"{x.name} stands where {o.name} would go {self.describe_vector(v)}. "
-                               f"Should I move {x.name} first, or put {o.name} somewhere else?")
 
     def describe_vector(self, v) -> str:
         parts = []
