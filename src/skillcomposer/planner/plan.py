@@ -279,8 +279,9 @@ class Planner:
     def place_all(self, c: Clause, dest: Dest) -> None:
         objs = self.objs(c)
         if len(objs) > 1 and dest.rel == "on" and dest.landmarks:
-            # one request, one surface: the largest first, so the small ones fit round it
-            objs = sorted(objs, key=lambda o: -o.size[0] * o.size[1])
+            # one surface for several: in the order given, but round things last (what comes after them could
+            # land on them, and they roll off)
+            objs = sorted(objs, key=lambda o: self.shape_hint(o) == "sphere")
         for o in objs:
             self.place(o, dest)
 
@@ -413,7 +414,7 @@ class Planner:
         (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
         if rel in ("on", "above"):
             if L.surface and not L.graspable:  # a plate or tray: spread things over it
-                inside = min(hxl, hyl) - o.radius * 0.5  # centres stay over its footprint, round or square
+                inside = min(hxl, hyl) - 0.005  # centres stay over its footprint, round or square
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
