@@ -7,6 +7,7 @@ from planner_scenes import scene
 from skillcomposer.planner.core import OfflinePlanner
 from skillcomposer.planner.guards import round_in_middle, taken_by
 from skillcomposer.planner.scene import Scene
+from skillcomposer.sim.world import World
 
 
 def test_a_spot_is_taken_only_when_the_objects_would_interpenetrate():
@@ -22,7 +23,7 @@ def test_a_move_onto_another_object_is_asked_about():
 
 
 def test_nothing_is_piled_onto_a_round_thing_on_the_plate():
-    info = scene("feeding")
+    info = World("feeding").get_info()  # the real 13 cm plate: no room for the banana beside the peach
     sc = Scene.from_info(info)
     plate, peach = sc.objects["Plate"], sc.objects["Peach"]
     assert round_in_middle(sc, plate, sc.objects["Banana"], lambda o: o.shape) is None

@@ -414,7 +414,8 @@ class Planner:
         (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
         if rel in ("on", "above"):
             if L.surface and not L.graspable:  # a plate or tray: spread things over it
-                inside = min(hxl, hyl) - 0.005  # centres stay over its footprint, round or square
+                # centres stay over its footprint (round or square), long things nearer the middle than short ones
+                inside = min(hxl, hyl) - 0.5 * max(hxo, hyo)
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
