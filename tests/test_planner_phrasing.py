@@ -125,3 +125,10 @@ def test_away_from_the_person_is_never_toward_them(planner, text):
     assert r.program is not None, r.refusal
     assert not any(c.args.get("name") == "mouth" for c in r.program)
     assert any("away from the person" in s for s in r.steps)
+
+
+def test_a_height_after_a_comma_is_how_far_above(planner):
+    r = planner.interpret("hold above the crackers, 20 cm up", scene("objects"))
+    assert [s for s in r.steps] == ["move the gripper 20 cm above Crackers"]
+    r = planner.interpret("move above the can, then 10 cm up", scene("objects"))
+    assert len(r.steps) == 2  # "then": a second move

@@ -63,6 +63,7 @@ class Clause:
     pp_first: bool = False  # a destination/motion came before any object ("move to the cube")
     inherited: bool = False
     goal: str | None = None  # "make a small snack" in "make a small snack by placing ..."
+    continues: bool = False  # it followed a comma with no verb or "then": ", 20 cm up"
 
 
 class ParseProblem(Exception):
@@ -104,6 +105,8 @@ def split_clauses(toks: list[Tok]) -> list[list[Tok]]:
                 i = j
             elif j < len(toks) and (_verb_at(toks, j) or (t.has("comma") and _motion_start(toks, j))):
                 cut()
+                if not _verb_at(toks, j):
+                    clauses[-1].append(Tok("cont:", []))  # ", 20 cm up": a motion word after a comma only
                 i = j - 1
             else:
                 clauses[-1].append(t)
@@ -127,7 +130,9 @@ def parse_clause(toks: list[Tok]) -> Clause:
     if toks and toks[0].text.startswith("goal:") and not toks[0].readings:
         goal = toks[0].text[5:]
         toks = toks[1:]
-    c = Clause(text=" ".join(t.text for t in toks), goal=goal)
+    continues = bool(toks) and toks[0].text == "cont:" and not toks[0].readings
+    toks = toks[1:] if continues else toks
+    c = Clause(text=" ".join(t.text for t in toks), goal=goal, continues=continues)
     has_verb_later = [any(_verb_at(toks, j) for j in range(i, len(toks))) for i in range(len(toks))]
     i = 0
     while i < len(toks):
@@ -500,6 +505,12 @@ def parse(toks: list[Tok]) -> list[Clause]:
     for c in clauses:
         if c.verb == "pick" and not c.objects and c.pp_first and any(d.rel == "above" for d in c.dests):
             c.gripper = True  # "hold above the crackers": nothing to hold but the gripper
+    for k in range(len(clauses) - 1, 0, -1):
+        c, p = clauses[k], clauses[k - 1]
+        if c.continues and c.verb is None and not (c.objects or c.dests or c.unknown) and c.dirs == ["up"] \
+                and c.distance is not None and p.distance is None and any(d.rel == "above" for d in p.dests):
+            p.distance = c.distance  # "above the crackers, 20 cm up": how far above, not a second move
+            del clauses[k]
     for k, c in enumerate(clauses):
         if c.verb is None and not c.unsupported and k > 0:
             p = clauses[k - 1]
