@@ -3,12 +3,11 @@ score on it in the real simulator (slow)."""
 
 from __future__ import annotations
 
+import paraphrase_score as PS
 import pytest
 
 from skillcomposer.planner.core import OfflinePlanner
 from skillcomposer.sim.world import World
-
-import paraphrase_score as PS
 
 
 @pytest.fixture(scope="module")

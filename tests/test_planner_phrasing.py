@@ -25,11 +25,11 @@ def test_contractions_keep_their_meaning():
 
 
 def test_a_result_clause_leaves_its_relation():
-    ws = "move the cup so that it stands to the right of the plate".split()
-    assert drop_result_clauses(ws) == "move the cup to the right of the plate".split()
-    ws = "put the cube on the can so that it stands on it".split()
-    assert drop_result_clauses(ws) == "put the cube on the can".split()
-    assert drop_result_clauses("so the cube".split()) == "so the cube".split()
+    ws = ["move", "the", "cup", "so", "that", "it", "stands", "to", "the", "right", "of", "the", "plate"]
+    assert drop_result_clauses(ws) == ["move", "the", "cup", "to", "the", "right", "of", "the", "plate"]
+    ws = ["put", "the", "cube", "on", "the", "can", "so", "that", "it", "stands", "on", "it"]
+    assert drop_result_clauses(ws) == ["put", "the", "cube", "on", "the", "can"]
+    assert drop_result_clauses(["so", "the", "cube"]) == ["so", "the", "cube"]
 
 
 def test_filler_and_result_clause_in_a_request(planner):

@@ -37,7 +37,7 @@ def expand_contractions(text: str) -> str:
     text = text.lower().replace("\u2019", "'").replace("\u2018", "'")
     table = rules()["contractions"]
     for short in sorted(table, key=len, reverse=True):  # whole words ("can't") before endings ("n't")
-        if short.startswith("'") or short.startswith("n'"):
+        if short.startswith(("'", "n'")):
             text = re.sub(rf"(?<=[a-z]){re.escape(short)}\b", table[short], text)
         else:
             text = re.sub(rf"\b{re.escape(short)}\b", table[short], text)

@@ -189,12 +189,12 @@ class Resolver:
         if len(ranked) <= n:
             return []
         if key in ("largest", "smallest"):
-            measure = lambda o: o.volume  # noqa: E731
-            close = lambda a, b: abs(a - b) <= 0.02 * max(a, b)  # noqa: E731
+            measure = lambda o: o.volume
+            close = lambda a, b: abs(a - b) <= 0.02 * max(a, b)
         elif key in ("closest", "farthest"):
             ref = landmark.position if landmark is not None else self.scene.user_point(self.operator_distance)
-            measure = lambda o: _dist2(o.position, ref)  # noqa: E731
-            close = lambda a, b: abs(a - b) <= 0.01  # noqa: E731
+            measure = lambda o: _dist2(o.position, ref)
+            close = lambda a, b: abs(a - b) <= 0.01
         else:
             return []
         edge = measure(ranked[n - 1])
