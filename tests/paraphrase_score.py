@@ -92,16 +92,17 @@ def _xy(p) -> tuple[float, float]:
 
 
 def _gripper_over(s1, name: str, height: float | None) -> Check:
-    """The gripper is within 4 cm (horizontally) over `name`, `height` above it: between height-5 cm above its
-    top and height+5 cm above its centre (both readings of "N cm above"). With no height ("go over the apple")
-    anywhere from 2 to 30 cm above its top: over it, not touching it."""
+    """The gripper is within 4 cm (horizontally) over `name`, `height` above it by either reading of "N cm
+    above" (above its centre, above its top), 5 cm either way: from height-5 cm above its centre to height+5 cm
+    above its top (for a tall box the two readings lie 6 cm apart, so both must be inside). With no height ("go
+    over the apple") anywhere from 2 to 30 cm above its top: over it, not touching it."""
     g = s1["gripper"]["position"]
     p = s1["objects"][name]["position"]
     d = math.dist(_xy(g), _xy(p))
     if height is None:
         lo, hi = P.top(s1, name) + 0.02, P.top(s1, name) + 0.30
     else:
-        lo, hi = P.top(s1, name) + height - 0.05, p[2] + height + 0.05
+        lo, hi = p[2] + height - 0.05, P.top(s1, name) + height + 0.05
     return all_of(Check(d <= 0.04, f"gripper {d * 100:.1f} cm beside {name} (within 4 cm)"),
                   Check(lo <= g[2] <= hi, f"gripper {(g[2] - p[2]) * 100:.1f} cm above {name}'s centre "
                                           f"(wanted {(lo - p[2]) * 100:.0f}-{(hi - p[2]) * 100:.0f} cm)"))
