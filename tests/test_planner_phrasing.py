@@ -25,11 +25,11 @@ def test_contractions_keep_their_meaning():
 
 
 def test_a_result_clause_leaves_its_relation():
-    ws = "move the cup so that it stands to the right of the plate".split()
-    assert drop_result_clauses(ws) == "move the cup to the right of the plate".split()
-    ws = "put the cube on the can so that it stands on it".split()
-    assert drop_result_clauses(ws) == "put the cube on the can".split()
-    assert drop_result_clauses("so the cube".split()) == "so the cube".split()
+    ws = ["move", "the", "cup", "so", "that", "it", "stands", "to", "the", "right", "of", "the", "plate"]
+    assert drop_result_clauses(ws) == ["move", "the", "cup", "to", "the", "right", "of", "the", "plate"]
+    ws = ["put", "the", "cube", "on", "the", "can", "so", "that", "it", "stands", "on", "it"]
+    assert drop_result_clauses(ws) == ["put", "the", "cube", "on", "the", "can"]
+    assert drop_result_clauses(["so", "the", "cube"]) == ["so", "the", "cube"]
 
 
 def test_filler_and_result_clause_in_a_request(planner):
@@ -116,3 +116,19 @@ def test_between_a_plural_pair(planner):
     r = planner.interpret("put the apple between the two bananas", scene("objects"))
     assert r.program is not None, r.refusal
     assert any("between" in s and "Banana1" in s and "Banana2" in s for s in r.steps)
+
+
+@pytest.mark.parametrize("text", ["put the knife far away from her face", "Take the knife further away from the person",
+                                  "move the knife farther from the human"])
+def test_away_from_the_person_is_never_toward_them(planner, text):
+    r = planner.interpret(text, scene("feeding"))
+    assert r.program is not None, r.refusal
+    assert not any(c.args.get("name") == "mouth" for c in r.program)
+    assert any("away from the person" in s for s in r.steps)
+
+
+def test_a_height_after_a_comma_is_how_far_above(planner):
+    r = planner.interpret("hold above the crackers, 20 cm up", scene("objects"))
+    assert [s for s in r.steps] == ["move the gripper 20 cm above Crackers"]
+    r = planner.interpret("move above the can, then 10 cm up", scene("objects"))
+    assert len(r.steps) == 2  # "then": a second move

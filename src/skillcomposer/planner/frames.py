@@ -63,6 +63,7 @@ class Clause:
     pp_first: bool = False  # a destination/motion came before any object ("move to the cube")
     inherited: bool = False
     goal: str | None = None  # "make a small snack" in "make a small snack by placing ..."
+    continues: bool = False  # it followed a comma with no verb or "then": ", 20 cm up"
 
 
 class ParseProblem(Exception):
@@ -104,6 +105,8 @@ def split_clauses(toks: list[Tok]) -> list[list[Tok]]:
                 i = j
             elif j < len(toks) and (_verb_at(toks, j) or (t.has("comma") and _motion_start(toks, j))):
                 cut()
+                if not _verb_at(toks, j):
+                    clauses[-1].append(Tok("cont:", []))  # ", 20 cm up": a motion word after a comma only
                 i = j - 1
             else:
                 clauses[-1].append(t)
@@ -127,7 +130,9 @@ def parse_clause(toks: list[Tok]) -> Clause:
     if toks and toks[0].text.startswith("goal:") and not toks[0].readings:
         goal = toks[0].text[5:]
         toks = toks[1:]
-    c = Clause(text=" ".join(t.text for t in toks), goal=goal)
+    continues = bool(toks) and toks[0].text == "cont:" and not toks[0].readings
+    toks = toks[1:] if continues else toks
+    c = Clause(text=" ".join(t.text for t in toks), goal=goal, continues=continues)
     has_verb_later = [any(_verb_at(toks, j) for j in range(i, len(toks))) for i in range(len(toks))]
     i = 0
     while i < len(toks):
@@ -185,6 +190,10 @@ def parse_clause(toks: list[Tok]) -> Clause:
         if t.has("place") and not (t.has("pron") and c.verb not in ("feed",)):
             if not (c.objects or c.gripper):
                 c.pp_first = True
+            if prev is not None and prev.value("place") == t.value("place") and c.dests \
+                    and c.dests[-1].place == t.value("place"):
+                i += 1  # "give her face ...": the same place again
+                continue
             c.dests.append(Dest(None, place=t.value("place"), text=t.text))
             i += 1
             continue
@@ -452,7 +461,10 @@ def _parse_pp(toks: list[Tok], i: int, c: Clause) -> tuple[Dest | None, int]:
         return d, i + 1
     if i < len(toks) and toks[i].has("place") and not toks[i].has("name"):
         place = toks[i].value("place")
-        return Dest(rel, place=place, text=" ".join(x.text for x in toks[start:i + 1])), i + 1
+        i += 1
+        while i < len(toks) and toks[i].value("place") == place and not toks[i].has("name"):
+            i += 1  # "away from her face": one place in two words
+        return Dest(rel, place=place, text=" ".join(x.text for x in toks[start:i])), i
     if i < len(toks) and toks[i].has("together"):
         return Dest("next_to", place="together", text=toks[i].text), i + 1
     if i < len(toks) and toks[i].has("gripper"):
@@ -490,6 +502,15 @@ def _attach_filters(c: Clause) -> None:
 def parse(toks: list[Tok]) -> list[Clause]:
     """Clauses in order, with verbless ones ("then the banana") given the verb and arguments they lack."""
     clauses = [parse_clause(part) for part in split_clauses(toks)]
+    for c in clauses:
+        if c.verb == "pick" and not c.objects and c.pp_first and any(d.rel == "above" for d in c.dests):
+            c.gripper = True  # "hold above the crackers": nothing to hold but the gripper
+    for k in range(len(clauses) - 1, 0, -1):
+        c, p = clauses[k], clauses[k - 1]
+        if c.continues and c.verb is None and not (c.objects or c.dests or c.unknown) and c.dirs == ["up"] \
+                and c.distance is not None and p.distance is None and any(d.rel == "above" for d in p.dests):
+            p.distance = c.distance  # "above the crackers, 20 cm up": how far above, not a second move
+            del clauses[k]
     for k, c in enumerate(clauses):
         if c.verb is None and not c.unsupported and k > 0:
             p = clauses[k - 1]

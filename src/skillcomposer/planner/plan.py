@@ -18,8 +18,9 @@ import yaml
 from ..program import bind
 from ..program.model import Call
 from .frames import NP, Clause, Dest
+from .guards import round_in_middle, taken_by
 from .lexicon import Lexicon
-from .refer import Context, Resolver, Unresolvable
+from .refer import Context, Question, Resolver, Unresolvable
 from .scene import Obj, Scene, Vec
 
 DEFAULT_LIFT = bind.default("grasp_object", "lift_height")
@@ -179,8 +180,6 @@ class Planner:
         if verb == "drop" and is_user(dest):
             raise CannotPlan(f"I won't {c.verb_word} anything at a person. I can hand it to them instead "
                              "('give the ... to the person').")
-        if not c.objects and verb == "pick" and c.pp_first and dest is not None and dest.rel == "above":
-            c.gripper = True  # "hold above the crackers": nothing to hold but the gripper
         if c.gripper and not c.objects and verb in ("pick", "move", "place", "goto"):
             return self.gripper_motion(c)  # "hold the gripper 15 cm above the orange"
         if verb in ("feed",):
@@ -283,7 +282,12 @@ class Planner:
         self.step(f"hold {o.name} at the user's mouth")
 
     def place_all(self, c: Clause, dest: Dest) -> None:
-        for o in self.objs(c):
+        objs = self.objs(c)
+        if len(objs) > 1 and dest.rel == "on" and dest.landmarks:
+            # one surface for several: in the order given, but round things last (what comes after them could
+            # land on them, and they roll off)
+            objs = sorted(objs, key=lambda o: self.shape_hint(o) == "sphere")
+        for o in objs:
             self.place(o, dest)
 
     def place(self, o: Obj, dest: Dest, drop: bool = False) -> None:
@@ -415,10 +419,14 @@ class Planner:
         (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
         if rel in ("on", "above"):
             if L.surface and not L.graspable:  # a plate or tray: spread things over it
-                inside = min(hxl, hyl) - o.radius * 0.5  # centres stay over its footprint, round or square
+                # centres stay over its footprint (round or square), long things nearer the middle than short ones
+                inside = min(hxl, hyl) - 0.5 * max(hxo, hyo)
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
+                    if (ball := round_in_middle(self.scene, L, o, self.shape_hint)) is not None:
+                        raise CannotPlan(f"There is no room left on {L.name} for {o.name}, and {ball.name} in "
+                                         "its middle is round.")
                     self.notes.append(f"{L.name} is full, so I set {o.name} on top of what is in its centre.")
                     spot = (lx, ly)
                 return spot, L, f"on {L.name}"
@@ -515,6 +523,9 @@ class Planner:
                         f"x {self.scene.x_range[0]:.2f}..{self.scene.x_range[1]:.2f} m, "
                         f"y {self.scene.y_range[0]:.2f}..{self.scene.y_range[1]:.2f} m).")
                 if not self.scene.is_free(tx, ty, o.half_extents, 0.0, ignore={o.name}):
+                    if (x := taken_by(self.scene, o, tx, ty)) is not None:
+                        raise Question(f"{x.name} stands where {o.name} would go {self.describe_vector(v)}. "
+                                       f"Should I move {x.name} first, or put {o.name} somewhere else?")
                     self.notes.append(f"The spot {self.describe_vector(v)} of where {o.name} was is close to "
                                       "another object; it may touch it.")
             self.emit("move_to_position", x=v[0], y=v[1], z=v[2], relative=True,
@@ -848,7 +859,7 @@ class Planner:
                                "Tell me which objects to put where.")
         recipe = self.lex.dish(dish_np.head[1])
         sc = self.scene
-        surface_dest = dest
+        surface_dest = dest if dest is None or dest.place != "user" else None  # "make her a sandwich": for her
         if surface_dest is None:
             plates = [o for o in sc.objects.values() if o.type == "plate" or (o.surface and o.type != "table")]
             surface_dest = Dest("on", [NP(text=plates[0].name, head=("name", plates[0].name))],
