@@ -82,39 +82,38 @@ def placement_targets(world: World, name: str, rng: np.random.Generator, n: int)
     return kinds
 
 
-def free_table_spot(world: World, name: str, u: np.ndarray) -> np.ndarray | None:
-    lo, hi = np.array(world.info.workspace_lo[:2]), np.array(world.info.workspace_hi[:2])
+def free_table_spots(world: World, name: str, u: np.ndarray):
+    """Spots on the table (inside its edges) clear of the other objects' footprints, in a quasi-random order."""
+    lo = np.array([world.info.table_x[0], world.info.table_y[0]]) + MATRIX["table_inset"]
+    hi = np.array([world.info.table_x[1], world.info.table_y[1]]) - MATRIX["table_inset"]
     me = observe.size(world, name)[:2].max() / 2
     gap = MATRIX["placement_clearance"]
-    for k in range(40):
+    for k in range(200):
         p = lo + (hi - lo) * ((u + 0.618 * k * np.array([1.0, 0.7])) % 1.0)
-        ok = True
-        for o in world.info.objects:
-            if o.name == name:
-                continue
-            c = observe.center(world, o.name)
-            if np.linalg.norm(c[:2] - p) < me + observe.size(world, o.name)[:2].max() / 2 + gap:
-                ok = False
-                break
-        if ok:
-            return p
-    return None
+        if all(np.linalg.norm(observe.center(world, o.name)[:2] - p)
+               >= me + observe.size(world, o.name)[:2].max() / 2 + gap
+               for o in world.info.objects if o.name != name):
+            yield p
 
 
 def place(world: World, name: str, target: tuple[str, Any]) -> str:
     """Carry the held object to the target and release it: 'placed', 'skipped' or the failing kind."""
     kind, what = target
     top_over = 0.05 + hang(world, name)
+    res = None
     if kind == "on":
         top = float(observe.corners(world, what)[:, 2].max())
         res = world.execute(C("move_to_object", name=what, offset_z=top - float(observe.center(world, what)[2])
                               + top_over))
     else:
-        p = free_table_spot(world, name, what)
-        if p is None:
+        # The first reachable free spot (an unreachable move moves nothing).
+        for tries, p in enumerate(free_table_spots(world, name, what)):
+            res = world.execute(C("move_to_position", x=float(p[0]), y=float(p[1]),
+                                  z=world.info.table_height + top_over))
+            if res.ok or res.kind != "unreachable" or tries >= MATRIX["spot_tries"]:
+                break
+        if res is None:
             return "skipped"
-        res = world.execute(C("move_to_position", x=float(p[0]), y=float(p[1]),
-                              z=world.info.table_height + top_over))
     if not res.ok:
         return res.kind or "failed"
     rel = world.execute(C("release_object"))

@@ -9,3 +9,5 @@ start_seeds: [0, 1, 2, 3, 4]   # layouts (seed 0 the reference, others jittered)
 placed_per_object: 20
 placement_clearance: 0.015     # a table spot keeps this gap to other objects' footprints
 settle_seconds: 1.0            # hold still at the end of a carry: the object must still be in the hand
+table_inset: 0.05              # table spots at least this far inside the table's edges
+spot_tries: 12                 # unreachable table spots tried before a placement counts as not placed
