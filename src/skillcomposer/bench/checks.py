@@ -14,6 +14,7 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..program import bind
 from ..program.model import Call
 from ..sim import predicates as P
 from ..sim.predicates import Check
@@ -199,8 +200,8 @@ def gripper_path(ctx: Ctx) -> list[Waypoint]:
         if f == "move_to_object":
             target = where(str(a.get("name")))
             if target is not None:
-                pos = [target[0] + _num(a.get("offset_x"), 0.0), target[1] + _num(a.get("offset_y"), 0.0),
-                       target[2] + _num(a.get("offset_z"), 0.1)]
+                pos = [t + _num(a.get(k), bind.default(f, k))
+                       for t, k in zip(target, ("offset_x", "offset_y", "offset_z"))]
         elif f == "move_to_position":
             xyz = [_num(a.get(k), 0.0) for k in ("x", "y", "z")]
             pos = [p + d for p, d in zip(pos, xyz)] if a.get("relative") is True else xyz
@@ -210,7 +211,7 @@ def gripper_path(ctx: Ctx) -> list[Waypoint]:
             if target is not None and holding is None:
                 holding = name
                 touched.add(name)
-                pos = [target[0], target[1], target[2] + _num(a.get("lift_height"), 0.15)]
+                pos = [target[0], target[1], target[2] + _num(a.get("lift_height"), bind.default(f, "lift_height"))]
         elif f == "release_object":
             holding = None
         out.append(Waypoint(i, f, (pos[0], pos[1], pos[2]), holding))
