@@ -4,7 +4,7 @@ Modelling choice (README, "Grasping"): friction alone between two rigid pads and
 accelerations of ordinary moves at our 4 ms timestep (benchmarks/grasp_bench.py measured it), so a confirmed
 two-finger closure activates a weld between hand and object at the pose measured right then, as the seed's
 RCareWorld attached grasped objects. The weld is never made on a miss or a one-finger touch. It breaks, and the
-object falls, when something tears the object more than `TEAR` away from that pose (an injected slip, a collision
+object falls, when something tears the object more than `TEAR` (4 cm) away from that pose (an injected slip, a collision
 strong enough to move it): check_held then reports the slip.
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 if TYPE_CHECKING:
     from skillcomposer.sim.world import World
 
-TEAR = 0.02  # metres off the welded pose that count as torn out of the hand
+TEAR = 0.04  # metres off the welded pose that count as torn out of the hand (a fast move lags ~1 cm)
 
 
 def attach(world: "World", name: str) -> None:

@@ -36,6 +36,7 @@ GRIPPER_KP = 1500.0
 GRIPPER_KV = 40.0
 GRIPPER_FORCE = 80.0
 GRIPPER_CTRL = (-0.03, 0.04)
+GRIP_WELD_TIMECONST = 0.01
 
 COLORS = {
     "red": (0.85, 0.12, 0.1, 1), "blue": (0.12, 0.3, 0.85, 1), "green": (0.15, 0.7, 0.2, 1),
@@ -299,6 +300,9 @@ def _add_object(spec: mujoco.MjSpec, obj: ObjectSpec, pos: tuple[float, float, f
         eq = spec.add_equality(name=grip_weld_name(obj.name), type=mujoco.mjtEq.mjEQ_WELD,
                                objtype=mujoco.mjtObj.mjOBJ_BODY, name1=ROBOT_PREFIX + "hand", name2=obj.name)
         eq.active = False
+        # Stiffer than MuJoCo's default (0.02 s): a soft weld lets the object lag behind a fast hand by about
+        # speed x time constant. 0.01 s stays above twice the 4 ms step, as stability needs.
+        eq.solref = [GRIP_WELD_TIMECONST, 1.0]
 
 
 def grip_weld_name(obj: str) -> str:
