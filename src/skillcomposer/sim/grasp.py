@@ -49,10 +49,14 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
         return failure(fn, GRASP_MISSED, f"{real} cannot be picked up (it is not graspable: {spec.shape})")
     with world.lock:
         gp, phi, width, bottom, top = geometry(world, real)
+        grasp_z = _grasp_height(world, real, gp, bottom, top)
+        # A rolled ball's bounding box is wider than the ball: judge the fit by its real section where it exists.
+        span = _span(world, real, np.array([gp[0], gp[1], grasp_z]), np.array([math.cos(phi), math.sin(phi), 0.0]))
+    if span is not None:
+        width = min(width, span[1])
     if width > MAX_OPENING - 0.006:
         return failure(fn, GRASP_MISSED, f"{real} is {width * 100:.1f} cm across, too wide for the 8 cm "
                                          "finger opening", width=round(width, 3))
-    grasp_z = _grasp_height(world, real, gp, bottom, top)
     yaw = _approach(world, fn, real, gp, top, grasp_z, phi, width, on_step)
     if isinstance(yaw, CallResult):
         return yaw
