@@ -16,7 +16,8 @@ from skillcomposer.sim.carry import (DEEP, OnStep, check_held, guard_info, inter
                                      support_below, unknown)
 from skillcomposer.sim.grasp import close_gently, grasp_object
 from skillcomposer.sim.motion import Trajectory, plan_joints
-from skillcomposer.sim.results import BAD_ARGS, NOTHING_HELD, UNKNOWN_OBJECT, UNREACHABLE, CallResult, failure, success
+from skillcomposer.sim.results import (BAD_ARGS, NOTHING_HELD, UNKNOWN_OBJECT, UNREACHABLE, CallResult, failure,
+                                       success)
 
 if TYPE_CHECKING:
     from skillcomposer.program.model import Call
