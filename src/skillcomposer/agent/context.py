@@ -81,9 +81,10 @@ def scene_text(info: dict[str, Any], *, sizes: bool = True, reach: bool = True) 
         lo, hi = w["lo"], w["hi"]
         lines.append("The arm reaches " + ", ".join(f"{a} {_num(lo[i])}..{_num(hi[i])}"
                                                   for i, a in enumerate("xyz")))
-    for z in info.get("drop_zones") or []:
-        lines.append(f"Floor drop zone {z.get('name')} (release there to put a thing on the floor): "
-                     f"{_vec(z.get('lo'))} to {_vec(z.get('hi'))}")
+    zones = [z for z in info.get("drop_zones") or [] if z.get("lo") is not None and z.get("hi") is not None]
+    if zones:  # one line for all of them: every token here is paid on every call
+        lines.append("Release over a floor zone to put a thing on the floor: " + "; ".join(
+            f"x {_num(z['lo'][0])}..{_num(z['hi'][0])} y {_num(z['lo'][1])}..{_num(z['hi'][1])}" for z in zones))
     p = info.get("person") or {}
     if p.get("mouth") is not None:
         lines.append(f"The user's mouth (target name 'mouth') is at {_vec(p['mouth'])}")
