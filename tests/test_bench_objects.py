@@ -36,22 +36,46 @@ def legs(st, m, signs):
 DIAMOND = ((1, -1), (-1, -1), (-1, 1), (1, 1))
 
 
+def table(st):
+    """The real scene's table: (centre x, centre y, near edge y, far edge y), so the states built below follow
+    the scene's table rather than one layout's numbers."""
+    t = st.s0["table"]
+    (x0, x1), (y0, y1) = t["x_range"], t["y_range"]
+    return (x0 + x1) / 2, (y0 + y1) / 2, y0, y1
+
+
 def groups(st, spread=False):
-    """Cubes, spheres and bananas in three groups along a row (spread=True: the same x order, scattered in y)."""
-    rows = {"Cube1": (-0.45, -0.20), "Cube2": (-0.37, -0.20), "Cube3": (-0.30, -0.20),
-            "Orange": (-0.05, -0.20), "Apple": (0.03, -0.20), "Sphere": (0.12, -0.20),
-            "Banana1": (0.35, -0.20), "Banana2": (0.35, -0.12), "Can": (-0.40, 0.30), "Crackers": (0.30, 0.35)}
-    scatter = {"Cube2": 0.15, "Cube3": 0.45, "Apple": 0.45, "Sphere": 0.15, "Banana2": 0.40}
+    """Cubes, spheres and bananas in three groups along a row near the table's near edge, the can and the
+    crackers apart near its far edge (spread=True: the same x order, scattered in y over the table)."""
+    _, mid, near, far = table(st)
+    row, back = near + 0.08, far - 0.06
+    rows = {"Cube1": (-0.45, row), "Cube2": (-0.37, row), "Cube3": (-0.30, row),
+            "Orange": (-0.05, row), "Apple": (0.03, row), "Sphere": (0.12, row),
+            "Banana1": (0.35, row), "Banana2": (0.35, row + 0.08), "Can": (-0.40, back), "Crackers": (0.30, back)}
+    scatter = {"Cube2": mid, "Cube3": back - 0.06, "Apple": back - 0.06, "Sphere": mid, "Banana2": back - 0.08}
     for name, (x, y) in rows.items():
         st.place(name, x, scatter.get(name, y) if spread else y)
 
 
 def warm(st, skip=()):
-    spots = {"Cube1": (-0.40, 0.30), "Crackers": (-0.30, 0.30), "Apple": (-0.20, 0.30), "Orange": (-0.20, 0.38),
-             "Banana1": (-0.35, 0.38), "Banana2": (-0.35, 0.45)}
+    """The warm-coloured objects in one cluster of two rows on the far half of the table, clear of where the
+    bananas start (the wrong state that leaves one there must not be a group)."""
+    a, b = warm_rows(st)
+    spots = {"Cube1": (-0.42, a), "Crackers": (-0.32, a), "Apple": (-0.22, a),
+             "Banana2": (-0.42, b), "Banana1": (-0.27, b), "Orange": (-0.20, b)}
     for name, (x, y) in spots.items():
         if name not in skip:
             st.place(name, x, y)
+
+
+def warm_rows(st):
+    far = table(st)[3]
+    return far - 0.17, far - 0.08
+
+
+def near_centre(st, name, dx=0.0, dy=0.0):
+    cx, cy, _, _ = table(st)
+    return st.place(name, cx + dx, cy + dy)
 
 
 def floor_all(st, names):
@@ -77,8 +101,8 @@ CASES = {
     8: (lambda st: st.place("Orange", dy=-0.15),
         [lambda st: st.place("Orange", dy=0.15), lambda st: st.place("Banana2", dy=-0.15)]),
     9: (lambda st: st.hold("Apple"), [lambda st: st.hold("Banana1")]),
-    10: (lambda st: st.place("Orange", -0.02, 0.165),
-         [lambda st: st.place("Orange", -0.2, 0.28), lambda st: st.place("Apple", -0.02, 0.165)]),
+    10: (lambda st: near_centre(st, "Orange", -0.03),
+         [lambda st: near_centre(st, "Orange", -0.20, 0.15), lambda st: near_centre(st, "Apple", -0.03)]),
     11: (lambda st: st.place("Banana2", dx=0.10).place("Banana1", dx=-0.05),
          [lambda st: st.place("Banana2", dx=-0.10).place("Banana1", dx=0.05),
           lambda st: st.place("Banana1", dx=0.10).place("Banana2", dx=-0.05)]),
@@ -95,11 +119,11 @@ CASES = {
     17: (lambda st: floor_all(st, NON_FOOD), [lambda st: floor_all(st, GRASPABLE),
                                               lambda st: floor_all(st, NON_FOOD[:-1])]),
     18: (groups, [lambda st: groups(st, spread=True),
-                  lambda st: (groups(st), st.place("Cube3", 0.20, -0.12))]),
+                  lambda st: (groups(st), st.place("Cube3", 0.20, table(st)[2] + 0.12))]),
     19: (lambda st: st.place("Cube2", on="Cube1").place("Cube3", on="Cube2"),
          [lambda st: st.place("Cube2", on="Cube1"), lambda st: st.place("Cube3", on="Cube1").place("Apple", on="Cube3")]),
     20: (warm, [lambda st: warm(st, skip=("Banana2",)), lambda st: (warm(st, skip=("Cube1",)),
-                                                                     st.place("Cube2", -0.40, 0.30))]),
+                                                                     st.place("Cube2", -0.42, warm_rows(st)[0]))]),
 }
 
 
