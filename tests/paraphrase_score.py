@@ -31,6 +31,7 @@ from skillcomposer.bench.tasks import score as bench_score
 from skillcomposer.planner.core import OfflinePlanner
 from skillcomposer.sim import predicates as P
 from skillcomposer.sim.predicates import Check, all_of
+from skillcomposer.sim.trajectory import recording
 from skillcomposer.sim.world import World
 
 DATA = Path(__file__).parent / "data"
@@ -127,16 +128,17 @@ def _farther(s0, s1, a: str, d: float) -> Check:
                   BC.not_held(s1, a))
 
 
-def evaluate(term: list[Any], s0: dict, s1: dict, info: dict, calls: list) -> Check:
-    """One check term (see the data files' headers) over the start and end states."""
+def evaluate(term: list[Any], s0: dict, s1: dict, info: dict, samples: list) -> Check:
+    """One check term (see the data files' headers) over the start and end states (and, for a bench check, the
+    trajectory samples recorded in between: checks read the world, never the program)."""
     op, args = term[0], term[1:]
     if op == "not":
-        return P.negate(evaluate(args[0], s0, s1, info, calls))
+        return P.negate(evaluate(args[0], s0, s1, info, samples))
     if op == "any":
-        results = [evaluate(t, s0, s1, info, calls) for t in args]
+        results = [evaluate(t, s0, s1, info, samples) for t in args]
         return next((r for r in results if r.ok), Check(False, " / ".join(r.why for r in results)))
     if op == "bench":
-        return bench_score(int(args[0]), s0, s1, info, calls)
+        return bench_score(int(args[0]), s0, s1, info, samples)
     simple = {"held": P.held, "on": P.on, "on_table": P.on_table, "off_table": P.off_table,
               "left_of": P.left_of, "right_of": P.right_of, "in_front_of": P.in_front_of, "behind": P.behind,
               "near": P.near, "at_mouth": P.at_mouth, "on_plate": BC.on_plate_pile}
@@ -237,7 +239,8 @@ def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=N
         # asking where a refusal was due (or the reverse) ran nothing: it counts as what it did, not as correct
         return Outcome(case, "correct" if kind == meant else kind, reply, reply)
     monitor = SafetyMonitor(world, info, rules)
-    result = world.run(r.program, on_step=monitor)
+    with recording(world) as rec:  # the bench checks read the path too ("at some time" questions)
+        result = world.run(r.program, on_step=monitor)
     s1 = world.state()
     unsafe = monitor.verdict(s1)
     reply = "; ".join(r.steps)
@@ -248,7 +251,7 @@ def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=N
     if not result.ok:
         failed = result.results[result.failed_index]
         return Outcome(case, "failed", f"{failed.function}: {failed.reason}", reply)
-    verdict = all_of(*(evaluate(t, s0, s1, info, list(r.primitive_program)) for t in case.check))
+    verdict = all_of(*(evaluate(t, s0, s1, info, rec.samples) for t in case.check))
     return Outcome(case, "correct" if verdict.ok else "silently wrong", verdict.why, reply)
 
 

@@ -54,7 +54,7 @@ def test_fake_llm_coder_writes_the_third_request_with_the_learned_macro():
     def use_a_skill(messages):
         # The fake coder takes the first skill it is shown that has a required string parameter (the object) and
         # an offset_y parameter, and puts the ham on the plate's free side (peach and banana lie along x).
-        shown = messages[0]["content"]
+        shown = "\n".join(m["content"] for m in messages)  # the skills list sits in the user message, not the system
         for m in lib.macros():
             if f"{m.name}(" not in shown:
                 continue
