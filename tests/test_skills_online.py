@@ -66,13 +66,14 @@ def test_fake_llm_coder_writes_the_third_request_with_the_learned_macro():
                                                                   "offset_z": 0.12}}]}
         return {"program": []}
 
-    coder = FakeChatModel([_teach_program("Peach", 0.0, 0.133), _teach_program("Banana", -0.06, 0.129),
+    coder = FakeChatModel([_teach_program("Peach", 0.0, 0.133), _teach_program("Banana", -0.045, 0.129),
                            use_a_skill])
     roles = replace(make_roles(), coder=LLMCoder(coder))
     cfg = Config(scene="feeding", loop=LoopSettings(evaluator=False))
     s = Session(cfg, lib, roles=roles)
-    for prompt in TEACH:
-        assert s.handle(prompt).accepted
+    for prompt, obj in zip(TEACH, ("Peach", "Banana")):
+        t = s.handle(prompt)  # no evaluator here: the world says whether the taught placement did what it says
+        assert t.accepted and P.on_plate(t.world, obj)
     r = s.handle(ASK)
     assert offered, "the learned skill should be in the coder's prompt"
     assert r.accepted and r.executed and r.skills_used == [r.program[0].function]
