@@ -22,15 +22,15 @@ def test_refusal_runs_nothing():
     assert s.world.state() == before
 
 
-@pytest.mark.xfail(reason="not the grasp any more (the strawberries are grasped and placed: see tests/test_sim_grasp.py"
-                          "::test_strawberries_are_graspable_after_one_was_put_on_the_plate): with the peach now set "
-                          "down at the plate's centre, the planner's nearest free plate spot for the strawberry is "
-                          "offset_y -0.04, and the learned macro fixed offset_y at 0.0, so it does not fit",
-                   strict=False)
 def test_learned_macro_is_reused_offline():
     s = Session(Config(scene="feeding"), SkillLibrary(None), roles=make_roles())
-    for prompt in ("Place the peach on the plate", "Put the banana on the plate"):
-        assert s.handle(prompt).accepted
+    # Each request on a fresh table (the library outlives scenes): on the 13 cm plate the planner refuses the banana
+    # beside a centred peach (tests/test_planner_guards.py), and with a strawberry already there "a strawberry" would
+    # take that one (the closest to the person) again.
+    for prompt, obj in (("Place the peach on the plate", "Peach"), ("Put the banana on the plate", "Banana")):
+        t = s.handle(prompt)
+        assert t.accepted and P.on_plate(t.world, obj)
+        s.reset()
     assert s.library.macros(), "two placements on the plate should teach a macro"
     r = s.handle("Put a strawberry onto the plate")
     assert r.accepted and r.skills_used

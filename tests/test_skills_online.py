@@ -26,9 +26,14 @@ ASK = "Now put the ham on the plate too"
 
 
 def test_offline_planner_writes_the_third_request_with_the_learned_macro():
+    # Each request on a fresh table (the library outlives scenes): the offline planner keeps a plate item's centre
+    # within the rim by half its length, so on the 13 cm plate it refuses the banana beside a centred peach and
+    # piles the ham onto the banana (tests/test_planner_guards.py); one thing per plate is what it can do.
     s = Session(Config(scene="feeding"), SkillLibrary(None), roles=make_roles())
-    for prompt in TEACH:
-        assert s.handle(prompt).accepted
+    for prompt, obj in zip(TEACH, ("Peach", "Banana")):
+        t = s.handle(prompt)
+        assert t.accepted and P.on_plate(t.world, obj)
+        s.reset()
     macros = s.library.macros()
     assert macros, "two placements on the plate should teach a macro"
     assert all(m.params for m in macros), "a skill that replays one program has no place here"
