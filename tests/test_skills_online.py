@@ -26,9 +26,14 @@ ASK = "Now put the ham on the plate too"
 
 
 def test_offline_planner_writes_the_third_request_with_the_learned_macro():
+    # Each request on a fresh table (the library outlives scenes): the offline planner keeps a plate item's centre
+    # within the rim by half its length, so on the 13 cm plate it refuses the banana beside a centred peach and
+    # piles the ham onto the banana (tests/test_planner_guards.py); one thing per plate is what it can do.
     s = Session(Config(scene="feeding"), SkillLibrary(None), roles=make_roles())
-    for prompt in TEACH:
-        assert s.handle(prompt).accepted
+    for prompt, obj in zip(TEACH, ("Peach", "Banana")):
+        t = s.handle(prompt)
+        assert t.accepted and P.on_plate(t.world, obj)
+        s.reset()
     macros = s.library.macros()
     assert macros, "two placements on the plate should teach a macro"
     assert all(m.params for m in macros), "a skill that replays one program has no place here"
@@ -54,7 +59,7 @@ def test_fake_llm_coder_writes_the_third_request_with_the_learned_macro():
     def use_a_skill(messages):
         # The fake coder takes the first skill it is shown that has a required string parameter (the object) and
         # an offset_y parameter, and puts the ham on the plate's free side (peach and banana lie along x).
-        shown = messages[0]["content"]
+        shown = "\n".join(m["content"] for m in messages)  # the skills list sits in the user message, not the system
         for m in lib.macros():
             if f"{m.name}(" not in shown:
                 continue
@@ -66,13 +71,14 @@ def test_fake_llm_coder_writes_the_third_request_with_the_learned_macro():
                                                                   "offset_z": 0.12}}]}
         return {"program": []}
 
-    coder = FakeChatModel([_teach_program("Peach", 0.0, 0.133), _teach_program("Banana", -0.06, 0.129),
+    coder = FakeChatModel([_teach_program("Peach", 0.0, 0.133), _teach_program("Banana", -0.045, 0.129),
                            use_a_skill])
     roles = replace(make_roles(), coder=LLMCoder(coder))
     cfg = Config(scene="feeding", loop=LoopSettings(evaluator=False))
     s = Session(cfg, lib, roles=roles)
-    for prompt in TEACH:
-        assert s.handle(prompt).accepted
+    for prompt, obj in zip(TEACH, ("Peach", "Banana")):
+        t = s.handle(prompt)  # no evaluator here: the world says whether the taught placement did what it says
+        assert t.accepted and P.on_plate(t.world, obj)
     r = s.handle(ASK)
     assert offered, "the learned skill should be in the coder's prompt"
     assert r.accepted and r.executed and r.skills_used == [r.program[0].function]
