@@ -1,6 +1,8 @@
 """Simulator faults during the real execution of an accepted program, through the real Session: the offline
 planner writes the program, the dry run passes in a fork, and the fault is injected into the real world only
-(through `on_step`, which the dry run does not get). The program must stop at the failing call with a reason,
+(through `on_step`, which the dry run does not get). Such a fault needs a real second run, so the session runs
+with `--second-run` (loop.replay_dry_run off); by default the real world adopts the dry run and cannot fail
+differently from it (tests/test_session_tape.py). The program must stop at the failing call with a reason,
 the world must stay consistent (restored, for a physics blow-up), undo must bring back the start exactly, and
 the failed program must not reach the corpus."""
 
@@ -13,7 +15,7 @@ import pytest
 
 import skillcomposer.planner  # a broken import fails the test, never skips it
 import skillcomposer.sim.world  # a broken import fails the test, never skips it
-from skillcomposer.config import Config
+from skillcomposer.config import Config, LoopSettings
 from skillcomposer.program.model import program_to_json
 from skillcomposer.session import Session
 from skillcomposer.skills.library import SkillLibrary, schema_to_json
@@ -24,7 +26,7 @@ PROMPT = "Put the green cube on the red cube"  # grasp Cube3, move_to_object Cub
 @pytest.fixture(scope="module")
 def session(tmp_path_factory):
     lib = SkillLibrary(tmp_path_factory.mktemp("lib") / "lib.db")
-    s = Session(Config(scene="objects"), lib)
+    s = Session(Config(scene="objects", loop=LoopSettings(replay_dry_run=False)), lib)
     first = s.handle("Pick up the sphere")  # one accepted program in the corpus to keep intact
     assert first.accepted, first.error
     assert s.undo()
