@@ -49,6 +49,35 @@ def test_category_and_filter(planner):
     assert sorted(names) == ["Can", "Cube1", "Cube2", "Cube3", "Sphere"]
 
 
+@pytest.mark.parametrize("text", [
+    "Take everything that is not food off the table",
+    "Get rid of all the objects that aren't food",
+    "Remove the things which are not food",
+    "Remove everything except food",
+    "Remove all items other than the food",
+])
+def test_a_negated_relative_clause_leaves_its_objects_out(planner, text):
+    names, _ = grasped(planner, text)
+    assert sorted(names) == ["Can", "Cube1", "Cube2", "Cube3", "Sphere"]
+
+
+def test_an_exception_list_leaves_out_each_named_object(planner):
+    names, _ = grasped(planner, "Put everything except the banana and the strawberries on the plate", "feeding")
+    everything, _ = grasped(planner, "Put everything on the plate", "feeding")
+    assert names and "Banana" in everything and any(n.startswith("Strawberry") for n in everything)
+    assert sorted(names) == sorted(n for n in everything if n != "Banana" and not n.startswith("Strawberry"))
+
+
+def test_a_negated_colour_after_the_head(planner):
+    names, _ = grasped(planner, "Remove the cubes which are not red")
+    assert names and "Cube1" not in names and all(n.startswith("Cube") for n in names)
+
+
+def test_an_exception_naming_nothing_here_is_refused(planner):
+    r = planner.interpret("Remove everything except the torch", scene("objects"))
+    assert r.program is None and "torch" in (r.refusal or r.question or "")
+
+
 def test_an_ambiguous_definite_phrase_is_asked_about(planner):
     r = planner.interpret("Grab the banana", scene("bananas"))
     assert r.program is None and r.question

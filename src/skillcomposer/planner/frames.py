@@ -35,6 +35,7 @@ class NP:
     plural: bool = False
     filters: list[tuple] = field(default_factory=list)  # (relation, NP | place key)
     dish_filling: str | None = None
+    excluded: list["NP"] = field(default_factory=list)  # "everything that is not food": what the phrase leaves out
 
 
 @dataclass
@@ -439,12 +440,31 @@ def _parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
             i += 1
         else:
             break
+    i = _parse_exclusions(toks, i, c, np)
     if np.head == ("generic", None) and toks[start].text in ("everything", "all"):
         np.plural = True
     np.text = " ".join(t.text for t in toks[start:i])
     if np.det == "universal":
         np.plural = True
     return np, i
+
+
+def _parse_exclusions(toks: list[Tok], i: int, c: Clause, np: NP) -> int:
+    """A negated post-modifier after the head ("everything that is not food", "the cubes which aren't red",
+    "all objects other than the banana", "everything except food and the cup") names what the phrase leaves out."""
+    while True:
+        k = i
+        while k < len(toks) and toks[k].only_stop:
+            k += 1  # "that is", "which are"
+        if not (k + 1 < len(toks) and toks[k].has("neg") and _np_start(toks, k + 1)):
+            return i
+        k += 1
+        while k < len(toks) and toks[k].has("neg"):
+            k += 1  # "that is not a non-..." never; "not any" reads as "not"
+        exs, i = _parse_np_list(toks, k, c)
+        for ex in exs:  # every object the excluded phrase describes is left out, not one of them
+            ex.det, ex.plural = "universal", True
+        np.excluded.extend(exs)
 
 
 def _parse_pp(toks: list[Tok], i: int, c: Clause) -> tuple[Dest | None, int]:

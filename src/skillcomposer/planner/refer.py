@@ -143,6 +143,10 @@ class Resolver:
             steps.append(f"non-{cat}")
         for rel, what in np.filters:
             found = self._location_filter(found, rel, what)
+        for ex in np.excluded:
+            left_out = {o.name for o in self.resolve(ex)}
+            found = [o for o in found if o.name not in left_out]
+            steps.append(f"not {ex.text}")
         if not found:
             what = " ".join(w for w in np.text.split() if w not in ("the", "a", "an", "any", "some")) or \
                 " ".join(steps)
