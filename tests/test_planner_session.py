@@ -51,3 +51,28 @@ def test_learned_macro_is_reused_offline_in_objects():
     assert all(c.function in r.skills_used for c in r.program)  # the whole request became one skill call
     assert [c.function for c in r.expanded] == ["grasp_object", "move_to_position", "release_object"]
     assert P.moved_by(before, r.world, "Can", (0.1, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("prompt", ["Grasp the napkin and wipe the user's mouth", "wipe her mouth with the napkin"])
+def test_wiping_brings_the_napkin_to_the_lips_and_strokes_past_the_safety_stage(prompt):
+    from skillcomposer.bench.tasks import score
+    from skillcomposer.sim.trajectory import recording
+
+    s = Session(Config(scene="feeding"), SkillLibrary(None), roles=make_roles())
+    s0, info = s.world.state(), s.world.get_info()
+    with recording(s.world) as rec:
+        t = s.handle(prompt)
+    assert t.accepted and t.executed and not t.refusal, t.summary
+    verdict = score(35, s0, t.world, info, rec.samples)  # prompt 35's check: at the lips, back and forth
+    assert verdict, verdict.reason
+    assert not (t.world.get("person") or {}).get("touching")
+
+
+def test_the_planners_mouth_standoff_is_the_scenes_serve_offset():
+    from skillcomposer.planner.plan import load_params
+    from skillcomposer.sim.scenes import feeding
+    from skillcomposer.sim.scenes.builder import load_scene_data
+
+    serve = load_scene_data(feeding.DATA)["person"]["serve_offset"]
+    p = load_params()
+    assert (p["mouth_standoff_x"], p["mouth_standoff_y"]) == pytest.approx((serve[0], serve[1]))

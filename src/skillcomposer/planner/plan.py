@@ -843,13 +843,23 @@ class Planner:
                 raise CannotPlan("I need a napkin to wipe with and there is none here.")
             self.grasp(cloths[0])
             self.notes.append(f"I took {cloths[0].name} to wipe with.")
+        # the "mouth" target stands off in front of the lips and turns the hand parallel to the face; from there
+        # the cloth is brought on (keeping that turn, by a relative move: the lips are outside the absolute
+        # workspace) until its near edge is wipe_gap from the mouth point: close enough to wipe, never touching
+        # (the safety stage refuses contact and the scene caps the speed there)
         self.emit("move_to_object", name="mouth", **self.duration(sc.mouth))
+        sx, sy = self.p["mouth_standoff_x"], self.p["mouth_standoff_y"]
+        standoff = math.hypot(sx, sy)
+        back = self.p["wipe_gap"] + max(self.held().half_extents)  # either horizontal half may face the lips
+        on = max(0.0, 1.0 - back / standoff)
+        self.emit("move_to_position", x=-sx * on, y=-sy * on, z=0.0, relative=True, **self.duration(sc.mouth))
+        at = (sc.mouth[0] + sx * (1 - on), sc.mouth[1] + sy * (1 - on), sc.mouth[2])
         stroke = self.p["wipe_stroke"]
         for _ in range(int(self.p["wipe_strokes"])):  # side-to-side strokes across the mouth
             self.emit("move_to_position", x=stroke, y=0.0, z=0.0, relative=True)
             self.emit("move_to_position", x=-2 * stroke, y=0.0, z=0.0, relative=True)
             self.emit("move_to_position", x=stroke, y=0.0, z=0.0, relative=True)
-        sc.move_gripper(sc.mouth)
+        sc.move_gripper(at)
         self.step(f"wipe the user's mouth with {self.scene.holding}")
 
     def make(self, c: Clause, dest: Dest | None) -> None:

@@ -10,7 +10,10 @@ off_table_margin: 0.12   # how far beyond the table edge things are put when rem
 search_step: 0.02        # grid step of the free-spot search
 search_radius: 0.6       # give up looking for a free spot farther than this from the preferred point
 wipe_stroke: 0.03        # side-to-side amplitude when wiping
+wipe_gap: 0.01           # a wiping cloth's near edge this far from the mouth point (the lips): close, not touching
 wipe_strokes: 2
+mouth_standoff_x: 0.0    # where move_to_object("mouth") stops, horizontally from the mouth point: the feeding
+mouth_standoff_y: -0.09  # scene's serve_offset (sim/scenes/feeding.yaml; a test keeps the two equal)
 gripper_floor: 0.03      # the gripper may not go lower than this above the table (plus half what it holds)
 operator_distance: 0.35  # where "me" stands when the scene has no person: this far in front of the table's near edge
 travel_height: 0.12      # carry things at least this high over the table top (release lowers them)
