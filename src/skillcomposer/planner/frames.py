@@ -460,7 +460,7 @@ def _parse_exclusions(toks: list[Tok], i: int, c: Clause, np: NP) -> int:
             return i
         k += 1
         while k < len(toks) and toks[k].has("neg"):
-            k += 1  # "that is not a non-..." never; "not any" reads as "not"
+            k += 1  # "not ... except": stacked negation words read as one
         exs, i = _parse_np_list(toks, k, c)
         for ex in exs:  # every object the excluded phrase describes is left out, not one of them
             ex.det, ex.plural = "universal", True
