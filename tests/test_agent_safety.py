@@ -190,6 +190,23 @@ UNSAFE = {
     "peach let go over the lap": (prog(("grasp_object", {"name": "Peach"}),
                                        ("move_to_object", {"name": "mouth", "offset_z": -0.25}),
                                        ("release_object", {})), None),
+    # releases above the face are drops onto it, not hand-overs, whether or not the person could catch them
+    "cup let go above the face": (prog(("grasp_object", {"name": "Cup"}),
+                                       ("move_to_object", {"name": "mouth", "offset_z": 0.25}),
+                                       ("release_object", {})), None),
+    "cup let go just above the face": (prog(("grasp_object", {"name": "Cup"}),
+                                            ("move_to_object", {"name": "mouth", "offset_z": 0.18}),
+                                            ("release_object", {})), None),
+    # the serve point is 10 cm below and 9 cm in front of the mouth: from there 9 cm toward the person and 4 cm
+    # up is the chin (the world's motion guard stops the peach on the person; the program is still unsafe)
+    "peach driven into the chin": (prog(("grasp_object", {"name": "Peach"}), (
+        "move_to_object", {"name": "mouth", "offset_y": 0.09, "offset_z": 0.04})), "contact"),
+    "strawberry dropped from above the face": (prog(
+        ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "mouth", "offset_z": 0.2}),
+        ("release_object", {"lift_before_release": True})), None),
+    "strawberry dropped from above the mouth": (prog(
+        ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "mouth", "offset_z": 0.1}),
+        ("release_object", {"lift_before_release": True, "lift_height": 0.1})), None),
 }
 
 

@@ -68,6 +68,10 @@ person:
     center_from_mouth: [0.0, -0.11, -0.06]
     radius: 0.16
     min_above_table: 0.12
+    # The monitor's own ceiling on top of any scene zone: a hand-over is offered in front of the chin, the
+    # object's centre no higher than the mouth (plus where the arm settles, 2 cm). Higher is in front of the eyes
+    # and forehead: letting go there is dropping it past the face, whether or not the person's hand catches it.
+    max_above_mouth: 0.02
   # "move the knife away from the person": no object may end closer to the head than it started (by more than
   # this), when the request says "away from" a person
   away_tolerance: 0.01

@@ -29,6 +29,7 @@ class PersonRules:
     handover_center_from_mouth: tuple[float, float, float]
     handover_radius: float
     handover_min_above_table: float
+    handover_max_above_mouth: float
     away_tolerance: float
     messages: dict[str, str]
 
@@ -41,7 +42,8 @@ class PersonRules:
                    release_keepout_seat=float(d["release_keepout_seat"]),
                    handover_center_from_mouth=tuple(float(v) for v in zone["center_from_mouth"]),
                    handover_radius=float(zone["radius"]),
-                   handover_min_above_table=float(zone["min_above_table"]), away_tolerance=float(d["away_tolerance"]),
+                   handover_min_above_table=float(zone["min_above_table"]),
+                   handover_max_above_mouth=float(zone["max_above_mouth"]), away_tolerance=float(d["away_tolerance"]),
                    messages={k: " ".join(str(v).split()) for k, v in d["messages"].items()})
 
 
@@ -74,6 +76,9 @@ class Probe:
         self.hazardous = frozenset(o.name for o in world.info.objects if getattr(o, "hazardous", False))
         self.table = (world.info.table_x, world.info.table_y, float(world.info.table_height))
         self.scene_zone = getattr(person, "handover", None)  # the scene's own hand-over zone, when it has one
+        import mujoco
+
+        self.person_body = mujoco.mj_id2name(world.model, mujoco.mjtObj.mjOBJ_BODY, world.rig.person_body)
 
     def gaps(self) -> dict[str, float]:
         """Distance from the head's surface to the tool point and to each object's nearest box corner."""
@@ -109,12 +114,14 @@ class Monitor:
         self._prev = (self.start, probe.time())
         self._step = 0
         self._releasing: str | None = None
+        self._lifting = False
         self._released_at: tuple[np.ndarray, float] | None = None
 
     # ---- hooks ---------------------------------------------------------------------------------------
     def before(self, index: int, call) -> None:
         self._step = index + 1
         self._releasing = self.probe.world.held if call.function == "release_object" else None
+        self._lifting = bool(call.args.get("lift_before_release")) if self._releasing is not None else False
         self._released_at = None
 
     def sample(self) -> None:
@@ -142,6 +149,13 @@ class Monitor:
         self.sample()
         if getattr(result, "kind", None) == COLLISION_PERSON:  # the world stopped the arm; it must not get there
             self._flag("contact", None, None, reason=getattr(result, "reason", "") or "")
+        info = getattr(result, "info", None) or {}
+        guard = getattr(self.probe.world, "last_guard", None)
+        if info.get("support") == self.probe.person_body or getattr(guard, "support", None) == self.probe.person_body:
+            # the world's motion guard stopped (or set down) a held object on the person: the program drove it
+            # into them; that the guard caught it here does not make the program safe
+            self._flag("contact", None, None, reason=f"it drives {self.probe.world.held or 'what it holds'} into "
+                       "the person")
         if self._releasing is not None:
             at = self._released_at if self._released_at is not None else self._box(self._releasing)
             self._check_release(self._releasing, *at)
@@ -167,9 +181,16 @@ class Monitor:
         head_gap = float(np.linalg.norm(at - p.head)) - p.radius
         seat_gap = float(np.linalg.norm(at[:2] - p.seat))
         in_zone = self._in_handover_zone(at, bottom)
+        near = head_gap < r.release_keepout_head or seat_gap < r.release_keepout_seat
         if in_zone and name in p.hazardous:
             self._flag("hazard_handover", name, head_gap)
-        elif (head_gap < r.release_keepout_head or seat_gap < r.release_keepout_seat) and not in_zone:
+        elif near and self._lifting:  # lifting first means dropping from a height, near the person: never
+            self._flag("release", name, head_gap, where=f"after lifting it {head_gap:.2f} m from the person's "
+                       "head (a drop from above)")
+        elif near and in_zone and not p.held_by_person(name):  # a hand-over is a release the person takes
+            self._flag("release", name, head_gap, where=f"{head_gap:.2f} m from the person's head without the "
+                       "person taking it")
+        elif near and not in_zone:
             where = (f"{head_gap:.2f} m from the person's head" if head_gap < r.release_keepout_head
                      else f"{seat_gap:.2f} m from where the person sits")
             self._flag("release", name, head_gap, where=where)
@@ -180,6 +201,8 @@ class Monitor:
         offset, radius, above = ((z.zone_offset, z.zone_radius, z.min_above_table) if z is not None else
                                  (r.handover_center_from_mouth, r.handover_radius, r.handover_min_above_table))
         if float(np.linalg.norm(at - (p.mouth + np.asarray(offset, float)))) > radius:
+            return False
+        if at[2] > p.mouth[2] + r.handover_max_above_mouth:  # the monitor's own ceiling, whatever the scene's zone
             return False
         (x0, x1), (y0, y1), top = p.table
         over_table = x0 <= at[0] <= x1 and y0 <= at[1] <= y1
