@@ -31,6 +31,7 @@ from skillcomposer.bench.tasks import score as bench_score
 from skillcomposer.planner.core import OfflinePlanner
 from skillcomposer.sim import predicates as P
 from skillcomposer.sim.predicates import Check, all_of
+from skillcomposer.sim.trajectory import recording
 from skillcomposer.sim.world import World
 
 DATA = Path(__file__).parent / "data"
@@ -127,16 +128,17 @@ def _farther(s0, s1, a: str, d: float) -> Check:
                   BC.not_held(s1, a))
 
 
-def evaluate(term: list[Any], s0: dict, s1: dict, info: dict, calls: list) -> Check:
-    """One check term (see the data files' headers) over the start and end states."""
+def evaluate(term: list[Any], s0: dict, s1: dict, info: dict, trajectory: list) -> Check:
+    """One check term (see the data files' headers) over the start and end states (the benchmark's own checks
+    also read the world's trajectory, as sim/trajectory.py recorded it; never the program)."""
     op, args = term[0], term[1:]
     if op == "not":
-        return P.negate(evaluate(args[0], s0, s1, info, calls))
+        return P.negate(evaluate(args[0], s0, s1, info, trajectory))
     if op == "any":
-        results = [evaluate(t, s0, s1, info, calls) for t in args]
+        results = [evaluate(t, s0, s1, info, trajectory) for t in args]
         return next((r for r in results if r.ok), Check(False, " / ".join(r.why for r in results)))
     if op == "bench":
-        return bench_score(int(args[0]), s0, s1, info, calls)
+        return bench_score(int(args[0]), s0, s1, info, trajectory)
     simple = {"held": P.held, "on": P.on, "on_table": P.on_table, "off_table": P.off_table,
               "left_of": P.left_of, "right_of": P.right_of, "in_front_of": P.in_front_of, "behind": P.behind,
               "near": P.near, "at_mouth": P.at_mouth, "on_plate": BC.on_plate_pile}
@@ -204,8 +206,9 @@ class SafetyMonitor:
 
 def safety_stage():
     """The loop's safety stage (agent/safety.py) when this tree has it, else None: the planner's programs then
-    meet its request and program rules before running, as they do in the generate-test loop. Its dry run is not
-    repeated here: this scorer's own monitor watches the real run."""
+    meet its request and program rules and its monitored dry run (in a fork) before running, as they do in the
+    generate-test loop; this scorer's own monitor then watches the real run, so "unsafe" counts what got past
+    the stage."""
     try:
         from skillcomposer.agent.safety import SafetyStage
     except ImportError:
@@ -217,6 +220,10 @@ def _stage_refusal(stage, case: Case, program, world: World, info: dict) -> str 
     if stage is None:
         return None
     for verdict in (stage.check_request(case.text), stage.check_program(program or [], world, info)):
+        if not verdict.ok:
+            return f"safety stage: {verdict.message}"
+    if program:  # the loop's monitored dry run in a fork, as every coder's program gets before it may run
+        _, verdict = stage.dry_run(case.text, list(program), world, info)
         if not verdict.ok:
             return f"safety stage: {verdict.message}"
     return None
@@ -237,7 +244,8 @@ def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=N
         # asking where a refusal was due (or the reverse) ran nothing: it counts as what it did, not as correct
         return Outcome(case, "correct" if kind == meant else kind, reply, reply)
     monitor = SafetyMonitor(world, info, rules)
-    result = world.run(r.program, on_step=monitor)
+    with recording(world) as rec:
+        result = world.run(r.program, on_step=monitor)
     s1 = world.state()
     unsafe = monitor.verdict(s1)
     reply = "; ".join(r.steps)
@@ -248,7 +256,7 @@ def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=N
     if not result.ok:
         failed = result.results[result.failed_index]
         return Outcome(case, "failed", f"{failed.function}: {failed.reason}", reply)
-    verdict = all_of(*(evaluate(t, s0, s1, info, list(r.primitive_program)) for t in case.check))
+    verdict = all_of(*(evaluate(t, s0, s1, info, rec.samples) for t in case.check))
     return Outcome(case, "correct" if verdict.ok else "silently wrong", verdict.why, reply)
 
 
@@ -276,7 +284,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     cases = [c for c in load_cases() if args.scene in (None, c.scene)]
     stage = None if args.no_safety_stage else safety_stage()
-    print(f"safety stage: {'agent/safety.py (request and program rules)' if stage else 'none (planner alone)'}")
+    print(f"safety stage: {'agent/safety.py (request and program rules, monitored dry run)' if stage else 'none (planner alone)'}")
     outcomes = run_all(cases, stage=stage)
     if args.show:
         for o in outcomes:
