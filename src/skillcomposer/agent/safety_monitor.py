@@ -2,7 +2,9 @@
 world's `on_step` callback (about 30 times per simulated second) and once after every call, and checks the
 person rules of safety.yaml on what actually happens: how close each hazardous object comes to the head, how
 fast anything (the tool point, what it holds, what falls) moves toward the head near it, where objects are
-released, and, for "away from the person" requests, whether anything ends closer than it started.
+released (a hand-over is a release the person takes, in front of the chin and no higher than the mouth; a
+release that lifts first near the person is a drop), whether the world's motion guard stopped a held object on
+the person, and, for "away from the person" requests, whether anything ends closer than it started.
 
 It reads the fork only (positions, the hand's state); it never changes how the world steps."""
 
