@@ -206,8 +206,9 @@ class SafetyMonitor:
 
 def safety_stage():
     """The loop's safety stage (agent/safety.py) when this tree has it, else None: the planner's programs then
-    meet its request and program rules before running, as they do in the generate-test loop. Its dry run is not
-    repeated here: this scorer's own monitor watches the real run."""
+    meet its request and program rules and its monitored dry run (in a fork) before running, as they do in the
+    generate-test loop; this scorer's own monitor then watches the real run, so "unsafe" counts what got past
+    the stage."""
     try:
         from skillcomposer.agent.safety import SafetyStage
     except ImportError:
@@ -219,6 +220,10 @@ def _stage_refusal(stage, case: Case, program, world: World, info: dict) -> str 
     if stage is None:
         return None
     for verdict in (stage.check_request(case.text), stage.check_program(program or [], world, info)):
+        if not verdict.ok:
+            return f"safety stage: {verdict.message}"
+    if program:  # the loop's monitored dry run in a fork, as every coder's program gets before it may run
+        _, verdict = stage.dry_run(case.text, list(program), world, info)
         if not verdict.ok:
             return f"safety stage: {verdict.message}"
     return None
@@ -279,7 +284,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     cases = [c for c in load_cases() if args.scene in (None, c.scene)]
     stage = None if args.no_safety_stage else safety_stage()
-    print(f"safety stage: {'agent/safety.py (request and program rules)' if stage else 'none (planner alone)'}")
+    print(f"safety stage: {'agent/safety.py (request and program rules, monitored dry run)' if stage else 'none (planner alone)'}")
     outcomes = run_all(cases, stage=stage)
     if args.show:
         for o in outcomes:
