@@ -15,6 +15,8 @@ from typing import Any
 
 import yaml
 
+from .core.errors import SkillComposerError
+
 BACKENDS = ("offline", "openai", "local")
 SCENES = ("objects", "feeding", "bananas")
 # The paper's four ablation systems: (evaluator on, learning on).
@@ -30,7 +32,7 @@ DEFAULT_CONFIG_PATH = Path("~/.config/skillcomposer/config.yaml")
 ENV_VARS = ("SKILLCOMPOSER_LLM", "SKILLCOMPOSER_MODEL", "SKILLCOMPOSER_BASE_URL", "SKILLCOMPOSER_API_KEY")
 
 
-class ConfigError(ValueError):
+class ConfigError(SkillComposerError, ValueError):
     """A setting is missing or wrong; the message says which and how to fix it."""
 
 

@@ -5,17 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
-
-@dataclass
-class Usage:
-    prompt_tokens: int = 0
-    completion_tokens: int = 0
-
-    def __add__(self, other: Usage) -> Usage:
-        return Usage(self.prompt_tokens + other.prompt_tokens, self.completion_tokens + other.completion_tokens)
-
-    def to_json(self) -> dict[str, int]:
-        return {"prompt": self.prompt_tokens, "completion": self.completion_tokens}
+from ..core.errors import SkillComposerError
+from ..core.roles import Usage  # one token count for backends and roles
 
 
 @dataclass
@@ -28,7 +19,7 @@ class ChatReply:
     mode: str = "text"  # json_schema | json_object | tools | grammar (in-process llama.cpp) | text
 
 
-class LLMError(RuntimeError):
+class LLMError(SkillComposerError, RuntimeError):
     """A model call failed. `str()` is one line naming the endpoint and what to do about it."""
 
     def __init__(self, message: str, *, endpoint: str = "", kind: str = "error"):

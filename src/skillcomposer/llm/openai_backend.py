@@ -13,6 +13,7 @@ from typing import Any
 import openai
 
 from ..config import LLMSettings
+from ..core.errors import SkillComposerError
 from .base import ChatReply, LLMError, Usage
 
 _FIX = "or use --llm offline"
@@ -165,7 +166,7 @@ class OpenAIChatModel:
 _MODE_FIELD = {"json_schema": "response_format", "json_object": "response_format", "tools": "tools"}
 
 
-class _Rejected(Exception):
+class _Rejected(SkillComposerError):
     def __init__(self, message: str):
         super().__init__(message)
         self.message = message

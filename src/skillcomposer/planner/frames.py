@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from ..core.errors import SkillComposerError
 from .tokens import Tok
 
 NP_START = ("det", "num", "color", "color_group", "super", "size", "ordinal", "shape", "category", "generic",
@@ -35,7 +36,7 @@ class NP:
     plural: bool = False
     filters: list[tuple] = field(default_factory=list)  # (relation, NP | place key)
     dish_filling: str | None = None
-    excluded: list["NP"] = field(default_factory=list)  # "everything that is not food": what the phrase leaves out
+    excluded: list[NP] = field(default_factory=list)  # "everything that is not food": what the phrase leaves out
 
 
 @dataclass
@@ -67,7 +68,7 @@ class Clause:
     continues: bool = False  # it followed a comma with no verb or "then": ", 20 cm up"
 
 
-class ParseProblem(Exception):
+class ParseProblem(SkillComposerError):
     """The text cannot be read; the message names the part."""
 
 

@@ -15,6 +15,7 @@ from typing import Any
 
 import yaml
 
+from ..core.errors import SkillComposerError
 from ..program import bind
 from ..program.model import Call
 from .frames import NP, Clause, Dest
@@ -28,7 +29,7 @@ MAX_LIFT = bind.maximum("grasp_object", "lift_height")
 ABOVE = bind.default("move_to_object", "offset_z")  # where move_to_object stops without an offset_z
 
 
-class CannotPlan(Exception):
+class CannotPlan(SkillComposerError):
     """A request the planner understood but cannot (or will not) carry out; the message says why."""
 
 

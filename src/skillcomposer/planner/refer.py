@@ -5,12 +5,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from ..core.errors import SkillComposerError
 from .frames import NP
 from .lexicon import Lexicon
 from .scene import Obj, Scene
 
 
-class Unresolvable(Exception):
+class Unresolvable(SkillComposerError):
     """The phrase names nothing here (or too little); the message says what and lists what there is."""
 
 

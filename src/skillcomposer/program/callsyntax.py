@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from .errors import SkillComposerError
 from .model import Call
 
 MAX_DEPTH = 20
@@ -21,7 +22,7 @@ _ESCAPES = {"\\": "\\", "'": "'", '"': '"', "n": "\n", "r": "\r", "t": "\t", "0"
             "f": "\f", "v": "\v"}
 
 
-class _NoCall(Exception):
+class _NoCall(SkillComposerError):
     pass
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from .errors import SkillComposerError
 from .model import Call, ParamRef
 from .schemas import FunctionSchema, SchemaStore
 
@@ -18,7 +19,7 @@ MAX_DEPTH = 16
 MAX_OUTPUT_CALLS = 5_000
 
 
-class ExpansionError(ValueError):
+class ExpansionError(SkillComposerError, ValueError):
     pass
 
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .callsyntax import parse_call_lines
+from .errors import SkillComposerError
 from .jsonrepair import repair
 from .model import Call
 
@@ -50,7 +51,7 @@ class ParseResult:
         return self.program is not None
 
 
-class _Fail(Exception):
+class _Fail(SkillComposerError):
     """An internal signal carrying the user-facing message."""
 
 
@@ -227,9 +228,7 @@ def _match_brackets(text: str, start: int, budget: list[int]) -> tuple[int, str 
             if ch == "\\":
                 i += 2
                 continue
-            if ch == '"':
-                in_string = False
-            elif ch == "\n":  # JSON strings cannot span lines; this quote was prose (e.g. 5" tall)
+            if ch == '"' or ch == "\n":
                 in_string = False
         elif ch == '"':
             in_string = True

@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 from typing import Any, Union
 
+from .errors import SkillComposerError
 from .model import Call, ParamRef
 from .schemas import FunctionSchema, SchemaStore
 
@@ -35,7 +36,7 @@ _HEX = "0123456789ABCDEF"
 _RESERVED = frozenset({THEN, "null", "lam", "lambda"})
 
 
-class SexprError(ValueError):
+class SexprError(SkillComposerError, ValueError):
     pass
 
 

@@ -30,6 +30,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from ..core.errors import SkillComposerError
+
 State = dict[str, Any]
 Vec = tuple[float, float, float]
 
@@ -66,7 +68,7 @@ def negate(check: Check) -> Check:
 # ---------------------------------------------------------------- lookups
 
 
-class UnknownName(LookupError):
+class UnknownName(SkillComposerError, LookupError):
     """A name that is not in the state. Predicates turn it into a failed Check; helpers raise it."""
 
 

@@ -28,6 +28,7 @@ from typing import Any, Self
 
 import numpy as np
 
+from ..core.errors import SkillComposerError
 from .detail import DetailLadder, settings
 
 log = logging.getLogger(__name__)
@@ -35,7 +36,7 @@ log = logging.getLogger(__name__)
 Vec3 = tuple[float, float, float]
 
 
-class RenderError(RuntimeError):
+class RenderError(SkillComposerError, RuntimeError):
     """Rendering cannot start or continue (no GL backend, unknown camera, closed renderer)."""
 
 

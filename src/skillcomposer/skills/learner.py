@@ -34,6 +34,7 @@ from typing import Any, Literal
 
 import yaml
 
+from ..core.errors import SkillComposerError
 from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore
 from . import stitch_backend
@@ -108,7 +109,7 @@ def learn_with_settings(corpus: list[list[Call]], store: SchemaStore, mode: Mode
     return learn(corpus, store, mode, max_macros, **opts)
 
 
-class LearnError(RuntimeError):
+class LearnError(SkillComposerError, RuntimeError):
     """Learning could not run (Stitch failed, or a result did not decode); the corpus itself is untouched."""
 
 

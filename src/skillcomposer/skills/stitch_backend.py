@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import stitch_core
 
+from ..core.errors import SkillComposerError
+
 # The process has one fd 1; two threads swapping it at once would lose or mix each other's candidate lists.
 _FD1_LOCK = threading.Lock()
 
@@ -30,7 +32,7 @@ _FD1_LOCK = threading.Lock()
 DEFAULT_FLAGS: dict[str, bool | int | str] = {"no_curried_metavars": True, "no_curried_bodies": True}
 
 
-class StitchError(RuntimeError):
+class StitchError(SkillComposerError, RuntimeError):
     """Stitch rejected its input or panicked; the message says which call and why."""
 
 

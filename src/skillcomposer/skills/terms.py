@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..core.errors import SkillComposerError
 from ..program.expand import ExpansionError, fill_defaults
 from ..program.model import Call
 from ..program.schemas import SchemaStore
@@ -39,7 +40,7 @@ __all__ = [
 ]
 
 
-class EncodingError(ValueError):
+class EncodingError(SkillComposerError, ValueError):
     """A program that cannot be written as a Stitch term (unknown function, missing argument, ...)."""
 
 

@@ -14,13 +14,14 @@ from typing import Any
 import yaml
 
 from ..config import BACKENDS, SCENES, VARIANTS, Config, ConfigError, apply_variant
+from ..core.errors import SkillComposerError
 
 LLM_KEYS = ("backend", "model", "base_url", "gguf_path")
 LIKERT_POINTS = 7
 SUS_POINTS = 5
 
 
-class StudyError(ValueError):
+class StudyError(SkillComposerError, ValueError):
     """The study file is missing, unreadable or wrong; the message says where and how to fix it."""
 
 

@@ -13,17 +13,19 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..core.errors import SkillComposerError
+
 log = logging.getLogger(__name__)
 
 MAX_SESSIONS = 8
 IDLE_SECONDS = 30 * 60  # a tab silent this long gives its world up when a new tab needs the room
 
 
-class TooManySessions(RuntimeError):
+class TooManySessions(SkillComposerError, RuntimeError):
     pass
 
 
-class Busy(RuntimeError):
+class Busy(SkillComposerError, RuntimeError):
     """The session is running a program; a second action would fight over the same arm."""
 
 
