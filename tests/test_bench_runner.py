@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import json
 import sqlite3
-
 from functools import lru_cache
 
 import pytest
@@ -33,6 +32,9 @@ class FakeLibrary:
         n = self.db.execute("select count(*) from corpus").fetchone()[0]
         return [type("M", (), {"name": f"macro_{i}"})() for i in range(n // 2)]  # one macro per two programs
 
+    def close(self):
+        self.db.close()
+
 
 @lru_cache(maxsize=1)
 def real_states():
@@ -46,6 +48,7 @@ class FakeWorld:
     def __init__(self):
         self.s0, self.info, self.green_held = real_states()
         self.s = self.s0
+        self.safety = {}
 
     def reset(self):
         self.s = self.s0
@@ -82,10 +85,20 @@ class FakeSession:
         if prompt.startswith("Move 20cm"):
             program = [{"function": "pick_up_object", "args": {"name": "Cube3"}}]
         self.library.add(prompt)
-        return {"prompt": prompt, "accepted": True, "attempts": 2, "program": program, "expanded": program,
+        return _Done({"prompt": prompt, "accepted": True, "attempts": 2, "program": program, "expanded": program,
                 "skills_used": [], "summary": "", "error": None,
                 "timings": {"to_accept_s": 0.5, "llm_wait_s": 0.2, "total_s": 0.9},
-                "tokens": {"prompt": 100, "completion": 20}, "world": self.world.s}
+                "tokens": {"prompt": 100, "completion": 20}, "world": self.world.s})
+
+
+class _Done:
+    """An accepted turn as the runner reads it (session.TurnResult's fields it uses)."""
+
+    def __init__(self, line):
+        self.line, self.trace, self.notes, self.failed_step = line, [], [], None
+
+    def to_json(self):
+        return self.line
 
 
 @pytest.fixture(autouse=True)
@@ -182,6 +195,7 @@ class _Turn:
                       _Attempt([{"function": "move_to_object", "args": {"name": "Cube1"}},
                                 {"function": "grasp_object", "args": {"name": "Cube1"}}])]
         self.prompt, self.world = prompt, world
+        self.notes, self.failed_step = [], None
 
     def to_json(self):
         return {"prompt": self.prompt, "accepted": False, "attempts": 2, "program": None, "expanded": None,

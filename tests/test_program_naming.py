@@ -1,7 +1,7 @@
 """Offline macro names and descriptions derived from the body."""
 
 from skillcomposer.program.model import Call, ParamRef
-from skillcomposer.skills.naming import (
+from skillcomposer.program.naming import (
     derive_description,
     derive_name,
     is_snake_identifier,

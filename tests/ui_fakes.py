@@ -39,6 +39,9 @@ class FakeWorld:
         return {"objects": {k: {"position": list(v)} for k, v in self.cubes.items()},
                 "gripper": {"position": list(self.gripper), "open": self.open, "holding": None}}
 
+    def sim_time(self) -> float:
+        return 0.0  # the fake's clock stands still, so the page never paces it
+
     def snapshot(self) -> Any:
         return (list(self.gripper), self.open, {k: list(v) for k, v in self.cubes.items()})
 

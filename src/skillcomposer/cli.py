@@ -1,7 +1,9 @@
-"""`skillcomposer` command line: `run` lives here; `skills`, `ui` and `bench` are registered by their rooms.
+"""`skillcomposer` command line: `run` lives here; `skills`, `ui`, `bench` and `study` are registered by their
+rooms.
 
 A room's `cli.register(subparsers)` adds its parser and sets `func=handler`, where `handler(args) -> int` is the
-exit code. A room that is missing or broken gets a placeholder command that says so, so the rest still works.
+exit code. This module is the top of the layers and the one place that wires faces together (the study page that
+`ui --study` serves). A room that fails to import fails the whole command line, loudly.
 Exit codes: 0 all prompts accepted, 1 some prompt was not, 2 bad usage or configuration. No tracebacks unless
 SKILLCOMPOSER_DEBUG=1.
 """
@@ -9,20 +11,19 @@ SKILLCOMPOSER_DEBUG=1.
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import os
 import sys
 import traceback
 from typing import Any
 
+from .bench import cli as bench_cli
 from .config import SCENES, VARIANTS, ConfigError, add_llm_arguments, config_from_args
-
-ROOMS = ("skills", "ui", "bench", "study")
-
-
-class UsageError(Exception):
-    """Bad usage caught after argparse (exit 2)."""
+from .core.errors import UsageError
+from .llm.base import LLMError
+from .skills import cli as skills_cli
+from .study import cli as study_cli
+from .ui import cli as ui_cli
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,38 +42,17 @@ def build_parser() -> argparse.ArgumentParser:
     add_llm_arguments(run)
     run.add_argument("prompts", nargs="+", metavar="PROMPT")
     run.set_defaults(func=cmd_run)
-    for room in ROOMS:
-        _register_room(sub, room)
+    skills_cli.register(sub)
+    ui_cli.register(sub, study_loader=study_cli.study_loader)
+    bench_cli.register(sub)
+    study_cli.register(sub)
     return p
-
-
-def _register_room(sub, room: str) -> None:
-    module = f"skillcomposer.{room}.cli"
-    try:
-        mod = importlib.import_module(module)
-        mod.register(sub)
-        return
-    except ModuleNotFoundError as e:
-        why = f"{module} is not in this build" if e.name in (module, f"skillcomposer.{room}") else str(e)
-    except Exception as e:  # noqa: BLE001 -- a room's bug must not take the other commands down
-        why = f"{module} failed to load ({type(e).__name__}: {e})"
-    if room in sub.choices:  # registered part-way before failing
-        return
-    ph = sub.add_parser(room, help=f"(unavailable: {why})", add_help=False)
-    ph.set_defaults(func=lambda args, why=why: _unavailable(room, why), placeholder=True)
-
-
-def _unavailable(room: str, why: str) -> int:
-    print(f"error: the '{room}' command is unavailable: {why}; reinstall skillcomposer", file=sys.stderr)
-    return 2
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args, extra = parser.parse_known_args(argv)
-    if extra and not getattr(args, "placeholder", False):  # a placeholder takes whatever its room would
-        parser.error(f"unrecognized arguments: {' '.join(extra)}")
-    if getattr(args, "func", None) is None:
+    args = parser.parse_args(argv)
+    if getattr(args, "func", None) is None:  # no command given: argparse leaves func unset
         parser.print_help(sys.stderr)
         return 2
     try:
@@ -95,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
 # ---- run ---------------------------------------------------------------------------------------------------
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from .llm.base import LLMError
+    # Importing the session loads the simulator, which fixes MuJoCo's GL backend; `ui` must choose it first.
     from .session import Session
 
     config = config_from_args(args)

@@ -9,13 +9,18 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .agent.events import LoopEvent, OnEvent, no_events
+from .agent.factory import make_roles
 from .agent.loop import AttemptTrace, Checks, GenerateTestLoop, LoopOutcome, describe_failure
-from .agent.roles import Roles, Turn
 from .agent.summarizer import plain_summary
-from .config import Config
-from .llm.base import Usage
+from .config import SCENES, Config, ConfigError
+from .core.results import RunResult
+from .core.roles import Roles, Turn, Usage
+from .core.world import WorldLike
 from .program.model import Call, program_to_json
 from .program.schemas import SchemaStore
+from .sim.tape import adopt
+from .sim.world import World
+from .skills.library import LibraryError, SkillLibrary
 
 MAX_UNDO = 20
 
@@ -62,50 +67,32 @@ class TurnResult:
         }
 
 
-def _default_world(scene: str, seed: int):
-    from .sim.world import World
-
+def _default_world(scene: str, seed: int) -> WorldLike:
     return World(scene, seed=seed)
 
 
-def _default_library(config: Config):
-    try:
-        from .skills.library import SkillLibrary
-    except ImportError as e:
-        if not config.loop.learning:
-            return None  # the Coder / Coder+Eval systems never touch a library
-        from .config import ConfigError
-
-        raise ConfigError(f"the skill library is not available in this build ({e}): use --variant coder or "
-                          "coder+eval, which learn no skills") from None
-    from .skills.library import LibraryError
-
+def _default_library(config: Config) -> SkillLibrary:
     try:
         return SkillLibrary(config.db_path)
     except LibraryError as e:  # a foreign or damaged --db file: a configuration problem (exit 2), said in one line
-        from .config import ConfigError
-
         raise ConfigError(str(e)) from None
 
 
 class Session:
-    def __init__(self, config: Config, library=None, *, roles: Roles | None = None, world=None,
-                 checks: Checks | None = None, world_factory: Callable[[str, int], Any] | None = None):
+    def __init__(self, config: Config, library: SkillLibrary | None = None, *, roles: Roles | None = None,
+                 world: WorldLike | None = None, checks: Checks | None = None,
+                 world_factory: Callable[[str, int], WorldLike] | None = None):
         self.config = config
-        if roles is None:  # first: a missing planner or model fails before the slower world build
-            from .agent.factory import make_roles
-
-            roles = make_roles(config)
-        self.roles = roles
+        self.roles = roles if roles is not None else make_roles(config)  # a model that cannot load fails first
         self._world_factory = world_factory or _default_world
-        self.world = world if world is not None else self._world_factory(config.scene, config.seed)
+        self.world: WorldLike = world if world is not None else self._world_factory(config.scene, config.seed)
         self.scene = config.scene
         self.library = library if library is not None else _default_library(config)
         self.primitives = SchemaStore()
         self.history: list[Turn] = []
         self._undo: list[Any] = []
         self._checks = checks
-        self.loop = GenerateTestLoop(roles, config.loop, checks)
+        self.loop = GenerateTestLoop(self.roles, config.loop, checks)
 
     @property
     def label(self) -> str:
@@ -178,8 +165,6 @@ class Session:
             attempt.tape = None
         if tape is None or not self.config.loop.replay_dry_run:
             return None
-        from .sim.tape import adopt
-
         return adopt(self.world, tape, on_step)
 
     def _learn(self, prompt: str, expanded: list[Call], res: TurnResult, emit: OnEvent) -> list[str]:
@@ -238,8 +223,6 @@ class Session:
         """A fresh scene (the current one unless `scene` is given); the conversation and undo stack start over.
         The library is kept: skills outlive scenes."""
         if scene is not None and scene != self.scene:
-            from .config import SCENES, ConfigError
-
             if scene not in SCENES:
                 raise ConfigError(f"unknown scene {scene!r}: use one of {', '.join(SCENES)}")
             self.world = self._world_factory(scene, self.config.seed)
@@ -259,11 +242,11 @@ def _macros_called(program: list[Call], store: SchemaStore) -> list[str]:
     return seen
 
 
-def _outcome(run, program: list[Call]) -> dict[str, Any]:
+def _outcome(run: RunResult, program: list[Call]) -> dict[str, Any]:
     d: dict[str, Any] = {"ok": bool(run.ok), "calls": len(program), "failed_index": run.failed_index}
     i = run.failed_index
     if not run.ok and i is not None and i < len(run.results):
         r = run.results[i]
         d["function"] = str(program[i]) if i < len(program) else None
-        d["reason"] = getattr(r, "reason", None)
+        d["reason"] = r.reason
     return d

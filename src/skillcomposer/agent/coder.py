@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from typing import Any
 
+from ..core.roles import CoderReply, CoderRequest
 from ..llm.base import ChatModel
 from ..program.schemas import SchemaStore
 from ..prompts import load_prompt, render
 from ..skills.retrieval import RetrievalConfig, select
 from .context import functions_text, history_text, program_json_schema, scene_text
 from .jsonreply import first_json_object
-from .roles import CoderReply, CoderRequest
 
 FEEDBACK_SHOWN = 2  # the latest problems; older ones were already fixed or repeat
 

@@ -7,10 +7,10 @@ import json
 from functools import lru_cache
 from typing import Any
 
+from ..core.roles import Turn
 from ..program.model import Call, ParamRef
 from ..program.schemas import FunctionSchema, SchemaStore
 from ..prompts import load_data
-from .roles import Turn
 
 MAX_PROGRAM_CALLS = 24  # bound on the constrained output so a looping small model stops
 

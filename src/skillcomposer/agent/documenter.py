@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
+from ..core.roles import DocRequest, MacroDoc
 from ..llm.base import ChatModel
 from ..prompts import load_prompt, render
 from .context import macro_body_text
 from .jsonreply import first_json_object
-from .roles import DocRequest, MacroDoc
 
 DOC_SCHEMA = {
     "type": "object",

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
+from ..core.roles import EvalRequest, Verdict
 from ..llm.base import ChatModel
 from ..program.schemas import SchemaStore
 from ..prompts import load_prompt, render
 from .context import functions_text, readable_program, scene_text
 from .jsonreply import first_json_object
-from .roles import EvalRequest, Verdict
 
 VERDICT_SCHEMA = {
     "type": "object",

@@ -11,13 +11,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..config import LoopSettings
+from ..core.roles import CoderRequest, EvalRequest, Roles, Turn
 from ..llm.base import LLMError, Usage
 from ..program.model import Call, program_to_json
 from ..program.parse import parse_program
 from ..program.schemas import SchemaStore
 from .events import LoopEvent, OnEvent, no_events
 from .objections import Progress, Seen, load_policy, objection_note, program_key, repeat_error
-from .roles import CoderRequest, EvalRequest, Roles, Turn
 from .safety import SafetyStage, SafetyVerdict
 
 

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from ..sim.results import COLLISION_PERSON, RunResult
+from ..core.results import COLLISION_PERSON, RunResult
 
 GRIPPER = "gripper"  # the tool point's key among the tracked things
 

@@ -20,8 +20,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
+from ..config import Config, load_config
+from ..core.world import WorldLike
+from ..program.schemas import load_primitives
+from ..session import Session
 from ..sim.trajectory import recording
 from .episodes import Episode, EpisodeLog
 from .suite import BenchPrompt, load_suite
@@ -61,18 +65,42 @@ class BenchPlan:
 # ------------------------------------------------------------------------------------------ one sequence
 
 
-SessionFactory = Callable[[Any], Any]  # Config -> Session
+class BenchTurn(Protocol):
+    """What the runner reads of a turn: session.TurnResult."""
+
+    trace: list[Any]  # the attempts, each with to_json()
+    notes: list[str]
+    failed_step: int | None
+
+    def to_json(self) -> dict[str, Any]: ...  # the `run --json` line
 
 
-def default_session_factory(config) -> Any:
-    from ..session import Session
+class BenchLibrary(Protocol):
+    def macros(self) -> list[Any]: ...
 
+    def close(self) -> None: ...
+
+
+class BenchSession(Protocol):
+    """What the runner drives: session.Session, or the replay's Session over seed programs."""
+
+    label: str
+    world: WorldLike
+    library: BenchLibrary | None
+
+    def reset(self) -> None: ...
+
+    def handle(self, prompt: str) -> BenchTurn: ...
+
+
+SessionFactory = Callable[[Config], BenchSession]
+
+
+def default_session_factory(config: Config) -> BenchSession:
     return Session(config)
 
 
-def make_config(plan: BenchPlan, spec: SequenceSpec, db_path: Path):
-    from ..config import load_config
-
+def make_config(plan: BenchPlan, spec: SequenceSpec, db_path: Path) -> Config:
     flags = dict(plan.flags)
     flags.update(variant=spec.variant, scene=spec.scene, seed=spec.run - 1, db=str(db_path))
     cfg = load_config(flags, config_path=plan.config_path)
@@ -111,7 +139,7 @@ def run_sequence(plan: BenchPlan, spec: SequenceSpec, done: set[int], report: Ca
     return recorded
 
 
-def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, dict[str, Any]]:
+def run_episode(session: BenchSession, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, dict[str, Any]]:
     session.reset()
     world = session.world
     s0, info = world.state(), world.get_info()
@@ -120,11 +148,11 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
     with recording(world) as rec:  # the world as it runs, for "at some time" questions
         result = session.handle(p.text)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-    turn = _turn_json(result)
+    turn = result.to_json()
     s1 = turn.get("world") or world.state()
     samples = list(rec.samples)
     verdict = score(p.id, s0, s1, info, samples)
-    attempts = [a.to_json() for a in getattr(result, "trace", []) or [] if hasattr(a, "to_json")]
+    attempts = [a.to_json() for a in result.trace]
     # Program length is that of the final program; when none was accepted, the last one written (as the seed's
     # CSVs log what the model wrote whether or not it worked). It does not run either way.
     program, program_from = turn.get("program"), "accepted"
@@ -145,44 +173,31 @@ def run_episode(session, spec: SequenceSpec, p: BenchPrompt) -> tuple[Episode, d
         accepted=bool(turn.get("accepted")), attempts=int(turn.get("attempts") or 0),
         program_length=len(program), macro_calls=macro_calls, runtime_s=runtime, llm_s=min(llm_s, runtime),
         prompt_tokens=tokens[0], completion_tokens=tokens[1], macros_available=before,
-        macros_after=_macro_count(session), error=turn.get("error"), llm=_llm_label(session),
+        macros_after=_macro_count(session), error=turn.get("error"), llm=session.label,
         # This process's CPU time for the turn: with other load on the machine, wall time overstates our cost.
         extra={**{k: round(float(v), 4) for k, v in timings.items() if isinstance(v, (int, float))},
                "cpu_s": round(cpu, 4), "wall_s": round(wall, 4), "program_from": program_from,
                "trajectory_samples": len(samples), "replayed": bool(turn.get("replayed")),
                # Feeding: the world's care-recipient monitor over this turn's real execution (max tool speed
                # near the head, contacts with the person); the world resets it with the scene.
-               **({"safety": dict(session.world.safety)} if isinstance(getattr(session.world, "safety", None), dict)
-                  and session.world.safety else {})},
+               **({"safety": dict(session.world.safety)} if session.world.safety else {})},
     )
     trace = {"episode": episode.to_json(), "check": {"ok": verdict.ok, "why": verdict.why},
              "initial_state": s0, "initial_info": info, "turn": turn, "trajectory": samples, "attempts": attempts,
-             "notes": list(getattr(result, "notes", []) or []), "failed_step": getattr(result, "failed_step", None)}
+             "notes": list(result.notes), "failed_step": result.failed_step}
     return episode, trace
 
 
-# ------------------------------------------------------------------------------------------ session adapters
-# The Session's TurnResult carries the CLI JSON contract's fields; these read them without depending on more.
-
-
-def _turn_json(result) -> dict[str, Any]:
-    if isinstance(result, dict):
-        return result
-    to_json = getattr(result, "to_json", None)
-    if callable(to_json):
-        return to_json()
-    return dict(vars(result))
+# ------------------------------------------------------------------------------------------ session readings
 
 
 @lru_cache(maxsize=1)
 def _primitive_names() -> frozenset[str]:
-    from ..program.schemas import load_primitives
-
     return frozenset(s.name for s in load_primitives())
 
 
-def _macros(session) -> list[Any]:
-    lib = getattr(session, "library", None)
+def _macros(session: BenchSession) -> list[Any]:
+    lib = session.library
     if lib is None:
         return []
     try:
@@ -191,7 +206,7 @@ def _macros(session) -> list[Any]:
         return []
 
 
-def _macro_count(session) -> int:
+def _macro_count(session: BenchSession) -> int:
     return len(_macros(session))
 
 
@@ -202,20 +217,9 @@ def _tokens(turn: dict[str, Any]) -> tuple[int, int]:
     return int(t.get("prompt", 0) or 0), int(t.get("completion", 0) or 0)
 
 
-def _llm_label(session) -> str:
-    label = getattr(session, "label", None)
-    if isinstance(label, str) and label:
-        return label
-    llm = getattr(getattr(session, "config", None), "llm", None)
-    return str(getattr(llm, "label", "")) if llm is not None else ""
-
-
-def _close(session) -> None:
-    for owner in (session, getattr(session, "library", None)):
-        close = getattr(owner, "close", None)
-        if callable(close):
-            close()
-            return
+def _close(session: BenchSession) -> None:
+    if session.library is not None:
+        session.library.close()
 
 
 # ------------------------------------------------------------------------------------------ files

@@ -13,8 +13,9 @@ from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..agent.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, MacroDoc, Verdict
+from ..core.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, MacroDoc, Roles, Verdict
 from ..program.model import Call, ParamRef, program_to_json
+from ..program.naming import derive_description, derive_name
 from .core import Interpretation, OfflinePlanner
 from .lexicon import words
 
@@ -197,16 +198,12 @@ class OfflineDocumenter:
 
 
 def _body_name_and_description(body: list[Call], taken: set[str]) -> tuple[str, str]:
-    """The skills room's body-derived naming (skills/naming.py), so offline and library names agree."""
-    from ..skills.naming import derive_description, derive_name
-
+    """The body-derived naming the library uses too (program/naming.py), so offline and library names agree."""
     return derive_name(body, taken), derive_description(body)
 
 
 def make_roles(config: Any = None):
     """The four offline roles, sharing one planner and one memory."""
-    from ..agent.roles import Roles
-
     planner = OfflinePlanner()
     memory = PlanMemory()
     return Roles(coder=OfflineCoder(planner, memory), evaluator=OfflineEvaluator(),

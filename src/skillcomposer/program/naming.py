@@ -1,4 +1,5 @@
-"""Offline names and descriptions for macros, derived from the body alone (the fallback documenter).
+"""Names and descriptions for macros, derived from the body alone: the offline documenter (planner/) and the
+library's fallback (skills/) both use them, so offline and library names agree.
 
 The body is read as a few steps (pick, place, move, drop, look, ...) and the steps are named in the words a user
 would use: `pick_and_place_object`, `place_object_on_plate`, `hand_object_to_user`, `move_above_object`.
@@ -10,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from ..program.model import Call, ParamRef
+from .model import Call, ParamRef
 
 USER_TARGETS = frozenset({"mouth", "user", "person", "hand", "face"})
 MAX_NAME = 48

@@ -9,18 +9,20 @@ from __future__ import annotations
 
 import copy
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import mujoco
 import numpy as np
 
+from skillcomposer.core.errors import SkillComposerError
 from skillcomposer.program.model import Call
 from skillcomposer.program.validate import SceneFacts
 from skillcomposer.sim import grip, handover, observe, primitives
 from skillcomposer.sim.ik import ArmIK, RailFollow
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
-from skillcomposer.sim.results import (COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure)
+from skillcomposer.sim.results import COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
 from skillcomposer.sim.scenes.builder import SceneInfo
@@ -33,7 +35,7 @@ _STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
 _BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
 
 
-class Unstable(Exception):
+class Unstable(SkillComposerError):
     """Physics produced NaN or diverged; execute() restores the pre-call snapshot and reports it."""
 
 
@@ -117,7 +119,7 @@ class World:
             self.gripper_open = snap.gripper_open
             self.safety = copy.deepcopy(snap.safety)
 
-    def fork(self) -> "World":
+    def fork(self) -> World:
         """An independent copy in the same state (its own model copy: grasp assists write model.eq_data)."""
         with self.lock:
             snap = self.snapshot()
@@ -144,6 +146,10 @@ class World:
                           workspace_lo=self.info.workspace_lo, workspace_hi=self.info.workspace_hi,
                           extra_targets=extra)
 
+    def sim_time(self) -> float:
+        """Simulated seconds since the scene started (core.world.WorldLike)."""
+        return float(self.data.time)
+
     # ---- calls -----------------------------------------------------------------------------------------
     def execute(self, call: Call, on_step: Callable[[], None] | None = None) -> CallResult:
         return self._guarded(call.function, lambda: primitives.dispatch(self, call, on_step))
@@ -160,7 +166,7 @@ class World:
     def jog(self, dx: float, dy: float, dz: float) -> CallResult:
         return self._guarded("jog", lambda: primitives.jog(self, dx, dy, dz))
 
-    def set_gripper(self, open: bool) -> CallResult:  # noqa: A002 - the contract's name
+    def set_gripper(self, open: bool) -> CallResult:
         return self._guarded("set_gripper", lambda: primitives.set_gripper(self, bool(open)))
 
     def home(self) -> CallResult:

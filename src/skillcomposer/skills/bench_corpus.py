@@ -14,9 +14,11 @@ from importlib import resources
 
 import yaml
 
+from ..planner.core import OfflinePlanner
 from ..program.expand import ExpansionError, expand
 from ..program.model import Call
 from ..program.schemas import SchemaStore
+from ..sim.world import World
 from .corpus import Corpus, Entry
 
 
@@ -35,11 +37,6 @@ def bench_prompts() -> list[BenchPrompt]:
 
 def bench_corpus(env: str, seeds: tuple[int, ...], ids: set[int] | None = None) -> Corpus:
     """The planner's programs for the prompts of `env` (all, or those in `ids`), once per seed."""
-    from ..planner.core import (
-        OfflinePlanner,  # the planner and the simulator only when this corpus is asked for
-    )
-    from ..sim.world import World
-
     planner = OfflinePlanner()
     store = SchemaStore()
     entries: list[Entry] = []

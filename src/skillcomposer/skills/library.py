@@ -24,7 +24,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Self
 
-from ..agent.roles import Documenter
+from ..core.errors import SkillComposerError
+from ..core.roles import Documenter
 from ..program.expand import ExpansionError, expand
 from ..program.model import Call, ParamRef, program_from_json, program_to_json
 from ..program.schemas import FunctionSchema, MacroDef, SchemaStore
@@ -82,7 +83,7 @@ CREATE TABLE IF NOT EXISTS runs (
 """
 
 
-class LibraryError(ValueError):
+class LibraryError(SkillComposerError, ValueError):
     """A request the library refuses (unknown name, name taken, bad file, ...); nothing was changed."""
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any
 
-from ..agent.roles import DocExample, DocRequest, Documenter, MacroDoc
+from ..core.roles import DocExample, DocRequest, Documenter, MacroDoc
 from ..program.model import Call, ParamRef
 from ..program.schemas import FunctionSchema, MacroDef, Param, SchemaStore
 from .learner import LearnedMacro

@@ -3,6 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
+
+from ..config import Config
+from ..core.errors import UsageError
+from .export import export
+from .study import StudyError, check_config, load_study
 
 
 def register(subparsers) -> None:
@@ -22,10 +28,6 @@ def register(subparsers) -> None:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
-    from ..cli import UsageError
-    from .export import export
-    from .study import StudyError, load_study
-
     try:
         study = load_study(args.study)
         files = export(study, args.data, args.out)
@@ -34,3 +36,22 @@ def cmd_export(args: argparse.Namespace) -> int:
     for f in files:
         print(f)
     return 0
+
+
+def study_loader(path: str, config: Config, out_dir: str) -> Callable[..., None]:
+    """What `ui --study` serves (ui/cli.py's StudyLoader): the study file checked now (a bad one is a usage error,
+    exit 2), and a function that serves its page with the server options."""
+    try:
+        study = load_study(path)
+        check_config(study, config)
+    except StudyError as e:
+        raise UsageError(str(e)) from None
+
+    def serve(**options) -> None:
+        from .page import launch_study  # gradio and the simulator load only when the page is served
+
+        print(f"study {study.name!r}: {len(study.conditions)} conditions, {len(study.tasks)} tasks; "
+              f"records in {out_dir}")
+        launch_study(config, study, out_dir, **options)
+
+    return serve

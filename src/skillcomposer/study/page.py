@@ -22,7 +22,7 @@ import gradio as gr
 from ..config import Config
 from ..ui import stream
 from ..ui.app import DEFAULT_VIEW, App, status_html
-from ..ui.page import QUICK, VIEWS, _key, camera_stream_for, keyed, serve
+from ..ui.page import QUICK, VIEWS, camera_stream_for, keyed, serve, session_key
 from ..ui.sessions import Busy, TooManySessions
 from .runner import ParticipantRun, questionnaire_items
 from .store import StudyStore
@@ -194,7 +194,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
         def guarded(fn):
             def handler(*args: Any):
                 *inputs, request = args
-                key = _key(request)
+                key = session_key(request)
                 try:
                     note = fn(key, *inputs) or ""
                     return view(key, note)
@@ -231,7 +231,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
         submit_b.click(q_handler, radios, outputs, **QUICK)
 
         def on_send(text: str, request: gr.Request):
-            key = _key(request)
+            key = session_key(request)
             if sapp.run(key) is None or sapp.run(key).step.kind != "task":
                 yield gr.update(), gr.update()
                 return
@@ -248,7 +248,7 @@ def build(sapp: StudyApp) -> gr.Blocks:
         demo.load(camera_stream, None, camera, **QUICK)
         view_pick.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view_pick], None, **QUICK)
         def on_unload(request: gr.Request):
-            sapp.close(_key(request))
+            sapp.close(session_key(request))
 
         demo.unload(on_unload)
     return demo

@@ -17,6 +17,9 @@ from html import escape
 from typing import Any
 
 from ..config import Config, ConfigError, apply_variant, validate_config
+from ..core.world import WorldLike
+from ..session import Session
+from ..skills.library import SkillLibrary
 from . import chat, library_panel
 from .pacing import Pacer
 from .sessions import Busy, SessionRegistry, UserSession
@@ -67,7 +70,7 @@ def streamer_factory(detail: str = "auto", fps: float = CAMERA_FPS) -> Callable[
 class App:
     """Holds what the handlers share: the base config, the shared library, the tab registry."""
 
-    def __init__(self, config: Config, library: Any, *,
+    def __init__(self, config: Config, library: SkillLibrary, *,
                  make_session: Callable[[Config, Any], Any] | None = None,
                  make_streamer: Callable[[Any], Any] | None = None, max_sessions: int = 8,
                  speed: float = 1.0):
@@ -80,10 +83,8 @@ class App:
         self.registry = SessionRegistry(lambda: self._make_session(self.config, None),
                                         make_streamer or streamer_factory(), max_sessions)
 
-    def _default_session(self, config: Config, world: Any) -> Any:
+    def _default_session(self, config: Config, world: WorldLike | None) -> Session:
         """A Session on the shared library; `world` is kept when settings change (None: a new world)."""
-        from ..session import Session
-
         return Session(config, self.library, world=world)
 
     # ---- per-tab state
@@ -146,8 +147,7 @@ class App:
         def work() -> None:
             # The worker, not the generator, releases the tab: a closed browser stops the generator, not the arm.
             try:
-                pacer = Pacer(lambda: float(session.world.data.time), self.speed) if hasattr(
-                    session.world, "data") else None
+                pacer = Pacer(session.world.sim_time, self.speed)
                 res = session.handle(text, on_event=lambda e: events.put(("event", e)), on_step=pacer)
                 events.put(("result", res))
             except Exception as e:  # our own bug: report it in the chat, keep the page alive
@@ -249,7 +249,7 @@ class App:
 
     def library_view(self, new: set[str] | frozenset[str] = frozenset()) -> LibraryView:
         macros = list(self.library.macros())
-        uses = _use_counts(self.library, macros)
+        uses = dict(self.library.usage_counts())
         return LibraryView(library_panel.library_html(macros, uses, new), [m.name for m in macros])
 
     def macro(self, name: str) -> Any:
@@ -325,9 +325,3 @@ def _said(what: str, res: Any) -> str:
         return f"{what}: done"
     raise ValueError(f"{what}: {res.reason or 'failed'}")
 
-
-def _use_counts(library: Any, macros: list[Any]) -> dict[str, int]:
-    counts = getattr(library, "usage_counts", None)
-    if callable(counts):
-        return dict(counts())
-    return {m.name: int((m.macro.source or {}).get("uses", 0)) if m.macro else 0 for m in macros}

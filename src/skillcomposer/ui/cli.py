@@ -5,14 +5,22 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+from collections.abc import Callable
 
-from ..config import SCENES, VARIANTS, add_llm_arguments
+from ..config import SCENES, VARIANTS, Config, add_llm_arguments, config_from_args
+from ..core.errors import UsageError
+from ..sim.render import select_gl_backend
 
 AUTH_ENV = "SKILLCOMPOSER_UI_AUTH"
 LOOPBACK = ("127.0.0.1", "localhost", "::1")
 
+# `ui --study FILE` serves the study page, which the study room builds on this one. ui may not import study, so the
+# root CLI hands in the study room's loader: (study file, config, records folder) -> a function that serves the
+# checked study with the server options; a bad file raises UsageError before anything starts.
+StudyLoader = Callable[[str, Config, str], Callable[..., None]]
 
-def register(subparsers) -> None:
+
+def register(subparsers, study_loader: StudyLoader | None = None) -> None:
     p = subparsers.add_parser("ui", help="open the web page: chat beside a live camera of the robot",
                               description="Serve the SkillComposer page. Each browser tab gets its own world; "
                               "all tabs share the skill library (--db).")
@@ -40,13 +48,10 @@ def register(subparsers) -> None:
     p.add_argument("--study-out", dest="study_out", default="study-data", metavar="DIR",
                    help="folder for the study's records (study.db; default ./study-data)")
     add_llm_arguments(p)
-    p.set_defaults(func=cmd_ui)
+    p.set_defaults(func=cmd_ui, study_loader=study_loader)
 
 
 def cmd_ui(args: argparse.Namespace) -> int:
-    from ..cli import UsageError
-    from ..config import config_from_args
-
     if not 0 < args.port < 65536:
         raise UsageError(f"--port {args.port} is not a TCP port (1-65535)")
     if args.max_sessions < 1:
@@ -57,9 +62,7 @@ def cmd_ui(args: argparse.Namespace) -> int:
         raise UsageError("--camera-fps must be between 1 and 60")
     auth = parse_auth(args.auth if args.auth is not None else os.environ.get(AUTH_ENV))
     config = config_from_args(args)
-    study = _load_study(args.study, config) if args.study else None
-    from ..sim.render import select_gl_backend
-
+    serve_study = _load_study(args, config) if args.study else None
     select_gl_backend()  # before anything imports mujoco: EGL if it works here, else OSMesa
     from .app import streamer_factory
     from .page import launch  # gradio is slow to import; only the ui command pays for it
@@ -71,36 +74,24 @@ def cmd_ui(args: argparse.Namespace) -> int:
     if args.host not in LOOPBACK and auth is None:
         print(f"warning: anyone who can reach {args.host}:{args.port} can drive the robot and edit the skills; "
               f"pass --auth USER:PASS or set {AUTH_ENV}", file=sys.stderr)
-    if study is not None:
-        from ..study.page import launch_study
-
-        print(f"study {study.name!r}: {len(study.conditions)} conditions, {len(study.tasks)} tasks; "
-              f"records in {args.study_out}")
-        launch_study(config, study, args.study_out, host=args.host, port=args.port, max_sessions=args.max_sessions,
-                     speed=args.speed, make_streamer=streamer_factory(args.camera_detail, args.camera_fps),
-                     auth=auth)
+    if serve_study is not None:
+        serve_study(host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
+                    make_streamer=streamer_factory(args.camera_detail, args.camera_fps), auth=auth)
         return 0
     launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
            make_streamer=streamer_factory(args.camera_detail, args.camera_fps), auth=auth)
     return 0
 
 
-def _load_study(path: str, config):
+def _load_study(args: argparse.Namespace, config: Config) -> Callable[..., None]:
     """The study file, checked before the server starts (a bad file is a usage error, exit 2)."""
-    from ..cli import UsageError
-    from ..study.study import StudyError, check_config, load_study
-
-    try:
-        study = load_study(path)
-        check_config(study, config)
-    except StudyError as e:
-        raise UsageError(str(e)) from None
-    return study
+    if args.study_loader is None:
+        raise UsageError("--study is served by `skillcomposer ui`, which registers the study page")
+    return args.study_loader(args.study, config, args.study_out)
 
 
 def parse_auth(text: str | None) -> tuple[str, str] | None:
     """"user:pass" -> (user, pass); None or "" -> None (no sign-in). The password may contain ':'."""
-    from ..cli import UsageError
 
     if not text:
         return None

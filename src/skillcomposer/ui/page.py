@@ -41,7 +41,7 @@ def camera_stream_for(app: App):
     """The page-load generator that streams a tab's camera as data URIs (shared with the study page)."""
 
     async def camera_stream(request: gr.Request):
-        key = _key(request)
+        key = session_key(request)
         try:
             await asyncio.to_thread(app.start_camera, key)
             user = await asyncio.to_thread(app.user, key)
@@ -58,7 +58,7 @@ def camera_stream_for(app: App):
     return camera_stream
 
 
-def _key(request: gr.Request | None) -> str:
+def session_key(request: gr.Request | None) -> str:
     key = getattr(request, "session_hash", None)
     if not key:
         raise gr.Error("this request has no browser session; reload the page")
@@ -70,10 +70,10 @@ def keyed(fn, n_inputs: int = 0):
     lambda cannot carry, hence the explicit signatures."""
     if n_inputs == 0:
         def handler(request: gr.Request):
-            return fn(_key(request))
+            return fn(session_key(request))
     elif n_inputs == 1:
         def handler(a, request: gr.Request):
-            return fn(_key(request), a)
+            return fn(session_key(request), a)
     else:
         raise ValueError("keyed() supports 0 or 1 inputs")
     return handler
@@ -179,7 +179,7 @@ def build(app: App) -> gr.Blocks:
             # Clear the box once: later updates must not wipe what the user types while the arm moves.
             box: Any = ""
             status: Any = ""  # an old "Undone" or jog line would read as news about this turn
-            for history, lib in app.turn(_key(request), text):
+            for history, lib in app.turn(session_key(request), text):
                 if lib is None:
                     yield history, box, gr.update(), gr.update(), status
                 else:
@@ -230,7 +230,7 @@ def build(app: App) -> gr.Blocks:
         # ---- settings
 
         def on_apply(b, m, url, key, var, dry, request: gr.Request):
-            status, new_banner = app.apply_settings(_key(request), b, m, url, key, var, dry)
+            status, new_banner = app.apply_settings(session_key(request), b, m, url, key, var, dry)
             return status, (new_banner if new_banner is not None else gr.update()), ""
 
         apply_b.click(on_apply, [backend, model, base_url, api_key, variant, dry_run],
@@ -239,7 +239,7 @@ def build(app: App) -> gr.Blocks:
         # ---- load / unload
 
         def on_load(request: gr.Request):
-            key = _key(request)
+            key = session_key(request)
             try:
                 user = app.user(key)
             except TooManySessions as e:
