@@ -40,9 +40,9 @@ def fake_score(prompt_id, s0, s1, info, calls):
 
 @pytest.fixture
 def run(tmp_path, monkeypatch):
-    import skillcomposer.bench.tasks as bt
+    import skillcomposer.study.runner as sr
 
-    monkeypatch.setattr(bt, "score", fake_score)
+    monkeypatch.setattr(sr, "score", fake_score)  # the runner's own binding of bench.tasks.score
     store = StudyStore(tmp_path / "study.db")
     libs = []
     r = ParticipantRun(parse_study(GOOD), store, "P2", Config(), FakeSession, lambda p, c: libs.append((p, c)) or libs[-1])

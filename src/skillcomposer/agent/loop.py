@@ -13,9 +13,12 @@ from typing import Any
 from ..config import LoopSettings
 from ..core.roles import CoderRequest, EvalRequest, Roles, Turn
 from ..llm.base import LLMError, Usage
+from ..program.expand import expand as expand_program
 from ..program.model import Call, program_to_json
 from ..program.parse import parse_program
 from ..program.schemas import SchemaStore
+from ..program.validate import validate as validate_program
+from ..sim.tape import tape_for
 from .events import LoopEvent, OnEvent, no_events
 from .objections import Progress, Seen, load_policy, objection_note, program_key, repeat_error
 from .safety import SafetyStage, SafetyVerdict
@@ -29,12 +32,7 @@ class Checks:
     expand: Callable[[list[Call], SchemaStore], list[Call]] | None = None
 
     def resolved(self) -> Checks:
-        v, e = self.validate, self.expand
-        if v is None:
-            from ..program.validate import validate as v
-        if e is None:
-            from ..program.expand import expand as e
-        return Checks(v, e)
+        return Checks(self.validate or validate_program, self.expand or expand_program)
 
 
 @dataclass
@@ -220,7 +218,7 @@ class GenerateTestLoop:
         verdict = self.safety.check_program(expanded, world, info)
         if verdict.ok and (self.config.dry_run or self.safety.watches(world, info)):
             emit(LoopEvent("dry_run", tr.attempt, n))  # near a person the monitored run is never skipped
-            tape = _tape(world) if self.config.replay_dry_run else None  # kept for the real world to adopt
+            tape = tape_for(world) if self.config.replay_dry_run else None  # kept for the real world to adopt
             run, verdict = self.safety.dry_run(prompt, expanded, world, info, tape=tape)
             tr.tape = tape if verdict.ok else None
         tr.safety = verdict.to_json()
@@ -259,12 +257,6 @@ class GenerateTestLoop:
             return earlier.checked
         tr.stop = tr.feedback = repeat_error(tr.attempt, earlier)
         return None
-
-
-def _tape(world):
-    from ..sim.tape import tape_for
-
-    return tape_for(world)
 
 
 def _also(tr: AttemptTrace) -> str:

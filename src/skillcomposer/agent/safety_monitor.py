@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..core.results import COLLISION_PERSON, RunResult
+from ..sim import observe
 
 GRIPPER = "gripper"  # the tool point's key among the tracked things
 
@@ -64,9 +65,6 @@ class Probe:
     """What the monitor reads from a real World: the head sphere, the tool point, each object's box corners."""
 
     def __init__(self, world):
-        from ..sim import observe  # mujoco: imported only when a scene with a person is dry-run
-
-        self._observe = observe
         person = world.info.person
         self.world = world
         self.radius = float(person.head_radius)
@@ -88,7 +86,7 @@ class Probe:
         with w.lock:
             pts = {GRIPPER: w.tcp()[None, :]}
             for n in self.names:
-                pts[n] = self._observe.corners(w, n)
+                pts[n] = observe.corners(w, n)
         return {k: float(np.linalg.norm(p - self.head, axis=1).min()) - self.radius for k, p in pts.items()}
 
     def held_by_person(self, name: str) -> bool:
@@ -96,14 +94,14 @@ class Probe:
 
     def corners(self, name: str) -> np.ndarray:
         with self.world.lock:
-            return self._observe.corners(self.world, name)
+            return observe.corners(self.world, name)
 
     def time(self) -> float:
         return float(self.world.data.time)
 
     def centre(self, name: str) -> np.ndarray:
         with self.world.lock:
-            return self._observe.center(self.world, name)
+            return observe.center(self.world, name)
 
 
 class Monitor:

@@ -12,6 +12,7 @@ import csv
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..program.parse import parse_program
 from .metrics import Obs
 from .suite import Suite
 
@@ -68,7 +69,6 @@ def load_reference(root: Path, suite: Suite, batch: str = "paper") -> Reference:
     rows: list[RefRow] = []
     used: dict[str, list[str]] = {}
     unmatched: set[str] = set()
-    parse = _parser()
     for prefix, system in SYSTEMS.items():
         for env in ("objects", "feeding"):
             folder = runs / f"{prefix}_{env}"
@@ -77,11 +77,11 @@ def load_reference(root: Path, suite: Suite, batch: str = "paper") -> Reference:
                 files = files[-PAPER_RUNS:]
             used[folder.name] = [f.name for f in files]
             for f in files:
-                rows.extend(_read_file(f, system, env, suite, parse, unmatched))
+                rows.extend(_read_file(f, system, env, suite, unmatched))
     return Reference(rows, used, sorted(unmatched))
 
 
-def _read_file(path: Path, system: str, env: str, suite: Suite, parse, unmatched: set[str]) -> list[RefRow]:
+def _read_file(path: Path, system: str, env: str, suite: Suite, unmatched: set[str]) -> list[RefRow]:
     out = []
     with path.open(encoding="utf-8", newline="") as fh:
         for rec in csv.DictReader(fh):
@@ -90,7 +90,7 @@ def _read_file(path: Path, system: str, env: str, suite: Suite, parse, unmatched
                 unmatched.add(rec.get("prompt") or "")
                 continue
             code = rec.get("code") or ""
-            parsed = parse(code) if parse is not None and code.strip() else None
+            parsed = _count_calls(code) if code.strip() else None
             out.append(RefRow(
                 system=system, env=env, file=path.name, prompt_id=prompt.id, category=prompt.category,
                 program_length=_int(rec.get("program_length")), macro_calls=_int(rec.get("macro_usage")),
@@ -99,18 +99,10 @@ def _read_file(path: Path, system: str, env: str, suite: Suite, parse, unmatched
     return out
 
 
-def _parser():
-    """Our model-output parser counts the calls in a `code` cell; absent until program/parse.py lands."""
-    try:
-        from ..program.parse import parse_program
-    except ImportError:
-        return None
-
-    def count(code: str) -> int | None:
-        result = parse_program(code)
-        return len(result.program) if result.program is not None else None
-
-    return count
+def _count_calls(code: str) -> int | None:
+    """The calls our model-output parser reads in a `code` cell (None: it reads no program there)."""
+    result = parse_program(code)
+    return len(result.program) if result.program is not None else None
 
 
 def _int(text: str | None) -> int:

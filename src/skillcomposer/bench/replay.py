@@ -29,6 +29,7 @@ from ..agent.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, Mac
 from ..program.model import Call, program_to_json
 from ..program.parse import parse_program
 from ..program.schemas import load_primitives
+from ..session import Session
 from .frame_map import FrameMap, SceneFrame, SeedFrame
 from .reference import PAPER_RUNS
 from .runner import BenchPlan
@@ -188,8 +189,6 @@ class ReplayFactory:
         return rows, f"{files[run - 1].parent.name}/{files[run - 1].name}"
 
     def __call__(self, config):
-        from ..session import Session
-
         system, scene, run = config.loop.variant, config.scene, config.seed + 1
         rows, source = self.sequence_rows(system, scene, run)
         roles = Roles(SeedReplayCoder(rows, frame_map(Path(self.ref_dir), scene), source), ReplayEvaluator(),

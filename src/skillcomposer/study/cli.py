@@ -7,8 +7,9 @@ from collections.abc import Callable
 
 from ..config import Config
 from ..core.errors import UsageError
-from .export import export
-from .study import StudyError, check_config, load_study
+
+# `.study` (the study file, which `.export` reads too) is imported where it is used: its success checks load the
+# simulator, and the root CLI imports this module before `ui` has chosen MuJoCo's GL backend.
 
 
 def register(subparsers) -> None:
@@ -28,6 +29,9 @@ def register(subparsers) -> None:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    from .export import export
+    from .study import StudyError, load_study
+
     try:
         study = load_study(args.study)
         files = export(study, args.data, args.out)
@@ -41,6 +45,8 @@ def cmd_export(args: argparse.Namespace) -> int:
 def study_loader(path: str, config: Config, out_dir: str) -> Callable[..., None]:
     """What `ui --study` serves (ui/cli.py's StudyLoader): the study file checked now (a bad one is a usage error,
     exit 2), and a function that serves its page with the server options."""
+    from .study import StudyError, check_config, load_study
+
     try:
         study = load_study(path)
         check_config(study, config)

@@ -20,6 +20,8 @@ os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
 import gradio as gr
 
 from ..config import Config
+from ..session import Session
+from ..skills.library import SkillLibrary
 from ..ui import stream
 from ..ui.app import DEFAULT_VIEW, App, status_html
 from ..ui.page import QUICK, VIEWS, camera_stream_for, keyed, serve, session_key
@@ -33,8 +35,6 @@ SUS_SCALE = ("Strongly disagree", "Disagree", "Neutral", "Agree", "Strongly agre
 
 
 def _recording_session(config: Config, library: Any, run: ParticipantRun):
-    from ..session import Session
-
     class RecordingSession(Session):
         """A Session that hands every finished turn to the study log."""
 
@@ -48,8 +48,6 @@ def _recording_session(config: Config, library: Any, run: ParticipantRun):
 
 
 def _memory_library():
-    from ..skills.library import SkillLibrary
-
     return SkillLibrary(None)
 
 
@@ -57,8 +55,6 @@ def _library_maker(out_dir: Path):
     """One library file per participant x condition under the records folder: a resumed participant keeps the
     skills the system learned with them, and the export can show them later."""
     def make(participant: str, condition: str):
-        from ..skills.library import SkillLibrary
-
         folder = out_dir / "libraries"
         folder.mkdir(parents=True, exist_ok=True)
         return SkillLibrary(folder / f"{participant}--{condition}.db")

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from ..bench.tasks import score
 from ..config import Config
 from ..program.model import program_to_json
 from ..sim.trajectory import Recorder
@@ -151,8 +152,6 @@ class ParticipantRun:
         task = self.step.task
         ok = reason = None
         if task.check is not None:
-            from ..bench.tasks import score
-
             with self.session.world.lock:
                 s1 = self.session.world.state()
             verdict = score(task.check, self._s0, s1, self._info, list(self._recorder.samples))

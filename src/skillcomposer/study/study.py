@@ -13,7 +13,8 @@ from typing import Any
 
 import yaml
 
-from ..config import BACKENDS, SCENES, VARIANTS, Config, ConfigError, apply_variant
+from ..bench.tasks import TASKS
+from ..config import BACKENDS, SCENES, VARIANTS, Config, ConfigError, apply_variant, validate_config
 from ..core.errors import SkillComposerError
 
 LLM_KEYS = ("backend", "model", "base_url", "gguf_path")
@@ -181,12 +182,9 @@ def _task(raw: Any, at: str, default_id: str | None = None) -> StudyTask:
     if scene not in SCENES:
         raise StudyError(f"{at}: scene must be one of {', '.join(SCENES)}, not {scene!r}")
     check = raw.get("check")
-    if check is not None:
-        from ..bench.tasks import TASKS
-
-        if isinstance(check, bool) or not isinstance(check, int) or check not in TASKS:
-            raise StudyError(f"{at}: check {check!r} is not a benchmark success check: use a prompt id "
-                             f"{min(TASKS)}-{max(TASKS)} (bench/data/prompts.yaml)")
+    if check is not None and (isinstance(check, bool) or not isinstance(check, int) or check not in TASKS):
+        raise StudyError(f"{at}: check {check!r} is not a benchmark success check: use a prompt id "
+                         f"{min(TASKS)}-{max(TASKS)} (bench/data/prompts.yaml)")
     return StudyTask(tid.strip(), scene, _text(raw, "instruction", at), check)
 
 
@@ -243,8 +241,6 @@ def sus_score(answers: list[int]) -> float:
 
 def check_config(study: Study, base: Config) -> None:
     """Each condition's settings must make a valid config (a missing model or URL fails at start, not mid-study)."""
-    from ..config import validate_config
-
     for c in study.conditions:
         try:
             validate_config(c.config(base, study.tasks[0].scene))

@@ -62,8 +62,8 @@ def cmd_ui(args: argparse.Namespace) -> int:
         raise UsageError("--camera-fps must be between 1 and 60")
     auth = parse_auth(args.auth if args.auth is not None else os.environ.get(AUTH_ENV))
     config = config_from_args(args)
+    select_gl_backend()  # before anything imports mujoco (a study's checks do): EGL if it works here, else OSMesa
     serve_study = _load_study(args, config) if args.study else None
-    select_gl_backend()  # before anything imports mujoco: EGL if it works here, else OSMesa
     from .app import streamer_factory
     from .page import launch  # gradio is slow to import; only the ui command pays for it
 

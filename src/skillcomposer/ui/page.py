@@ -18,6 +18,7 @@ os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")  # before gradio is i
 import gradio as gr
 
 from ..config import BACKENDS, SCENES, VARIANTS, Config
+from ..skills.library import SkillLibrary
 from . import library_panel, stream
 from .app import DEFAULT_STEP, DEFAULT_VIEW, STEP_CHOICES, App, LibraryView, backend_banner, status_html
 from .sessions import TooManySessions
@@ -256,8 +257,6 @@ def build(app: App) -> gr.Blocks:
 def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library: Any = None,
            auth: tuple[str, str] | None = None, **app_options: Any) -> None:
     if library is None:
-        from ..skills.library import SkillLibrary
-
         library = SkillLibrary(config.db_path)
     app = App(config, library, **app_options)
     serve(build(app), app, host=host, port=port, auth=auth, sign_in="SkillComposer: sign in")
