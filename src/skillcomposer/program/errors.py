@@ -6,3 +6,7 @@ from __future__ import annotations
 
 class SkillComposerError(Exception):
     """Base of every exception class defined in skillcomposer."""
+
+
+class ParseFailure(SkillComposerError):
+    """Inside the program parser: what the user is told; `parse_program` returns it as ParseResult.error."""
