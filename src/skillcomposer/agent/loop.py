@@ -12,11 +12,13 @@ from typing import Any
 
 from ..config import LoopSettings
 from ..core.roles import CoderRequest, EvalRequest, Roles, Turn
+from ..core.world import WorldLike
 from ..llm.base import LLMError, Usage
 from ..program.expand import expand as expand_program
 from ..program.model import Call, program_to_json
 from ..program.parse import parse_program
 from ..program.schemas import SchemaStore
+from ..program.validate import SceneFacts
 from ..program.validate import validate as validate_program
 from ..sim.tape import tape_for
 from .events import LoopEvent, OnEvent, no_events
@@ -98,6 +100,27 @@ class LoopOutcome:
         return total
 
 
+@dataclass
+class _Ask:
+    """What every attempt of one prompt shares."""
+
+    prompt: str
+    info: dict[str, Any]
+    facts: SceneFacts
+    world: WorldLike
+    store: SchemaStore
+    history: list[Turn]
+    checks: Checks
+    emit: OnEvent
+    n: int  # attempts allowed
+    progress: Progress
+
+
+@dataclass(frozen=True)
+class _Repeat:
+    earlier: Seen  # the attempt that wrote the same program
+
+
 class GenerateTestLoop:
     def __init__(self, roles: Roles, config: LoopSettings, checks: Checks | None = None):
         self.roles = roles
@@ -105,7 +128,7 @@ class GenerateTestLoop:
         self.checks = checks or Checks()
         self.safety = SafetyStage()  # not a setting: every variant and coder goes through it
 
-    def run(self, prompt: str, world, store: SchemaStore, history: list[Turn] | None = None,
+    def run(self, prompt: str, world: WorldLike, store: SchemaStore, history: list[Turn] | None = None,
             on_event: OnEvent | None = None) -> LoopOutcome:
         emit = on_event or no_events
         checks = self.checks.resolved()
@@ -121,13 +144,13 @@ class GenerateTestLoop:
             emit(LoopEvent("error", detail=out.error))
             return out
         progress = Progress(load_policy(self.config.evaluator_policy))
+        ask = _Ask(prompt, info, facts, world, store, history or [], checks, emit, n, progress)
         for i in range(1, n + 1):
             tr = AttemptTrace(attempt=i)
             out.attempts.append(tr)
             t0 = time.perf_counter()
             try:
-                ok = self._attempt(tr, prompt, info, facts, world, store, history or [], feedback, previous,
-                                   checks, emit, n, progress)
+                ok = self._attempt(tr, ask, feedback, previous)
             except LLMError as e:
                 tr.own_seconds = max(0.0, time.perf_counter() - t0 - tr.llm_seconds)
                 out.error, out.llm_error = str(e), True
@@ -158,12 +181,32 @@ class GenerateTestLoop:
         emit(LoopEvent("error", n, n, out.error))
         return out
 
-    def _attempt(self, tr, prompt, info, facts, world, store, history, feedback, previous, checks, emit, n,
-                 progress):
-        emit(LoopEvent("writing", tr.attempt, n))
+    def _attempt(self, tr: AttemptTrace, ask: _Ask, feedback: list[str], previous: str | None):
+        """One try: write, read, (evaluate), validate, expand, safety and dry run. Returns (program, expanded)
+        when accepted, else None with the reason in `tr`."""
+        written = self._write(tr, ask, feedback, previous)
+        if isinstance(written, _Repeat):
+            return self._repeated(tr, written.earlier)
+        if written is None:
+            return None
+        program, key = written
+        if self.config.evaluator and not self._evaluate(tr, ask, program):
+            return None
+        expanded = self._checked(tr, ask, program)
+        if expanded is None or not self._safe_run(tr, ask, expanded):
+            return None
+        if tr.objection is not None and not self._settle_objection(tr, ask, key, program, expanded):
+            return None
+        tr.accepted = True
+        return program, expanded
+
+    def _write(self, tr: AttemptTrace, ask: _Ask, feedback: list[str],
+               previous: str | None) -> tuple[list[Call], str] | _Repeat | None:
+        """The coder's program and its key; a program it already wrote; or None (the reason in `tr`)."""
+        ask.emit(LoopEvent("writing", tr.attempt, ask.n))
         reply = self.roles.coder.write(CoderRequest(
-            prompt=prompt, scene_info=info, schemas=store, history=list(history), feedback=list(feedback),
-            attempt=tr.attempt, previous_text=previous))
+            prompt=ask.prompt, scene_info=ask.info, schemas=ask.store, history=list(ask.history),
+            feedback=list(feedback), attempt=tr.attempt, previous_text=previous))
         tr.messages, tr.raw_text, tr.tool_calls = reply.messages, reply.text, reply.tool_calls
         tr.llm_seconds += reply.llm_seconds
         tr.usage = tr.usage + reply.usage
@@ -174,11 +217,11 @@ class GenerateTestLoop:
 
         parsed = parse_program(reply.tool_calls if reply.tool_calls else reply.text)
         key = program_key(parsed.program, reply.text or json.dumps(reply.tool_calls))
-        earlier = progress.repeat(key)
+        earlier = ask.progress.repeat(key)
         if earlier is not None:
-            return self._repeated(tr, earlier)
+            return _Repeat(earlier)
         tr.key = key
-        progress.record(key, Seen(tr.attempt, None))
+        ask.progress.record(key, Seen(tr.attempt, None))
         if parsed.program is None:
             tr.parse_error = parsed.error
             tr.feedback = f"your answer could not be read as a program: {parsed.error}"
@@ -188,61 +231,73 @@ class GenerateTestLoop:
         if not program:
             tr.feedback = "the program is empty: write at least one call, or ask a question if unsure"
             return None
+        return program, key
 
-        if self.config.evaluator:
-            emit(LoopEvent("evaluating", tr.attempt, n))
-            verdict = self.roles.evaluator.judge(EvalRequest(prompt, program, info, store))
-            tr.llm_seconds += verdict.llm_seconds
-            tr.usage = tr.usage + verdict.usage
-            tr.verdict = {"ok": verdict.ok, "feedback": verdict.feedback, "raw": verdict.raw}
-            tr.modes["evaluator"] = getattr(verdict, "mode", None) or "n/a"
-            if not verdict.ok:
-                tr.objection = {"text": verdict.feedback, "decision": "blocked", "why": ""}
-                if progress.policy.strict:  # the paper: an objection always goes back to the coder
-                    tr.feedback = f"the evaluator rejected it: {verdict.feedback}"
-                    return None
+    def _evaluate(self, tr: AttemptTrace, ask: _Ask, program: list[Call]) -> bool:
+        """False when the evaluator's objection sends the program back now (the strict policy)."""
+        ask.emit(LoopEvent("evaluating", tr.attempt, ask.n))
+        verdict = self.roles.evaluator.judge(EvalRequest(ask.prompt, program, ask.info, ask.store))
+        tr.llm_seconds += verdict.llm_seconds
+        tr.usage = tr.usage + verdict.usage
+        tr.verdict = {"ok": verdict.ok, "feedback": verdict.feedback, "raw": verdict.raw}
+        tr.modes["evaluator"] = getattr(verdict, "mode", None) or "n/a"
+        if not verdict.ok:
+            tr.objection = {"text": verdict.feedback, "decision": "blocked", "why": ""}
+            if ask.progress.policy.strict:  # the paper: an objection always goes back to the coder
+                tr.feedback = f"the evaluator rejected it: {verdict.feedback}"
+                return False
+        return True
 
-        emit(LoopEvent("validating", tr.attempt, n))
-        problems = checks.validate(program, store, facts)
+    @staticmethod
+    def _checked(tr: AttemptTrace, ask: _Ask, program: list[Call]) -> list[Call] | None:
+        """The program validated and expanded into primitives, or None with the problems as feedback."""
+        ask.emit(LoopEvent("validating", tr.attempt, ask.n))
+        problems = ask.checks.validate(program, ask.store, ask.facts)
         tr.problems = [str(p) for p in problems]
         if problems:
             tr.feedback = "the validator found: " + "; ".join(tr.problems) + _also(tr)
             return None
-
         try:
-            expanded = checks.expand(program, store)
+            return ask.checks.expand(program, ask.store)
         except Exception as e:  # noqa: BLE001 -- ExpansionError, or anything a broken macro raises: it goes back as feedback
             tr.feedback = f"the program could not be expanded into primitives: {e}" + _also(tr)
             return None
 
+    def _safe_run(self, tr: AttemptTrace, ask: _Ask, expanded: list[Call]) -> bool:
+        """The safety stage and the dry run; False with the reason as feedback."""
+        world, info = ask.world, ask.info
         verdict = self.safety.check_program(expanded, world, info)
         if verdict.ok and (self.config.dry_run or self.safety.watches(world, info)):
-            emit(LoopEvent("dry_run", tr.attempt, n))  # near a person the monitored run is never skipped
+            ask.emit(LoopEvent("dry_run", tr.attempt, ask.n))  # near a person the monitored run is never skipped
             tape = tape_for(world) if self.config.replay_dry_run else None  # kept for the real world to adopt
-            run, verdict = self.safety.dry_run(prompt, expanded, world, info, tape=tape)
+            run, verdict = self.safety.dry_run(ask.prompt, expanded, world, info, tape=tape)
             tr.tape = tape if verdict.ok else None
         tr.safety = verdict.to_json()
         if not verdict.ok:
             tr.feedback = f"the safety check refused it: {verdict.message}"
-            return None
+            return False
         if self.config.dry_run:
             tr.dry_run = run_to_json(run, expanded)
             if not run.ok:
                 tr.tape = None
                 tr.feedback = "in a dry run " + describe_failure(run, expanded) + _also(tr)
-                return None
-        if tr.objection is not None:
-            decision, why = progress.judge(tr.objection["text"], program, info, store,
+                return False
+        return True
+
+    @staticmethod
+    def _settle_objection(tr: AttemptTrace, ask: _Ask, key: str, program: list[Call],
+                          expanded: list[Call]) -> bool:
+        """Under the lenient policy, an objection is judged once the checks have passed; False: sent back."""
+        decision, why = ask.progress.judge(tr.objection["text"], program, ask.info, ask.store,
                                            tr.dry_run["ok"] if tr.dry_run else None)
-            tr.objection.update(decision=decision, why=why)
-            if decision == "sent_back":
-                tr.tape = None
-                tr.feedback = f"the evaluator rejected it: {tr.objection['text']}"
-                progress.seen[key].checked = (program, expanded)
-                progress.seen[key].objection = tr.objection["text"]
-                return None
-        tr.accepted = True
-        return program, expanded
+        tr.objection.update(decision=decision, why=why)
+        if decision == "sent_back":
+            tr.tape = None
+            tr.feedback = f"the evaluator rejected it: {tr.objection['text']}"
+            ask.progress.seen[key].checked = (program, expanded)
+            ask.progress.seen[key].objection = tr.objection["text"]
+            return False
+        return True
 
     @staticmethod
     def _repeated(tr: AttemptTrace, earlier: Seen):
