@@ -36,7 +36,7 @@ class NP:
     plural: bool = False
     filters: list[tuple] = field(default_factory=list)  # (relation, NP | place key)
     dish_filling: str | None = None
-    excluded: list[NP] = field(default_factory=list)  # "everything that is not food": what the phrase leaves out
+    excluded: list["NP"] = field(default_factory=list)  # "everything that is not food": what the phrase leaves out
 
 
 @dataclass

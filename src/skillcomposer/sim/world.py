@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import copy
 import threading
-from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import mujoco
 import numpy as np
@@ -22,7 +21,7 @@ from skillcomposer.program.validate import SceneFacts
 from skillcomposer.sim import grip, handover, observe, primitives
 from skillcomposer.sim.ik import ArmIK, RailFollow
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
-from skillcomposer.sim.results import COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure
+from skillcomposer.sim.results import (COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure)
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
 from skillcomposer.sim.scenes.builder import SceneInfo
@@ -119,7 +118,7 @@ class World:
             self.gripper_open = snap.gripper_open
             self.safety = copy.deepcopy(snap.safety)
 
-    def fork(self) -> World:
+    def fork(self) -> "World":
         """An independent copy in the same state (its own model copy: grasp assists write model.eq_data)."""
         with self.lock:
             snap = self.snapshot()
@@ -166,7 +165,7 @@ class World:
     def jog(self, dx: float, dy: float, dz: float) -> CallResult:
         return self._guarded("jog", lambda: primitives.jog(self, dx, dy, dz))
 
-    def set_gripper(self, open: bool) -> CallResult:
+    def set_gripper(self, open: bool) -> CallResult:  # noqa: A002 - the contract's name
         return self._guarded("set_gripper", lambda: primitives.set_gripper(self, bool(open)))
 
     def home(self) -> CallResult:
