@@ -107,9 +107,11 @@ CASES = {
          [lambda st: st.place("Banana2", dx=-0.10).place("Banana1", dx=0.05),
           lambda st: st.place("Banana1", dx=0.10).place("Banana2", dx=-0.05)]),
     12: (lambda st: st.hold("Apple").floor("Apple"), [lambda st: st.hold("Apple"), lambda st: st.floor("Orange")]),
-    13: (lambda st: st.hold("Sphere").place("Sphere", dx=0.5, dy=-0.045),
+    13: (lambda st: st.hold("Sphere", at=st.pos("Sphere") + (0.5, -0.045, 0.10)).place("Sphere"),
          [lambda st: st.hold("Sphere", at=st.pos("Sphere") + (0.5, -0.045, 0.03)),
-          lambda st: st.place("Sphere", dx=-0.4)]),
+          lambda st: st.place("Sphere", dx=-0.4),
+          # carried 20 cm, released, and rolled on to +50 cm: the move was 20 cm
+          lambda st: st.hold("Sphere", at=st.pos("Sphere") + (0.2, 0.0, 0.10)).place("Sphere", dx=0.3)]),
     14: (lambda st: st.gripper(over(st, "Cube3")).gripper(over(st, "Cube1")),
          [lambda st: st.gripper(over(st, "Cube1")).gripper(over(st, "Cube3")),
           lambda st: st.gripper(over(st, "Cube1"))]),

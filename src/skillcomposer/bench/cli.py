@@ -12,7 +12,9 @@ import time
 from pathlib import Path
 
 from ..config import VARIANTS, ConfigError, add_llm_arguments, load_config
-from .suite import SCENES
+from .episodes import EpisodeLog
+from .reference import default_reference_dir, load_reference
+from .suite import SCENES, load_suite
 
 
 def register(subparsers) -> None:
@@ -72,48 +74,59 @@ def _flags(args: argparse.Namespace) -> dict:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from .episodes import EpisodeLog
-    from .reference import default_reference_dir, load_reference
-    from .report import compare_table, write_results
-    from .runner import BenchPlan
-    from .suite import load_suite
-
     suite = load_suite()
     out = Path(args.out)
     ref_dir = Path(args.reference) if args.reference else default_reference_dir()
     if args.compare_reference:
-        if not (ref_dir / "runs").is_dir():
-            print(f"skipped: the seed's reference runs are not at {ref_dir / 'runs'} (pass --reference DIR)",
-                  file=sys.stderr)
-            return 0
-        ref = load_reference(ref_dir, suite)
-        log = EpisodeLog(out / "episodes.jsonl")
-        episodes = log.load() if log.path.exists() else []
-        sys.stdout.write(compare_table(suite, ref, episodes or None))
-        used = "; ".join(f"{k}: {len(v)} runs" for k, v in ref.files.items())
-        print(f"\nseed runs read from {ref_dir / 'runs'} ({used}); ours: "
-              f"{f'{len(episodes)} episodes from {log.path}' if episodes else 'none (no --out run found)'}",
-              file=sys.stderr)
-        if ref.unmatched_prompts:
-            print(f"seed rows with prompts not in the suite, left out: {ref.unmatched_prompts}", file=sys.stderr)
-        return 0
-
+        return _cmd_compare(out, suite, ref_dir)
     if args.replay_reference:
         return _cmd_replay(args, suite, out, ref_dir)
-
     if args.rescore:
-        from .rescore import rescore
+        return _cmd_rescore(out, suite, ref_dir)
+    return _cmd_run(args, suite, out, ref_dir)
 
-        if not (out / "episodes.jsonl").exists():
-            raise ConfigError(f"nothing to rescore: {out / 'episodes.jsonl'} does not exist")
-        n, changed = rescore(out)
-        episodes = EpisodeLog(out / "episodes.jsonl").load()
-        ref = load_reference(ref_dir, suite) if (ref_dir / "runs").is_dir() else None
-        written = write_results(out, suite, episodes, _command(), ref=ref,
-                                note="Success rescored from the traces with the current checks.")
-        print(f"bench: rescored {n} episodes, {changed} changed verdict; success "
-              f"{sum(e.success for e in episodes)}/{n}; wrote {', '.join(str(w) for w in written)}", file=sys.stderr)
+
+def _cmd_compare(out: Path, suite, ref_dir: Path) -> int:
+    """The seed's released runs beside ours (a finished run in `out`, or none): nothing runs."""
+    from .report import compare_table
+
+    if not (ref_dir / "runs").is_dir():
+        print(f"skipped: the seed's reference runs are not at {ref_dir / 'runs'} (pass --reference DIR)",
+              file=sys.stderr)
         return 0
+    ref = load_reference(ref_dir, suite)
+    log = EpisodeLog(out / "episodes.jsonl")
+    episodes = log.load() if log.path.exists() else []
+    sys.stdout.write(compare_table(suite, ref, episodes or None))
+    used = "; ".join(f"{k}: {len(v)} runs" for k, v in ref.files.items())
+    print(f"\nseed runs read from {ref_dir / 'runs'} ({used}); ours: "
+          f"{f'{len(episodes)} episodes from {log.path}' if episodes else 'none (no --out run found)'}",
+          file=sys.stderr)
+    if ref.unmatched_prompts:
+        print(f"seed rows with prompts not in the suite, left out: {ref.unmatched_prompts}", file=sys.stderr)
+    return 0
+
+
+def _cmd_rescore(out: Path, suite, ref_dir: Path) -> int:
+    """Score the recorded episodes again from their traces with the current checks; rewrite the reports."""
+    from .report import write_results
+    from .rescore import rescore
+
+    if not (out / "episodes.jsonl").exists():
+        raise ConfigError(f"nothing to rescore: {out / 'episodes.jsonl'} does not exist")
+    n, changed = rescore(out)
+    episodes = EpisodeLog(out / "episodes.jsonl").load()
+    written = write_results(out, suite, episodes, _command(), ref=_reference_or_none(ref_dir, suite),
+                            note="Success rescored from the traces with the current checks.")
+    print(f"bench: rescored {n} episodes, {changed} changed verdict; success "
+          f"{sum(e.success for e in episodes)}/{n}; wrote {', '.join(str(w) for w in written)}", file=sys.stderr)
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace, suite, out: Path, ref_dir: Path) -> int:
+    """The ablation itself: every (variant, scene, run) sequence, then the reports."""
+    from .report import write_results
+    from .runner import BenchPlan
 
     variants = _csv(args.variants, tuple(VARIANTS), "variants")
     scenes = _csv(args.scenes, SCENES, "scenes")
@@ -129,22 +142,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print(f"bench: {len(plan.sequences())} sequences, {total} episodes, coder {config.llm.label}, "
           f"{args.jobs} job(s), {args.backend} backend -> {out}", file=sys.stderr)
     load0, started = os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
-    previous = signal.signal(signal.SIGTERM, _sigterm)  # a kill stops the workers too, as Ctrl-C does
-    try:
-        stats = _run_with_progress(plan, args, total)
-    except FileExistsError as e:
-        raise ConfigError(str(e)) from None
-    except KeyboardInterrupt:
-        print(f"bench: interrupted; the recorded episodes are kept, continue with --resume --out {out}",
-              file=sys.stderr)
-        raise
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+    stats = _run_guarded(plan, args, total, out)
     episodes = [e for e in EpisodeLog(out / "episodes.jsonl").load()
                 if e.variant in variants and e.scene in scenes and e.run <= args.runs
                 and (ids is None or e.prompt_id in ids)]
-    ref = load_reference(ref_dir, suite) if (ref_dir / "runs").is_dir() else None
-    written = write_results(out, suite, episodes, command, ref=ref)
+    written = write_results(out, suite, episodes, command, ref=_reference_or_none(ref_dir, suite))
     ok = sum(e.success for e in episodes)
     cpu = sum(float(e.extra.get("cpu_s", 0.0)) for e in episodes)
     _append_run_record(out, {"command": command, "started": started, "jobs": args.jobs, "backend": args.backend,
@@ -155,6 +157,25 @@ def cmd_bench(args: argparse.Namespace) -> int:
           f"{stats['wall_s']:.1f} s wall ({cpu:.1f} s CPU in turns, all episodes); success {ok}/{len(episodes)}; wrote "
           f"{', '.join(str(w) for w in written)}", file=sys.stderr)
     return 0
+
+
+def _run_guarded(plan, args: argparse.Namespace, total: int, out: Path, factory=None) -> dict:
+    """Run the plan; a kill stops the workers too (as Ctrl-C does), and an interrupt keeps what was recorded."""
+    previous = signal.signal(signal.SIGTERM, _sigterm)
+    try:
+        return _run_with_progress(plan, args, total, factory=factory)
+    except FileExistsError as e:
+        raise ConfigError(str(e)) from None
+    except KeyboardInterrupt:
+        print(f"bench: interrupted; the recorded episodes are kept, continue with --resume --out {out}",
+              file=sys.stderr)
+        raise
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _reference_or_none(ref_dir: Path, suite):
+    return load_reference(ref_dir, suite) if (ref_dir / "runs").is_dir() else None
 
 
 def _prompt_ids(text: str | None, suite) -> tuple[int, ...] | None:
@@ -172,7 +193,6 @@ def _prompt_ids(text: str | None, suite) -> tuple[int, ...] | None:
 
 def _cmd_replay(args: argparse.Namespace, suite, out: Path, ref_dir: Path) -> int:
     """Run the seed's released programs through our session (bench/replay.py) and report them."""
-    from .episodes import EpisodeLog
     from .replay import ReplayFactory, missing_rows, replay_plan
     from .replay_report import write_replay_report
     from .report import write_results
@@ -190,13 +210,7 @@ def _cmd_replay(args: argparse.Namespace, suite, out: Path, ref_dir: Path) -> in
           f"{args.jobs} job(s) -> {out}", file=sys.stderr)
     command, load0, started = _command(), os.getloadavg(), time.strftime("%Y-%m-%d %H:%M:%S %Z")
     commit = _git_head()  # now: the code these episodes run
-    previous = signal.signal(signal.SIGTERM, _sigterm)
-    try:
-        stats = _run_with_progress(plan, args, total, factory=ReplayFactory(str(ref_dir)))
-    except FileExistsError as e:
-        raise ConfigError(str(e)) from None
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+    stats = _run_guarded(plan, args, total, out, factory=ReplayFactory(str(ref_dir)))
     ids = set(plan.prompt_ids or ()) or None
     episodes = [e for e in EpisodeLog(out / "episodes.jsonl").load() if e.variant in systems
                 and e.scene in scenes and (ids is None or e.prompt_id in ids)]
@@ -269,8 +283,6 @@ def _run_with_progress(plan, args, total: int, factory=None) -> dict:
     columns = (TextColumn("[bold]bench[/bold]"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[ok]}"),
                TimeElapsedColumn(), TimeRemainingColumn(), TextColumn("{task.description}"))
     with Progress(*columns, transient=False) as progress:
-        from .episodes import EpisodeLog
-
         done = len(EpisodeLog(plan.out / "episodes.jsonl").done()) if args.resume else 0
         bar = progress.add_task("", total=total, completed=min(done, total), ok="")
         wins = [0, 0]

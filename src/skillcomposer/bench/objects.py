@@ -161,9 +161,18 @@ def apple_on_ground(c: Ctx) -> Check:
 
 @task(13)
 def sphere_right_50(c: Ctx) -> Check:
-    """The sphere ends 50 cm to the right of where it was (within 5 cm, horizontally) and released."""
+    """The sphere was picked up and carried 50 cm to the right: in the last recorded state in which the closed
+    gripper still held it (the moment before the release) its centre was 50 cm right of where it started
+    (within 5 cm, horizontally); and it ends released. Was: the sphere *ends* 50 cm to the right. The prompt
+    orders three acts of the robot -- pick up, move it 50 cm, then release it -- so the 50 cm belongs to the
+    move, done while holding; it asks for a release, not a placing, and says nothing of where a ball comes to
+    rest after it is let go (a ball released in the air rolls on: the seed's replayed programs release it at
+    +49.9 cm and it stops at +66.6 cm). Moving it too little and letting it roll the rest is still a failure."""
     sphere = one(c.select(shape="sphere", prefix="Sphere") or c.select(prefix="Sphere"), "sphere")
-    return all_of(P.moved_by(c.s0, c.s1, sphere, (0.5, 0.0)), not_held(c.s1, sphere))
+    carried = [s for s in c.timeline if P.held(s, sphere) and not (s.get("gripper") or {}).get("open", False)]
+    if not carried:
+        return all_of(failed(f"{sphere} was never picked up"), not_held(c.s1, sphere))
+    return all_of(P.moved_by(c.s0, carried[-1], sphere, (0.5, 0.0)), not_held(c.s1, sphere))
 
 
 @task(14)

@@ -389,13 +389,16 @@ def _reach_regions(data: dict[str, Any], objects: tuple[ObjectSpec, ...], th: fl
 def _workspace(data: dict[str, Any], layout: Region | None, drops: tuple[Region, ...], th: float
                ) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """The box the validator and get_info state: the bounding box of the promised regions (every point in it
-    is reached, tests/test_sim_reach.py checks), from just above the table top."""
+    is reached, tests/test_sim_reach.py checks), from the table top up: the drop strips' floor is the table top's
+    height, so the box starts there. A target below the empty gripper's clearance is refused, and one that would
+    push a held object into its support is set down on it, by the motion guard (sim/carry.py), which says why; a
+    floor 5 mm higher here refused, in the validator, programs that aim a held object at its support's top."""
     if layout is None:
         ws = data["workspace"]
         return tuple(ws["lo"]), tuple(ws["hi"])
     regions = (layout, *drops)
     # Rounded outward to the millimetre, so the box holds every region whole.
-    lo = tuple(math.floor(min(r.lo[k] for r in regions) * 1000) / 1000 for k in range(2)) + (round(th + 0.005, 3),)
+    lo = tuple(math.floor(min(r.lo[k] for r in regions) * 1000) / 1000 for k in range(2)) + (round(th, 3),)
     hi = tuple(math.ceil(max(r.hi[k] for r in regions) * 1000) / 1000 for k in range(3))
     return lo, hi
 
