@@ -270,6 +270,22 @@ def test_a_program_that_ran_to_its_end_takes_its_hand_review():
     assert failure_cause(slid, ran)[0] == "release misplaced"
 
 
+def test_a_hand_over_that_ran_to_its_end_takes_its_review_one_stopped_on_the_person_does_not():
+    from skillcomposer.bench.episodes import Episode
+
+    handed = {"attempts": [{"program": [{}], "dry_run": {"ok": True}}],
+              "turn": {"expanded": [{"function": "move_to_object", "args": {"name": "mouth"}},
+                                    {"function": "release_object", "args": {}}]}}
+    ep = Episode("coder+eval", "feeding", 3, 29, "Feed the strawberry closest to the ham to the user", "c", False,
+                 "Strawberry3 is 56.7 cm from the mouth", True, 1, 5, 0, 0.0, 0.0)
+    cause, detail = failure_cause(ep, handed)
+    assert cause == "seed program wrong" and "Strawberry1" in detail and "56.7 cm" in detail
+    assert failure_cause(replace(ep, run=1), handed)[0] == "hand-over"  # no review for run 1
+    stopped = {"attempts": [{"program": [{}], "dry_run": {"ok": False, "kind": "collision_person",
+                                                          "reason": "the robot touched the person with 42 N"}}]}
+    assert failure_cause(ep, stopped)[0] == "hand-over"
+
+
 # ------------------------------------------------------------------------------------------ through the session
 
 

@@ -27,6 +27,9 @@ _VERDICTS = {"seed": ("seed program wrong", "(reviewed)"), "check": ("check", "(
 TARGETS = {"coder": 0.15, "coder+eval": 0.10}  # issue 13's "done when": within this of the paper per category
 
 
+HANDED = "released in front of the person, and the check says: "
+
+
 def _data(name: str) -> dict[str, Any]:
     return yaml.safe_load(resources.files("skillcomposer.bench").joinpath(f"data/{name}").read_text("utf-8"))
 
@@ -42,7 +45,8 @@ def review() -> dict[str, Any]:
 
 
 def reviewed(system: str, prompt_id: int, run: int) -> dict[str, Any] | None:
-    """The hand review of one seed program that ran to its end and failed its check (None if not reviewed)."""
+    """The hand review of one seed program that ran to its end (a hand-over attempt included) and failed its
+    check (None if not reviewed)."""
     for entry in (review().get(system) or {}).get(prompt_id) or []:
         if entry["runs"] == "all" or run in entry["runs"]:
             return entry
@@ -57,7 +61,10 @@ def failure_cause(ep: Episode, trace: dict[str, Any] | None) -> tuple[str, str]:
     a program that ran to its end is "check", or what its hand review says. The seed's own wording of the
     prompt is added where it differs from ours (its earlier runs asked for an apple and an orange)."""
     cause, detail = _cause(ep, trace)
-    if cause == "check" and (r := reviewed(ep.variant, ep.prompt_id, ep.run)) is not None:
+    # A program released at the mouth ran to its end too (unlike one stopped on the person), so its review
+    # says whether it was the wrong program.
+    ran = cause == "check" or (cause == "hand-over" and detail.startswith(HANDED))
+    if ran and (r := reviewed(ep.variant, ep.prompt_id, ep.run)) is not None:
         cause, tag = _VERDICTS[r["verdict"]]
         detail = f"{tag} {r['why']}; the check says: {detail}"
     asked = _seed_prompt(trace)
@@ -96,7 +103,7 @@ def _cause(ep: Episode, trace: dict[str, Any] | None) -> tuple[str, str]:
     if not ep.accepted:
         return _run_cause(None, ep.error or "", "real run")
     if _released_at_mouth((trace or {}).get("turn", {}).get("expanded") or []):
-        return "hand-over", f"released in front of the person, and the check says: {ep.reason}"
+        return "hand-over", f"{HANDED}{ep.reason}"
     return "check", ep.reason
 
 

@@ -47,7 +47,9 @@ coder:  # none_objects, none_feeding: mostly one or two calls, the first steps o
   39: [{runs: all, verdict: seed, why: "grasps the peach and stops"}]
   40: [{runs: all, verdict: seed, why: "grasps one fruit and stops; nothing is put on the plate"}]
 coder+eval:  # eval_objects, eval_feeding
-  6: [{runs: all, verdict: check, why: "carries the crackers 0.5-0.6 m along +Z (0.30-0.36 m here) to the far side, which lay on the seed's table; where our table's far edge is nearer (y 0.30 at main 16ebc67) they fall to the floor: the scene's table is shorter than the seed's layout"}]
+  6:
+    - {runs: [1, 3, 4, 5], verdict: seed, why: "carries the crackers 0.5-0.6 m along +Z, from Z -0.335 to Z 0.165-0.265, past the table's far edge in the seed's own layout: the seed's Kinova stands at Z 0.084 with its base 5.4 cm below the table top (get_info_objects.json), so it stands beyond that edge, not on the table; ours is at the same place (y 0.30, Z 0.07), and the crackers fall behind the table here as they would there"}
+    - {runs: [2], verdict: seed, why: "carries the crackers 0.8 m to the right, from the layout's right end (X -0.611, the right-most object) away from the table's other side, and off the table"}
   11: [{runs: [4], verdict: seed, why: "moves the rightmost banana (Banana1) 10 cm right and the leftmost 5 cm left: the two are swapped"}]
   8: [{runs: all, verdict: seed, why: "moves the fruit 15 cm along +Z, away from the user (the user's camera is at Z = -1.5 in the seed's scene as well), not closer"}]
   10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, which lies off the origin wherever our table is not centred on it (at 820be65 it was 12 cm farther from the user, the table reaching back under the robot's base)"}]
@@ -57,3 +59,25 @@ coder+eval:  # eval_objects, eval_feeding
   34: [{runs: [3], verdict: body, why: "sets bread, ham, bread on the plate centre; the first slice slid 6 cm on landing, so the ham is beside it"}]
   38: [{runs: [1, 2, 5], verdict: body, why: "bread, ham and a strawberry are each carried over the plate and dropped from 5 cm; the bread slid off the plate (it ends 13 cm away, the plate pushed 2 cm)"}]
   35: [{runs: all, verdict: check, why: "the napkin is brought to the mouth with move_to_object('mouth'), our primitive's serving point 9 cm in front of the lips by design; a check that wants the napkin at the lips cannot be met through that primitive"}]
+  12:
+    - {runs: [5], verdict: seed, why: "moves the apple 0.3 m right and 0.4 m up and releases it: it falls back onto the table (X -0.64, inside the seed's own layout, whose objects reach X -0.61), not to the ground"}
+  16:
+    - {runs: [2, 4], verdict: seed, why: "moves every object 0.5 m right (+X) and drops it; the layout spans 1.16 m in X, so every object that starts more than 0.5 m from its right end (X < -1.11: Banana2, Orange, Can, Sphere, Banana1, Cube1) ends inside the bounding box of the objects' start positions, so on any rectangular table that held them: nothing is cleared from those"}
+    - {runs: [3], verdict: seed, why: "moves every object 0.3 m toward the user (-Z) and 0.2 m up, then drops it; the layout spans 0.31 m in Z, so Banana1 (Z -0.269) ends at Z -0.569, inside the bounding box of the objects' start positions, so on any rectangular table that held them"}
+    - {runs: [5], verdict: seed, why: "moves every object 0.3 m away from the user (+Z, toward the robot) and drops it; the sphere (Z -0.577) ends at Z -0.277, inside the bounding box of the objects' start positions, so on any rectangular table that held them"}
+  20:
+    - {runs: [1], verdict: seed, why: "sets the orange, the apple, both bananas and the crackers in a row at Z -0.45 but leaves the red cube (warm-coloured) where it is, 11 cm past the row's end"}
+    - {runs: [2, 3], verdict: seed, why: "moves each warm object right by a growing offset from its own place (run 2: 0 to 0.32 m, run 3: 0.30 to 0.46 m), which scatters them instead of bringing them together (run 3 pushes the crackers off the table's right end); the red cube is never moved"}
+  27:
+    - {runs: [4], verdict: seed, why: "sets the knife down at the fork's place while the fork still lies there (the knife lands on it), then carries the fork, with the knife on it, to the knife's place: both end at the knife's old place"}
+  29:
+    - {runs: [3], verdict: seed, why: "feeds Strawberry1, but the strawberry closest to the ham is Strawberry3 (the seed's snapshot: 11.4 cm from the ham, Strawberry2 14.2 cm, Strawberry1 15.4 cm)"}
+  31:
+    - {runs: [4, 5], verdict: body, why: "sets all three strawberries down at the plate's centre; the third, set onto the other two, knocks Strawberry1 9 cm off the plate (onto the spoon)"}
+  32:
+    - {runs: [3], verdict: seed, why: "holds the knife 0.2 m (seed units) above the plate's centre, 4.5 cm over the peach here, and moves it sideways there: the knife never reaches the peach"}
+    - {runs: [5], verdict: seed, why: "brings the knife 0.15 m (seed units) above the peach and stops: no cut, the knife never reaches it"}
+  34:
+    - {runs: [5], verdict: body, why: "sets bread, ham, bread at the plate's centre, each released after the seed's default lift; the ham, dropped onto the first slice, slid 8 cm off it"}
+  39:
+    - {runs: [1, 2, 5], verdict: seed, why: "sets the banana down at the plate's centre, on the peach it has just put there; the banana rolls off onto the table beside the plate, so it is never on the plate before it is fed"}
