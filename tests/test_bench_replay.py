@@ -372,3 +372,28 @@ def test_the_cli_replays_in_two_workers_resumes_and_refuses_bad_input(tmp_path, 
     assert main(["bench", "--replay-reference", "coder", "--reference", str(tmp_path / "none"),
                  "--out", str(tmp_path / "y")]) == 2
     assert "needs the seed's released runs" in capsys.readouterr().err
+
+
+def test_the_hand_review_names_each_prompt_once_per_system():
+    """A prompt listed twice under one system would silently drop the first list (YAML keeps the last key)."""
+    from importlib import resources
+
+    import yaml
+
+    class Strict(yaml.SafeLoader):
+        pass
+
+    def mapping(loader, node, deep=False):
+        keys = [loader.construct_object(k, deep=deep) for k, _ in node.value]
+        dupes = sorted({k for k in keys if keys.count(k) > 1}, key=str)
+        assert not dupes, f"listed twice under one key: {dupes} (line {node.start_mark.line + 1})"
+        return yaml.SafeLoader.construct_mapping(loader, node, deep)
+
+    Strict.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    text = resources.files("skillcomposer.bench").joinpath("data/replay_review.yaml").read_text("utf-8")
+    review = yaml.load(text, Loader=Strict)
+    for system, prompts in review.items():
+        for pid, entries in prompts.items():
+            runs = [r for e in entries for r in ([1, 2, 3, 4, 5] if e["runs"] == "all" else e["runs"])]
+            assert len(runs) == len(set(runs)), f"{system} {pid}: a run reviewed twice"
+            assert all(e["verdict"] in ("seed", "check", "body") and e["why"] for e in entries)

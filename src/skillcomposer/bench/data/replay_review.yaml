@@ -55,10 +55,8 @@ coder+eval:  # eval_objects, eval_feeding
   10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, which lies off the origin wherever our table is not centred on it (at 820be65 it was 12 cm farther from the user, the table reaching back under the robot's base)"}]
   17: [{runs: [3], verdict: seed, why: "removes the crackers (food) too, and moves each item only 18 cm toward the user, which leaves it on our table"}]
   19: [{runs: [1], verdict: body, why: "stacks the cubes in a sensible place but drops the large cube from 5 cm onto the middle one (the seed's release drops by default); it falls off"}]
-  27: [{runs: [2, 3], verdict: seed, why: "moves the fork onto the knife's place, then the knife to where the fork is now (the knife's own place): the two are not swapped"}]
-  34: [{runs: [3], verdict: body, why: "sets bread, ham, bread on the plate centre; the first slice slid 6 cm on landing, so the ham is beside it"}]
   38: [{runs: [1, 2, 5], verdict: body, why: "bread, ham and a strawberry are each carried over the plate and dropped from 5 cm; the bread slid off the plate (it ends 13 cm away, the plate pushed 2 cm)"}]
-  35: [{runs: all, verdict: check, why: "the napkin is brought to the mouth with move_to_object('mouth'), our primitive's serving point 9 cm in front of the lips by design; a check that wants the napkin at the lips cannot be met through that primitive"}]
+  35: [{runs: all, verdict: check, why: "our frame map sends the seed's mouth point to move_to_object('mouth'), the serving point 9 cm in front of the lips (so that food and utensils are handed over, never pushed into the face), and the seed's 2-3 cm strokes there keep the napkin 7-9 cm from the lips, never within the 2 cm a wipe needs; the check's reading of wiping is right, the loss is the mapping's (the seed's point is its person's mouth; our planner's wipe adds the approach move the seed's program lacks)"}]
   12:
     - {runs: [5], verdict: seed, why: "moves the apple 0.3 m right and 0.4 m up and releases it: it falls back onto the table (X -0.64, inside the seed's own layout, whose objects reach X -0.61), not to the ground"}
   16:
@@ -69,6 +67,7 @@ coder+eval:  # eval_objects, eval_feeding
     - {runs: [1], verdict: seed, why: "sets the orange, the apple, both bananas and the crackers in a row at Z -0.45 but leaves the red cube (warm-coloured) where it is, 11 cm past the row's end"}
     - {runs: [2, 3], verdict: seed, why: "moves each warm object right by a growing offset from its own place (run 2: 0 to 0.32 m, run 3: 0.30 to 0.46 m), which scatters them instead of bringing them together (run 3 pushes the crackers off the table's right end); the red cube is never moved"}
   27:
+    - {runs: [2, 3], verdict: seed, why: "moves the fork onto the knife's place, then the knife to where the fork is now (the knife's own place): the two are not swapped"}
     - {runs: [4], verdict: seed, why: "sets the knife down at the fork's place while the fork still lies there (the knife lands on it), then carries the fork, with the knife on it, to the knife's place: both end at the knife's old place"}
   29:
     - {runs: [3], verdict: seed, why: "feeds Strawberry1, but the strawberry closest to the ham is Strawberry3 (the seed's snapshot: 11.4 cm from the ham, Strawberry2 14.2 cm, Strawberry1 15.4 cm)"}
@@ -78,6 +77,7 @@ coder+eval:  # eval_objects, eval_feeding
     - {runs: [3], verdict: seed, why: "holds the knife 0.2 m (seed units) above the plate's centre, 4.5 cm over the peach here, and moves it sideways there: the knife never reaches the peach"}
     - {runs: [5], verdict: seed, why: "brings the knife 0.15 m (seed units) above the peach and stops: no cut, the knife never reaches it"}
   34:
+    - {runs: [3], verdict: body, why: "sets bread, ham, bread on the plate centre; the first slice slid 6 cm on landing, so the ham is beside it"}
     - {runs: [5], verdict: body, why: "sets bread, ham, bread at the plate's centre, each released after the seed's default lift; the ham, dropped onto the first slice, slid 8 cm off it"}
   39:
     - {runs: [1, 2, 5], verdict: seed, why: "sets the banana down at the plate's centre, on the peach it has just put there; the banana rolls off onto the table beside the plate, so it is never on the plate before it is fed"}
