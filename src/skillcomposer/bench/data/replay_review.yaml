@@ -15,7 +15,7 @@ coder:  # none_objects, none_feeding: mostly one or two calls, the first steps o
   10: [{runs: all, verdict: seed, why: "only grasps the orange"}]
   11: [{runs: all, verdict: seed, why: "only grasps the leftmost banana"}]
   12: [{runs: all, verdict: seed, why: "only grasps the apple; nothing is thrown"}]
-  13: [{runs: all, verdict: seed, why: "only grasps the sphere; no move, no release"}]
+  13: [{runs: [1, 4], verdict: seed, why: "only grasps the sphere; no move, no release"}]
   14: [{runs: all, verdict: seed, why: "moves to the smallest cube only, never to the largest"}]
   15: [{runs: all, verdict: seed, why: "makes one of the four moves"}]
   16: [{runs: all, verdict: seed, why: "grasps one object; nothing leaves the table"}]
