@@ -3,7 +3,9 @@
 # Read by bench/replay_report.py; it applies only to an episode whose program ran to its end, so a program
 # that fails earlier (a slip, a refused placement) is reported by that cause instead.
 # Runs are 1-5 in the order of the seed's files (oldest first); `all` means every run. Reviewed on the replay at
-# commit 820be65 (the programs are the seed's and do not change; what the body makes of them may).
+# commit 820be65, the Coder + Eval list completed on the replay at ca6efb2 (the programs are the seed's and do
+# not change; what the body makes of them may). A hand-over attempt (a release at the mouth) that ran to its end
+# takes its review too.
 # verdict: seed = the seed's program is wrong for its prompt; check = the check or the scene is questionable;
 # body = the program is right but what it released did not stay where it was set (reported as "release misplaced").
 coder:  # none_objects, none_feeding: mostly one or two calls, the first steps of a longer task
