@@ -11,7 +11,7 @@ import pytest
 from skillcomposer.program.model import Call
 from skillcomposer.sim.ik import top_down_rotation
 from skillcomposer.sim.reach import grid, reachable, regions
-from skillcomposer.sim.scenes.builder import Region
+from skillcomposer.sim.scenes.specs import Region
 from skillcomposer.sim.world import World
 
 SCENES = ("objects", "feeding", "bananas")

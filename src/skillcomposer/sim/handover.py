@@ -19,7 +19,8 @@ import numpy as np
 
 from skillcomposer.sim import observe
 from skillcomposer.sim.results import BAD_ARGS, UNREACHABLE, CallResult, failure, success
-from skillcomposer.sim.scenes.builder import HandoverSpec, person_hand_weld
+from skillcomposer.sim.scenes.person import person_hand_weld
+from skillcomposer.sim.scenes.specs import HandoverSpec
 
 if TYPE_CHECKING:
     from skillcomposer.sim.world import World

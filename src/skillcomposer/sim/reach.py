@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from skillcomposer.sim.ik import ArmIK, top_down_rotation
-from skillcomposer.sim.scenes.builder import Region, SceneInfo
+from skillcomposer.sim.scenes.specs import Region, SceneInfo
 
 YAWS = tuple(np.linspace(-math.pi, math.pi, 8, endpoint=False))
 

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from skillcomposer.sim.scenes.builder import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR, MOUTH_SITE,
+from skillcomposer.sim.scenes.specs import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR, MOUTH_SITE,
                                               PERSON_BODY, RAIL_ACTUATOR, RAIL_BODY, RAIL_JOINT, ROBOT_PREFIX,
                                               TABLE_BODY, TCP_SITE, SceneInfo,
                                               grip_weld_name)

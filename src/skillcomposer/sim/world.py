@@ -24,7 +24,7 @@ from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
 from skillcomposer.sim.results import (COLLISION_PERSON, UNSTABLE, CallResult, RunResult, failure)
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
-from skillcomposer.sim.scenes.builder import SceneInfo
+from skillcomposer.sim.scenes.specs import SceneInfo
 
 CHUNK_STEPS = 5          # control updates every 5 physics steps (20 ms at the 4 ms timestep)
 FRAME_PERIOD = 1 / 30    # on_step cadence in simulated seconds

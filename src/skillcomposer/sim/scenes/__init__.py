@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Callable
 
 from skillcomposer.sim.scenes import bananas, feeding, objects
-from skillcomposer.sim.scenes.builder import BuiltScene, SceneInfo
+from skillcomposer.sim.scenes.specs import BuiltScene, SceneInfo
 
 SCENES: dict[str, Callable[[int], BuiltScene]] = {
     "objects": objects.build,

@@ -10,7 +10,7 @@ everything is within the Panda's top-down reach and fits its 8 cm finger opening
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -19,151 +19,11 @@ import numpy as np
 import yaml
 
 from skillcomposer.sim.assets import panda_spec
-
-ROBOT_PREFIX = "panda/"
-TCP_SITE = ROBOT_PREFIX + "tcp"
-MOUTH_SITE = "mouth"
-TABLE_BODY = "Table"
-PERSON_BODY = "Person"
-ARM_JOINTS = tuple(f"{ROBOT_PREFIX}joint{i}" for i in range(1, 8))
-ARM_ACTUATORS = tuple(f"{ROBOT_PREFIX}actuator{i}" for i in range(1, 8))
-# The linear rail the Panda's base rides on (scenes whose data has `robot.rail`): a slide joint driven by a
-# position servo, appended after the seven arm joints so arm vectors are (joint1..joint7, rail).
-RAIL_JOINT = "rail"
-RAIL_ACTUATOR = "rail_drive"
-RAIL_BODY = "rail_carriage"
-FINGER_JOINTS = (ROBOT_PREFIX + "finger_joint1", ROBOT_PREFIX + "finger_joint2")
-GRIPPER_ACTUATOR = ROBOT_PREFIX + "actuator8"
-# Tool point between the finger pads, in the hand frame (pads span z 0.094..0.111 there).
-TCP_IN_HAND = (0.0, 0.0, 0.1034)
-# Gripper position servo on the finger tendon (metres of opening per finger). A stiff servo with a force clamp
-# lets the grasp command a squeeze: the commanded opening lies below the object's half width.
-GRIPPER_KP = 1500.0
-GRIPPER_KV = 40.0
-GRIPPER_FORCE = 80.0
-GRIPPER_CTRL = (-0.03, 0.04)
-GRIP_WELD_TIMECONST = 0.01
-
-COLORS = {
-    "red": (0.85, 0.12, 0.1, 1), "blue": (0.12, 0.3, 0.85, 1), "green": (0.15, 0.7, 0.2, 1),
-    "yellow": (0.95, 0.85, 0.2, 1), "orange": (1.0, 0.55, 0.05, 1), "white": (0.93, 0.93, 0.92, 1),
-    "pink": (0.95, 0.6, 0.65, 1), "brown": (0.7, 0.5, 0.28, 1), "silver": (0.75, 0.76, 0.78, 1),
-}
-_GEOM_TYPES = {
-    "box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
-    "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
-    "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID,
-}
-
-
-@dataclass(frozen=True)
-class ObjectSpec:
-    """One movable object as the scene data file describes it."""
-
-    name: str
-    color: str
-    shape: str
-    size_class: str
-    categories: tuple[str, ...]
-    graspable: bool
-    surface: bool
-    mass: float
-    friction: float
-    geoms: tuple[dict[str, Any], ...]
-    unity: tuple[float, float]
-    unity_yaw_deg: float
-    grasp_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    grip_squeeze: float = 0.01
-    grasp_assist: str | None = None
-    grasp_assist_reason: str | None = None
-    rolling: float = 0.0  # rolling friction (m); > 0 gives the object condim 6 contacts so balls stop rolling
-    hazardous: bool = False  # kept away from the person's head by the safety stage (agent/safety.yaml)
-
-
-@dataclass(frozen=True)
-class HandoverSpec:
-    """Where the person takes what the robot lets go of (see sim/handover.py and feeding.yaml)."""
-
-    zone_offset: tuple[float, float, float]  # zone centre from the mouth
-    zone_radius: float
-    min_above_table: float                   # lower than this over the table top is a normal place
-    person_reach: float                      # off the table within this of the person (horizontally): theirs
-    near_person: float                       # a release with the tool this close to the head retreats
-    retreat: float                           # how far the hand backs off from the head, horizontally
-    retreat_up: float
-    holds: tuple[tuple[float, float, float], ...]  # where each held thing is kept: (x, y) from the person, z
-    #                                                  above the table top; one person hand (mocap body) each
-    hands: tuple[str, ...]                   # body names of those hands, in the order of `holds`
-    hand_rest: tuple[tuple[float, float, float], ...]  # where each hand rests, world frame
-
-
-@dataclass(frozen=True)
-class PersonSpec:
-    position: tuple[float, float]
-    head_radius: float
-    head_height: float
-    mouth_offset: tuple[float, float, float]
-    serve_offset: tuple[float, float, float]
-    slow_zone: float
-    slow_speed: float
-    handover: HandoverSpec | None = None
-
-
-@dataclass(frozen=True)
-class Region:
-    """An axis-aligned box of tool-point targets (world frame, metres)."""
-
-    name: str
-    lo: tuple[float, float, float]
-    hi: tuple[float, float, float]
-
-    def contains(self, p: Any, tol: float = 1e-6) -> bool:
-        return all(self.lo[k] - tol <= float(p[k]) <= self.hi[k] + tol for k in range(3))
-
-    def record(self) -> dict[str, Any]:
-        return {"name": self.name, "lo": [round(v, 4) for v in self.lo], "hi": [round(v, 4) for v in self.hi]}
-
-
-@dataclass(frozen=True)
-class RailSpec:
-    axis: tuple[float, float, float]   # world direction the carriage slides along
-    range: tuple[float, float]         # carriage travel from the base position, metres
-    max_speed: float                   # m/s, the planner's speed limit for the carriage
-
-
-@dataclass(frozen=True)
-class SceneInfo:
-    """Everything about a built scene that is not in the MjModel itself."""
-
-    name: str
-    table_height: float
-    table_x: tuple[float, float]
-    table_y: tuple[float, float]
-    objects: tuple[ObjectSpec, ...]
-    workspace_lo: tuple[float, float, float]
-    workspace_hi: tuple[float, float, float]
-    robot_base: tuple[float, float, float]
-    home_q: tuple[float, ...]
-    person: PersonSpec | None = None
-    scale: float = 1.0
-    initial_positions: dict[str, tuple[float, float, float]] = field(default_factory=dict)
-    rail: RailSpec | None = None
-    # What the arm is promised to reach pointing down (see sim/reach.py and the scene data's `reach:`).
-    layout_area: Region | None = None
-    drop_zones: tuple[Region, ...] = ()
-
-    def object(self, name: str) -> ObjectSpec:
-        for o in self.objects:
-            if o.name == name:
-                return o
-        raise KeyError(name)
-
-
-@dataclass
-class BuiltScene:
-    spec: mujoco.MjSpec
-    model: mujoco.MjModel
-    info: SceneInfo
+from skillcomposer.sim.scenes.person import add_person, add_person_hands
+from skillcomposer.sim.scenes.specs import (COLORS, GRIPPER_CTRL, GRIPPER_FORCE, GRIPPER_KP, GRIPPER_KV,
+                                            GRIP_WELD_TIMECONST, RAIL_ACTUATOR, RAIL_BODY, RAIL_JOINT, ROBOT_PREFIX,
+                                            TABLE_BODY, TCP_IN_HAND, _GEOM_TYPES, BuiltScene, ObjectSpec, RailSpec,
+                                            Region, SceneInfo, grip_weld_name)
 
 
 def load_scene_data(path: Path) -> dict[str, Any]:
@@ -203,9 +63,9 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
         initial[obj.name] = (x, y, z)
     person = None
     if "person" in data:
-        person = _person(spec, data["person"], th)
+        person = add_person(spec, data["person"], th)
         if "handover" in data["person"]:
-            person = replace(person, handover=_person_hands(spec, data["person"], person, objects, th))
+            person = replace(person, handover=add_person_hands(spec, data["person"], person, objects, th))
     model = spec.compile()
     ws_lo, ws_hi = _workspace(data, layout, drops, th)
     home_q = tuple(float(v) for v in data["robot"]["home_q"]) + ((0.0,) if rail is not None else ())
@@ -459,10 +319,6 @@ def _add_object(spec: mujoco.MjSpec, obj: ObjectSpec, pos: tuple[float, float, f
         eq.solref = [GRIP_WELD_TIMECONST, 1.0]
 
 
-def grip_weld_name(obj: str) -> str:
-    return f"grip_{obj}"
-
-
 def _volume(g: dict[str, Any]) -> float:
     s = g["size"]
     t = g["type"]
@@ -488,79 +344,3 @@ def _euler_quat(euler_deg: list[float]) -> list[float]:
     quat = np.zeros(4)
     mujoco.mju_euler2Quat(quat, np.radians(euler_deg), "xyz")
     return quat.tolist()
-
-
-def _person(spec: mujoco.MjSpec, raw: dict[str, Any], th: float) -> PersonSpec:
-    """A seated care recipient on the far side of the table, facing the user (-y): static geoms only."""
-    px, py = raw["position"]
-    head_r = float(raw["head_radius"])
-    head_z = th + float(raw["head_height"])
-    skin = [0.87, 0.7, 0.58, 1]
-    shirt = [0.3, 0.45, 0.6, 1]
-    body = spec.worldbody.add_body(name=PERSON_BODY, pos=[px, py, 0])
-    seat_z = th - 0.30
-    body.add_geom(name="chair_seat", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.22, 0.2, 0.03],
-                  pos=[0, 0.05, seat_z - 0.03], rgba=[0.35, 0.25, 0.2, 1])
-    body.add_geom(name="chair_back", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.22, 0.03, 0.3],
-                  pos=[0, 0.25, seat_z + 0.3], rgba=[0.35, 0.25, 0.2, 1])
-    body.add_geom(name="person_torso", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[0.13, 0.17],
-                  pos=[0, 0.1, seat_z + 0.3], rgba=shirt)
-    body.add_geom(name="person_neck", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[0.045, 0.04],
-                  pos=[0, 0.06, head_z - head_r - 0.02], rgba=skin)
-    body.add_geom(name="person_head", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[head_r, 0, 0],
-                  pos=[0, 0, head_z], rgba=skin)
-    for sx in (-1, 1):
-        body.add_geom(name=f"person_arm{'L' if sx > 0 else 'R'}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-                      size=[0.04, 0], fromto=[sx * 0.17, 0.1, seat_z + 0.45, sx * 0.2, 0.05, seat_z + 0.15],
-                      rgba=shirt)
-    mo = raw["mouth_offset"]
-    body.add_geom(name="person_lips", type=mujoco.mjtGeom.mjGEOM_ELLIPSOID, size=[0.022, 0.006, 0.008],
-                  pos=[mo[0], mo[1] + 0.004, head_z + mo[2]], rgba=[0.75, 0.35, 0.35, 1])
-    body.add_site(name=MOUTH_SITE, pos=[mo[0], mo[1], head_z + mo[2]], size=[0.01, 0, 0], rgba=[1, 0, 0, 0.0])
-    return PersonSpec(position=(float(px), float(py)), head_radius=head_r, head_height=float(raw["head_height"]),
-                      mouth_offset=tuple(mo), serve_offset=tuple(raw["serve_offset"]),
-                      slow_zone=float(raw.get("slow_zone", 0.15)), slow_speed=float(raw.get("slow_speed", 0.1)))
-
-
-PERSON_HAND_PREFIX = "person_hand_"
-
-
-def person_hand_weld(hand: str, obj: str) -> str:
-    return f"{hand}_holds_{obj}"
-
-
-def _person_hands(spec: mujoco.MjSpec, raw: dict[str, Any], person: PersonSpec, objects: tuple[ObjectSpec, ...],
-                  th: float) -> HandoverSpec:
-    """The person's hands, one per place a held thing is kept (`holds`: a person feeding on many things keeps
-    each in front of them): mocap bodies resting at the ends of their arms, each with an inactive weld to every
-    graspable object. A hand-over moves a free hand to the object and turns its weld on; the weld's relative
-    pose is fixed here (the object's frame on the hand's), so taking it writes state only, never the model.
-    The hands are visual: they never collide with the robot or the table."""
-    h = raw["handover"]
-    px, py = person.position
-    seat_z = th - 0.30
-    skin = [0.87, 0.7, 0.58, 1]
-    names, rests = [], []
-    for i, held in enumerate(h["holds"]):
-        name = f"{PERSON_HAND_PREFIX}{i}"
-        sx = -1 if held[0] < 0 else 1  # resting at the end of the arm on that side
-        rest = (px + sx * 0.2, py + 0.02, seat_z + 0.15)
-        hand = spec.worldbody.add_body(name=name, pos=list(rest), mocap=True)
-        # A palm under the object's centre with the thumb beside it (object frame: the held thing is upright).
-        for size, pos in (([0.03, 0.022, 0.01], [0, 0, -0.042]), ([0.008, 0.008, 0.022], [0.028, 0, -0.02])):
-            g = hand.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=size, pos=pos, rgba=skin)
-            g.contype = g.conaffinity = 0
-        for o in objects:
-            if o.graspable:
-                eq = spec.add_equality(name=person_hand_weld(name, o.name), type=mujoco.mjtEq.mjEQ_WELD,
-                                       objtype=mujoco.mjtObj.mjOBJ_BODY, name1=name, name2=o.name)
-                eq.data[:11] = [0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1]
-                eq.active = False
-        names.append(name)
-        rests.append(rest)
-    return HandoverSpec(zone_offset=tuple(h["zone_offset"]), zone_radius=float(h["zone_radius"]),
-                        min_above_table=float(h["min_above_table"]), person_reach=float(h["person_reach"]),
-                        near_person=float(h["near_person"]),
-                        retreat=float(h["retreat"]), retreat_up=float(h["retreat_up"]),
-                        holds=tuple(tuple(float(v) for v in held) for held in h["holds"]), hands=tuple(names),
-                        hand_rest=tuple(rests))

@@ -1,0 +1,160 @@
+"""What a built scene is: names of the robot's parts, the scene's typed description, and the built model.
+
+Split from the builder so that readers of a scene (rig, reach, world, hand-overs) need not import how it is built.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+
+ROBOT_PREFIX = "panda/"
+TCP_SITE = ROBOT_PREFIX + "tcp"
+MOUTH_SITE = "mouth"
+TABLE_BODY = "Table"
+PERSON_BODY = "Person"
+ARM_JOINTS = tuple(f"{ROBOT_PREFIX}joint{i}" for i in range(1, 8))
+ARM_ACTUATORS = tuple(f"{ROBOT_PREFIX}actuator{i}" for i in range(1, 8))
+# The linear rail the Panda's base rides on (scenes whose data has `robot.rail`): a slide joint driven by a
+# position servo, appended after the seven arm joints so arm vectors are (joint1..joint7, rail).
+RAIL_JOINT = "rail"
+RAIL_ACTUATOR = "rail_drive"
+RAIL_BODY = "rail_carriage"
+FINGER_JOINTS = (ROBOT_PREFIX + "finger_joint1", ROBOT_PREFIX + "finger_joint2")
+GRIPPER_ACTUATOR = ROBOT_PREFIX + "actuator8"
+# Tool point between the finger pads, in the hand frame (pads span z 0.094..0.111 there).
+TCP_IN_HAND = (0.0, 0.0, 0.1034)
+# Gripper position servo on the finger tendon (metres of opening per finger). A stiff servo with a force clamp
+# lets the grasp command a squeeze: the commanded opening lies below the object's half width.
+GRIPPER_KP = 1500.0
+GRIPPER_KV = 40.0
+GRIPPER_FORCE = 80.0
+GRIPPER_CTRL = (-0.03, 0.04)
+GRIP_WELD_TIMECONST = 0.01
+
+COLORS = {
+    "red": (0.85, 0.12, 0.1, 1), "blue": (0.12, 0.3, 0.85, 1), "green": (0.15, 0.7, 0.2, 1),
+    "yellow": (0.95, 0.85, 0.2, 1), "orange": (1.0, 0.55, 0.05, 1), "white": (0.93, 0.93, 0.92, 1),
+    "pink": (0.95, 0.6, 0.65, 1), "brown": (0.7, 0.5, 0.28, 1), "silver": (0.75, 0.76, 0.78, 1),
+}
+_GEOM_TYPES = {
+    "box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
+    "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
+    "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+}
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    """One movable object as the scene data file describes it."""
+
+    name: str
+    color: str
+    shape: str
+    size_class: str
+    categories: tuple[str, ...]
+    graspable: bool
+    surface: bool
+    mass: float
+    friction: float
+    geoms: tuple[dict[str, Any], ...]
+    unity: tuple[float, float]
+    unity_yaw_deg: float
+    grasp_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    grip_squeeze: float = 0.01
+    grasp_assist: str | None = None
+    grasp_assist_reason: str | None = None
+    rolling: float = 0.0  # rolling friction (m); > 0 gives the object condim 6 contacts so balls stop rolling
+    hazardous: bool = False  # kept away from the person's head by the safety stage (agent/safety.yaml)
+
+
+@dataclass(frozen=True)
+class HandoverSpec:
+    """Where the person takes what the robot lets go of (see sim/handover.py and feeding.yaml)."""
+
+    zone_offset: tuple[float, float, float]  # zone centre from the mouth
+    zone_radius: float
+    min_above_table: float                   # lower than this over the table top is a normal place
+    person_reach: float                      # off the table within this of the person (horizontally): theirs
+    near_person: float                       # a release with the tool this close to the head retreats
+    retreat: float                           # how far the hand backs off from the head, horizontally
+    retreat_up: float
+    holds: tuple[tuple[float, float, float], ...]  # where each held thing is kept: (x, y) from the person, z
+    #                                                  above the table top; one person hand (mocap body) each
+    hands: tuple[str, ...]                   # body names of those hands, in the order of `holds`
+    hand_rest: tuple[tuple[float, float, float], ...]  # where each hand rests, world frame
+
+
+@dataclass(frozen=True)
+class PersonSpec:
+    position: tuple[float, float]
+    head_radius: float
+    head_height: float
+    mouth_offset: tuple[float, float, float]
+    serve_offset: tuple[float, float, float]
+    slow_zone: float
+    slow_speed: float
+    handover: HandoverSpec | None = None
+
+
+@dataclass(frozen=True)
+class Region:
+    """An axis-aligned box of tool-point targets (world frame, metres)."""
+
+    name: str
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def contains(self, p: Any, tol: float = 1e-6) -> bool:
+        return all(self.lo[k] - tol <= float(p[k]) <= self.hi[k] + tol for k in range(3))
+
+    def record(self) -> dict[str, Any]:
+        return {"name": self.name, "lo": [round(v, 4) for v in self.lo], "hi": [round(v, 4) for v in self.hi]}
+
+
+@dataclass(frozen=True)
+class RailSpec:
+    axis: tuple[float, float, float]   # world direction the carriage slides along
+    range: tuple[float, float]         # carriage travel from the base position, metres
+    max_speed: float                   # m/s, the planner's speed limit for the carriage
+
+
+@dataclass(frozen=True)
+class SceneInfo:
+    """Everything about a built scene that is not in the MjModel itself."""
+
+    name: str
+    table_height: float
+    table_x: tuple[float, float]
+    table_y: tuple[float, float]
+    objects: tuple[ObjectSpec, ...]
+    workspace_lo: tuple[float, float, float]
+    workspace_hi: tuple[float, float, float]
+    robot_base: tuple[float, float, float]
+    home_q: tuple[float, ...]
+    person: PersonSpec | None = None
+    scale: float = 1.0
+    initial_positions: dict[str, tuple[float, float, float]] = field(default_factory=dict)
+    rail: RailSpec | None = None
+    # What the arm is promised to reach pointing down (see sim/reach.py and the scene data's `reach:`).
+    layout_area: Region | None = None
+    drop_zones: tuple[Region, ...] = ()
+
+    def object(self, name: str) -> ObjectSpec:
+        for o in self.objects:
+            if o.name == name:
+                return o
+        raise KeyError(name)
+
+
+@dataclass
+class BuiltScene:
+    spec: mujoco.MjSpec
+    model: mujoco.MjModel
+    info: SceneInfo
+
+
+def grip_weld_name(obj: str) -> str:
+    return f"grip_{obj}"
