@@ -36,19 +36,37 @@ def test_vector_components_become_optional_parameters_with_the_constant_as_defau
     assert not p.required and p.default == 0.0
 
 
+def _stack(base="Cube1", second="Cube2", third="Cube3"):
+    return [Call("grasp_object", {"name": second}), Call("move_to_object", {"name": base, "offset_z": 0.1}),
+            Call("release_object", {}), Call("grasp_object", {"name": third}),
+            Call("move_to_object", {"name": second, "offset_z": 0.1}), Call("release_object", {})]
+
+
 def test_a_macro_without_parameters_must_serve_two_requests():
-    stack = [Call("grasp_object", {"name": "Cube2"}), Call("move_to_object", {"name": "Cube1", "offset_z": 0.1}),
-             Call("release_object", {}), Call("grasp_object", {"name": "Cube3"}),
-             Call("move_to_object", {"name": "Cube2", "offset_z": 0.1}), Call("release_object", {})]
-    corpus, prompts = [stack, stack], ["Stack all the cubes", "Stack all the cubes"]
+    corpus, prompts = [_stack(), _stack()], ["Stack all the cubes", "Stack all the cubes"]
     replay = learn(corpus, STORE, "sequence", sources=prompts)
     assert any(not m.params for m in replay.macros)
     general = learn(corpus, STORE, "sequence", rules=Rules(min_sources=2), sources=prompts)
     assert general.macros and all(m.params for m in general.macros)
     assert not verify(general)
-    # the same program asked for by two different requests is a skill worth keeping
+    # judged by prompt text, the same program asked for in two wordings counts as two requests
     two = learn(corpus, STORE, "sequence", rules=Rules(min_sources=2), sources=["Stack the cubes", "Build a tower"])
     assert any(not m.params for m in two.macros)
+
+
+def test_two_wordings_of_one_request_are_one_request_when_judged_by_the_objects():
+    rules = Rules(min_sources=2, distinct="objects")
+    prompts = ["Stack all the cubes", "Stack all the cubes again"]
+    one = learn([_stack(), _stack()], STORE, "sequence", rules=rules, sources=prompts)
+    assert one.macros and all(m.params for m in one.macros)
+    # programs that touch different objects are different requests, whatever their wording: a macro without
+    # parameters (here the first placement, the same in both) may serve them
+    tail = [Call("grasp_object", {"name": "Sphere"}), Call("move_to_object", {"name": "Cube3", "offset_z": 0.1}),
+            Call("release_object", {})]
+    other = learn([_stack(), _stack() + tail], STORE, "sequence", rules=rules, sources=prompts)
+    shared = [m for m in other.macros if not m.params]
+    assert shared and all(len(m.used_in) == 2 for m in shared)
+    assert settings_for("sequence").rules.distinct == "objects"
 
 
 def test_paper_mode_keeps_the_papers_settings():

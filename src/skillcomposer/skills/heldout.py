@@ -19,7 +19,8 @@ from ..program.model import Call
 from ..program.schemas import SchemaStore
 from . import stitch_backend
 from .judge import LearnedMacro
-from .learner import Encoded, LearnError, LearnResult, decode_program, encode_corpus, expand_learned
+from .encoding import Encoded, decode_program, encode_corpus, expand_learned
+from .learner import LearnError, LearnResult
 from .terms import parse_term, stitch_cost
 
 RUNS_PER_BATCH = 5
@@ -53,7 +54,7 @@ class HeldOut:
 
 def evaluate(result: LearnResult, corpus: list[list[Call]], store: SchemaStore) -> HeldOut:
     """Rewrite `corpus` (primitive programs the learner did not see) with `result`'s macros."""
-    enc = encode_corpus(corpus, store, result.terminator)
+    enc = encode_corpus(corpus, store, result.used_encoding)
     cost_before = sum(stitch_cost(t) for t in enc.texts) + enc.single_cost
     texts, rewritten = rewrite_encoded(result.macros, result.terminator, enc, store)
     by_name = {m.stitch_name: m for m in result.macros}

@@ -19,17 +19,10 @@ from ..program.model import Call
 from ..program.schemas import SchemaStore
 from . import stitch_backend
 from .heldout import rewrite_encoded
-from .judge import LearnedMacro, _inline
-from .learner import (
-    TERMINATOR,
-    LearnError,
-    LearnResult,
-    _Judge,
-    _with_uses,
-    encode_corpus,
-    settings_for,
-)
-from .terms import parse_term, stitch_cost
+from .encoding import corpus_cost, encode_corpus, with_uses
+from .judge import Judge, LearnedMacro, _inline
+from .learner import LearnError, LearnResult, encoding_for, settings_for
+from .terms import parse_term
 
 
 @dataclass(frozen=True)
@@ -71,14 +64,9 @@ def reusable(memo: Memo | None, mode: str, corpus_size: int, exclude: set[str] |
 def replay(memo: Memo, corpus: list[list[Call]], store: SchemaStore, exclude: set[str] | frozenset[str] = frozenset()
            ) -> LearnResult:
     """The learning result of rewriting `corpus` with the memo's abstractions (no search)."""
-    settings = settings_for(memo.mode)
-    term_sym = TERMINATOR if memo.mode == "sequence" else None
-    enc = encode_corpus(corpus, store, term_sym)
-    prims = store.primitives()
-    ctx = _Judge(memo.mode, term_sym, {s.name: len(s.params) for s in prims},
-                 {s.name: [p.name for p in s.params] for s in prims},
-                 {(s.name, p.name): p.type for s in prims for p in s.params}, exclude,
-                 settings.rules.complete_vectors)
+    encoding = encoding_for(memo.mode)
+    enc = encode_corpus(corpus, store, encoding)
+    ctx = Judge.over(store, memo.mode, encoding.terminator, exclude, settings_for(memo.mode).rules.complete_vectors)
     chosen: list[LearnedMacro] = []
     inlined: dict[str, Any] = {}
     for name, body, arity in memo.abstractions:
@@ -88,8 +76,8 @@ def replay(memo: Memo, corpus: list[list[Call]], store: SchemaStore, exclude: se
             raise LearnError(f"a remembered abstraction no longer holds ({reason}); relearn from scratch")
         chosen.append(macro)
         inlined[name] = (arity, _inline(parse_term(body), inlined, [arity]))
-    texts, programs = rewrite_encoded(chosen, term_sym, enc, store)
-    before = sum(stitch_cost(t) for t in enc.texts) + enc.single_cost
-    after = sum(stitch_cost(t) for t in texts) + enc.single_cost
-    return LearnResult(mode=memo.mode, terminator=term_sym, macros=_with_uses(chosen, programs), programs=programs,
-                       originals=enc.originals, skipped=enc.skipped, cost_before=before, cost_after=after)
+    texts, programs = rewrite_encoded(chosen, encoding.terminator, enc, store)
+    return LearnResult(mode=memo.mode, terminator=encoding.terminator, macros=with_uses(chosen, programs),
+                       programs=programs, originals=enc.originals, skipped=enc.skipped,
+                       cost_before=corpus_cost(enc.texts) + enc.single_cost,
+                       cost_after=corpus_cost(texts) + enc.single_cost, encoding=encoding)

@@ -221,3 +221,29 @@ def _substitute(body: Term, args: list[Term]) -> Term:
     if isinstance(body, str):
         return args[var_index(body)] if is_var(body) else body
     return [_substitute(x, args) for x in body]
+
+
+@dataclass(frozen=True)
+class Judge:
+    """What judging needs to know of one learning run: the mode, the primitives, and the bodies not to learn."""
+
+    mode: str
+    term_sym: str | None
+    prim_arity: dict[str, int]
+    prim_params: dict[str, list[str]]
+    prim_types: dict[tuple[str, str], str]
+    exclude: frozenset[str] | set[str]
+    complete: bool = False
+
+    @staticmethod
+    def over(store: Any, mode: str, term_sym: str | None, exclude: frozenset[str] | set[str],
+             complete: bool) -> Judge:
+        prims = store.primitives()
+        return Judge(mode, term_sym, {s.name: len(s.params) for s in prims},
+                     {s.name: [p.name for p in s.params] for s in prims},
+                     {(s.name, p.name): p.type for s in prims for p in s.params}, exclude, complete)
+
+    def judge(self, cand: stitch_backend.Candidate, inlined: dict[str, tuple[int, Term]],
+              chosen: list[LearnedMacro]) -> tuple[LearnedMacro | None, str]:
+        return _judge(cand, inlined, self.mode, self.term_sym, self.prim_arity, self.prim_params, self.prim_types,
+                      chosen, self.exclude, self.complete)

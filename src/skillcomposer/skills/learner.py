@@ -12,10 +12,7 @@ Validity modes:
     variables only in primitive argument positions. Such a macro can only ever end a program.
   - "sequence": the same, but the last `then` slot may be a continuation variable: the macro is the prefix, and
     a call site `(fn args REST)` is the macro call followed by REST.
-Parameters are per position: one Stitch variable that fills unrelated arguments (Stitch ties `relative=false`
-and `lift_before_release=false` because they are equal) becomes one macro parameter per position; positions stay
-tied only for the same argument of the same primitive, or a string argument of the same name (the object
-`name`). Constants stay constants (judging and building a macro: `judge`).
+Parameters are per position (judging and building a macro: `judge`); what Stitch is given: `encoding`.
 
 `Rules` make the loop prefer general macros (off in paper mode, so the paper's system stays as it was): a valid
 candidate they refuse (a macro without parameters that serves one request only) gives way to the next valid one;
@@ -26,7 +23,6 @@ in `learning.yaml` (`learn_with_settings`); they were chosen on held-out figures
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, field
 from importlib import resources
@@ -34,37 +30,39 @@ from typing import Any, Literal
 
 import yaml
 
-from ..program.model import Call, ParamRef
+from ..program.model import Call
 from ..program.schemas import SchemaStore
-from . import stitch_backend
-from .generalize import callers, generalize
-from .judge import LearnedMacro, ParamTrace, _inline, _judge, body_key  # noqa: F401 - re-exported
-from .terms import (
-    TERMINATOR,
-    THEN,
-    EncodingError,
-    Term,
-    decode_token,
-    encode_program,
-    format_term,
-    parse_term,
-    stitch_cost,
+from .encoding import (  # noqa: F401 - re-exported: callers import these from here
+    Encoded,
+    Encoding,
+    corpus_cost,
+    decode_program,
+    encode_corpus,
+    expand_learned,
+    with_uses,
 )
+from .generalize import callers, generalize
+from .judge import Judge, LearnedMacro, ParamTrace, _inline, _judge, body_key  # noqa: F401 - re-exported
+from .search import Search, look_ahead, rewrite_with
+from .terms import TERMINATOR, Term, parse_term
 
 Mode = Literal["paper", "sequence"]
 MODES: tuple[str, ...] = ("paper", "sequence")
 EXTRA_VALID = 4  # valid candidates fetched beyond the look-ahead width, for the generality rules to refuse
 MAX_VALID = 256
+DISTINCT = ("prompt", "objects")
 
 
 @dataclass(frozen=True)
 class Rules:
-    """How strongly the learner prefers general macros (both off: Stitch's own choice, as the paper had it).
+    """How strongly the learner prefers general macros (all off: Stitch's own choice, as the paper had it).
 
     generalize: a constant that varies across the call sites becomes a variable when the corpus cost grows by at
       most this fraction (None: never).
-    min_sources: a macro without parameters must be used by programs of at least this many different requests
-      (prompts; programs when none are given).
+    min_sources: a macro without parameters must be used by programs of at least this many different requests.
+    distinct: what makes two requests different. "prompt": their texts (programs when none are given);
+      "objects": the objects their programs touch (every string argument), so that two wordings of one request
+      ("Stack all the cubes", "... again") are one request, and one wording in two scenes is two.
     complete_vectors: when some components of a call's vector (x/y/z, offset_x/offset_y/offset_z: parameters
       whose names differ only in a final axis letter) are parameters, the constant ones become optional
       parameters defaulting to that constant. Stitch's abstraction and so every figure stay as they are; the
@@ -74,6 +72,7 @@ class Rules:
     generalize: float | None = None
     min_sources: int = 1
     complete_vectors: bool = False
+    distinct: str = "prompt"
 
 
 PAPER_RULES = Rules()
@@ -87,6 +86,8 @@ class Settings:
     lookahead: int
     rules: Rules
     refresh: float = 0.0  # replay the last full run's macros while the corpus grew by at most this fraction
+    queries: frozenset[str] = frozenset()
+    canonical_numbers: bool = False
 
 
 def settings_for(mode: str) -> Settings:
@@ -94,16 +95,29 @@ def settings_for(mode: str) -> Settings:
         raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
     raw = yaml.safe_load(resources.files("skillcomposer.skills").joinpath("learning.yaml").read_text("utf-8"))
     m = raw[mode]
-    return Settings(int(m["max_arity"]), int(m["lookahead"]),
-                    Rules(None if m["generalize"] is None else float(m["generalize"]), int(m["min_sources"]),
-                          bool(m.get("complete_vectors", False))), float(m.get("refresh", 0.0)))
+    distinct = str(m.get("distinct", "prompt"))
+    if distinct not in DISTINCT:
+        raise ValueError(f"learning.yaml: {mode}.distinct is {distinct!r}; use one of {', '.join(DISTINCT)}")
+    rules = Rules(None if m["generalize"] is None else float(m["generalize"]), int(m["min_sources"]),
+                  bool(m.get("complete_vectors", False)), distinct)
+    return Settings(int(m["max_arity"]), int(m["lookahead"]), rules, float(m.get("refresh", 0.0)),
+                    frozenset(m.get("queries") or ()), bool(m.get("canonical_numbers", False)))
+
+
+def encoding_for(mode: str, terminator: str | bool | None = None) -> Encoding:
+    """What Stitch is given in `mode` (`terminator` None: the mode's own; True: the terminator symbol)."""
+    s = settings_for(mode)
+    if terminator is None:
+        terminator = mode == "sequence"
+    return Encoding(TERMINATOR if terminator is True else (terminator or None), s.queries, s.canonical_numbers)
 
 
 def learn_with_settings(corpus: list[list[Call]], store: SchemaStore, mode: Mode = "sequence",
                         max_macros: int = 10, **kw: Any) -> LearnResult:
     """`learn` with the mode's settings from `learning.yaml` (keyword arguments override them)."""
     s = settings_for(mode)
-    opts: dict[str, Any] = {"max_arity": s.max_arity, "lookahead": s.lookahead, "rules": s.rules}
+    opts: dict[str, Any] = {"max_arity": s.max_arity, "lookahead": s.lookahead, "rules": s.rules,
+                            "encoding": encoding_for(mode)}
     opts.update(kw)
     return learn(corpus, store, mode, max_macros, **opts)
 
@@ -126,12 +140,13 @@ class LearnResult:
     terminator: str | None
     macros: list[LearnedMacro]
     programs: list[list[Call] | None]  # rewritten corpus: macro calls by stitch_name; None where skipped
-    originals: list[list[Call] | None]  # the corpus with defaults filled; None where skipped
+    originals: list[list[Call] | None]  # the corpus as learned from (defaults filled); None where skipped
     skipped: list[tuple[int, str]]
     cost_before: int
     cost_after: int
     steps: list[StepLog] = field(default_factory=list)
     seconds: float = 0.0
+    encoding: Encoding | None = None  # None: only the terminator (results built before encodings had options)
 
     @property
     def ratio(self) -> float:
@@ -153,6 +168,10 @@ class LearnResult:
     def macro(self, stitch_name: str) -> LearnedMacro | None:
         return next((m for m in self.macros if m.stitch_name == stitch_name), None)
 
+    @property
+    def used_encoding(self) -> Encoding:
+        return self.encoding or Encoding(self.terminator)
+
 
 def learn(
     corpus: list[list[Call]],
@@ -170,12 +189,14 @@ def learn(
     lookahead: int = 1,
     rules: Rules | None = None,
     sources: list[str] | None = None,
+    encoding: Encoding | None = None,
 ) -> LearnResult:
     """Learn up to `max_macros` valid macros from `corpus` (primitive programs) over the primitives in `store`.
 
     `terminator=True` ends every program in the terminator symbol (one whole pick-and-place abstraction instead
     of a middle and a tail version); False writes the last call as the last `then` slot, as the paper did.
-    None (the default) means True in sequence mode and False in paper mode (faithful to the paper).
+    None (the default) means the encoding's, else True in sequence mode and False in paper mode (as the paper).
+    `encoding` (default: the terminator only) says what else Stitch is given (`encoding.Encoding`).
     Each step asks Stitch for at least `candidates` ranked candidates (more when the previous step chose a deep
     rank); when none of them is valid the list is widened (x4) up to `max_candidates`: under the paper's filter
     the first valid candidate was measured at rank 218-485.
@@ -184,247 +205,134 @@ def learn(
         raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
     started = time.perf_counter()
     rules = rules or PAPER_RULES
-    if terminator is None:
-        terminator = mode == "sequence"
-    term_sym = TERMINATOR if terminator is True else (terminator or None)
-    enc = encode_corpus(corpus, store, term_sym)
-    originals, skipped, texts, where, single_cost = enc.originals, enc.skipped, list(enc.texts), enc.where, \
-        enc.single_cost
-    cost_before = cost_after = _corpus_cost(texts) + single_cost
-
-    prim_arity = {s.name: len(s.params) for s in store.primitives()}
-    prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
-    prim_types = {(s.name, p.name): p.type for s in store.primitives() for p in s.params}
-    ctx = _Judge(mode, term_sym, prim_arity, prim_params, prim_types, exclude, rules.complete_vectors)
-    chosen: list[LearnedMacro] = []
-    inlined: dict[str, tuple[int, Term]] = {}  # stitch name -> (arity, body with only primitives)
-    steps: list[StepLog] = []
-    search = _Search(max_arity, candidates, max_candidates)
-    stitch_only = rules == PAPER_RULES and lookahead <= 1
+    encoding = _encoding(mode, terminator, encoding)
+    enc = encode_corpus(corpus, store, encoding)
+    run = _Run(list(enc.texts), Judge.over(store, mode, encoding.terminator, exclude, rules.complete_vectors),
+               Search(max_arity, candidates, max_candidates), rules, enc.where,
+               _labels(rules, sources, enc.originals), max_arity, lookahead,
+               rules == PAPER_RULES and lookahead <= 1)
     for it in range(iterations):
-        if len(chosen) >= max_macros or not texts:
+        if len(run.chosen) >= max_macros or not run.texts:
             break
-        want = max(1, lookahead) + EXTRA_VALID
-        fill = False
-        while True:
-            step, valid, rejected = search.valid(texts, ctx, chosen, inlined, want, fill)
-            if stitch_only:
-                valid = valid[:1]  # Stitch's own choice, as before: stop when even it is not compressive
-            ready = []
-            for cand, macro in valid:
-                got = _prepare(cand, macro, texts, step, ctx, chosen, inlined, rules, where, sources, max_arity)
-                if isinstance(got, str):
-                    rejected[got] = rejected.get(got, 0) + 1
-                    continue
-                ready.append(got)
-                if len(ready) >= max(1, lookahead):
-                    break
-            # every valid candidate seen was refused by the rules: look further down Stitch's list
-            if ready or stitch_only or (fill and len(valid) < want) or want >= MAX_VALID:
-                break
-            want, fill = want * 4, True
-        pick = None
-        if len(ready) > 1 and len(chosen) + 1 < max_macros:
-            pick = _look_ahead(texts, ready, search, ctx, chosen, inlined)
-        elif ready:
-            pick = ready[0]
-        steps.append(StepLog(it, len(step.candidates), pick[0].rank if pick else None, rejected))
+        more = _step(run, it, max_macros)
         if on_step is not None:
-            on_step(steps[-1])
-        if pick is None:
+            on_step(run.steps[-1])
+        if not more:
             break  # no valid candidate that Stitch would use: nothing more to gain
-        cand, macro, texts = pick
-        chosen.append(macro)
-        inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), inlined, [cand.arity]))
-    cost_after = _corpus_cost(texts) + single_cost
-
-    programs: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in originals]
-    by_name = {m.stitch_name: m for m in chosen}
-    decoded: dict[str, list[Call]] = {}
-    for pos, text in enumerate(texts):
-        if text not in decoded:
-            try:
-                decoded[text] = decode_program(parse_term(text), by_name, term_sym, prim_params)
-            except (ValueError, TypeError, KeyError, IndexError) as exc:
-                raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
-        programs[where[pos]] = list(decoded[text])
-    chosen = _with_uses(chosen, programs)
-    return LearnResult(
-        mode=mode,
-        terminator=term_sym,
-        macros=chosen,
-        programs=programs,
-        originals=originals,
-        skipped=skipped,
-        cost_before=cost_before,
-        cost_after=cost_after,
-        steps=steps,
-        seconds=time.perf_counter() - started,
-    )
-
-@dataclass(frozen=True)
-class _Judge:
-    mode: str
-    term_sym: str | None
-    prim_arity: dict[str, int]
-    prim_params: dict[str, list[str]]
-    prim_types: dict[tuple[str, str], str]
-    exclude: frozenset[str] | set[str]
-    complete: bool = False
-
-    def judge(self, cand: stitch_backend.Candidate, inlined: dict[str, tuple[int, Term]],
-              chosen: list[LearnedMacro]) -> tuple[LearnedMacro | None, str]:
-        return _judge(cand, inlined, self.mode, self.term_sym, self.prim_arity, self.prim_params, self.prim_types,
-                      chosen, self.exclude, self.complete)
+    result = _result(run, enc, encoding, mode, store)
+    result.seconds = time.perf_counter() - started
+    return result
 
 
-class _Search:
-    """Stitch's ranked candidates for a corpus, widened until enough valid ones are found (cached per corpus)."""
+def _encoding(mode: str, terminator: str | bool | None, encoding: Encoding | None) -> Encoding:
+    if terminator is None:
+        if encoding is not None:
+            return encoding
+        terminator = mode == "sequence"
+    sym = TERMINATOR if terminator is True else (terminator or None)
+    return Encoding(sym, encoding.queries, encoding.canonical_numbers) if encoding is not None else Encoding(sym)
 
-    def __init__(self, max_arity: int, candidates: int, max_candidates: int):
-        self.max_arity, self.candidates, self.max_candidates = max_arity, candidates, max_candidates
-        self.last_rank = 0
-        self._cache: dict[tuple[int, int], tuple[int, stitch_backend.Step]] = {}
 
-    def valid(self, texts: list[str], ctx: _Judge, chosen: list[LearnedMacro],
-              inlined: dict[str, tuple[int, Term]], want: int, fill: bool = False):
-        # A wider list makes Stitch's search slower; consecutive steps pick at similar ranks, so start near there.
-        k = max(self.candidates, self.last_rank + 8)
-        while True:
-            step = self._step(texts, k, len(chosen))
-            rejected: dict[str, int] = {}
-            valid: list[tuple[stitch_backend.Candidate, LearnedMacro]] = []
-            for cand in step.candidates:
-                macro, reason = ctx.judge(cand, inlined, chosen)
-                if macro is not None:
-                    valid.append((cand, macro))
-                    if len(valid) >= want:
-                        break
-                else:
-                    rejected[reason] = rejected.get(reason, 0) + 1
-            enough = len(valid) >= want if fill else bool(valid)
-            if enough or len(step.candidates) < k or k >= self.max_candidates:
+@dataclass
+class _Run:
+    """One learning run: the corpus as rewritten so far, the macros chosen, and what choosing needs."""
+
+    texts: list[str]
+    ctx: Judge
+    search: Search
+    rules: Rules
+    where: list[int]
+    labels: list[str]  # per corpus index: which request a program serves (`Rules.distinct`)
+    max_arity: int
+    lookahead: int
+    stitch_only: bool
+    chosen: list[LearnedMacro] = field(default_factory=list)
+    inlined: dict[str, tuple[int, Term]] = field(default_factory=dict)  # stitch name -> (arity, primitive body)
+    steps: list[StepLog] = field(default_factory=list)
+
+
+def _labels(rules: Rules, sources: list[str] | None, originals: list[list[Call] | None]) -> list[str]:
+    if rules.distinct == "objects":
+        return ["|".join(sorted({v for c in p for v in c.args.values() if isinstance(v, str)})) if p else ""
+                for p in originals]
+    return [sources[i] if sources is not None else str(i) for i in range(len(originals))]
+
+
+def _step(run: _Run, it: int, max_macros: int) -> bool:
+    """One step of the outer loop; False when there was nothing valid left to choose."""
+    ready, step, rejected = _ready(run)
+    pick = None
+    if len(ready) > 1 and len(run.chosen) + 1 < max_macros:
+        pick = look_ahead(run.texts, ready, run.search, run.ctx, run.chosen, run.inlined)
+    elif ready:
+        pick = ready[0]
+    run.steps.append(StepLog(it, len(step.candidates), pick[0].rank if pick else None, rejected))
+    if pick is None:
+        return False
+    cand, macro, run.texts = pick
+    run.chosen.append(macro)
+    run.inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), run.inlined, [cand.arity]))
+    return True
+
+
+def _ready(run: _Run):
+    """The first valid candidates the rules take (up to the look-ahead width), Stitch's step, and the refusals."""
+    want, fill = max(1, run.lookahead) + EXTRA_VALID, False
+    while True:
+        step, valid, rejected = run.search.valid(run.texts, run.ctx, run.chosen, run.inlined, want, fill)
+        if run.stitch_only:
+            valid = valid[:1]  # Stitch's own choice, as before: stop when even it is not compressive
+        ready = []
+        for cand, macro in valid:
+            got = _prepare(run, cand, macro, step)
+            if isinstance(got, str):
+                rejected[got] = rejected.get(got, 0) + 1
+                continue
+            ready.append(got)
+            if len(ready) >= max(1, run.lookahead):
                 break
-            k = min(k * 4, self.max_candidates)
-        if valid:
-            self.last_rank = valid[0][0].rank
-        return step, valid, rejected
-
-    def _step(self, texts: list[str], k: int, previous: int) -> stitch_backend.Step:
-        key = (hash(tuple(texts)), previous)
-        hit = self._cache.get(key)
-        if hit is not None and hit[0] >= k:
-            return hit[1]
-        step = stitch_backend.candidates(texts, max_arity=self.max_arity, k=k, previous_abstractions=previous)
-        self._cache[key] = (k, step)
-        return step
+        # every valid candidate seen was refused by the rules: look further down Stitch's list
+        if ready or run.stitch_only or (fill and len(valid) < want) or want >= MAX_VALID:
+            return ready, step, rejected
+        want, fill = want * 4, True
 
 
-def _rewrite_with(texts: list[str], cand: stitch_backend.Candidate, step: stitch_backend.Step) -> list[str] | None:
-    if cand.rank == 0 and step.best_rewritten is not None:
-        return step.best_rewritten  # Stitch already rewrote the corpus with its own best
-    rewritten = stitch_backend.rewrite(texts, cand)
-    return rewritten.programs if rewritten.final_cost < rewritten.original_cost else None
-
-
-def _look_ahead(texts, ready, search: _Search, ctx: _Judge, chosen, inlined):
-    """Of the prepared candidates, the one whose corpus is smallest after it and the best valid one after it."""
-    best = None
-    for cand, macro, after in ready:
-        inl = dict(inlined)
-        inl[cand.name] = (cand.arity, _inline(parse_term(cand.body), inlined, [cand.arity]))
-        rank = search.last_rank
-        _, nxt, _ = search.valid(after, ctx, chosen + [macro], inl, 1)
-        search.last_rank = rank
-        cost = _corpus_cost(after) - (nxt[0][0].utility if nxt else 0)
-        if best is None or cost < best[0]:
-            best = (cost, (cand, macro, after))
-    return best[1] if best else None
-
-
-def _prepare(cand, macro, texts, step, ctx: _Judge, chosen, inlined, rules: Rules, where: list[int],
-             sources: list[str] | None, max_arity: int):
+def _prepare(run: _Run, cand, macro, step):
     """(candidate, macro, rewritten corpus) after the generality rules, or the reason it is not taken."""
-    after = _rewrite_with(texts, cand, step)
+    after = rewrite_with(run.texts, cand, step)
     if after is None:
         return "not compressive when rewritten"
+    rules, ctx = run.rules, run.ctx
     if rules.generalize is not None:
-        general, general_after = generalize(cand, texts, after, ctx.prim_params, ctx.prim_types, max_arity,
-                                            rules.generalize)
+        general, general_after = generalize(cand, run.texts, after, ctx.prim_params, ctx.prim_types,
+                                            run.max_arity, rules.generalize)
         if general is not cand:
-            gm, _ = ctx.judge(general, inlined, chosen)
+            gm, _ = ctx.judge(general, run.inlined, run.chosen)
             if gm is not None:
                 cand, macro, after = general, gm, general_after
     if rules.min_sources > 1 and not macro.params:
-        users = callers(after, cand.name)
-        labels = {sources[where[i]] if sources is not None else str(where[i]) for i in users}
+        labels = {run.labels[run.where[i]] for i in callers(after, cand.name)}
         if len(labels) < rules.min_sources:
             return "no parameters and serves too few requests"
     return cand, macro, after
 
 
-@dataclass
-class Encoded:
-    """A corpus as Stitch terms: the programs of two or more calls go to Stitch, one-call programs only cost."""
-
-    originals: list[list[Call] | None]  # defaults filled; None where the program cannot be encoded
-    skipped: list[tuple[int, str]]
-    texts: list[str]  # programs of >= 2 calls, as Stitch text
-    where: list[int]  # position in `texts` -> corpus index
-    single_cost: int  # Stitch cost of the one-call programs (no macro can shorten them)
-
-
-def encode_corpus(corpus: list[list[Call]], store: SchemaStore, term_sym: str | None) -> Encoded:
-    # Every copy of a repeated program goes to Stitch: its `weights` would allow one copy each, but with weights
-    # stitch-core 0.1.29 panics on its own upper-bound check (measured on our corpora).
-    originals: list[list[Call] | None] = []
-    skipped: list[tuple[int, str]] = []
-    texts: list[str] = []
-    where: list[int] = []
-    single_cost = 0
-    seen: dict[str, tuple[str, list[Call]] | str] = {}  # accepted corpora repeat programs; encode each once
-    for i, program in enumerate(corpus):
-        key = json.dumps([c.to_json() for c in program], default=repr)
-        if key not in seen:
+def _result(run: _Run, enc: Encoded, encoding: Encoding, mode: str, store: SchemaStore) -> LearnResult:
+    prim_params = {s.name: [p.name for p in s.params] for s in store.primitives()}
+    programs: list[list[Call] | None] = [list(p) if p is not None and len(p) < 2 else None for p in enc.originals]
+    by_name = {m.stitch_name: m for m in run.chosen}
+    decoded: dict[str, list[Call]] = {}
+    for pos, text in enumerate(run.texts):
+        if text not in decoded:
             try:
-                term, filled = encode_program(program, store, term_sym)
-                seen[key] = (format_term(term), filled)
-            except EncodingError as exc:
-                seen[key] = str(exc)
-        entry = seen[key]
-        if isinstance(entry, str):
-            originals.append(None)
-            skipped.append((i, entry))
-            continue
-        text, filled = entry
-        originals.append(list(filled))
-        if len(filled) < 2:
-            # A macro has at least two calls, so a one-call program can hold no use of a valid one: leaving it out
-            # changes no valid candidate's utility or uses, only Stitch's work (and its ranks of invalid ones).
-            single_cost += stitch_cost(text)
-            continue
-        texts.append(text)
-        where.append(i)
-    return Encoded(originals, skipped, texts, where, single_cost)
-
-
-def _corpus_cost(texts: list[str]) -> int:
-    return sum(stitch_cost(t) for t in texts)
-
-
-def expand_learned(program: list[Call], macros: dict[str, LearnedMacro]) -> list[Call]:
-    """Macro calls replaced by their bodies (parameters substituted); primitives unchanged."""
-    out: list[Call] = []
-    for call in program:
-        m = macros.get(call.function)
-        if m is None:
-            out.append(call)
-            continue
-        defaults = {p.name: p.default for p in m.params if p.optional}
-        for c in m.body:
-            out.append(Call(c.function, {k: (call.args.get(v.name, defaults.get(v.name)) if isinstance(v, ParamRef)
-                                             else v) for k, v in c.args.items()}))
-    return out
+                decoded[text] = decode_program(parse_term(text), by_name, encoding.terminator, prim_params)
+            except (ValueError, TypeError, KeyError, IndexError) as exc:
+                raise LearnError(f"could not read Stitch's rewritten program {text[:120]!r}: {exc}") from None
+        programs[enc.where[pos]] = list(decoded[text])
+    cost_before = corpus_cost(enc.texts) + enc.single_cost
+    return LearnResult(mode=mode, terminator=encoding.terminator, macros=with_uses(run.chosen, programs),
+                       programs=programs, originals=enc.originals, skipped=enc.skipped, cost_before=cost_before,
+                       cost_after=corpus_cost(run.texts) + enc.single_cost, steps=run.steps, encoding=encoding)
 
 
 def verify(result: LearnResult) -> list[str]:
@@ -441,64 +349,3 @@ def verify(result: LearnResult) -> list[str]:
         if expanded != orig:
             problems.append(f"program {i}: expands to {len(expanded)} calls that differ from the original")
     return problems
-
-
-# --- reading the rewritten corpus back ----------------------------------------------------------------------
-
-
-def decode_program(
-    term: Term,
-    macros: dict[str, LearnedMacro],
-    term_sym: str | None,
-    prim_params: dict[str, list[str]],
-) -> list[Call]:
-    out: list[Call] = []
-    t = term
-    while True:
-        if term_sym is not None and t == term_sym:
-            return out
-        if isinstance(t, list) and t and t[0] == THEN:
-            out.append(_decode_primitive(t[1], prim_params))
-            t = t[2]
-            continue
-        head = t[0] if isinstance(t, list) else t
-        args = t[1:] if isinstance(t, list) else []
-        m = macros.get(head) if isinstance(head, str) else None
-        if m is None:
-            out.append(_decode_primitive(t, prim_params))
-            return out
-        values: dict[str, Any] = {}
-        for p in m.params:
-            if p.optional:
-                continue  # Stitch's abstraction holds the constant: the call leaves the parameter at its default
-            token = args[p.var]
-            if not isinstance(token, str):
-                raise TypeError(f"{head}: argument {p.var} is not a value")
-            values[p.name] = decode_token(token)
-        out.append(Call(m.stitch_name, values))
-        if m.continuation is None:
-            return out
-        t = args[m.continuation]
-
-
-def _decode_primitive(t: Term, prim_params: dict[str, list[str]]) -> Call:
-    head = t[0] if isinstance(t, list) else t
-    args = t[1:] if isinstance(t, list) else []
-    if not isinstance(head, str) or head not in prim_params or len(args) != len(prim_params[head]):
-        raise ValueError(f"expected a primitive call, got {format_term(t)[:80]}")
-    values = {}
-    for pname, a in zip(prim_params[head], args):
-        if not isinstance(a, str):
-            raise TypeError(f"{head}: argument {pname} is not a value")
-        values[pname] = decode_token(a)
-    return Call(head, values)
-
-
-def _with_uses(macros: list[LearnedMacro], programs: list[list[Call] | None]) -> list[LearnedMacro]:
-    out = []
-    for m in macros:
-        used_in = tuple(i for i, p in enumerate(programs) if p and any(c.function == m.stitch_name for c in p))
-        uses = sum(1 for p in programs if p for c in p if c.function == m.stitch_name)
-        out.append(LearnedMacro(m.stitch_name, m.stitch_body, m.arity, m.body, m.params, m.continuation,
-                                m.rank, uses, used_in))
-    return out

@@ -12,6 +12,9 @@ paper:
   generalize: null
   min_sources: 1
   complete_vectors: false
+  distinct: prompt
+  queries: []
+  canonical_numbers: false
   refresh: 0.0
 sequence:
   max_arity: 7
@@ -19,4 +22,7 @@ sequence:
   generalize: null
   min_sources: 2
   complete_vectors: true
+  distinct: objects
+  queries: [get_info]
+  canonical_numbers: true
   refresh: 0.1
