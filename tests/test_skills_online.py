@@ -86,13 +86,17 @@ def test_fake_llm_coder_writes_the_third_request_with_the_learned_macro():
     assert r.world["gripper"]["holding"] is None and P.on_plate(r.world, "Ham")
 
 
-def test_stacking_twice_teaches_a_parameterised_skill_not_a_replay():
-    # The UI case: "Stack all the cubes" twice used to give place_cube2_on_cube1_then_place_cube3_on_cube2()
-    # with no parameters, a macro that can only replay that one program.
+def test_one_request_in_two_wordings_teaches_a_parameterised_skill_not_a_replay():
+    # The UI case: "Stack all the cubes" and then "Stack all the cubes again" gave
+    # place_cube2_on_cube1_then_place_cube3_on_cube2() with no parameters beside pick_and_place_object: two wordings
+    # counted as two requests. The same objects touched make them one request (learning.yaml `distinct`).
     s = Session(Config(scene="objects"), SkillLibrary(None), roles=make_roles())
-    for _ in range(2):
-        assert s.handle("Stack all the cubes").accepted
+    for prompt in ("Stack all the cubes", "Stack all the cubes again"):
+        t = s.handle(prompt)
+        assert t.accepted, (t.error, t.refusal)
         s.reset()
     macros = s.library.macros()
-    assert macros and all(any(p.required for p in m.params) for m in macros)
+    assert macros and all(any(p.required for p in m.params) for m in macros), [m.name for m in macros]
     assert not any("cube" in m.name for m in macros)  # the objects are parameters, so the name does not hold them
+    r = s.handle("Stack all the cubes")
+    assert r.accepted and r.skills_used  # and the skill it learned serves the request
