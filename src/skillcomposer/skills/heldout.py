@@ -18,8 +18,8 @@ from pathlib import Path
 from ..program.model import Call
 from ..program.schemas import SchemaStore
 from . import stitch_backend
-from .judge import LearnedMacro
 from .encoding import Encoded, decode_program, encode_corpus, expand_learned
+from .judge import LearnedMacro
 from .learner import LearnError, LearnResult
 from .terms import parse_term, stitch_cost
 

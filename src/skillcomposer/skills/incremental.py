@@ -18,8 +18,8 @@ from typing import Any
 from ..program.model import Call
 from ..program.schemas import SchemaStore
 from . import stitch_backend
-from .heldout import rewrite_encoded
 from .encoding import corpus_cost, encode_corpus, with_uses
+from .heldout import rewrite_encoded
 from .judge import Judge, LearnedMacro, _inline
 from .learner import LearnError, LearnResult, encoding_for, settings_for
 from .terms import parse_term
@@ -53,12 +53,16 @@ def memo_of(result: LearnResult, corpus_size: int, exclude: set[str] | frozenset
 
 
 def reusable(memo: Memo | None, mode: str, corpus_size: int, exclude: set[str] | frozenset[str],
-             max_macros: int) -> bool:
+             max_macros: int, any_growth: bool = False) -> bool:
+    """Whether `memo` may be replayed on a corpus of `corpus_size`; `any_growth`: however much it grew since (the
+    replay stands in while a full run is under way in the background)."""
     if memo is None or not memo.abstractions or memo.mode != mode or set(memo.exclude) != set(exclude) \
             or memo.max_macros != max_macros:
         return False
     refresh = settings_for(mode).refresh
-    return refresh > 0 and memo.corpus_size <= corpus_size <= memo.corpus_size * (1 + refresh)
+    if refresh <= 0 or corpus_size < memo.corpus_size:
+        return False
+    return any_growth or corpus_size <= memo.corpus_size * (1 + refresh)
 
 
 def replay(memo: Memo, corpus: list[list[Call]], store: SchemaStore, exclude: set[str] | frozenset[str] = frozenset()

@@ -32,7 +32,7 @@ import yaml
 
 from ..program.model import Call
 from ..program.schemas import SchemaStore
-from .encoding import (  # noqa: F401 - re-exported: callers import these from here
+from .encoding import (
     Encoded,
     Encoding,
     corpus_cost,

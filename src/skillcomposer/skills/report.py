@@ -26,7 +26,7 @@ from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore, load_primitives
 from .corpus import read_many
 from .learner import learn_with_settings
-from .library import verify_expansion
+from .relearn import verify_expansion
 from .macro_schema import name_macros
 from .naming import USER_TARGETS
 
