@@ -1,14 +1,20 @@
-"""Relearning time at 40, 200 and 1,000 programs (goal: <= 0.1 s at 40, <= 1 s at 1,000), and on the seed's corpora.
+"""Relearning time at 40, 200 and 1,000 programs and on the seed's corpora (goal: <= 1 s a prompt waits at 1,000 and
+on each seed corpus).
 
 The corpora are synthetic but shaped like accepted programs in our scenes (seeded, reproducible): one to three
 tasks per program drawn from pick-and-place onto an object or the plate, handing an object to the user's mouth,
 moving above an object, and relative nudges, over a dozen object names and a few offsets, sometimes preceded by
-get_info. Timed: `learner.learn` (Stitch + our outer loop, sequence mode, the default) and the whole
-`SkillLibrary.relearn` on a file database (corpus read, learning, offline naming, verification by expansion,
-one write transaction), best of `--repeat` runs each. "next" is the relearn after one more accepted program (the
-session's case): with incremental relearning (skills/incremental.py) the last full run's macros are replayed on the
-grown corpus; its ratio is set beside a full run's on the same corpus ("full ratio"), to show what it costs.
-With `--reference DIR` the same is done on the seed's primitive-only corpora (objects, feeding, both).
+get_info. With `--reference DIR` the same is done on the seed's primitive-only corpora (objects, feeding, both).
+CPU seconds of the relearning thread (Stitch runs in it, single-threaded), best of `--repeat`:
+
+  - learn: `learner.learn` alone (Stitch + our outer loop, sequence mode);
+  - full: a whole `SkillLibrary.relearn` that searches (corpus read, learning, offline naming, verification by
+    expansion, one write transaction);
+  - next: the relearn after one more accepted program: the last full run's macros replayed (skills/incremental.py);
+  - due fg: the relearn after the corpus grew past `refresh` (10%) since the last full run, in the foreground
+    (the default): a full search the prompt waits for;
+  - due bg: the same with `SkillLibrary(background=True)`: what the prompt waits for (a replay), and "bg full" the
+    full run's CPU in its thread, adopted when done; "bg ratio" is the adopted set's ratio beside the foreground's.
 
     .venv/bin/python benchmarks/relearn_speed.py [--sizes 40,200,1000] [--repeat 3] [--mode sequence] [--json]
         [--reference ../shared/reference]
@@ -28,7 +34,7 @@ from pathlib import Path
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
 from skillcomposer.skills.learner import learn_with_settings
-from skillcomposer.skills.library import SkillLibrary
+from skillcomposer.skills.library import RelearnReport, SkillLibrary
 
 OBJECTS = ["Cube1", "Cube2", "Cube3", "Banana1", "Banana2", "Apple", "Can", "Sphere", "Cup", "Fork", "Spoon", "Peach"]
 GOALS = {"objects": 0.4, "feeding": 0.1}
@@ -90,26 +96,58 @@ def seed_corpora(reference: Path) -> list[tuple[str, list[tuple[str, list[Call]]
             for name, fs in files.items()]
 
 
+def _filled(path: Path, entries: list[tuple[str, list[Call]]], store: SchemaStore, background: bool = False):
+    lib = SkillLibrary(path, store, background=background)
+    for q, p in entries:
+        lib.add_accepted(q, p, "objects")
+    return lib
+
+
+def _thread_cpu(fn) -> tuple[float, object]:
+    c = time.thread_time()
+    value = fn()
+    return time.thread_time() - c, value
+
+
 def measure(name: str, entries: list[tuple[str, list[Call]]], store: SchemaStore, args: argparse.Namespace) -> dict:
     programs = [p for _, p in entries]
     prompts = [q for q, _ in entries]
     t_learn, cpu_learn, result = best_of(
         lambda: learn_with_settings(programs, store, args.mode, sources=prompts), args.repeat)
+    extra = entries[len(entries) // 2]  # one more accepted program, as after a prompt
+    start = entries[:max(2, int(len(entries) / 1.15))]  # the corpus then grows by 15%: a full run is due
     with tempfile.TemporaryDirectory() as tmp:
-        lib = SkillLibrary(Path(tmp) / "lib.db", store)
-        for q, p in entries:
-            lib.add_accepted(q, p, "objects")
+        lib = _filled(Path(tmp) / "lib.db", entries, store)
         t_relearn, cpu_relearn, _ = best_of(lambda: lib.relearn(mode=args.mode), args.repeat)
-        q, p = entries[len(entries) // 2]  # one more accepted program, as after a prompt
-        lib.add_accepted(q, p, "objects")
-        c = time.process_time()
-        nxt = lib.relearn(mode=args.mode)
-        cpu_next = time.process_time() - c
+        lib.add_accepted(*extra, "objects")
+        cpu_next, nxt = _thread_cpu(lambda: lib.relearn(mode=args.mode))
         lib.close()
-    full = learn_with_settings(programs + [p], store, args.mode, sources=prompts + [q])
+        fg = _filled(Path(tmp) / "fg.db", start, store)
+        fg.relearn(mode=args.mode)
+        for q, p in entries[len(start):]:
+            fg.add_accepted(q, p, "objects")
+        cpu_due_fg, due_fg = _thread_cpu(lambda: fg.relearn(mode=args.mode))
+        fg.close()
+        bg = _filled(Path(tmp) / "bg.db", start, store, background=True)
+        bg.relearn(mode=args.mode)
+        for q, p in entries[len(start):]:
+            bg.add_accepted(q, p, "objects")
+        wall = time.perf_counter()
+        due_bg = bg.relearn(mode=args.mode)
+        wall_due_bg = time.perf_counter() - wall
+        bg.wait_for_learning()
+        adopted = bg.last_background
+        bg.close()
+    if not isinstance(adopted, RelearnReport):
+        raise SystemExit(f"{name}: the background relearn failed: {adopted!r}")
+    full = learn_with_settings(programs + [extra[1]], store, args.mode, sources=prompts + [extra[0]])
     return {"corpus": name, "programs": len(entries), "learn_s": round(t_learn, 4), "learn_cpu_s": round(cpu_learn, 4),
             "relearn_s": round(t_relearn, 4), "relearn_cpu_s": round(cpu_relearn, 4),
             "next_cpu_s": round(cpu_next, 4), "next_incremental": nxt.incremental,
+            "due_fg_cpu_s": round(cpu_due_fg, 4), "due_fg_incremental": due_fg.incremental,
+            "due_bg_cpu_s": round(due_bg.cpu_s, 4), "due_bg_wall_s": round(wall_due_bg, 4),
+            "due_bg_incremental": due_bg.incremental, "bg_full_cpu_s": round(adopted.cpu_s, 4),
+            "bg_ratio": round(adopted.result.ratio, 3), "fg_ratio": round(due_fg.result.ratio, 3),
             "macros": len(result.macros), "ratio": round(result.ratio, 3), "next_ratio": round(nxt.result.ratio, 3),
             "full_ratio": round(full.ratio, 3), "call_ratio": round(result.call_ratio, 3),
             "steps": len(result.steps), "chosen_ranks": [s.chosen_rank for s in result.steps]}
@@ -134,12 +172,16 @@ def main(argv: list[str] | None = None) -> int:
     else:
         load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
         print(f"load average {load:.1f} on {os.cpu_count()} cores; best of {args.repeat}; {args.mode} mode")
-        print(f"{'corpus':>15} {'programs':>8} {'learn cpu s':>11} {'relearn cpu s':>13} {'next cpu s':>10} "
-              f"{'macros':>6} {'ratio':>6} {'next ratio':>10} {'full ratio':>10}")
+        cols = [("corpus", 15, "corpus", "s"), ("programs", 8, "programs", "d"), ("learn", 6, "learn_cpu_s", ".2f"),
+                ("full", 6, "relearn_cpu_s", ".2f"), ("next", 6, "next_cpu_s", ".2f"),
+                ("due fg", 6, "due_fg_cpu_s", ".2f"), ("due bg", 6, "due_bg_cpu_s", ".2f"),
+                ("bg full", 7, "bg_full_cpu_s", ".2f"), ("ratio", 6, "ratio", ".2f"),
+                ("next ratio", 10, "next_ratio", ".2f"), ("full ratio", 10, "full_ratio", ".2f"),
+                ("fg ratio", 8, "fg_ratio", ".2f"), ("bg ratio", 8, "bg_ratio", ".2f")]
+        print("CPU seconds of the relearning thread; due fg / due bg: what a prompt waits for once a full run is due")
+        print(" ".join(f"{h:>{w}}" for h, w, _, _ in cols))
         for r in rows:
-            print(f"{r['corpus']:>15} {r['programs']:>8} {r['learn_cpu_s']:>11.3f} {r['relearn_cpu_s']:>13.3f} "
-                  f"{r['next_cpu_s']:>10.3f} {r['macros']:>6} {r['ratio']:>6.2f} {r['next_ratio']:>10.2f} "
-                  f"{r['full_ratio']:>10.2f}")
+            print(" ".join(f"{r[k]:>{w}{f}}" for _, w, k, f in cols))
     return 0
 
 

@@ -3,23 +3,27 @@
 Splits: the seed's primitive-only corpora (as in `report`) by run, runs 1-3 learn and 4-5 test and the reverse,
 per scene and both together; our own offline benchmark (`bench_corpus`, both scenes) by seed the same way, and by
 prompt (odd prompt ids learn on seeds 1-3, even ids are tested on seeds 4-5: requests the learner never saw).
-`rule_rows` repeats the first split of every corpus under alternative rules, the figures the sequence mode's
-settings in `learning.yaml` were chosen on.
+`rule_rows` repeats the first split of every corpus under alternative rules and encodings, the figures the
+sequence mode's settings in `learning.yaml` were chosen on (every alternative uses the chosen encoding unless it
+says otherwise).
 """
 
 from __future__ import annotations
 
 import re
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
 from ..program.schemas import SchemaStore, load_primitives
 from .corpus import Entry, read_many
+from .encoding import Encoding
 from .heldout import evaluate, runs_of
-from .learner import Rules, learn_with_settings, verify
+from .learner import TERMINATOR, Rules, learn_with_settings, settings_for, verify
 from .report import ENVS
+
+_CHOSEN = settings_for("sequence").rules
 
 SPLITS = (((1, 2, 3), (4, 5)), ((4, 5), (1, 2, 3)))
 ALTERNATIVES: dict[str, dict[str, Any]] = {
@@ -29,6 +33,8 @@ ALTERNATIVES: dict[str, dict[str, Any]] = {
     "arity 7, constants that vary become parameters (10%)": {"max_arity": 7, "rules": Rules(generalize=0.1)},
     "arity 7, both, 3-candidate look-ahead": {"max_arity": 7, "lookahead": 3,
                                               "rules": Rules(generalize=0.1, min_sources=2)},
+    "as chosen, requests told apart by prompt text": {"rules": replace(_CHOSEN, distinct="prompt")},
+    "as chosen, programs encoded as written (queries kept, integers as integers)": {"encoding": Encoding(TERMINATOR)},
 }
 
 
@@ -130,7 +136,8 @@ def markdown(rows: list[HeldOutRow], rules: list[HeldOutRow]) -> str:
     lines += [_line(r) for r in rows]
     if rules:
         lines += ["", "### Choosing the rules", "",
-                  "The same held-out evaluation (first split of each corpus) under the alternatives tried:", "",
+                  ("The same held-out evaluation (first split of each corpus) under the alternatives tried (each with "
+                   "the chosen encoding, queries left out and numbers canonical, unless it says otherwise):"), "",
                   head.replace("| corpus |", "| rules | corpus |"), rule.replace("|---|", "|---|---|", 1)]
         lines += [f"| {r.rules} " + _line(r) for r in rules]
     return "\n".join(lines) + "\n"

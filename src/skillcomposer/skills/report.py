@@ -26,9 +26,9 @@ from ..program.model import Call, ParamRef
 from ..program.schemas import SchemaStore, load_primitives
 from .corpus import read_many
 from .learner import learn_with_settings
-from .relearn import verify_expansion
 from .macro_schema import name_macros
 from .naming import USER_TARGETS
+from .relearn import verify_expansion
 
 SEED_USER_POINT = (-1.02, 1.6, -0.07)
 ENVS = ("objects", "feeding")
@@ -141,8 +141,10 @@ def markdown(rows: list[Row], reference: Path) -> str:
         f"`{reference}`: the seed's primitive-only runs (`runs/none_*` and `runs/eval_*`, every `eval_*.csv`), "
         "read with the seed's own primitive schemas; stitch-core 0.1.29, at most 20 iterations, at most 10 "
         "valid macros, our outer loop with each mode's settings from `skills/learning.yaml` (paper: arity <= 5, "
-        "Stitch's choice as the paper had it; sequence: arity <= 7, a macro without parameters must serve two "
-        "different requests, vector components completed as optional parameters). Ratio = Stitch's corpus cost before / after; calls = "
+        "Stitch's choice as the paper had it; sequence: arity <= 7, a macro without parameters must serve programs "
+        "of two different requests (told apart by the objects their programs touch), vector components completed "
+        "as optional parameters, `get_info` calls (queries) left out of what is learned, an integer where the "
+        "schema says number written as that float). Ratio = Stitch's corpus cost before / after; calls = "
         "primitive calls before -> calls after rewriting. Paper mode writes programs as the paper did (last call "
         "in the last `then` slot); sequence mode ends every chain in a terminator symbol and allows a "
         "continuation variable."),
