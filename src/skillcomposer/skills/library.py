@@ -6,7 +6,9 @@ by at most `refresh` (learning.yaml) since the last full run its macros are repl
 past that, the replay still answers at once, and a full run starts in a thread whose result becomes the active
 set when it is done (unless the library changed meanwhile in a way that makes it stale: then it is dropped and
 the next relearn starts it again). `wait_for_learning` waits for it; closing the library waits too. Off by
-default: the benchmark's episodes must not depend on when a thread finishes.
+default: the benchmark's episodes must not depend on when a thread finishes; the UI turns it on. While a Stitch
+step runs, file descriptor 1 is redirected to read its candidates (stitch_backend.py), so what other threads
+print to standard output in that time is lost (standard error is not touched).
 """
 
 from __future__ import annotations

@@ -258,7 +258,7 @@ def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library
     if library is None:
         from ..skills.library import SkillLibrary
 
-        library = SkillLibrary(config.db_path)
+        library = SkillLibrary(config.db_path, background=True)  # a prompt never waits for a full search
     app = App(config, library, **app_options)
     serve(build(app), app, host=host, port=port, auth=auth, sign_in="SkillComposer: sign in")
 
