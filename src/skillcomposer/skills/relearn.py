@@ -62,10 +62,6 @@ class Snapshot:
         """Bodies the learner must not return: deleted ones, and pinned imports (kept as they are)."""
         return {r[0] for r in self.rows if r[3] == "deleted" or (r[4] and r[3] == "active")}
 
-    @property
-    def pinned(self) -> set[str]:
-        return {r[0] for r in self.rows if r[4] and r[3] == "active"}
-
 
 def snapshot(store: LibraryStore) -> Snapshot:
     return Snapshot(store.corpus(), store.macro_rows(), store.meta(MEMO_KEY))
