@@ -257,7 +257,7 @@ def build(app: App) -> gr.Blocks:
 def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library: Any = None,
            auth: tuple[str, str] | None = None, **app_options: Any) -> None:
     if library is None:
-        library = SkillLibrary(config.db_path)
+        library = SkillLibrary(config.db_path, background=True)  # a prompt never waits for a full search
     app = App(config, library, **app_options)
     serve(build(app), app, host=host, port=port, auth=auth, sign_in="SkillComposer: sign in")
 
