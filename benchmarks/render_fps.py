@@ -24,8 +24,10 @@ import mujoco
 import numpy as np
 
 from skillcomposer.sim import meshlod
-from skillcomposer.sim.render import REDUCED_CELL_M, FrameStreamer, Renderer, encode_jpeg, gl_backend
+from skillcomposer.sim.render import REDUCED_CELL_M, Renderer, gl_backend
+from skillcomposer.ui.jpeg import encode_jpeg
 from skillcomposer.ui.stream import data_uri
+from skillcomposer.ui.streamer import FrameStreamer
 
 # (label, Renderer options or None for today's, lights kept incl. the headlight or None for all, reuse the
 # readback buffer, tag the JPEG)

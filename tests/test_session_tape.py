@@ -75,7 +75,7 @@ def test_the_ui_pacer_plays_the_taped_frames_at_real_speed():
 def test_the_camera_streams_the_adopted_run():
     """The page's real FrameStreamer, drawing the session's world while the pacer plays the taped frames (at 4x
     real speed to keep the test short): it draws the arm moving, not only the start and the end."""
-    from skillcomposer.sim.render import FrameStreamer
+    from skillcomposer.ui.streamer import FrameStreamer
 
     session = _session()
     with FrameStreamer(session.world, "main", fps=30, width=160, height=120, detail="fast") as cam:

@@ -20,6 +20,7 @@ from ..config import Config, ConfigError, apply_variant, validate_config
 from . import chat, library_panel
 from .pacing import Pacer
 from .sessions import Busy, SessionRegistry, UserSession
+from .streamer import FrameStreamer
 
 log = logging.getLogger(__name__)
 
@@ -58,8 +59,6 @@ def streamer_factory(detail: str = "auto", fps: float = CAMERA_FPS) -> Callable[
     """Makes each tab's FrameStreamer. detail "auto" draws the Panda's full meshes until that cannot keep up with
     `fps` on this machine, then its collision shapes (about 3x cheaper on a software renderer)."""
     def make(world: Any) -> Any:
-        from ..sim.render import FrameStreamer
-
         return FrameStreamer(world, DEFAULT_VIEW, fps=fps, detail=detail)
     return make
 

@@ -1,0 +1,175 @@
+"""FrameStreamer on the real objects scene, with real EGL/OSMesa rendering in its own thread."""
+
+from __future__ import annotations
+
+import io
+import os
+import threading
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported; CI sets it too
+
+import mujoco
+import pytest
+from PIL import Image
+
+from skillcomposer.sim.render import AUTO_WINDOW, OrbitCamera, RenderError
+from skillcomposer.sim.world import World
+from skillcomposer.ui.jpeg import jpeg_comment
+from skillcomposer.ui.streamer import FrameStreamer
+
+
+@pytest.fixture(scope="module")
+def scene_world():
+    return World("objects")
+
+
+@pytest.fixture
+def world(scene_world):
+    """The objects scene, put back as it was after each test."""
+    snap = scene_world.snapshot()
+    yield scene_world
+    scene_world.restore(snap)
+
+
+def teleport(world, name: str, dx: float, dy: float = 0.0, dz: float = 0.0) -> None:
+    """Move an object's free joint directly (a body moving between two frames, without a program)."""
+    with world.lock:
+        body = world.model.body(name)
+        adr = int(world.model.jnt_qposadr[body.jntadr[0]])
+        world.data.qpos[adr:adr + 3] += (dx, dy, dz)
+        mujoco.mj_forward(world.model, world.data)
+
+
+def jpeg_size(data: bytes) -> tuple[int, int]:
+    return Image.open(io.BytesIO(data)).size
+
+
+def test_streamer_delivers_new_frames_while_the_world_moves(world):
+    with FrameStreamer(world, "main", fps=50, width=160, height=120) as s:
+        n, jpeg = s.wait_for_frame(0, timeout=30)
+        assert n >= 1 and jpeg_size(jpeg) == (160, 120)
+        counts = [n]
+        for _ in range(3):
+            teleport(world, "Cube1", 0.02)  # from this (non-render) thread, under world.lock
+            n, jpeg = s.wait_for_frame(counts[-1], timeout=30)
+            counts.append(n)
+        assert counts == sorted(set(counts))  # strictly increasing
+        assert s.backend in ("egl", "osmesa")
+        assert s.stats()["frames"] == counts[-1]
+        assert jpeg_comment(jpeg).startswith(f"sc n={counts[-1]} m=")  # the page reads the number from it
+
+
+def test_streamer_does_not_redraw_an_unchanged_world(world):
+    with FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        assert s.wait_for_frame(n, timeout=0.3)[0] == n
+        s.notify()
+        assert s.wait_for_frame(n, timeout=30)[0] == n + 1
+
+
+def test_streamer_camera_controls_make_new_frames(world):
+    with FrameStreamer(world, "main", fps=50, width=160, height=120) as s:
+        n, first = s.wait_for_frame(0, timeout=30)
+        s.orbit(40.0, 0.0)
+        assert isinstance(s.camera, OrbitCamera)
+        n, orbited = s.wait_for_frame(n, timeout=30)
+        assert orbited != first
+        s.zoom(2.0)
+        n, _ = s.wait_for_frame(n, timeout=30)
+        s.reset_camera()
+        assert s.camera == "main"
+        n, _ = s.wait_for_frame(n, timeout=30)
+        assert n >= 4
+
+
+def test_streamer_while_a_primitive_runs_in_another_thread(world):
+    results = []
+    with FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
+        n0, _ = s.wait_for_frame(0, timeout=30)
+        mover = threading.Thread(target=lambda: results.append(world.jog(0.0, 0.0, 0.05)))
+        mover.start()
+        mover.join()
+        n1, _ = s.wait_for_frame(n0, timeout=30)
+        assert n1 > n0 and s.error is None
+    assert results and results[0].ok, results
+
+
+def test_streamer_close_stops_the_thread_and_wakes_waiters(world):
+    s = FrameStreamer(world, "main", fps=50, width=64, height=48)
+    s.wait_for_frame(0, timeout=30)
+    s.close()
+    assert not any(t.name == "FrameStreamer" and t.is_alive() for t in threading.enumerate())
+    n = s.frame_count
+    assert s.wait_for_frame(n, timeout=30)[0] == n  # returns at once: the streamer is stopped
+
+
+def test_streamer_follows_a_new_world(world):
+    with FrameStreamer(world, "main", fps=50, width=64, height=48) as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        other = world.fork()  # its own model copy, so the streamer must make a new renderer
+        s.set_world(other)
+        n, _ = s.wait_for_frame(n, timeout=30)
+        teleport(other, "Cube1", 0.05)  # changes in the new world are what is drawn now
+        n2, _ = s.wait_for_frame(n, timeout=30)
+        assert n2 > n and s.error is None
+
+
+def test_auto_detail_steps_down_to_fast_when_drawing_cannot_keep_up(world):
+    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full, then reduced detail.
+    with FrameStreamer(world, "main", fps=1000, width=64, height=48) as s:
+        assert s.detail == "full"
+        n, _ = s.wait_for_frame(0, timeout=30)
+        seen = []
+        for _ in range(2 * AUTO_WINDOW + 2):
+            teleport(world, "Cube1", 0.002)
+            n, jpeg = s.wait_for_frame(n, timeout=30)
+            seen.append(jpeg_comment(jpeg).rsplit("d=", 1)[1])
+        assert s.stats()["detail"] == "fast" and s.error is None
+        assert sorted(set(seen), key=seen.index) == ["full", "reduced", "fast"]  # in that order, each once
+
+
+def test_ticks_the_renderer_could_not_serve_while_the_world_moved_are_counted(world):
+    # The world changes all the time and a 1 ms period is far shorter than any draw of the Panda's meshes:
+    # every frame leaves ticks unserved. An unchanging world leaves none (nothing was asked for).
+    stop = threading.Event()
+
+    def mover() -> None:
+        while not stop.is_set():
+            teleport(world, "Cube1", 1e-5)
+
+    with FrameStreamer(world, "main", fps=1000, width=64, height=48, detail="full") as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        still = s.stats()["missed"]
+        t = threading.Thread(target=mover, daemon=True)
+        t.start()
+        try:
+            n2, jpeg = s.wait_for_frame(n + 5, timeout=60)
+        finally:
+            stop.set()
+            t.join()
+        tagged = int(jpeg_comment(jpeg).split("m=")[1].split()[0])
+        assert still == 0 and n2 > n + 5 and 0 < tagged <= s.stats()["missed"]
+    with FrameStreamer(world, "main", fps=1000, width=64, height=48, detail="full") as s:
+        n, _ = s.wait_for_frame(0, timeout=30)
+        for _ in range(AUTO_WINDOW + 1):
+            teleport(world, "Cube1", 0.002)
+            n, _ = s.wait_for_frame(n, timeout=30)
+        assert s.detail == "full"  # asked for explicitly: never changed
+
+
+def test_streamer_reports_a_renderer_that_cannot_start():
+    class Broken:
+        model = None
+        data = None
+        lock = threading.RLock()
+
+    with pytest.raises(RenderError):
+        FrameStreamer(Broken(), fps=10)
+
+
+def test_streamer_rejects_bad_fps_and_detail(world):
+    with pytest.raises(ValueError, match="fps"):
+        FrameStreamer(world, fps=0)
+    with pytest.raises(ValueError, match="auto"):
+        FrameStreamer(world, detail="ultra")
+
