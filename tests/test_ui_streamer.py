@@ -173,3 +173,28 @@ def test_streamer_rejects_bad_fps_and_detail(world):
     with pytest.raises(ValueError, match="auto"):
         FrameStreamer(world, detail="ultra")
 
+
+
+# ------------------------------------------------------------------- FrameTokens (pure)
+
+
+def test_tokens_let_every_taped_frame_through_at_its_own_time():
+    # A taped run's frames reach the world at whole 20 ms control chunks past each 1/30 s: 40, 20, 40, 40, 20 ms
+    # apart. A fixed 30 fps grid would see two of them in some periods and none in others.
+    from skillcomposer.ui.streamer import FrameTokens
+
+    tokens, now, taken = FrameTokens(30.0, burst=2.0), 0.0, 0
+    for gap in [0.04, 0.02, 0.04, 0.04, 0.02, 0.04] * 50:
+        now += gap
+        taken += tokens.take(now)
+    assert taken == 300
+
+
+def test_tokens_hold_a_faster_world_to_the_frame_rate():
+    from skillcomposer.ui.streamer import FrameTokens
+
+    tokens, taken = FrameTokens(30.0, burst=2.0), 0
+    for i in range(1, 1001):  # a world changing every 10 ms for 10 s
+        taken += tokens.take(i * 0.01)
+    assert 300 <= taken <= 302  # 30 a second, plus the burst kept at the start
+    assert 0 < tokens.wait(10.0, 1.0) <= 1 / 30 and tokens.wait(10.0, 0.001) == 0.001  # the next token

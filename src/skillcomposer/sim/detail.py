@@ -29,6 +29,8 @@ class RenderSettings:
     auto_window: int
     up_margin: float
     hold_s: float
+    poll_s: float
+    burst: float
 
 
 @cache

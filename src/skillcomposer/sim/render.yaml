@@ -1,4 +1,4 @@
-# Camera-stream numbers (sim/render.py, sim/meshlod.py, sim/detail.py). Each was measured with
+# Camera-stream numbers (sim/render.py, sim/meshlod.py, sim/detail.py, ui/streamer.py). Each was measured with
 # benchmarks/render_fps.py on the 2-core llvmpipe machine; the reasons are next to the code that reads them.
 
 # "reduced" detail: visual-mesh vertices merged on a grid this many metres apart. 4 mm is about 1.4 pixels at
@@ -11,3 +11,10 @@ plane_grid_m: 0.1
 auto_window: 10
 up_margin: 0.7
 hold_s: 5.0
+# The stream (ui/streamer.py) looks for a change this often and draws it when seen: a taped run's frames reach
+# the world at the end of whole 20 ms control chunks, 20 or 40 ms apart, so a look every 4 ms sees each one
+# within a fifth of a chunk. It costs a lock and a comparison of the joint positions (microseconds).
+poll_s: 0.004
+# Frames drawn are held to the stream's fps on average; up to this many may come back to back after a pause
+# (a 20 ms gap after a 40 ms one), so no taped frame waits for a grid tick that has passed.
+burst: 2.0

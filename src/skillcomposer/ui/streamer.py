@@ -14,11 +14,42 @@ from typing import Any, Self
 
 import numpy as np
 
-from ..sim.detail import DetailLadder
+from ..sim.detail import DetailLadder, settings
 from ..sim.render import AUTO_WINDOW, DETAILS, Camera, OrbitCamera, Renderer, RenderError, as_orbit
 from .jpeg import encode_jpeg
 
 log = logging.getLogger(__name__)
+
+POLL_S = settings().poll_s  # how often the render thread looks for a change (render.yaml says why)
+
+
+class FrameTokens:
+    """At most `fps` frames a second on average, but not on a grid: a frame may be drawn whenever a token is
+    there. Tokens come at `fps` a second and up to `burst` are kept, so a change that comes 20 ms after the last
+    frame is drawn at once if the one before came 40 ms after its own."""
+
+    def __init__(self, fps: float, burst: float | None = None) -> None:
+        self.rate = float(fps)
+        self.burst = settings().burst if burst is None else burst
+        self._tokens = self.burst
+        self._at: float | None = None
+
+    def _fill(self, now: float) -> None:
+        if self._at is not None:
+            self._tokens = min(self.burst, self._tokens + (now - self._at) * self.rate)
+        self._at = now
+
+    def take(self, now: float) -> bool:
+        self._fill(now)
+        if self._tokens >= 1.0:
+            self._tokens -= 1.0
+            return True
+        return False
+
+    def wait(self, now: float, at_most: float) -> float:
+        """Seconds until the next token (at most `at_most`)."""
+        self._fill(now)
+        return max(0.0, min(at_most, (1.0 - self._tokens) / self.rate))
 
 
 def _fingerprint(data: Any) -> bytes:
@@ -68,6 +99,10 @@ class FrameStreamer:
         self._frames = 0
         self._missed = 0  # frame ticks the world changed in but no frame was drawn (rendering fell behind)
         self._last_change: float | None = None  # when the previous frame of an unbroken run of changes began
+        self._last_print: bytes | None = None  # the world state and camera version the last frame drew
+        self._last_camera = -1
+        self._tokens = FrameTokens(fps)
+        self._renderer: Renderer | None = None  # made, used and closed by the render thread only
         self._pixels: np.ndarray | None = None  # the readback buffer, reused frame after frame
         self._stamps: deque[float] = deque(maxlen=30)
         self._timings: dict[str, float] = {}
@@ -172,54 +207,17 @@ class FrameStreamer:
         return renderer
 
     def _run(self) -> None:
-        renderer = None
         try:
-            renderer = self._make_renderer(self._world)
+            self._renderer = self._make_renderer(self._world)
         except Exception as e:  # noqa: BLE001 - any failure is reported to the constructor's caller
             with self._cond:
                 self._error = str(e)
             self._ready.set()
             return
         self._ready.set()
-        last_print: bytes | None = None
-        last_camera = -1
         try:
-            while True:
-                started = time.monotonic()
-                self._wake.clear()  # before reading the inputs, so a change made after this wakes the next wait
-                with self._cond:
-                    if self._stop:
-                        break
-                    world, camera, version, dirty = self._world, self._camera, self._camera_version, self._dirty
-                    self._dirty = False
-                # A new renderer (another detail, another world) is made outside world.lock: building its
-                # model copy and uploading meshes takes a while, and physics must not wait for it.
-                if self._switch_to is not None:
-                    log.info("camera detail %s -> %s (frame budget %.0f ms)", self.detail, self._switch_to,
-                             self._period * 1000)
-                    self.detail, self._switch_to = self._switch_to, None
-                    renderer.close()
-                    renderer = self._make_renderer(world)
-                    dirty = True
-                if not renderer.is_current_for(world):
-                    renderer.close()
-                    renderer = self._make_renderer(world)
-                    dirty = True
-                with world.lock:
-                    if not renderer.is_current_for(world):  # the model was replaced meanwhile: next tick
-                        with self._cond:
-                            self._dirty = True
-                        continue
-                    fp = _fingerprint(world.data)
-                    changed = dirty or fp != last_print or version != last_camera
-                    if changed:
-                        renderer.update_scene(camera)
-                if changed:
-                    last_print, last_camera = fp, version
-                    self._publish(renderer, started)
-                else:
-                    self._last_change = None
-                self._wake.wait(max(0.0, self._period - (time.monotonic() - started)))
+            while self._tick():
+                pass
         except Exception as e:
             log.exception("render thread stopped")
             with self._cond:
@@ -227,8 +225,60 @@ class FrameStreamer:
                 self._stop = True
                 self._cond.notify_all()
         finally:
-            if renderer is not None:
-                renderer.close()
+            self._renderer.close()
+
+    def _tick(self) -> bool:
+        """One look at the world: draw it if it changed and the frame rate allows. False once stopped.
+
+        The world is looked at every POLL_S, not once a period: a taped run's frames reach the world every 20 or
+        40 ms (whole control chunks, 30 a second on average), and a fixed 1/fps grid drifting against them sees
+        two in one period and none in the next, so about a fifth were never drawn. Drawing each change when it
+        is seen, with the rate held to fps on average by `FrameTokens`, draws them all.
+        """
+        started = time.monotonic()
+        self._wake.clear()  # before reading the inputs, so a change made after this wakes the next wait
+        with self._cond:
+            if self._stop:
+                return False
+            world, camera, version, dirty = self._world, self._camera, self._camera_version, self._dirty
+            self._dirty = False
+        dirty = self._current_renderer(world) or dirty
+        renderer = self._renderer
+        with world.lock:
+            if not renderer.is_current_for(world):  # the model was replaced meanwhile: next tick
+                with self._cond:
+                    self._dirty = True
+                return True
+            fp = _fingerprint(world.data)
+            changed = dirty or fp != self._last_print or version != self._last_camera
+            draw = changed and self._tokens.take(started)
+            if draw:
+                renderer.update_scene(camera)
+        if draw:
+            self._last_print, self._last_camera = fp, version
+            self._publish(renderer, started)
+        elif changed and dirty:  # held back by the frame rate: the forced redraw is still owed
+            with self._cond:
+                self._dirty = True
+        elif not changed and self._last_change is not None and started - self._last_change > 2 * self._period:
+            self._last_change = None  # the world has been still: the next change starts a new run
+        self._wake.wait(self._tokens.wait(time.monotonic(), POLL_S) if changed and not draw else POLL_S)
+        return True
+
+    def _current_renderer(self, world: Any) -> bool:
+        """Make a new Renderer when the detail or the world changed; True if it did (a redraw is due then).
+
+        Outside world.lock: building its model copy and uploading meshes takes a while, and physics must not
+        wait for it."""
+        if self._switch_to is None and self._renderer.is_current_for(world):
+            return False
+        if self._switch_to is not None:
+            log.info("camera detail %s -> %s (frame budget %.0f ms)", self.detail, self._switch_to,
+                     self._period * 1000)
+            self.detail, self._switch_to = self._switch_to, None
+        self._renderer.close()
+        self._renderer = self._make_renderer(world)
+        return True
 
     def _count_missed(self, started: float) -> int:
         """Whole frame periods since the last frame of this run of changes that got no frame of their own."""

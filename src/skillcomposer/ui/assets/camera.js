@@ -1,7 +1,7 @@
 // Runs once when the camera component mounts (`element` is its root). Counts frames actually decoded and drawn
 // (an <img> fires `load` per new src) and shows frames per second over the image. The count is also on
 // window.__scFrames so a browser test can measure what the page draws, not what the server sends.
-// Each frame's JPEG starts with a comment "sc n=<frame> m=<missed> d=<detail>" (sim/render.py): gaps in n are
+// Each frame's JPEG starts with a comment "sc n=<frame> m=<missed> d=<detail>" (ui/streamer.py): gaps in n are
 // frames the server rendered that this page never drew, m counts ticks the server could not render in time.
 window.__scFrames = window.__scFrames || 0;
 window.__scFrameTimes = window.__scFrameTimes || [];  // performance.now() of recent drawn frames
