@@ -13,6 +13,7 @@ import os
 import threading
 from html import escape
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
@@ -125,133 +126,151 @@ class StudyApp:
 
 
 def build(sapp: StudyApp) -> gr.Blocks:
-    study, app = sapp.study, sapp.app
-    sus_texts = sus_items()
+    """The study page: a welcome, the task view, the questionnaire and the end, one visible at a time."""
     with gr.Blocks(title="SkillComposer study") as demo:
+        ui = SimpleNamespace()
         gr.HTML('<div class="sc-title">SkillComposer <span>user study</span></div>')
-        with gr.Column(visible=True, elem_id="sc-study-welcome") as id_col:
+        with gr.Column(visible=True, elem_id="sc-study-welcome") as ui.id_col:
             gr.HTML("<p>Welcome. Enter the participant id the researcher gave you, then press Start.</p>")
-            pid = gr.Textbox(label="Participant id", placeholder="e.g. P01", elem_id="sc-study-pid")
-            start_b = gr.Button("Start", variant="primary", elem_id="sc-study-start")
-        with gr.Column(visible=False, elem_id="sc-study-task") as task_col:
-            header = gr.HTML("", elem_id="sc-study-header")
-            instruction = gr.HTML("", elem_id="sc-study-instruction")
-            with gr.Row(equal_height=False):
-                with gr.Column(scale=5, min_width=660):
-                    camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE,
-                                     js_on_load=stream.camera_js(), elem_id="sc-camera", padding=False)
-                    view_pick = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Camera view", elem_id="sc-view")
-                with gr.Column(scale=4, min_width=420):
-                    chatbot = gr.Chatbot(value=[], height=420, elem_id="sc-chat", show_label=False,
-                                         render_markdown=False, feedback_options=None, buttons=["copy"],
-                                         placeholder="Tell the robot what to do.")
-                    with gr.Row():
-                        prompt = gr.Textbox(show_label=False, scale=5, elem_id="sc-prompt", max_lines=4,
-                                            placeholder="Tell the robot what to do")
-                        send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
-                    with gr.Row():
-                        done_b = gr.Button("Done: the task is complete", variant="primary", elem_id="sc-study-done")
-                        giveup_b = gr.Button("Give up on this task", variant="stop", elem_id="sc-study-giveup")
-        with gr.Column(visible=False, elem_id="sc-study-questionnaire") as q_col:
-            q_header = gr.HTML("", elem_id="sc-study-qheader")
-            radios: list[gr.Radio] = []
-            if study.sus:
-                gr.HTML("<p>How much do you agree with each statement about the system you just used?</p>")
-                for i, text in enumerate(sus_texts, start=1):
-                    radios.append(gr.Radio([(f"{n} {SUS_SCALE[n - 1]}", n) for n in range(1, SUS_POINTS + 1)],
-                                           label=f"{i}. {text}", elem_id=f"sc-q-sus{i}"))
-            for item in study.likert:
-                choices = [(str(n), n) for n in range(1, LIKERT_POINTS + 1)]
-                radios.append(gr.Radio(choices, label=item.text, info=f"1 = {item.low} · {LIKERT_POINTS} = "
-                                       f"{item.high}", elem_id=f"sc-q-{item.id}"))
-            submit_b = gr.Button("Submit answers", variant="primary", elem_id="sc-study-submit")
-        with gr.Column(visible=False, elem_id="sc-study-end") as end_col:
+            ui.pid = gr.Textbox(label="Participant id", placeholder="e.g. P01", elem_id="sc-study-pid")
+            ui.start_b = gr.Button("Start", variant="primary", elem_id="sc-study-start")
+        with gr.Column(visible=False, elem_id="sc-study-task") as ui.task_col:
+            _task_view(ui)
+        with gr.Column(visible=False, elem_id="sc-study-questionnaire") as ui.q_col:
+            _questionnaire(ui, sapp.study)
+        with gr.Column(visible=False, elem_id="sc-study-end") as ui.end_col:
             gr.HTML("<h2>Thank you!</h2><p>You have finished the study. Please tell the researcher.</p>")
-        status = gr.HTML("", elem_id="sc-study-status")
-
-        views = [id_col, task_col, q_col, end_col, header, instruction, chatbot, q_header, *radios]
-
-        def view(key: str, note: str = "", ok: bool = True) -> list[Any]:
-            run = sapp.run(key)
-            kind = "welcome" if run is None else run.step.kind
-            out: list[Any] = [gr.update(visible=kind == "welcome"), gr.update(visible=kind == "task"),
-                              gr.update(visible=kind == "questionnaire"), gr.update(visible=kind == "end")]
-            if kind == "task":
-                out += [f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}</div>',
-                        f'<div class="sc-instruction"><b>Your task:</b> {escape(run.step.task.instruction)}</div>',
-                        app.chat_of(key), gr.update()]
-            elif kind == "questionnaire":
-                title = (f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}: '
-                         'questions about the system you just used</div>')
-                out += [gr.update(), gr.update(), gr.update(), title]
-            else:
-                out += [gr.update()] * 4
-            out += [gr.update(value=None) if kind == "questionnaire" else gr.update() for _ in radios]
-            return [*out, status_html(note, ok) if note else ""]
-
-        outputs = [*views, status]
-
-        def guarded(fn):
-            def handler(*args: Any):
-                *inputs, request = args
-                key = _key(request)
-                try:
-                    note = fn(key, *inputs) or ""
-                    return view(key, note)
-                except (ValueError, Busy, TooManySessions) as e:
-                    return view(key, str(e), ok=False)
-            return handler
-
-        def on_start(key: str, participant: str) -> str:
-            sapp.begin(key, participant)
-            return ""
-
-        def on_submit_q(key: str, *values: Any) -> str:
-            sapp.answer(key, dict(zip(questionnaire_items(study), values)))
-            return "Thank you, answers saved."
-
-        def start_handler(participant, request: gr.Request):
-            return guarded(on_start)(participant, request)
-
-        def done_handler(request: gr.Request):
-            return guarded(lambda k: sapp.finish(k, "done"))(request)
-
-        def giveup_handler(request: gr.Request):
-            return guarded(lambda k: sapp.finish(k, "gave_up"))(request)
-
-        start_b.click(start_handler, [pid], outputs, **QUICK)
-        pid.submit(start_handler, [pid], outputs, **QUICK)
-        done_b.click(done_handler, None, outputs, **QUICK)
-        giveup_b.click(giveup_handler, None, outputs, **QUICK)
-
-        # Gradio puts gr.Request at the annotated parameter's position among the inputs, hence request first.
-        def q_handler(request: gr.Request, *values: Any):
-            return guarded(on_submit_q)(*values, request)
-
-        submit_b.click(q_handler, radios, outputs, **QUICK)
-
-        def on_send(text: str, request: gr.Request):
-            key = _key(request)
-            if sapp.run(key) is None or sapp.run(key).step.kind != "task":
-                yield gr.update(), gr.update()
-                return
-            box: Any = ""
-            for history, _lib in app.turn(key, text):
-                yield history, box
-                box = gr.update()
-
-        for trigger in (prompt.submit, send.click):
-            trigger(on_send, [prompt], [chatbot, prompt], **QUICK)
-
-        camera_stream = camera_stream_for(app)
-
-        demo.load(camera_stream, None, camera, **QUICK)
-        view_pick.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view_pick], None, **QUICK)
-        def on_unload(request: gr.Request):
-            sapp.close(_key(request))
-
-        demo.unload(on_unload)
+        ui.status = gr.HTML("", elem_id="sc-study-status")
+        _wire_steps(sapp, ui)
+        _wire_task(demo, sapp, ui)
     return demo
+
+
+def _task_view(ui: SimpleNamespace) -> None:
+    ui.header = gr.HTML("", elem_id="sc-study-header")
+    ui.instruction = gr.HTML("", elem_id="sc-study-instruction")
+    with gr.Row(equal_height=False):
+        with gr.Column(scale=5, min_width=660):
+            ui.camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE,
+                                js_on_load=stream.camera_js(), elem_id="sc-camera", padding=False)
+            ui.view_pick = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Camera view", elem_id="sc-view")
+        with gr.Column(scale=4, min_width=420):
+            ui.chatbot = gr.Chatbot(value=[], height=420, elem_id="sc-chat", show_label=False,
+                                    render_markdown=False, feedback_options=None, buttons=["copy"],
+                                    placeholder="Tell the robot what to do.")
+            with gr.Row():
+                ui.prompt = gr.Textbox(show_label=False, scale=5, elem_id="sc-prompt", max_lines=4,
+                                       placeholder="Tell the robot what to do")
+                ui.send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
+            with gr.Row():
+                ui.done_b = gr.Button("Done: the task is complete", variant="primary", elem_id="sc-study-done")
+                ui.giveup_b = gr.Button("Give up on this task", variant="stop", elem_id="sc-study-giveup")
+
+
+def _questionnaire(ui: SimpleNamespace, study: Study) -> None:
+    ui.q_header = gr.HTML("", elem_id="sc-study-qheader")
+    ui.radios = []
+    if study.sus:
+        gr.HTML("<p>How much do you agree with each statement about the system you just used?</p>")
+        for i, text in enumerate(sus_items(), start=1):
+            ui.radios.append(gr.Radio([(f"{n} {SUS_SCALE[n - 1]}", n) for n in range(1, SUS_POINTS + 1)],
+                                      label=f"{i}. {text}", elem_id=f"sc-q-sus{i}"))
+    for item in study.likert:
+        choices = [(str(n), n) for n in range(1, LIKERT_POINTS + 1)]
+        ui.radios.append(gr.Radio(choices, label=item.text, info=f"1 = {item.low} · {LIKERT_POINTS} = "
+                                  f"{item.high}", elem_id=f"sc-q-{item.id}"))
+    ui.submit_b = gr.Button("Submit answers", variant="primary", elem_id="sc-study-submit")
+
+
+def _step_view(sapp: StudyApp, ui: SimpleNamespace, key: str, note: str = "", ok: bool = True) -> list[Any]:
+    """Updates for every output of a step change: which column shows, its texts, cleared answers, the status."""
+    run = sapp.run(key)
+    kind = "welcome" if run is None else run.step.kind
+    out: list[Any] = [gr.update(visible=kind == "welcome"), gr.update(visible=kind == "task"),
+                      gr.update(visible=kind == "questionnaire"), gr.update(visible=kind == "end")]
+    if kind == "task":
+        out += [f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}</div>',
+                f'<div class="sc-instruction"><b>Your task:</b> {escape(run.step.task.instruction)}</div>',
+                sapp.app.chat_of(key), gr.update()]
+    elif kind == "questionnaire":
+        title = (f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}: '
+                 'questions about the system you just used</div>')
+        out += [gr.update(), gr.update(), gr.update(), title]
+    else:
+        out += [gr.update()] * 4
+    out += [gr.update(value=None) if kind == "questionnaire" else gr.update() for _ in ui.radios]
+    return [*out, status_html(note, ok) if note else ""]
+
+
+def _wire_steps(sapp: StudyApp, ui: SimpleNamespace) -> None:
+    """Start, Done, Give up and Submit: each moves the tab's run on a step and redraws the whole view."""
+    outputs = [ui.id_col, ui.task_col, ui.q_col, ui.end_col, ui.header, ui.instruction, ui.chatbot, ui.q_header,
+               *ui.radios, ui.status]
+
+    def guarded(fn):
+        def handler(*args: Any):
+            *inputs, request = args
+            key = _key(request)
+            try:
+                note = fn(key, *inputs) or ""
+                return _step_view(sapp, ui, key, note)
+            except (ValueError, Busy, TooManySessions) as e:
+                return _step_view(sapp, ui, key, str(e), ok=False)
+        return handler
+
+    def on_start(key: str, participant: str) -> str:
+        sapp.begin(key, participant)
+        return ""
+
+    def on_submit_q(key: str, *values: Any) -> str:
+        sapp.answer(key, dict(zip(questionnaire_items(sapp.study), values)))
+        return "Thank you, answers saved."
+
+    def start_handler(participant, request: gr.Request):
+        return guarded(on_start)(participant, request)
+
+    def done_handler(request: gr.Request):
+        return guarded(lambda k: sapp.finish(k, "done"))(request)
+
+    def giveup_handler(request: gr.Request):
+        return guarded(lambda k: sapp.finish(k, "gave_up"))(request)
+
+    ui.start_b.click(start_handler, [ui.pid], outputs, **QUICK)
+    ui.pid.submit(start_handler, [ui.pid], outputs, **QUICK)
+    ui.done_b.click(done_handler, None, outputs, **QUICK)
+    ui.giveup_b.click(giveup_handler, None, outputs, **QUICK)
+
+    # Gradio puts gr.Request at the annotated parameter's position among the inputs, hence request first.
+    def q_handler(request: gr.Request, *values: Any):
+        return guarded(on_submit_q)(*values, request)
+
+    ui.submit_b.click(q_handler, ui.radios, outputs, **QUICK)
+
+
+def _wire_task(demo: gr.Blocks, sapp: StudyApp, ui: SimpleNamespace) -> None:
+    """The chat (only during a task), the camera stream and view, and closing the tab's run on unload."""
+    app = sapp.app
+
+    def on_send(text: str, request: gr.Request):
+        key = _key(request)
+        if sapp.run(key) is None or sapp.run(key).step.kind != "task":
+            yield gr.update(), gr.update()
+            return
+        box: Any = ""
+        for history, _lib in app.turn(key, text):
+            yield history, box
+            box = gr.update()
+
+    for trigger in (ui.prompt.submit, ui.send.click):
+        trigger(on_send, [ui.prompt], [ui.chatbot, ui.prompt], **QUICK)
+
+    demo.load(camera_stream_for(app), None, ui.camera, **QUICK)
+    ui.view_pick.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [ui.view_pick], None, **QUICK)
+
+    def on_unload(request: gr.Request):
+        sapp.close(_key(request))
+
+    demo.unload(on_unload)
 
 
 def launch_study(config: Config, study: Study, out_dir: str | Path, *, host: str = "127.0.0.1", port: int = 7860,

@@ -11,6 +11,7 @@ import asyncio
 import logging
 import os
 from importlib import resources
+from types import SimpleNamespace
 from typing import Any
 
 os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")  # before gradio is imported: no phoning home
@@ -85,172 +86,201 @@ def _library_updates(view: LibraryView, keep: str | None = None) -> tuple[str, A
 
 
 def build(app: App) -> gr.Blocks:
-    cfg = app.config
+    """The main page: camera and manual control on the left, chat, skill library and settings on the right."""
     with gr.Blocks(title="SkillComposer") as demo:
+        ui = SimpleNamespace()
         with gr.Row(elem_classes="sc-top"):
             gr.HTML('<div class="sc-title">SkillComposer <span>plain-language robot programming</span></div>')
-            banner = gr.HTML(backend_banner(cfg), elem_id="sc-banner")
+            ui.banner = gr.HTML(backend_banner(app.config), elem_id="sc-banner")
         with gr.Row(equal_height=False):
             with gr.Column(scale=5, min_width=660):
-                camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE, js_on_load=stream.camera_js(),
-                                 elem_id="sc-camera", padding=False)
-                with gr.Row(elem_classes="sc-camctl"):
-                    cam_buttons = [
-                        (gr.Button("⟲ orbit left", size="sm", elem_id="sc-orbit-left"), ("orbit", -ORBIT_DEG, 0.0)),
-                        (gr.Button("orbit right ⟳", size="sm", elem_id="sc-orbit-right"), ("orbit", ORBIT_DEG, 0.0)),
-                        (gr.Button("▲ higher", size="sm"), ("orbit", 0.0, -ORBIT_DEG)),
-                        (gr.Button("▼ lower", size="sm"), ("orbit", 0.0, ORBIT_DEG)),
-                        (gr.Button("+ zoom in", size="sm", elem_id="sc-zoom-in"), ("zoom", ZOOM)),
-                        (gr.Button("− zoom out", size="sm"), ("zoom", 1.0 / ZOOM)),
-                    ]
-                with gr.Row(elem_classes="sc-camctl"):
-                    view = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Preset view", scale=3,
-                                    elem_id="sc-view")
-                    view_reset = gr.Button("Reset view", size="sm", scale=1, elem_id="sc-view-reset")
-                    cam_buttons.append((view_reset, ("reset",)))
-                with gr.Column(variant="panel", elem_classes="sc-manual"):
-                    gr.HTML('<div class="sc-h">Manual control <span>x: your right · y: away from you · '
-                            'z: up</span></div>')
-                    step = gr.Radio(list(STEP_CHOICES), value=DEFAULT_STEP, label="Step", elem_id="sc-step")
-                    with gr.Row():
-                        jogs = [(gr.Button(label, size="sm", elem_classes="sc-jog"), d) for label, d in JOGS]
-                    with gr.Row():
-                        open_b = gr.Button("Open gripper", size="sm", elem_id="sc-open")
-                        close_b = gr.Button("Close gripper", size="sm", elem_id="sc-close")
-                        home_b = gr.Button("Home", size="sm", elem_id="sc-home")
-                    with gr.Row():
-                        scene = gr.Dropdown(list(SCENES), value=cfg.scene, label="Scene", scale=2,
-                                            elem_id="sc-scene")
-                        reset_b = gr.Button("Reset scene", size="sm", scale=1, elem_id="sc-reset")
-                        undo_b = gr.Button("Undo last program", size="sm", scale=1, elem_id="sc-undo")
-                    manual_status = gr.HTML("", elem_id="sc-manual-status")
+                _camera_controls(ui)
+                _manual_controls(ui, app.config)
             with gr.Column(scale=4, min_width=420):
-                chatbot = gr.Chatbot(value=[], height=470, elem_id="sc-chat", show_label=False,
-                                     render_markdown=False, feedback_options=None, buttons=["copy"],
-                                     placeholder="Tell the robot what to do, e.g. <b>Stack all the cubes</b>.")
-                with gr.Row():
-                    prompt = gr.Textbox(placeholder="e.g. Stack all the cubes", show_label=False, scale=5,
-                                        elem_id="sc-prompt", max_lines=4)
-                    send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
-                gr.Examples([[e] for e in EXAMPLES], inputs=[prompt], label="Try")
+                _chat_box(ui)
                 with gr.Tabs():
                     with gr.Tab("Skill library", elem_id="sc-tab-library"):
-                        library = gr.HTML(library_panel.library_html([], {}), elem_id="sc-library")
-                        with gr.Row():
-                            pick = gr.Dropdown([], label="Skill", scale=2, elem_id="sc-pick")
-                            refresh_b = gr.Button("Refresh", size="sm", scale=1, elem_id="sc-lib-refresh")
-                        with gr.Row():
-                            new_name = gr.Textbox(label="Name", scale=2, elem_id="sc-newname")
-                            rename_b = gr.Button("Rename", size="sm", scale=1, elem_id="sc-rename")
-                        desc = gr.Textbox(label="Description", lines=2, elem_id="sc-desc")
-                        with gr.Row():
-                            desc_b = gr.Button("Save description", size="sm", elem_id="sc-save-desc")
-                            delete_b = gr.Button("Delete skill", size="sm", variant="stop", elem_id="sc-delete")
-                        lib_status = gr.HTML("", elem_id="sc-lib-status")
+                        _library_panel(ui)
                     with gr.Tab("Settings", elem_id="sc-tab-settings"):
-                        llm = cfg.llm
-                        backend = gr.Dropdown(list(BACKENDS), value=llm.backend, label="LLM backend",
-                                              info="offline = the built-in planner, no model")
-                        model = gr.Textbox(value=llm.model or "", label="Model", placeholder="e.g. gpt-4o-mini")
-                        base_url = gr.Textbox(value=llm.base_url or "", label="Base URL",
-                                              placeholder="e.g. http://127.0.0.1:8080/v1")
-                        api_key = gr.Textbox(value="", type="password", label="API key",
-                                             placeholder=("set (hidden); type to replace" if llm.api_key
-                                                          else "not needed for a local server"))
-                        variant = gr.Dropdown(list(VARIANTS), value=cfg.loop.variant, label="Variant",
-                                              info="coder · coder+eval · coder+stitch · full (the paper's systems)")
-                        dry_run = gr.Checkbox(value=cfg.loop.dry_run, label="Dry run in a copy of the world first")
-                        apply_b = gr.Button("Apply settings", variant="primary", size="sm", elem_id="sc-apply")
-                        settings_status = gr.HTML("", elem_id="sc-settings-status")
-
-        # ---- camera
-
-        camera_stream = camera_stream_for(app)
-
-        demo.load(camera_stream, None, camera, **QUICK)
-
-        for btn, (op, *args) in cam_buttons:
-            btn.click(keyed(lambda k, _op=op, _args=tuple(args): app.camera(k, _op, *_args)), None, None, **QUICK)
-        view.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [view], None, **QUICK)
-
-        # ---- chat
-
-        def on_submit(text: str, keep: str | None, request: gr.Request):
-            # Clear the box once: later updates must not wipe what the user types while the arm moves.
-            box: Any = ""
-            status: Any = ""  # an old "Undone" or jog line would read as news about this turn
-            for history, lib in app.turn(_key(request), text):
-                if lib is None:
-                    yield history, box, gr.update(), gr.update(), status
-                else:
-                    yield (history, box, *_library_updates(lib, keep), status)
-                box = status = gr.update()
-
-        for trigger in (prompt.submit, send.click):
-            trigger(on_submit, [prompt, pick], [chatbot, prompt, library, pick, manual_status], **QUICK)
-
-        # ---- manual control
-
-        for btn, d in jogs:
-            btn.click(keyed(lambda k, s, _d=d: app.jog(k, _d, s), 1), [step], [manual_status], **QUICK)
-        open_b.click(keyed(lambda k: app.grip(k, True)), None, [manual_status], **QUICK)
-        close_b.click(keyed(lambda k: app.grip(k, False)), None, [manual_status], **QUICK)
-        home_b.click(keyed(app.home), None, [manual_status], **QUICK)
-        undo_b.click(keyed(app.undo), None, [manual_status], **QUICK)
-        reset_b.click(keyed(app.reset, 1), [scene], [manual_status, chatbot], **QUICK)
-        scene.input(keyed(app.reset, 1), [scene], [manual_status, chatbot], **QUICK)  # choosing a scene opens it
-
-        # ---- skill library
-
-        def lib_action(fn):
-            def handler(*args: Any):
-                keep = args[0] if args else None
-                try:
-                    msg, ok = fn(*args), True
-                except (ValueError, KeyError, LookupError) as e:
-                    msg, ok = str(e), False
-                view_ = app.library_view()
-                if ok and fn is app.rename:
-                    keep = (args[1] or "").strip()
-                return (*_library_updates(view_, keep), status_html(msg, ok))
-            return handler
-
-        lib_outputs = [library, pick, lib_status]
-        rename_b.click(lib_action(app.rename), [pick, new_name], lib_outputs, **QUICK)
-        desc_b.click(lib_action(app.describe), [pick, desc], lib_outputs, **QUICK)
-        delete_b.click(lib_action(app.delete), [pick], lib_outputs, **QUICK)
-        refresh_b.click(lib_action(lambda keep: "Library reloaded."), [pick], lib_outputs, **QUICK)
-
-        def on_pick(name: str | None):
-            m = app.macro(name) if name else None
-            return (m.description if m else ""), (name or "")
-
-        pick.change(on_pick, [pick], [desc, new_name], **QUICK)
-
-        # ---- settings
-
-        def on_apply(b, m, url, key, var, dry, request: gr.Request):
-            status, new_banner = app.apply_settings(_key(request), b, m, url, key, var, dry)
-            return status, (new_banner if new_banner is not None else gr.update()), ""
-
-        apply_b.click(on_apply, [backend, model, base_url, api_key, variant, dry_run],
-                      [settings_status, banner, api_key], **QUICK)
-
-        # ---- load / unload
-
-        def on_load(request: gr.Request):
-            key = _key(request)
-            try:
-                user = app.user(key)
-            except TooManySessions as e:
-                return ([{"role": "assistant", "content": status_html(str(e), ok=False)}], gr.update(),
-                        gr.update(), gr.update(), gr.update())
-            return (app.chat_of(key), *_library_updates(app.library_view()), backend_banner(user.session.config),
-                    gr.update(value=user.session.scene))
-
-        demo.load(on_load, None, [chatbot, library, pick, banner, scene], **QUICK)
-        demo.unload(keyed(app.close))
+                        _settings_panel(ui, app.config)
+        _wire_camera(demo, app, ui)
+        _wire_chat(app, ui)
+        _wire_manual(app, ui)
+        _wire_library(app, ui)
+        _wire_settings(app, ui)
+        _wire_load(demo, app, ui)
     return demo
+
+
+# ---- the page's parts: each puts its components on `ui` for the wiring below
+
+
+def _camera_controls(ui: SimpleNamespace) -> None:
+    ui.camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE, js_on_load=stream.camera_js(),
+                        elem_id="sc-camera", padding=False)
+    with gr.Row(elem_classes="sc-camctl"):
+        ui.cam_buttons = [
+            (gr.Button("⟲ orbit left", size="sm", elem_id="sc-orbit-left"), ("orbit", -ORBIT_DEG, 0.0)),
+            (gr.Button("orbit right ⟳", size="sm", elem_id="sc-orbit-right"), ("orbit", ORBIT_DEG, 0.0)),
+            (gr.Button("▲ higher", size="sm"), ("orbit", 0.0, -ORBIT_DEG)),
+            (gr.Button("▼ lower", size="sm"), ("orbit", 0.0, ORBIT_DEG)),
+            (gr.Button("+ zoom in", size="sm", elem_id="sc-zoom-in"), ("zoom", ZOOM)),
+            (gr.Button("− zoom out", size="sm"), ("zoom", 1.0 / ZOOM)),
+        ]
+    with gr.Row(elem_classes="sc-camctl"):
+        ui.view = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Preset view", scale=3, elem_id="sc-view")
+        view_reset = gr.Button("Reset view", size="sm", scale=1, elem_id="sc-view-reset")
+        ui.cam_buttons.append((view_reset, ("reset",)))
+
+
+def _manual_controls(ui: SimpleNamespace, cfg: Config) -> None:
+    with gr.Column(variant="panel", elem_classes="sc-manual"):
+        gr.HTML('<div class="sc-h">Manual control <span>x: your right · y: away from you · z: up</span></div>')
+        ui.step = gr.Radio(list(STEP_CHOICES), value=DEFAULT_STEP, label="Step", elem_id="sc-step")
+        with gr.Row():
+            ui.jogs = [(gr.Button(label, size="sm", elem_classes="sc-jog"), d) for label, d in JOGS]
+        with gr.Row():
+            ui.open_b = gr.Button("Open gripper", size="sm", elem_id="sc-open")
+            ui.close_b = gr.Button("Close gripper", size="sm", elem_id="sc-close")
+            ui.home_b = gr.Button("Home", size="sm", elem_id="sc-home")
+        with gr.Row():
+            ui.scene = gr.Dropdown(list(SCENES), value=cfg.scene, label="Scene", scale=2, elem_id="sc-scene")
+            ui.reset_b = gr.Button("Reset scene", size="sm", scale=1, elem_id="sc-reset")
+            ui.undo_b = gr.Button("Undo last program", size="sm", scale=1, elem_id="sc-undo")
+        ui.manual_status = gr.HTML("", elem_id="sc-manual-status")
+
+
+def _chat_box(ui: SimpleNamespace) -> None:
+    ui.chatbot = gr.Chatbot(value=[], height=470, elem_id="sc-chat", show_label=False, render_markdown=False,
+                            feedback_options=None, buttons=["copy"],
+                            placeholder="Tell the robot what to do, e.g. <b>Stack all the cubes</b>.")
+    with gr.Row():
+        ui.prompt = gr.Textbox(placeholder="e.g. Stack all the cubes", show_label=False, scale=5,
+                               elem_id="sc-prompt", max_lines=4)
+        ui.send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
+    gr.Examples([[e] for e in EXAMPLES], inputs=[ui.prompt], label="Try")
+
+
+def _library_panel(ui: SimpleNamespace) -> None:
+    ui.library = gr.HTML(library_panel.library_html([], {}), elem_id="sc-library")
+    with gr.Row():
+        ui.pick = gr.Dropdown([], label="Skill", scale=2, elem_id="sc-pick")
+        ui.refresh_b = gr.Button("Refresh", size="sm", scale=1, elem_id="sc-lib-refresh")
+    with gr.Row():
+        ui.new_name = gr.Textbox(label="Name", scale=2, elem_id="sc-newname")
+        ui.rename_b = gr.Button("Rename", size="sm", scale=1, elem_id="sc-rename")
+    ui.desc = gr.Textbox(label="Description", lines=2, elem_id="sc-desc")
+    with gr.Row():
+        ui.desc_b = gr.Button("Save description", size="sm", elem_id="sc-save-desc")
+        ui.delete_b = gr.Button("Delete skill", size="sm", variant="stop", elem_id="sc-delete")
+    ui.lib_status = gr.HTML("", elem_id="sc-lib-status")
+
+
+def _settings_panel(ui: SimpleNamespace, cfg: Config) -> None:
+    llm = cfg.llm
+    ui.backend = gr.Dropdown(list(BACKENDS), value=llm.backend, label="LLM backend",
+                             info="offline = the built-in planner, no model")
+    ui.model = gr.Textbox(value=llm.model or "", label="Model", placeholder="e.g. gpt-4o-mini")
+    ui.base_url = gr.Textbox(value=llm.base_url or "", label="Base URL", placeholder="e.g. http://127.0.0.1:8080/v1")
+    ui.api_key = gr.Textbox(value="", type="password", label="API key",
+                            placeholder=("set (hidden); type to replace" if llm.api_key
+                                         else "not needed for a local server"))
+    ui.variant = gr.Dropdown(list(VARIANTS), value=cfg.loop.variant, label="Variant",
+                             info="coder · coder+eval · coder+stitch · full (the paper's systems)")
+    ui.dry_run = gr.Checkbox(value=cfg.loop.dry_run, label="Dry run in a copy of the world first")
+    ui.apply_b = gr.Button("Apply settings", variant="primary", size="sm", elem_id="sc-apply")
+    ui.settings_status = gr.HTML("", elem_id="sc-settings-status")
+
+
+# ---- the wiring
+
+
+def _wire_camera(demo: gr.Blocks, app: App, ui: SimpleNamespace) -> None:
+    demo.load(camera_stream_for(app), None, ui.camera, **QUICK)
+    for btn, (op, *args) in ui.cam_buttons:
+        btn.click(keyed(lambda k, _op=op, _args=tuple(args): app.camera(k, _op, *_args)), None, None, **QUICK)
+    ui.view.input(keyed(lambda k, name: app.camera(k, "view", name), 1), [ui.view], None, **QUICK)
+
+
+def _wire_chat(app: App, ui: SimpleNamespace) -> None:
+    def on_submit(text: str, keep: str | None, request: gr.Request):
+        # Clear the box once: later updates must not wipe what the user types while the arm moves.
+        box: Any = ""
+        status: Any = ""  # an old "Undone" or jog line would read as news about this turn
+        for history, lib in app.turn(_key(request), text):
+            if lib is None:
+                yield history, box, gr.update(), gr.update(), status
+            else:
+                yield (history, box, *_library_updates(lib, keep), status)
+            box = status = gr.update()
+
+    for trigger in (ui.prompt.submit, ui.send.click):
+        trigger(on_submit, [ui.prompt, ui.pick], [ui.chatbot, ui.prompt, ui.library, ui.pick, ui.manual_status],
+                **QUICK)
+
+
+def _wire_manual(app: App, ui: SimpleNamespace) -> None:
+    status = [ui.manual_status]
+    for btn, d in ui.jogs:
+        btn.click(keyed(lambda k, s, _d=d: app.jog(k, _d, s), 1), [ui.step], status, **QUICK)
+    ui.open_b.click(keyed(lambda k: app.grip(k, True)), None, status, **QUICK)
+    ui.close_b.click(keyed(lambda k: app.grip(k, False)), None, status, **QUICK)
+    ui.home_b.click(keyed(app.home), None, status, **QUICK)
+    ui.undo_b.click(keyed(app.undo), None, status, **QUICK)
+    ui.reset_b.click(keyed(app.reset, 1), [ui.scene], [ui.manual_status, ui.chatbot], **QUICK)
+    # choosing a scene opens it
+    ui.scene.input(keyed(app.reset, 1), [ui.scene], [ui.manual_status, ui.chatbot], **QUICK)
+
+
+def _wire_library(app: App, ui: SimpleNamespace) -> None:
+    def lib_action(fn):
+        def handler(*args: Any):
+            keep = args[0] if args else None
+            try:
+                msg, ok = fn(*args), True
+            except (ValueError, KeyError, LookupError) as e:
+                msg, ok = str(e), False
+            view_ = app.library_view()
+            if ok and fn is app.rename:
+                keep = (args[1] or "").strip()
+            return (*_library_updates(view_, keep), status_html(msg, ok))
+        return handler
+
+    outputs = [ui.library, ui.pick, ui.lib_status]
+    ui.rename_b.click(lib_action(app.rename), [ui.pick, ui.new_name], outputs, **QUICK)
+    ui.desc_b.click(lib_action(app.describe), [ui.pick, ui.desc], outputs, **QUICK)
+    ui.delete_b.click(lib_action(app.delete), [ui.pick], outputs, **QUICK)
+    ui.refresh_b.click(lib_action(lambda keep: "Library reloaded."), [ui.pick], outputs, **QUICK)
+
+    def on_pick(name: str | None):
+        m = app.macro(name) if name else None
+        return (m.description if m else ""), (name or "")
+
+    ui.pick.change(on_pick, [ui.pick], [ui.desc, ui.new_name], **QUICK)
+
+
+def _wire_settings(app: App, ui: SimpleNamespace) -> None:
+    def on_apply(b, m, url, key, var, dry, request: gr.Request):
+        status, new_banner = app.apply_settings(_key(request), b, m, url, key, var, dry)
+        return status, (new_banner if new_banner is not None else gr.update()), ""
+
+    ui.apply_b.click(on_apply, [ui.backend, ui.model, ui.base_url, ui.api_key, ui.variant, ui.dry_run],
+                     [ui.settings_status, ui.banner, ui.api_key], **QUICK)
+
+
+def _wire_load(demo: gr.Blocks, app: App, ui: SimpleNamespace) -> None:
+    def on_load(request: gr.Request):
+        key = _key(request)
+        try:
+            user = app.user(key)
+        except TooManySessions as e:
+            return ([{"role": "assistant", "content": status_html(str(e), ok=False)}], gr.update(),
+                    gr.update(), gr.update(), gr.update())
+        return (app.chat_of(key), *_library_updates(app.library_view()), backend_banner(user.session.config),
+                gr.update(value=user.session.scene))
+
+    demo.load(on_load, None, [ui.chatbot, ui.library, ui.pick, ui.banner, ui.scene], **QUICK)
+    demo.unload(keyed(app.close))
 
 
 def launch(config: Config, *, host: str = "127.0.0.1", port: int = 7860, library: Any = None,
