@@ -23,6 +23,17 @@ log = logging.getLogger(__name__)
 POLL_S = settings().poll_s  # how often the render thread looks for a change (render.yaml says why)
 
 
+def _name_os_thread(name: bytes) -> None:
+    """Give this thread its name in the OS too (Linux), so `top -H` and benchmarks/browser_stream.py can tell
+    the render thread's CPU from the other Python threads'. Nothing happens where prctl is not there."""
+    try:
+        import ctypes
+
+        ctypes.CDLL(None).prctl(15, name[:15], 0, 0, 0)  # 15: PR_SET_NAME
+    except (OSError, AttributeError):
+        pass
+
+
 class FrameTokens:
     """At most `fps` frames a second on average, but not on a grid: a frame may be drawn whenever a token is
     there. Tokens come at `fps` a second and up to `burst` are kept, so a change that comes 20 ms after the last
@@ -207,6 +218,7 @@ class FrameStreamer:
         return renderer
 
     def _run(self) -> None:
+        _name_os_thread(b"FrameStreamer")
         try:
             self._renderer = self._make_renderer(self._world)
         except Exception as e:  # noqa: BLE001 - any failure is reported to the constructor's caller
