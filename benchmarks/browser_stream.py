@@ -4,7 +4,7 @@ stage: frames the page drew per second, the dropped rate, and CPU per drawn fram
 (update, draw, JPEG), llvmpipe's raster threads, the server's other threads (Gradio's event loop, the pacer
 playing the taped run) and Chromium's processes (browser, renderer, GPU/compositor).
 
-    MUJOCO_GL=egl .venv/bin/python benchmarks/browser_stream.py [--detail auto full reduced fast] [--fps 30]
+    MUJOCO_GL=egl .venv/bin/python benchmarks/browser_stream.py [--detail auto full reduced coarse fast] [--fps 30]
 
 CPU from /proc (utime + stime per thread and process, 10 ms ticks); the load average is printed with every
 figure. Prints figures only; nothing is asserted.
@@ -135,7 +135,7 @@ def report(label: str, r: dict) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--detail", nargs="+", default=["auto"], choices=("auto", "full", "reduced", "fast"))
+    ap.add_argument("--detail", nargs="+", default=["auto"], choices=("auto", "full", "reduced", "coarse", "fast"))
     ap.add_argument("--fps", type=float, default=30.0)
     ap.add_argument("--prompt", default="Stack all the cubes")
     ap.add_argument("--trace", action="store_true", help="also a Chromium timeline trace, summarised")

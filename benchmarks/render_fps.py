@@ -36,6 +36,7 @@ WAYS = (
     ("full detail, buffer reused, tagged", {"detail": "full"}, None, True, True),
     ("reduced meshes", {"detail": "reduced"}, None, True, True),
     ("reduced meshes, 2 lights (darker)", {"detail": "reduced"}, 2, True, True),
+    ("coarse meshes", {"detail": "coarse"}, None, True, True),
     ("fast (collision shapes)", {"detail": "fast"}, None, True, True),
 )
 
@@ -228,7 +229,7 @@ def main() -> None:
           f"load average {load[0]:.2f}; mujoco {mujoco.__version__}")
     pipeline_cpu(world, args.camera, args.frames, args.quality)
     if args.walls:
-        for detail in ("full", "reduced", "fast"):
+        for detail in ("full", "reduced", "coarse", "fast"):
             report(f"detail={detail!r}, wall clock, {args.frames} frames",
                    time_renderer(world, args.camera, args.frames, args.quality, detail=detail))
     if not args.skip_slow:

@@ -123,6 +123,19 @@ def test_reduced_detail_draws_the_same_picture_with_fewer_triangles(world, rende
     assert clear(full, red) < 0.25 * clear(full, rough)  # close to full detail, unlike the collision shapes
 
 
+def test_coarse_detail_lies_between_reduced_and_the_collision_shapes(world, renderer):
+    from skillcomposer.sim import meshlod
+
+    m = world.model
+    assert meshlod.face_count(meshlod.reduced_model(m, R.COARSE_CELL_M)) < 0.6 * meshlod.face_count(
+        meshlod.reduced_model(m, R.REDUCED_CELL_M))
+    with R.Renderer(world, width=160, height=120, detail="coarse") as coarse, \
+            R.Renderer(world, width=160, height=120, detail="fast") as fast:
+        full, rough, fastest = renderer.render("main"), coarse.render("main"), fast.render("main")
+    clear = lambda a, b: float(np.mean(np.abs(a.astype(int) - b.astype(int)).max(axis=-1) > 40))
+    assert 0.0 < differs(full, rough) and clear(full, rough) < 0.5 * clear(full, fastest)
+
+
 def test_the_draw_copy_follows_colour_changes_and_leaves_the_world_model_alone(world, renderer):
     m = world.model
     floor_grid = m.geom_size[m.geom_type == mujoco.mjtGeom.mjGEOM_PLANE, 2].copy()

@@ -115,17 +115,17 @@ def test_streamer_follows_a_new_world(world):
 
 
 def test_auto_detail_steps_down_to_fast_when_drawing_cannot_keep_up(world):
-    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full, then reduced detail.
+    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full, reduced, then coarse detail.
     with FrameStreamer(world, "main", fps=1000, width=64, height=48) as s:
         assert s.detail == "full"
         n, _ = s.wait_for_frame(0, timeout=30)
         seen = []
-        for _ in range(2 * AUTO_WINDOW + 2):
+        for _ in range(3 * AUTO_WINDOW + 3):
             teleport(world, "Cube1", 0.002)
             n, jpeg = s.wait_for_frame(n, timeout=30)
             seen.append(jpeg_comment(jpeg).rsplit("d=", 1)[1])
         assert s.stats()["detail"] == "fast" and s.error is None
-        assert sorted(set(seen), key=seen.index) == ["full", "reduced", "fast"]  # in that order, each once
+        assert sorted(set(seen), key=seen.index) == ["full", "reduced", "coarse", "fast"]  # in order, each once
 
 
 def test_ticks_the_renderer_could_not_serve_while_the_world_moved_are_counted(world):

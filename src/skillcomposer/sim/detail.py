@@ -25,6 +25,7 @@ class RenderSettings:
     """The camera stream's numbers, from render.yaml (why each is what it is: there)."""
 
     reduced_cell_m: float
+    coarse_cell_m: float
     plane_grid_m: float
     auto_window: int
     up_margin: float
@@ -48,7 +49,7 @@ UP_MARGIN = settings().up_margin  # step up only when the upper level is predict
 
 
 class DetailLadder:
-    """levels: best first, e.g. ("full", "reduced", "fast"). `record(seconds)` after each frame returns the level
+    """levels: best first, e.g. ("full", "reduced", "coarse", "fast"). `record(seconds)` after each frame returns the level
     to switch to, or None to stay."""
 
     def __init__(self, levels: tuple[str, ...], period: float, window: int | None = None,

@@ -26,17 +26,20 @@ from .detail import settings
 from .render_camera import PRESET_NAMES, Camera, OrbitCamera, as_orbit, orbit_from_model_camera, preset
 from .render_gl import RenderError, RenderThreadError, Vec3, gl_backend, probe_gl_backend, select_gl_backend
 
-__all__ = ["AUTO_WINDOW", "DETAILS", "PRESET_NAMES", "REDUCED_CELL_M", "Camera", "OrbitCamera", "RenderError",
+__all__ = ["AUTO_WINDOW", "CELLS", "COARSE_CELL_M", "DETAILS", "PRESET_NAMES", "REDUCED_CELL_M", "Camera", "OrbitCamera", "RenderError",
            "RenderThreadError", "Renderer", "as_orbit", "gl_backend", "orbit_from_model_camera", "preset",
            "probe_gl_backend", "select_gl_backend"]
 
 log = logging.getLogger(__name__)
 
 # full: menagerie's visual meshes as shipped; reduced: the same meshes clustered on a REDUCED_CELL_M grid (about
-# half the triangles, the same picture to within a few pixels); fast: the robot drawn with its collision shapes
-# (about 3x less CPU per frame than full, and it looks like it). "auto" moves along this list both ways.
-DETAILS = ("full", "reduced", "fast")
+# half the triangles, the same picture to within a few pixels); coarse: clustered on COARSE_CELL_M (a fifth of
+# the triangles, faceted up close but the same shapes); fast: the robot drawn with its collision shapes (about
+# 3x less CPU per frame than full, and it looks like it). "auto" moves along this list both ways.
+DETAILS = ("full", "reduced", "coarse", "fast")
 REDUCED_CELL_M = settings().reduced_cell_m  # render.yaml says why
+COARSE_CELL_M = settings().coarse_cell_m
+CELLS = {"reduced": REDUCED_CELL_M, "coarse": COARSE_CELL_M}  # the details drawn from clustered meshes
 AUTO_WINDOW = settings().auto_window  # frames a FrameStreamer with detail="auto" looks at before deciding
 
 
@@ -58,10 +61,10 @@ class Renderer:
         self._world = world
         self._model = world.model
         # The GL context draws a copy of the same sizes (so it draws the world's MjData) with cheaper planes and,
-        # at "reduced", lighter meshes; the world's own model is never changed.
+        # at "reduced" and "coarse", lighter meshes; the world's own model is never changed.
         from .meshlod import draw_model
 
-        self._draw_model = draw_model(self._model, REDUCED_CELL_M if detail == "reduced" else None, world.lock)
+        self._draw_model = draw_model(self._model, CELLS.get(detail), world.lock)
         self._owner = threading.get_ident()
         self.width, self.height = int(width), int(height)
         self.backend = gl_backend()

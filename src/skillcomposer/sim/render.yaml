@@ -4,6 +4,10 @@
 # "reduced" detail: visual-mesh vertices merged on a grid this many metres apart. 4 mm is about 1.4 pixels at
 # the robot in the 640x480 front view; it halves the Panda's triangles with no pixel clearly different.
 reduced_cell_m: 0.004
+# "coarse" detail, the step before collision shapes: the same clustering on an 8 mm grid. A fifth of the
+# Panda's triangles (24k of 134k); 0.07% of pixels clearly unlike full (3.95% for collision shapes) at 10.6 ms
+# of CPU a frame against 15.2 (reduced) and 8.1 (fast), measured side by side at load 16 (2 cores).
+coarse_cell_m: 0.008
 # Planes are drawn as a lighting grid of quads this far apart at the least (the scene floor asks for 5 cm).
 plane_grid_m: 0.1
 # auto detail: frames looked at before a decision, the part of the period a level above must be predicted to

@@ -29,10 +29,11 @@ def register(subparsers) -> None:
                    help="most browser tabs served at once, each with its own world (default 8)")
     p.add_argument("--speed", type=float, default=1.0, help="playback speed of the arm in the camera "
                    "(1 = real time)")
-    p.add_argument("--camera-detail", dest="camera_detail", choices=("auto", "full", "reduced", "fast"),
-                   default="auto", help="robot meshes in the camera: full, reduced (the same meshes with about "
-                   "half the triangles, ~1.4x cheaper), fast (collision shapes, ~2.5x cheaper), or auto (full "
-                   "until it cannot keep up, then reduced, then fast; default)")
+    p.add_argument("--camera-detail", dest="camera_detail", choices=("auto", "full", "reduced", "coarse",
+                   "fast"), default="auto", help="robot meshes in the camera: full, reduced (the same meshes with "
+                   "about half the triangles, ~1.4x cheaper), coarse (a fifth of them, ~2x cheaper), fast "
+                   "(collision shapes, ~2.7x cheaper), or auto (full until it cannot keep up, then a step down at a "
+                   "time; default)")
     p.add_argument("--camera-fps", dest="camera_fps", type=float, default=30.0,
                    help="most frames per second the camera renders (default 30)")
     p.add_argument("--study", default=None, metavar="STUDY.yaml",

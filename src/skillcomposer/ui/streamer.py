@@ -71,9 +71,9 @@ def _fingerprint(data: Any) -> bytes:
 class FrameStreamer:
     """Renders a world in its own thread at up to `fps`, only when the world or the camera changed.
 
-    detail: "full", "reduced", "fast" (see Renderer), or "auto": full until the median time of the last 10 frames
-    (update, draw, encode) exceeds the frame budget (1/fps), then the next level down, and back up when the
-    level above is predicted to fit (sim/detail.py); `detail` says which is drawn now.
+    detail: "full", "reduced", "coarse", "fast" (see Renderer), or "auto": full until the median time of the last
+    10 frames (update, draw, encode) exceeds the frame budget (1/fps), then the next level down, and back up when
+    the level above is predicted to fit (sim/detail.py); `detail` says which is drawn now.
 
     Each JPEG carries "sc n=<frame> m=<missed> d=<detail>" in a comment segment: a page that counts the frames
     it draws can tell those it never drew (gaps in n) from ticks the renderer could not serve while the world
