@@ -66,13 +66,21 @@ def open_page(browser, url):
     return ctx, page
 
 
+# The picture the <img> shows, as the page decoded it (its src is a blob URL when the direct stream is read).
+DRAWN = """img => { const c = document.createElement("canvas"); c.width = img.naturalWidth;
+  c.height = img.naturalHeight; c.getContext("2d").drawImage(img, 0, 0); return c.toDataURL("image/png"); }"""
+
+
 def frame(page) -> np.ndarray:
     """The image the camera shows now, decoded."""
     from PIL import Image
 
     src = page.eval_on_selector("#sc-camera img.sc-camimg", "img => img.src")
-    assert src.startswith("data:image/jpeg;base64,"), src[:60]
-    return np.asarray(Image.open(io.BytesIO(base64.b64decode(src.split(",", 1)[1]))).convert("L"), dtype=float)
+    assert src.startswith(("blob:", "data:image/jpeg;base64,")), src[:60]
+    png = page.eval_on_selector("#sc-camera img.sc-camimg", DRAWN)
+    image = Image.open(io.BytesIO(base64.b64decode(png.split(",", 1)[1])))
+    assert image.size == (640, 480), image.size
+    return np.asarray(image.convert("L"), dtype=float)
 
 
 def changed(a: np.ndarray, b: np.ndarray, objects_only: bool = True) -> float:
@@ -163,6 +171,7 @@ def test_stack_learn_undo_and_frame_rate(server, browser, capsys):
         cores = os.cpu_count()
         # Every drawn frame carries the renderer's tag, which the page read back (not a speed: a behaviour).
         assert len(first["tags"]) == first["frames"], "the page could not read the frame tags"
+        assert page.evaluate("window.__scStream") == "direct", "the frames did not come by the direct stream"
         drops = dropped_frames(first["tags"])
         details = sorted({t["d"] for t in first["tags"]})
         with capsys.disabled():  # the figures belong in the test log even without -s

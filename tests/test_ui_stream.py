@@ -63,3 +63,43 @@ def test_dropped_frames_refuses_tags_from_two_streams():
 def test_camera_js_reads_the_frame_tag_the_renderer_writes():
     js = stream.camera_js()
     assert "__scFrameInfo" in js and "0xfe" in js and "sc n=" in js
+
+
+def test_jpegs_and_the_length_prefixed_frames_of_the_direct_stream():
+    a = FakeStreamer(FakeWorld())
+    a.publish(b"\xff\xd8one")
+    alive = [True]
+
+    async def consume():
+        gen = stream.jpegs(lambda: a, lambda: alive[0], poll=0.001)
+        first = await gen.__anext__()
+        alive[0] = False
+        return first, [x async for x in gen]
+
+    first, rest = asyncio.run(consume())
+    assert first == b"\xff\xd8one" and rest == []
+    framed = stream.length_prefixed(first)
+    assert int.from_bytes(framed[:4], "big") == len(first) and framed[4:] == first
+
+
+def test_stream_links_are_secret_per_tab_and_forgotten_on_close():
+    links = stream.StreamLinks()
+    a1, a2, b = links.issue("tab-a"), links.issue("tab-a"), links.issue("tab-b")
+    assert len({a1, a2, b}) == 3 and all(p.startswith(stream.StreamLinks.PATH) for p in (a1, a2, b))
+    token = a1.rsplit("/", 1)[1]
+    assert len(token) >= 20 and links.key(token) == "tab-a" and links.key("guess") is None
+    assert not links.is_read("tab-a")
+    links.reading("tab-a", +1)
+    assert links.is_read("tab-a") and not links.is_read("tab-b")
+    links.reading("tab-a", -1)
+    assert not links.is_read("tab-a")
+    links.drop("tab-a")
+    assert links.key(token) is None and links.key(b.rsplit("/", 1)[1]) == "tab-b"
+
+
+def test_the_link_rides_in_the_placeholders_fragment():
+    uri = stream.link_uri("/sc-camera/abc")
+    assert uri.startswith(stream.PLACEHOLDER) and uri.endswith("#sc-stream=/sc-camera/abc")
+    assert "#" not in stream.PLACEHOLDER  # the only fragment is the link
+    js = stream.camera_js()
+    assert "#sc-stream=" in js and "fetch(" in js and "createObjectURL" in js

@@ -20,6 +20,7 @@ from ..config import Config, ConfigError, apply_variant, validate_config
 from . import chat, library_panel
 from .pacing import Pacer
 from .sessions import Busy, SessionRegistry, UserSession
+from .stream import StreamLinks
 from .streamer import FrameStreamer
 
 log = logging.getLogger(__name__)
@@ -76,6 +77,7 @@ class App:
         self.library = library
         self.speed = speed
         self._make_session = make_session or self._default_session
+        self.stream_links = StreamLinks()  # each tab's direct camera stream (ui/camera_route.py)
         self.registry = SessionRegistry(lambda: self._make_session(self.config, None),
                                         make_streamer or streamer_factory(), max_sessions)
 
@@ -95,6 +97,7 @@ class App:
 
     def close(self, key: str) -> None:
         self.registry.close(key)
+        self.stream_links.drop(key)
 
     def start_camera(self, key: str) -> Any:
         """The tab's frame streamer, started if needed (blocking)."""

@@ -21,6 +21,7 @@ import gradio as gr
 from ..config import BACKENDS, SCENES, VARIANTS, Config
 from . import library_panel, stream
 from .app import DEFAULT_STEP, DEFAULT_VIEW, STEP_CHOICES, App, LibraryView, backend_banner, status_html
+from .camera_route import add_camera_route
 from .sessions import TooManySessions
 
 log = logging.getLogger(__name__)
@@ -53,7 +54,10 @@ def camera_stream_for(app: App):
             log.exception("camera could not start")
             yield stream.message_uri(f"The camera could not start: {e}")
             return
-        async for uri in stream.frames(lambda: user.streamer, lambda: not user.closed):
+        # First the tab's direct-stream link (camera.js opens it), then data URIs for as long as it is not read.
+        yield stream.link_uri(app.stream_links.issue(key))
+        async for uri in stream.frames(lambda: None if app.stream_links.is_read(key) else user.streamer,
+                                       lambda: not user.closed):
             yield uri
 
     return camera_stream
@@ -298,6 +302,8 @@ def serve(demo: gr.Blocks, app: App, *, host: str, port: int, auth: tuple[str, s
     demo.queue(default_concurrency_limit=None)
     try:
         demo.launch(server_name=host, server_port=port, css=css(), theme=gr.themes.Soft(), quiet=True,
-                    show_error=False, auth=auth, auth_message=sign_in if auth else None)
+                    show_error=False, auth=auth, auth_message=sign_in if auth else None, prevent_thread_lock=True)
+        add_camera_route(demo.server_app, app)
+        demo.block_thread()
     finally:
         app.registry.close_all()

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import asyncio
 import base64
+import secrets
+import threading
 from collections.abc import AsyncIterator, Callable
 from importlib import resources
 from typing import Protocol
@@ -35,11 +37,12 @@ def data_uri(jpeg: bytes | None) -> str:
     return "data:image/jpeg;base64," + base64.b64encode(jpeg).decode("ascii")
 
 
-async def frames(current: Callable[[], FrameSource | None], alive: Callable[[], bool],
-                 poll: float = POLL_SECONDS) -> AsyncIterator[str]:
-    """Yield a data URI each time the current source has a new frame, until `alive()` is false.
+async def jpegs(current: Callable[[], FrameSource | None], alive: Callable[[], bool],
+                poll: float = POLL_SECONDS) -> AsyncIterator[bytes]:
+    """Yield the JPEG each time the current source has a new frame, until `alive()` is false.
 
-    `current()` is asked every time, because resetting to another scene replaces the world and its streamer.
+    `current()` is asked every time, because resetting to another scene replaces the world and its streamer;
+    None means nothing to send now (the page is being served another way).
     """
     last: tuple[int, int] | None = None
     while alive():
@@ -50,8 +53,65 @@ async def frames(current: Callable[[], FrameSource | None], alive: Callable[[], 
                 jpeg = source.latest_jpeg()
                 if jpeg is not None:
                     last = key
-                    yield data_uri(jpeg)
+                    yield jpeg
         await asyncio.sleep(poll)
+
+
+async def frames(current: Callable[[], FrameSource | None], alive: Callable[[], bool],
+                 poll: float = POLL_SECONDS) -> AsyncIterator[str]:
+    """Each new frame of jpegs() as a data URI (the way through Gradio's own event stream)."""
+    async for jpeg in jpegs(current, alive, poll):
+        yield data_uri(jpeg)
+
+
+def length_prefixed(jpeg: bytes) -> bytes:
+    """One frame of the page's direct stream: 4 bytes of length (big-endian), then the JPEG."""
+    return len(jpeg).to_bytes(4, "big") + jpeg
+
+
+class StreamLinks:
+    """Secret per-tab links to the direct camera stream (ui/camera_route.py), handed to a tab through its own
+    Gradio event stream. While a tab's link is being read, its Gradio stream sends no frames: the page gets
+    each frame once, as bytes, not as base64 inside Gradio's JSON messages (which cost Chromium more per frame
+    than drawing the scene costs the server, benchmarks/browser_stream.py). A client that never opens the link
+    (Gradio's Python client, say) keeps getting data URIs."""
+
+    PATH = "/sc-camera/"
+
+    def __init__(self) -> None:
+        self._keys: dict[str, str] = {}  # token -> tab key
+        self._open: dict[str, int] = {}  # tab key -> readers of its link now
+        self._lock = threading.Lock()
+
+    def issue(self, key: str) -> str:
+        """A new link for the tab `key` (its path, with the token in it)."""
+        token = secrets.token_urlsafe(18)
+        with self._lock:
+            self._keys[token] = key
+        return self.PATH + token
+
+    def key(self, token: str) -> str | None:
+        with self._lock:
+            return self._keys.get(token)
+
+    def reading(self, key: str, delta: int) -> None:
+        with self._lock:
+            self._open[key] = self._open.get(key, 0) + delta
+
+    def is_read(self, key: str) -> bool:
+        with self._lock:
+            return self._open.get(key, 0) > 0
+
+    def drop(self, key: str) -> None:
+        """Forget a closed tab's links."""
+        with self._lock:
+            self._keys = {t: k for t, k in self._keys.items() if k != key}
+            self._open.pop(key, None)
+
+
+def link_uri(path: str) -> str:
+    """The placeholder picture, carrying the tab's direct-stream path in its fragment for camera.js."""
+    return PLACEHOLDER + "#sc-stream=" + path
 
 
 def dropped_frames(drawn: list[dict]) -> dict[str, float]:

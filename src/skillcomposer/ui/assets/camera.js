@@ -3,30 +3,97 @@
 // window.__scFrames so a browser test can measure what the page draws, not what the server sends.
 // Each frame's JPEG starts with a comment "sc n=<frame> m=<missed> d=<detail>" (ui/streamer.py): gaps in n are
 // frames the server rendered that this page never drew, m counts ticks the server could not render in time.
+// Frames come one of two ways. The server's first value is a placeholder whose fragment names this tab's direct
+// stream (ui/camera_route.py): read with fetch(), each frame a 4-byte length and a JPEG, shown from a blob URL,
+// with no base64 or Gradio message per frame. Until that stream is read (or if it ends), frames come as data
+// URIs through Gradio's own stream, as before.
 window.__scFrames = window.__scFrames || 0;
 window.__scFrameTimes = window.__scFrameTimes || [];  // performance.now() of recent drawn frames
 window.__scFrameInfo = window.__scFrameInfo || [];  // {t, n, m, d} of recent drawn frames, when tagged
+window.__scStream = window.__scStream || "";  // "direct" while frames come by the direct stream
 const JPEG_URI = "data:image/jpeg;base64,";
-function frameTag(src) {
-  if (!src.startsWith(JPEG_URI)) return null;
-  let head;
-  try { head = atob(src.substr(JPEG_URI.length, 96)); } catch (e) { return null; }
+const LINK = "#sc-stream=";
+function parseTag(head) {  // head: the first bytes of a JPEG, as a string of char codes
   if (head.charCodeAt(2) !== 0xff || head.charCodeAt(3) !== 0xfe) return null;
   const len = (head.charCodeAt(4) << 8) | head.charCodeAt(5);
   const m = /^sc n=(\d+) m=(\d+) d=(\w+)/.exec(head.substr(6, len - 2));
   return m ? { n: Number(m[1]), m: Number(m[2]), d: m[3] } : null;
+}
+const blobTags = new Map();  // blob URL -> its frame's tag, until drawn or passed over
+function frameTag(src) {
+  if (src.startsWith("blob:")) return blobTags.get(src) || null;
+  if (!src.startsWith(JPEG_URI)) return null;
+  let head;
+  try { head = atob(src.substr(JPEG_URI.length, 96)); } catch (e) { return null; }
+  return parseTag(head);
+}
+function camImg() { return element.querySelector("img.sc-camimg"); }
+function showJpeg(bytes) {
+  const img = camImg();
+  if (!img) return;
+  const url = URL.createObjectURL(new Blob([bytes], { type: "image/jpeg" }));
+  blobTags.set(url, parseTag(String.fromCharCode.apply(null, bytes.subarray(0, 72))));
+  img.src = url;
+}
+let shownBlob = "";
+function doneWith(src) {  // a frame was drawn: free its predecessor and every frame passed over before it
+  if (!src.startsWith("blob:")) return;
+  for (const url of [...blobTags.keys()]) {
+    if (url === src) break;
+    URL.revokeObjectURL(url);
+    blobTags.delete(url);
+  }
+  blobTags.delete(src);
+  if (shownBlob) URL.revokeObjectURL(shownBlob);
+  shownBlob = src;
+}
+let reading = "";
+async function readStream(path) {
+  reading = path;
+  try {
+    const res = await fetch(path, { cache: "no-store" });
+    if (!res.ok || !res.body) return;
+    window.__scStream = "direct";
+    const reader = res.body.getReader();
+    let buf = new Uint8Array(0);
+    for (;;) {
+      const { value, done } = await reader.read();
+      if (done) break;
+      const joined = new Uint8Array(buf.length + value.length);
+      joined.set(buf);
+      joined.set(value, buf.length);
+      buf = joined;
+      let latest = null;
+      while (buf.length >= 4) {
+        const n = ((buf[0] << 24) | (buf[1] << 16) | (buf[2] << 8) | buf[3]) >>> 0;
+        if (buf.length < 4 + n) break;
+        latest = buf.subarray(4, 4 + n);
+        buf = buf.slice(4 + n);
+      }
+      if (latest) showJpeg(latest);  // frames that came together: only the newest is worth decoding
+    }
+  } catch (e) {
+    // the tab is closing or the server went away: Gradio's own stream takes over again
+  } finally {
+    if (reading === path) { reading = ""; window.__scStream = ""; }
+  }
 }
 let recent = [];
 let detail = "";  // the detail of the last drawn frame, shown beside the fps: a step down is not hidden
 element.addEventListener("load", (ev) => {
   if (!ev.target || !ev.target.classList || !ev.target.classList.contains("sc-camimg")) return;
   const src = ev.target.src;
-  if (src.startsWith("data:image/svg")) return;
+  if (src.startsWith("data:image/svg")) {
+    const at = src.indexOf(LINK);
+    if (at >= 0 && reading !== src.substr(at + LINK.length)) readStream(src.substr(at + LINK.length));
+    return;
+  }
+  const tag = frameTag(src);
+  doneWith(src);
   window.__scFrames += 1;
   const now = performance.now();
   window.__scFrameTimes.push(now);
   if (window.__scFrameTimes.length > 5000) window.__scFrameTimes.splice(0, 1000);
-  const tag = frameTag(src);
   if (tag) {
     detail = tag.d;
     window.__scFrameInfo.push({ t: now, ...tag });
