@@ -139,6 +139,11 @@ def main() -> None:
     ap.add_argument("--fps", type=float, default=30.0)
     ap.add_argument("--prompt", default="Stack all the cubes")
     ap.add_argument("--trace", action="store_true", help="also a Chromium timeline trace, summarised")
+    ap.add_argument("--ways", nargs="+", default=["direct", "gradio"], choices=("direct", "gradio"),
+                    help="direct: frames by the page's direct stream; gradio: that route blocked in the browser, "
+                         "so frames come as data URIs in Gradio's messages (the way before)")
+    ap.add_argument("--css", action="append", default=[], help="also measure with this CSS added to the page "
+                    "(a candidate page change, tried beside the page as it is)")
     args = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
@@ -148,20 +153,32 @@ def main() -> None:
         for detail in args.detail:
             with tempfile.TemporaryDirectory() as tmp, \
                     ui_server(Path(tmp), "--camera-detail", detail, "--camera-fps", str(args.fps)) as (url, proc):
-                ctx = browser.new_context(viewport={"width": 1400, "height": 1050})
-                page = ctx.new_page()
-                page.goto(url)
-                page.wait_for_function("() => (window.__scFrames || 0) > 0", timeout=240_000)
-                time.sleep(2)
-                if args.trace:
-                    browser.start_tracing(page=page, categories=["devtools.timeline", "blink", "cc", "gpu"])
-                report(f"detail {detail}, target {args.fps:.0f} fps", run_once(page, proc.pid, args.prompt))
-                if args.trace:
-                    trace = Path(tempfile.gettempdir()) / f"browser_stream_trace_{detail}.json"
-                    trace.write_bytes(browser.stop_tracing())
-                    trace_summary(trace)
-                ctx.close()
+                for way in args.ways:  # one server, so both ways draw the same scene with the same renderer
+                    measure(browser, url, proc.pid, args, detail, way)
+                for css in args.css:
+                    measure(browser, url, proc.pid, args, detail, "direct", css)
         browser.close()
+
+
+def measure(browser, url: str, server_pid: int, args, detail: str, way: str, css: str = "") -> None:
+    ctx = browser.new_context(viewport={"width": 1400, "height": 1050})
+    if way == "gradio":
+        ctx.route("**/sc-camera/**", lambda route: route.abort())
+    page = ctx.new_page()
+    page.goto(url)
+    page.wait_for_function("() => (window.__scFrames || 0) > 0", timeout=240_000)
+    if css:
+        page.add_style_tag(content=css)
+    time.sleep(2)
+    if args.trace:
+        browser.start_tracing(page=page, categories=["devtools.timeline", "blink", "cc", "gpu"])
+    got = page.evaluate("window.__scStream") or "gradio"
+    report(f"detail {detail}, frames by {got}{', with ' + css if css else ''}, target {args.fps:.0f} fps", run_once(page, server_pid, args.prompt))
+    if args.trace:
+        trace = Path(tempfile.gettempdir()) / f"browser_stream_trace_{detail}_{way}.json"
+        trace.write_bytes(browser.stop_tracing())
+        trace_summary(trace)
+    ctx.close()
 
 
 if __name__ == "__main__":
