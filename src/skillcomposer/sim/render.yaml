@@ -17,7 +17,8 @@ up_margin: 0.7
 hold_s: 5.0
 # The stream (ui/streamer.py) looks for a change this often and draws it when seen: a taped run's frames reach
 # the world at the end of whole 20 ms control chunks, 20 or 40 ms apart, so a look every 4 ms sees each one
-# within a fifth of a chunk. It costs a lock and a comparison of the joint positions (microseconds).
+# within a fifth of a chunk. It costs a lock and a comparison of the joint positions (microseconds); a world
+# that has been still for two periods is looked at once a period until it moves.
 poll_s: 0.004
 # Frames drawn are held to the stream's fps on average; up to this many may come back to back after a pause
 # (a 20 ms gap after a 40 ms one), so no taped frame waits for a grid tick that has passed.

@@ -274,7 +274,10 @@ class FrameStreamer:
                 self._dirty = True
         elif not changed and self._last_change is not None and started - self._last_change > 2 * self._period:
             self._last_change = None  # the world has been still: the next change starts a new run
-        self._wake.wait(self._tokens.wait(time.monotonic(), POLL_S) if changed and not draw else POLL_S)
+        # A still world is looked at once a period (a camera control wakes the thread at once anyway): a
+        # still tab costs a few dozen looks a second, not 250.
+        look = POLL_S if self._last_change is not None or changed else self._period
+        self._wake.wait(self._tokens.wait(time.monotonic(), POLL_S) if changed and not draw else look)
         return True
 
     def _current_renderer(self, world: Any) -> bool:
