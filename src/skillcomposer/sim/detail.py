@@ -49,8 +49,8 @@ UP_MARGIN = settings().up_margin  # step up only when the upper level is predict
 
 
 class DetailLadder:
-    """levels: best first, e.g. ("full", "reduced", "coarse", "fast"). `record(seconds)` after each frame returns the level
-    to switch to, or None to stay."""
+    """levels: best first, e.g. ("full", "reduced", "coarse", "fast"). `record(seconds)` after each frame returns
+    the level to switch to, or None to stay."""
 
     def __init__(self, levels: tuple[str, ...], period: float, window: int | None = None,
                  hold_s: float | None = None, clock: Callable[[], float] | None = None) -> None:

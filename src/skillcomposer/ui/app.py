@@ -58,7 +58,7 @@ class LibraryView:
 
 def streamer_factory(detail: str = "auto", fps: float = CAMERA_FPS) -> Callable[[Any], Any]:
     """Makes each tab's FrameStreamer. detail "auto" draws the Panda's full meshes until that cannot keep up with
-    `fps` on this machine, then its collision shapes (about 3x cheaper on a software renderer)."""
+    `fps` on this machine, then steps down (reduced, coarse meshes, collision shapes) and back up when it can."""
     def make(world: Any) -> Any:
         return FrameStreamer(world, DEFAULT_VIEW, fps=fps, detail=detail)
     return make

@@ -1,4 +1,5 @@
-"""The live camera in the page: the latest JPEG of a session's FrameStreamer, pushed into a gr.HTML as a data URI.
+"""The live camera in the page: the latest JPEG of a session's FrameStreamer, pushed into a gr.HTML as a data URI,
+or (once the page opens its link, see StreamLinks) sent as bytes by the direct stream of ui/camera_route.py.
 
 Measured with Gradio 6.33 and headless Chromium on 2 cores: an async generator yielding a base64 JPEG into
 gr.HTML draws 40-50 fps at low CPU, where gr.Image re-encodes to webp (15 fps) and writes every frame to the
