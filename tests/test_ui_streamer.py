@@ -8,9 +8,9 @@ import threading
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported; CI sets it too
 
-import mujoco
 import pytest
 from PIL import Image
+from test_sim_render import teleport
 
 from skillcomposer.sim.render import AUTO_WINDOW, OrbitCamera, RenderError
 from skillcomposer.sim.world import World
@@ -29,15 +29,6 @@ def world(scene_world):
     snap = scene_world.snapshot()
     yield scene_world
     scene_world.restore(snap)
-
-
-def teleport(world, name: str, dx: float, dy: float = 0.0, dz: float = 0.0) -> None:
-    """Move an object's free joint directly (a body moving between two frames, without a program)."""
-    with world.lock:
-        body = world.model.body(name)
-        adr = int(world.model.jnt_qposadr[body.jntadr[0]])
-        world.data.qpos[adr:adr + 3] += (dx, dy, dz)
-        mujoco.mj_forward(world.model, world.data)
 
 
 def jpeg_size(data: bytes) -> tuple[int, int]:
@@ -115,7 +106,7 @@ def test_streamer_follows_a_new_world(world):
 
 
 def test_auto_detail_steps_down_to_fast_when_drawing_cannot_keep_up(world):
-    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full, reduced, then coarse detail.
+    # A 1 ms frame budget: no llvmpipe draw of this scene fits, so auto must give up full, reduced, coarse.
     with FrameStreamer(world, "main", fps=1000, width=64, height=48) as s:
         assert s.detail == "full"
         n, _ = s.wait_for_frame(0, timeout=30)
