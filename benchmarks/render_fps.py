@@ -24,8 +24,10 @@ import mujoco
 import numpy as np
 
 from skillcomposer.sim import meshlod
-from skillcomposer.sim.render import REDUCED_CELL_M, FrameStreamer, Renderer, encode_jpeg, gl_backend
+from skillcomposer.sim.render import REDUCED_CELL_M, Renderer, gl_backend
+from skillcomposer.ui.jpeg import encode_jpeg
 from skillcomposer.ui.stream import data_uri
+from skillcomposer.ui.streamer import FrameStreamer
 
 # (label, Renderer options or None for today's, lights kept incl. the headlight or None for all, reuse the
 # readback buffer, tag the JPEG)
@@ -34,6 +36,7 @@ WAYS = (
     ("full detail, buffer reused, tagged", {"detail": "full"}, None, True, True),
     ("reduced meshes", {"detail": "reduced"}, None, True, True),
     ("reduced meshes, 2 lights (darker)", {"detail": "reduced"}, 2, True, True),
+    ("coarse meshes", {"detail": "coarse"}, None, True, True),
     ("fast (collision shapes)", {"detail": "fast"}, None, True, True),
 )
 
@@ -226,7 +229,7 @@ def main() -> None:
           f"load average {load[0]:.2f}; mujoco {mujoco.__version__}")
     pipeline_cpu(world, args.camera, args.frames, args.quality)
     if args.walls:
-        for detail in ("full", "reduced", "fast"):
+        for detail in ("full", "reduced", "coarse", "fast"):
             report(f"detail={detail!r}, wall clock, {args.frames} frames",
                    time_renderer(world, args.camera, args.frames, args.quality, detail=detail))
     if not args.skip_slow:

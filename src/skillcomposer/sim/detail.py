@@ -25,10 +25,13 @@ class RenderSettings:
     """The camera stream's numbers, from render.yaml (why each is what it is: there)."""
 
     reduced_cell_m: float
+    coarse_cell_m: float
     plane_grid_m: float
     auto_window: int
     up_margin: float
     hold_s: float
+    poll_s: float
+    burst: float
 
 
 @cache
@@ -46,8 +49,8 @@ UP_MARGIN = settings().up_margin  # step up only when the upper level is predict
 
 
 class DetailLadder:
-    """levels: best first, e.g. ("full", "reduced", "fast"). `record(seconds)` after each frame returns the level
-    to switch to, or None to stay."""
+    """levels: best first, e.g. ("full", "reduced", "coarse", "fast"). `record(seconds)` after each frame returns
+    the level to switch to, or None to stay."""
 
     def __init__(self, levels: tuple[str, ...], period: float, window: int | None = None,
                  hold_s: float | None = None, clock: Callable[[], float] | None = None) -> None:

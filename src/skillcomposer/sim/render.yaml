@@ -1,9 +1,13 @@
-# Camera-stream numbers (sim/render.py, sim/meshlod.py, sim/detail.py). Each was measured with
+# Camera-stream numbers (sim/render.py, sim/meshlod.py, sim/detail.py, ui/streamer.py). Each was measured with
 # benchmarks/render_fps.py on the 2-core llvmpipe machine; the reasons are next to the code that reads them.
 
 # "reduced" detail: visual-mesh vertices merged on a grid this many metres apart. 4 mm is about 1.4 pixels at
 # the robot in the 640x480 front view; it halves the Panda's triangles with no pixel clearly different.
 reduced_cell_m: 0.004
+# "coarse" detail, the step before collision shapes: the same clustering on an 8 mm grid. A fifth of the
+# Panda's triangles (24k of 134k); 0.07% of pixels clearly unlike full (3.95% for collision shapes) at 10.6 ms
+# of CPU a frame against 15.2 (reduced) and 8.1 (fast), measured side by side at load 16 (2 cores).
+coarse_cell_m: 0.008
 # Planes are drawn as a lighting grid of quads this far apart at the least (the scene floor asks for 5 cm).
 plane_grid_m: 0.1
 # auto detail: frames looked at before a decision, the part of the period a level above must be predicted to
@@ -11,3 +15,11 @@ plane_grid_m: 0.1
 auto_window: 10
 up_margin: 0.7
 hold_s: 5.0
+# The stream (ui/streamer.py) looks for a change this often and draws it when seen: a taped run's frames reach
+# the world at the end of whole 20 ms control chunks, 20 or 40 ms apart, so a look every 4 ms sees each one
+# within a fifth of a chunk. It costs a lock and a comparison of the joint positions (microseconds); a world
+# that has been still for two periods is looked at once a period until it moves.
+poll_s: 0.004
+# Frames drawn are held to the stream's fps on average; up to this many may come back to back after a pause
+# (a 20 ms gap after a 40 ms one), so no taped frame waits for a grid tick that has passed.
+burst: 2.0

@@ -23,6 +23,8 @@ from ..skills.library import SkillLibrary
 from . import chat, library_panel
 from .pacing import Pacer
 from .sessions import Busy, SessionRegistry, UserSession
+from .stream import StreamLinks
+from .streamer import FrameStreamer
 
 log = logging.getLogger(__name__)
 
@@ -59,10 +61,8 @@ class LibraryView:
 
 def streamer_factory(detail: str = "auto", fps: float = CAMERA_FPS) -> Callable[[Any], Any]:
     """Makes each tab's FrameStreamer. detail "auto" draws the Panda's full meshes until that cannot keep up with
-    `fps` on this machine, then its collision shapes (about 3x cheaper on a software renderer)."""
+    `fps` on this machine, then steps down (reduced, coarse meshes, collision shapes) and back up when it can."""
     def make(world: Any) -> Any:
-        from ..sim.render import FrameStreamer
-
         return FrameStreamer(world, DEFAULT_VIEW, fps=fps, detail=detail)
     return make
 
@@ -80,6 +80,7 @@ class App:
         self.library = library
         self.speed = speed
         self._make_session = make_session or self._default_session
+        self.stream_links = StreamLinks()  # each tab's direct camera stream (ui/camera_route.py)
         self.registry = SessionRegistry(lambda: self._make_session(self.config, None),
                                         make_streamer or streamer_factory(), max_sessions)
 
@@ -97,6 +98,7 @@ class App:
 
     def close(self, key: str) -> None:
         self.registry.close(key)
+        self.stream_links.drop(key)
 
     def start_camera(self, key: str) -> Any:
         """The tab's frame streamer, started if needed (blocking)."""
