@@ -56,7 +56,7 @@ def _library_maker(out_dir: Path):
     """One library file per participant x condition under the records folder: a resumed participant keeps the
     skills the system learned with them, and the export can show them later."""
     def make(participant: str, condition: str):
-            folder = out_dir / "libraries"
+        folder = out_dir / "libraries"
         folder.mkdir(parents=True, exist_ok=True)
         return SkillLibrary(folder / f"{participant}--{condition}.db")
     return make
