@@ -93,6 +93,10 @@ class Stage:
 
     def gripper(self, at, yaw: float = 0.0) -> Stage:
         """Put the tool centre at `at` by the world's IK (top-down); a held object comes along."""
+        self._arm_to(at, yaw)
+        return self.mark()
+
+    def _arm_to(self, at, yaw: float = 0.0) -> None:
         w = self.w
         res = w.ik.solve(w.arm_q(), np.asarray(at, float), top_down_rotation(yaw))
         assert res.pos_error < 0.01, f"the arm cannot reach {list(at)} (IK error {res.pos_error:.3f} m)"
@@ -102,18 +106,20 @@ class Stage:
         mujoco.mj_forward(w.model, w.data)
         if w.held is not None:
             self._move_body(w.held, observe.tcp(w))
-        return self.mark()
 
     def hold(self, name: str, at=None) -> Stage:
         """The gripper holds `name` at `at` (default: lifted 10 cm from where it is), closed on it."""
         at = self.pos(name) + np.array([0.0, 0.0, 0.10]) if at is None else np.asarray(at, float)
         if self.w.held not in (None, name):
             self.release()
-        self.w.held, self.w.gripper_open = name, False
-        return self.gripper(at)
+        self._arm_to(at)
+        if self.w.held is None:
+            self._move_body(name, observe.tcp(self.w))
+            self.w.grip(name)  # the world's own grip: held, weld and fingers agree
+        return self.mark()
 
     def release(self) -> Stage:
-        self.w.held, self.w.gripper_open = None, True
+        self.w.open_fingers()
         return self
 
     def settle(self, seconds: float = 0.3) -> Stage:

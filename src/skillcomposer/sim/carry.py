@@ -14,12 +14,12 @@ from typing import TYPE_CHECKING, Callable
 import mujoco
 import numpy as np
 
-from skillcomposer.sim import grip, observe
+from skillcomposer.sim import observe
 from skillcomposer.sim.motion import PlanFailure, plan_line
 from skillcomposer.sim.results import DROPPED, UNKNOWN_OBJECT, UNREACHABLE, CallResult, failure
 
 if TYPE_CHECKING:
-    from skillcomposer.sim.world import Interrupt, World
+    from skillcomposer.sim.body import Body, Interrupt
 
 OnStep = Callable[[], None] | None
 TABLE_CLEARANCE = 0.005  # the empty gripper's tool point stays this far above the table top
@@ -38,7 +38,7 @@ class Guard:
     depth: float
 
 
-def move(world: "World", fn: str, target: np.ndarray, duration: float, on_step: OnStep,
+def move(world: "Body", fn: str, target: np.ndarray, duration: float, on_step: OnStep,
          yaw: float | None = None, rest_floor: float | None = None) -> CallResult | None:
     """Move the tool point in a straight line; None on success, else the failure.
 
@@ -81,7 +81,7 @@ def move(world: "World", fn: str, target: np.ndarray, duration: float, on_step: 
     return check_held(world, fn)
 
 
-def guard_info(world: "World") -> dict[str, object]:
+def guard_info(world: "Body") -> dict[str, object]:
     """What a guarded stop tells the caller (empty when the last move went where it was asked)."""
     g = world.last_guard
     if g is None:
@@ -90,7 +90,7 @@ def guard_info(world: "World") -> dict[str, object]:
                     f"{g.depth * 100:.1f} cm lower)", "rests_on": g.support}
 
 
-def _out_of_reach(world: "World", fn: str, plan: PlanFailure, target: np.ndarray) -> CallResult:
+def _out_of_reach(world: "Body", fn: str, plan: PlanFailure, target: np.ndarray) -> CallResult:
     base = np.asarray(world.info.robot_base)
     reach = float(np.linalg.norm(plan.point - base))
     lo, hi = world.info.workspace_lo, world.info.workspace_hi
@@ -102,7 +102,7 @@ def _out_of_reach(world: "World", fn: str, plan: PlanFailure, target: np.ndarray
                    target=observe.r(target), distance_from_base=round(reach, 3), miss=round(plan.miss, 3))
 
 
-def held_support(world: "World", target: np.ndarray) -> Guard:
+def held_support(world: "Body", target: np.ndarray) -> Guard:
     """Resting height for the held object with the tool point over target[:2], probed straight down under its
     footprint there (floor 0 if nothing is below)."""
     name = world.held
@@ -123,7 +123,7 @@ def held_support(world: "World", target: np.ndarray) -> Guard:
     return Guard(rest_z, label, max(0.0, rest_z - float(target[2])))
 
 
-def support_below(world: "World", name: str) -> float:
+def support_below(world: "Body", name: str) -> float:
     """Height of whatever is right under the object (table, plate, another object, floor).
 
     Probed from the object's centre height down: its bounding-box bottom can lie below the real bottom (a tipped
@@ -138,7 +138,7 @@ def support_below(world: "World", name: str) -> float:
     return best
 
 
-def _ray_down(world: "World", start: np.ndarray, exclude: str) -> tuple[float | None, str]:
+def _ray_down(world: "Body", start: np.ndarray, exclude: str) -> tuple[float | None, str]:
     m, d = world.model, world.data
     geomid = np.array([-1], dtype=np.int32)
     with world.lock:
@@ -150,7 +150,7 @@ def _ray_down(world: "World", start: np.ndarray, exclude: str) -> tuple[float | 
     return float(start[2] - dist), label
 
 
-def speed_cap(world: "World", reach: float = 0.0) -> Callable[[np.ndarray], float | None] | None:
+def speed_cap(world: "Body", reach: float = 0.0) -> Callable[[np.ndarray], float | None] | None:
     """The tool point's speed cap near the head; what the hand holds reaches `reach` beyond the tool point."""
     person = world.info.person
     if person is None:
@@ -167,7 +167,7 @@ def speed_cap(world: "World", reach: float = 0.0) -> Callable[[np.ndarray], floa
     return cap
 
 
-def over_empty_floor(world: "World", p: np.ndarray) -> bool:
+def over_empty_floor(world: "Body", p: np.ndarray) -> bool:
     info = world.info
     return not (info.table_x[0] <= p[0] <= info.table_x[1] and info.table_y[0] <= p[1] <= info.table_y[1])
 
@@ -176,29 +176,25 @@ def interrupted(fn: str, stop: "Interrupt") -> CallResult:
     return failure(fn, stop.kind, stop.reason, **stop.info)
 
 
-def check_held(world: "World", fn: str) -> CallResult | None:
+def check_held(world: "Body", fn: str) -> CallResult | None:
     """After a motion with something in hand: is it still where it sat in the hand?
 
-    The grip weld only lets go when the object is torn away (world.follow's guard); then this reports the slip.
-    """
-    name = world.held
+    The grip weld only lets go when the object is torn away (the body's stepping guard); then this reports the
+    slip."""
+    name = world.slipped()
     if name is None:
         return None
-    if np.linalg.norm(observe.in_hand(world, name) - world.held_offset) < grip.TEAR and grip.gripping(world, name):
-        return None
-    grip.detach(world, name)
-    world.held = None
     return failure(fn, DROPPED, f"{name} slipped out of the fingers during the motion",
                    object=name, position=observe.r(observe.center(world, name)))
 
 
-def unknown(world: "World", fn: str, name: str) -> CallResult:
+def unknown(world: "Body", fn: str, name: str) -> CallResult:
     names = [o.name for o in world.info.objects]
     extra = " ('mouth' exists only in the feeding scene)" if name.lower() == "mouth" else ""
     return failure(fn, UNKNOWN_OBJECT, f"there is no object {name!r}{extra}{observe.suggest(name, names)}",
                    known=names)
 
 
-def resolve(world: "World", name: str) -> str | None:
+def resolve(world: "Body", name: str) -> str | None:
     names = {o.name.lower(): o.name for o in world.info.objects}
     return names.get(name.strip().lower())

@@ -15,14 +15,14 @@ from typing import TYPE_CHECKING, Any, Iterator
 import mujoco
 import numpy as np
 
-from skillcomposer.sim import grip, handover, observe
+from skillcomposer.sim import handover, observe
 from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
 from skillcomposer.sim.ik import closing_direction, top_down_rotation
 from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, UNREACHABLE, CallResult, failure,
                                        success)
 
 if TYPE_CHECKING:
-    from skillcomposer.sim.world import Interrupt, World
+    from skillcomposer.sim.body import Body, Interrupt
 
 MAX_OPENING = 0.08
 APPROACH = 0.10         # pre-grasp height above the object's top
@@ -36,7 +36,7 @@ LIFT_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)  # of lift_height, tried in turn wher
 ROUND_SHAPES = ("sphere", "cylinder", "strawberry", "cup")
 
 
-def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float) -> CallResult:
+def grasp_object(world: "Body", on_step: OnStep, name: str, lift_height: float) -> CallResult:
     fn = "grasp_object"
     real = resolve(world, name)
     if real is None:
@@ -66,7 +66,7 @@ def grasp_object(world: "World", on_step: OnStep, name: str, lift_height: float)
     return _lift(world, fn, real, lift_height, on_step)
 
 
-def geometry(world: "World", name: str) -> tuple[np.ndarray, float, float, float, float]:
+def geometry(world: "Body", name: str) -> tuple[np.ndarray, float, float, float, float]:
     """Grasp point, closing-direction angle, width across the fingers, bottom z and top z of the object."""
     spec = world.info.object(name)
     b = world.rig.object_bodies[name]
@@ -86,7 +86,7 @@ def geometry(world: "World", name: str) -> tuple[np.ndarray, float, float, float
     return gp, phi, width, float(pts[:, 2].min()), float(pts[:, 2].max())
 
 
-def _approach(world: "World", fn: str, real: str, gp: np.ndarray, top: float, grasp_z: float, phi: float,
+def _approach(world: "Body", fn: str, real: str, gp: np.ndarray, top: float, grasp_z: float, phi: float,
               width: float, on_step: OnStep) -> float | CallResult:
     """Drive to a pre-grasp pose above the object and down to the grasp height; the tool yaw, or the failure."""
     spec = world.info.object(real)
@@ -98,8 +98,7 @@ def _approach(world: "World", fn: str, real: str, gp: np.ndarray, top: float, gr
     if first is None:
         return unreachable
     # Open just wide enough: a full 8 cm opening would land the fingers on neighbouring objects.
-    world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
-    world.gripper_open = True
+    world.open_fingers(min(0.04, width / 2 + PRE_OPEN))
     p0 = world.tcp()
     first_pre = top + first[1]
     if p0[2] < first_pre - 0.01:
@@ -120,7 +119,7 @@ def _approach(world: "World", fn: str, real: str, gp: np.ndarray, top: float, gr
     return fail or yaw
 
 
-def _grasp_height(world: "World", real: str, gp: np.ndarray, bottom: float, top: float) -> float:
+def _grasp_height(world: "Body", real: str, gp: np.ndarray, bottom: float, top: float) -> float:
     """Tool-point height for closing: at the grasp point, within the fingers' depth of the top, fingertips just
     above the object's bottom and above whatever it rests on (pads pressed on the table cannot close)."""
     with world.lock:
@@ -132,14 +131,14 @@ def _grasp_height(world: "World", real: str, gp: np.ndarray, bottom: float, top:
     return max(float(gp[2]), top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001, support + PAD_BELOW_TCP + 0.002)
 
 
-def _surface_at(world: "World", real: str, p: np.ndarray, up: float) -> float | None:
+def _surface_at(world: "Body", real: str, p: np.ndarray, up: float) -> float | None:
     """z where a vertical ray through p first meets the object, coming from above (up=-1) or below (up=+1)."""
     start = np.array([p[0], p[1], p[2] - up * 0.5])
     hit = _ray_hit(world, real, start, np.array([0.0, 0.0, up]))
     return None if hit is None else float(start[2] + up * hit)
 
 
-def _grasp_yaws(world: "World", phi: float, round_: bool) -> list[float]:
+def _grasp_yaws(world: "Body", phi: float, round_: bool) -> list[float]:
     """Tool yaws closing along angle phi (any of eight directions for a round object), the ones needing the
     smaller wrist turn first."""
     current = observe.tcp_yaw(world)
@@ -149,7 +148,7 @@ def _grasp_yaws(world: "World", phi: float, round_: bool) -> list[float]:
     return [current + t for t in sorted(turns, key=abs)]
 
 
-def _approaches(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool
+def _approaches(world: "Body", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool
                 ) -> Iterator[tuple[float, float]]:
     """(yaw, approach height) pairs whose grasp and pre-grasp poses both have IK solutions, best first.
 
@@ -174,7 +173,7 @@ def _approaches(world: "World", gp: np.ndarray, top: float, grasp_z: float, phi:
                     yield yaw, height
 
 
-def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: float,
+def _close_confirmed(world: "Body", fn: str, real: str, width: float, yaw: float,
                      on_step: OnStep) -> CallResult | None:
     """Centre the fingers on the object's real section, close until both touch it, then weld the grip."""
     spec = world.info.object(real)
@@ -188,7 +187,6 @@ def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: floa
         if isinstance(across, CallResult):
             return across
         across = across or width
-        world.gripper_open = False
         stop = close_gently(world, across, spec.grip_squeeze, on_step)
         if stop is not None:
             return interrupted(fn, stop)
@@ -206,17 +204,14 @@ def _close_confirmed(world: "World", fn: str, real: str, width: float, yaw: floa
             return failure(fn, GRASP_MISSED, f"the grasp did not close on {real}: only one finger touches it "
                                              f"after {CLOSE_TRIES} centred closures", opening=round(opening, 4))
     handover.let_go(world, real)  # taking back what the person holds: they let go of it
-    grip.attach(world, real)
-    world.held = real
-    world.held_offset = observe.in_hand(world, real)
+    world.grip(real)
     return None
 
 
-def _reopen(world: "World", fn: str, real: str, width: float, yaw: float, on_step: OnStep) -> CallResult | None:
+def _reopen(world: "Body", fn: str, real: str, width: float, yaw: float, on_step: OnStep) -> CallResult | None:
     """Open the fingers; if one of them met a neighbour, step along the object's long axis away from it."""
     blocker = _finger_blocker(world, real)
-    world.set_gripper_ctrl(min(0.04, width / 2 + PRE_OPEN))
-    world.gripper_open = True
+    world.open_fingers(min(0.04, width / 2 + PRE_OPEN))
     stop = world.follow(None, on_step, hold=0.3)
     if stop is not None:
         return interrupted(fn, stop)
@@ -232,7 +227,7 @@ def _reopen(world: "World", fn: str, real: str, width: float, yaw: float, on_ste
     return None
 
 
-def _finger_blocker(world: "World", real: str) -> np.ndarray | None:
+def _finger_blocker(world: "Body", real: str) -> np.ndarray | None:
     """Where a finger touches something other than `real` and the table (a neighbour in the way), if anywhere."""
     m, d, rig = world.model, world.data, world.rig
     others = set(rig.object_bodies.values()) - {rig.object_bodies[real]}
@@ -244,7 +239,7 @@ def _finger_blocker(world: "World", real: str) -> np.ndarray | None:
     return None
 
 
-def _centre(world: "World", fn: str, real: str, yaw: float, on_step: OnStep) -> float | None | CallResult:
+def _centre(world: "Body", fn: str, real: str, yaw: float, on_step: OnStep) -> float | None | CallResult:
     """Move the tool point sideways onto the middle of the object's section between the pads; the section's
     width (None where the pads' line misses the object: keep the estimate), or a failure."""
     with world.lock:
@@ -260,7 +255,7 @@ def _centre(world: "World", fn: str, real: str, yaw: float, on_step: OnStep) -> 
     return across
 
 
-def _span(world: "World", real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float] | None:
+def _span(world: "Body", real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float] | None:
     """Middle point and width of the object along the closing line d, at the pads' heights (widest wins)."""
     best = None
     for dz in (-0.008, -0.004, 0.0, 0.004):
@@ -276,7 +271,7 @@ def _span(world: "World", real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[np
     return best
 
 
-def _ray_hit(world: "World", real: str, start: np.ndarray, vec: np.ndarray) -> float | None:
+def _ray_hit(world: "Body", real: str, start: np.ndarray, vec: np.ndarray) -> float | None:
     m, d = world.model, world.data
     hits = [mujoco.mju_rayGeom(d.geom_xpos[g], d.geom_xmat[g], m.geom_size[g], start, vec, int(m.geom_type[g]))
             for g in world.rig.object_geoms[real]]
@@ -284,7 +279,7 @@ def _ray_hit(world: "World", real: str, start: np.ndarray, vec: np.ndarray) -> f
     return min(hits) if hits else None
 
 
-def _touching(world: "World", real: str, on_step: OnStep) -> tuple[bool, bool] | "Interrupt":
+def _touching(world: "Body", real: str, on_step: OnStep) -> tuple[bool, bool] | "Interrupt":
     # Pad contacts flicker on a firm grasp; look over a few control chunks.
     left = right = False
     for _ in range(4):
@@ -298,7 +293,7 @@ def _touching(world: "World", real: str, on_step: OnStep) -> tuple[bool, bool] |
     return left, right
 
 
-def _lift(world: "World", fn: str, real: str, lift_height: float, on_step: OnStep) -> CallResult:
+def _lift(world: "Body", fn: str, real: str, lift_height: float, on_step: OnStep) -> CallResult:
     z0 = float(observe.center(world, real)[2])
     lifted = 0.0
     if lift_height > 0:
@@ -312,8 +307,7 @@ def _lift(world: "World", fn: str, real: str, lift_height: float, on_step: OnSte
             return fail
         rise = float(observe.center(world, real)[2]) - z0
         if rise < 0.5 * lifted:
-            grip.detach(world, real)
-            world.held = None
+            world.let_go()
             return failure(fn, DROPPED, f"{real} slipped out of the fingers while lifting", object=real,
                            rise=round(rise, 3))
     spec = world.info.object(real)
@@ -327,7 +321,7 @@ def _lift(world: "World", fn: str, real: str, lift_height: float, on_step: OnSte
     return success(fn, **info)
 
 
-def close_gently(world: "World", width: float, squeeze: float, on_step: OnStep) -> "Interrupt | None":
+def close_gently(world: "Body", width: float, squeeze: float, on_step: OnStep) -> "Interrupt | None":
     """Close the fingers at a limited speed, then squeeze.
 
     Slamming the pads shut drives them deep into a thin object (a 1 cm utensil handle) before the soft contact
@@ -338,9 +332,9 @@ def close_gently(world: "World", width: float, squeeze: float, on_step: OnStep) 
     touch = max(width / 2 - 0.002, target)
     steps = max(1, int(np.ceil(max(0.0, start - touch) / 0.001)))
     for k in range(1, steps + 1):
-        world.set_gripper_ctrl(start + (touch - start) * k / steps)
+        world.close_fingers(start + (touch - start) * k / steps)
         stop = world.follow(None, on_step, hold=0.02)
         if stop is not None:
             return stop
-    world.set_gripper_ctrl(target)
+    world.close_fingers(target)
     return world.follow(None, on_step, hold=0.4)

@@ -22,55 +22,40 @@ from skillcomposer.sim.results import BAD_ARGS, UNREACHABLE, CallResult, failure
 from skillcomposer.sim.scenes.builder import HandoverSpec, person_hand_weld
 
 if TYPE_CHECKING:
-    from skillcomposer.sim.world import World
+    from skillcomposer.sim.body import Body
 
-Move = Callable[..., "CallResult | None"]  # primitives._move(world, fn, target, duration, on_step)
+Move = Callable[..., "CallResult | None"]  # sim.carry.move(world, fn, target, duration, on_step)
 OnStep = Callable[[], None] | None
 
 
-def spec(world: "World") -> HandoverSpec | None:
+def spec(world: "Body") -> HandoverSpec | None:
     person = world.info.person
     return person.handover if person is not None else None
 
 
-def _weld(world: "World", hand: str, name: str) -> int | None:
+def _weld(world: "Body", hand: str, name: str) -> int | None:
     if not world.info.object(name).graspable:
         return None
     return int(world.model.equality(person_hand_weld(hand, name)).id)
 
 
-def _held(world: "World") -> dict[str, str]:
-    """{object: hand} for every object a person's hand holds, read off the active welds (few: one per hand)."""
-    h = spec(world)
-    if h is None:
-        return {}
-    out = {}
-    for eq in np.nonzero(world.data.eq_active)[0]:
-        eq_name = world.model.equality(int(eq)).name
-        for hand in h.hands:
-            if eq_name.startswith(person_hand_weld(hand, "")):
-                out[eq_name[len(person_hand_weld(hand, "")):]] = hand
-    return out
-
-
-def holder(world: "World", name: str) -> str | None:
+def holder(world: "Body", name: str) -> str | None:
     """The person's hand holding `name`, if any."""
-    return _held(world).get(name)
+    return observe.person_hands(world).get(name)
 
 
-def holding(world: "World") -> list[str]:
+def holding(world: "Body") -> list[str]:
     """Objects the person holds, in scene order."""
-    held = _held(world)
-    return [o.name for o in world.info.objects if o.name in held]
+    return observe.person_holding(world)
 
 
-def zone_center(world: "World") -> np.ndarray:
+def zone_center(world: "Body") -> np.ndarray:
     h = spec(world)
     assert h is not None
     return world.data.site_xpos[world.rig.mouth_site] + np.asarray(h.zone_offset)
 
 
-def in_zone(world: "World", name: str) -> bool:
+def in_zone(world: "Body", name: str) -> bool:
     h = spec(world)
     if h is None:
         return False
@@ -86,7 +71,7 @@ def in_zone(world: "World", name: str) -> bool:
     return not over_table or bottom > world.info.table_height + h.min_above_table
 
 
-def retreat_target(world: "World") -> np.ndarray | None:
+def retreat_target(world: "Body") -> np.ndarray | None:
     """Where the tool backs off to after a release near the head, or None when it is not near."""
     h = spec(world)
     if h is None:
@@ -103,7 +88,7 @@ def retreat_target(world: "World") -> np.ndarray | None:
     return tcp + np.array([*(h.retreat * away), h.retreat_up])
 
 
-def retreat(world: "World", fn: str, on_step: OnStep, move: Move, otherwise_up: float) -> CallResult | None:
+def retreat(world: "Body", fn: str, on_step: OnStep, move: Move, otherwise_up: float) -> CallResult | None:
     """Back off after a release: away from the head when near it, else straight up `otherwise_up`.
     An unreachable retreat is not a failure (the hand stays where it let go)."""
     target = retreat_target(world)
@@ -114,18 +99,17 @@ def retreat(world: "World", fn: str, on_step: OnStep, move: Move, otherwise_up: 
     return fail if fail is not None and fail.kind != UNREACHABLE else None
 
 
-def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["World", str], None]
-              ) -> CallResult | None:
+def hand_over(world: "Body", on_step: OnStep, move: Move) -> CallResult | None:
     """If the held object is in the hand-over zone, give it to the person; None when it is not.
 
-    `move` is the primitives' straight-line move, `detach` ends the robot's own hold on the object (a grasp
-    weld, if it has one) before the person's hand takes it."""
+    `move` is the primitives' straight-line move. The person's hand takes the object, then the robot's fingers
+    let go of it and open."""
     fn = "release_object"
     h, name = spec(world), world.held
     if h is None or name is None or not in_zone(world, name):
         return None
     taken = holding(world)
-    busy = set(_held(world).values())
+    busy = set(observe.person_hands(world).values())
     free = [hand for hand in h.hands if hand not in busy]
     if not free:
         return failure(fn, BAD_ARGS, f"the person's hands are full (holding {', '.join(taken)}), so they cannot "
@@ -139,10 +123,7 @@ def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["Wo
         d.mocap_pos[mocap] = d.xpos[b]
         d.mocap_quat[mocap] = d.xquat[b]
         d.eq_active[_weld(world, hand, name)] = 1
-    detach(world, name)
-    world.held = None
-    world.set_gripper_ctrl(0.04)
-    world.gripper_open = True
+    world.open_fingers()
     stop = world.follow(None, on_step, hold=0.5)
     if stop is not None:
         return failure(fn, stop.kind, stop.reason, **stop.info)
@@ -159,7 +140,7 @@ def hand_over(world: "World", on_step: OnStep, move: Move, detach: Callable[["Wo
                    gripper=observe.r(world.tcp()))
 
 
-def held_pose(world: "World", hand: str) -> np.ndarray:
+def held_pose(world: "Body", hand: str) -> np.ndarray:
     """Where a hand keeps what it took: in front of the person, above the table's far edge (feeding.yaml)."""
     h = spec(world)
     assert h is not None
@@ -168,7 +149,7 @@ def held_pose(world: "World", hand: str) -> np.ndarray:
     return np.array([px + dx, py + dy, world.info.table_height + dz])
 
 
-def _draw_in(world: "World", hand: str, on_step: OnStep, duration: float = 0.8):
+def _draw_in(world: "Body", hand: str, on_step: OnStep, duration: float = 0.8):
     m, d = world.model, world.data
     mocap = int(m.body_mocapid[m.body(hand).id])
     start = d.mocap_pos[mocap].copy()
@@ -185,7 +166,7 @@ def _draw_in(world: "World", hand: str, on_step: OnStep, duration: float = 0.8):
     return world.follow(None, on_step, hold=0.3)
 
 
-def let_go(world: "World", name: str) -> None:
+def let_go(world: "Body", name: str) -> None:
     """The person lets go of `name` (the robot has taken it back); their hand returns to rest."""
     hand = holder(world, name)
     h = spec(world)

@@ -4,23 +4,40 @@ from __future__ import annotations
 
 import difflib
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import mujoco
 import numpy as np
 
-if TYPE_CHECKING:
-    from skillcomposer.sim.world import World
+from skillcomposer.sim.rig import Rig
+from skillcomposer.sim.scenes.builder import SceneInfo, person_hand_weld
 
 FRAME = "x: user's right, y: away from user, z: up; metres"
 _SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+
+
+class Seen(Protocol):
+    """What these readers need of a world. sim/body.py's Body has it; naming it here, not importing Body,
+    lets the body use the readers without a circle."""
+
+    scene: str
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    rig: Rig
+    info: SceneInfo
+
+    @property
+    def held(self) -> str | None: ...
+
+    @property
+    def gripper_open(self) -> bool: ...
 
 
 def r(v: Any, nd: int = 4) -> list[float]:
     return [round(float(x), nd) for x in v]
 
 
-def corners(world: "World", name: str) -> np.ndarray:
+def corners(world: Seen, name: str) -> np.ndarray:
     """The 8 world-frame corners of the object's body-frame bounding box."""
     rig = world.rig
     b = rig.object_bodies[name]
@@ -30,43 +47,43 @@ def corners(world: "World", name: str) -> np.ndarray:
     return local @ world.data.xmat[b].reshape(3, 3).T + world.data.xpos[b]
 
 
-def center(world: "World", name: str) -> np.ndarray:
+def center(world: Seen, name: str) -> np.ndarray:
     rig = world.rig
     b = rig.object_bodies[name]
     c = (rig.extent_lo[name] + rig.extent_hi[name]) / 2
     return world.data.xmat[b].reshape(3, 3) @ c + world.data.xpos[b]
 
 
-def size(world: "World", name: str) -> np.ndarray:
+def size(world: Seen, name: str) -> np.ndarray:
     return world.rig.extent_hi[name] - world.rig.extent_lo[name]
 
 
-def yaw_deg(world: "World", name: str) -> float:
+def yaw_deg(world: Seen, name: str) -> float:
     m = world.data.xmat[world.rig.object_bodies[name]].reshape(3, 3)
     return math.degrees(math.atan2(m[1, 0], m[0, 0]))
 
 
-def tcp(world: "World") -> np.ndarray:
+def tcp(world: Seen) -> np.ndarray:
     return world.data.site_xpos[world.rig.tcp_site].copy()
 
 
-def tcp_yaw(world: "World") -> float:
+def tcp_yaw(world: Seen) -> float:
     m = world.data.site_xmat[world.rig.tcp_site].reshape(3, 3)
     return math.atan2(m[1, 0], m[0, 0])
 
 
-def in_hand(world: "World", name: str) -> np.ndarray:
+def in_hand(world: Seen, name: str) -> np.ndarray:
     """The object's centre in the tool frame (constant while it is held firmly)."""
     rot = world.data.site_xmat[world.rig.tcp_site].reshape(3, 3)
     return rot.T @ (center(world, name) - tcp(world))
 
 
-def gripper_opening(world: "World") -> float:
+def gripper_opening(world: Seen) -> float:
     """Distance between the finger pads, metres (0.08 fully open)."""
     return float(world.data.qpos[world.rig.finger_qpos].sum())
 
 
-def body_label(world: "World", body: int) -> str | None:
+def body_label(world: Seen, body: int) -> str | None:
     rig = world.rig
     if body in rig.body_object:
         return rig.body_object[body]
@@ -79,7 +96,7 @@ def body_label(world: "World", body: int) -> str | None:
     return None
 
 
-def resting_on(world: "World", name: str) -> str | None:
+def resting_on(world: Seen, name: str) -> str | None:
     """What the object rests on: the supporting body touching it from below (highest contact wins)."""
     if world.held == name:
         return None
@@ -104,7 +121,7 @@ def resting_on(world: "World", name: str) -> str | None:
     return best
 
 
-def object_record(world: "World", name: str, full: bool) -> dict[str, Any]:
+def object_record(world: Seen, name: str, full: bool) -> dict[str, Any]:
     rec: dict[str, Any] = {}
     if full:
         rec["name"] = name
@@ -118,36 +135,36 @@ def object_record(world: "World", name: str, full: bool) -> dict[str, Any]:
     rec["resting_on"] = resting_on(world, name)
     rec["held"] = world.held == name
     if world.info.person is not None:
-        rec["held_by_person"] = name in world.person_holding()
+        rec["held_by_person"] = name in person_holding(world)
     return rec
 
 
-def table_record(world: "World") -> dict[str, Any]:
+def table_record(world: Seen) -> dict[str, Any]:
     info = world.info
     return {"height": info.table_height, "x_range": list(info.table_x), "y_range": list(info.table_y)}
 
 
-def gripper_record(world: "World") -> dict[str, Any]:
+def gripper_record(world: Seen) -> dict[str, Any]:
     return {"position": r(tcp(world)), "open": bool(world.gripper_open),
             "holding": world.held}
 
 
-def state(world: "World") -> dict[str, Any]:
+def state(world: Seen) -> dict[str, Any]:
     s: dict[str, Any] = {
         "objects": {o.name: object_record(world, o.name, full=False) for o in world.info.objects},
         "gripper": gripper_record(world),
         "table": table_record(world),
     }
     if world.rig.mouth_site is not None:
-        s["person"] = {"mouth": mouth(world), "holding": world.person_holding()}
+        s["person"] = {"mouth": mouth(world), "holding": person_holding(world)}
     return s
 
 
-def mouth(world: "World") -> list[float]:
+def mouth(world: Seen) -> list[float]:
     return r(world.data.site_xpos[world.rig.mouth_site])
 
 
-def get_info(world: "World", name: str | None = None) -> dict[str, Any]:
+def get_info(world: Seen, name: str | None = None) -> dict[str, Any]:
     names = [o.name for o in world.info.objects]
     if name is None or (isinstance(name, str) and not name.strip()):
         out: dict[str, Any] = {"scene": world.scene, "frame": FRAME,
@@ -161,7 +178,7 @@ def get_info(world: "World", name: str | None = None) -> dict[str, Any]:
             # Inside the workspace, past the table's edges: a release there puts the object on the floor.
             out["drop_zones"] = [z.record() for z in world.info.drop_zones]
         if world.rig.mouth_site is not None:
-            out["person"] = {"mouth": mouth(world), "holding": world.person_holding()}
+            out["person"] = {"mouth": mouth(world), "holding": person_holding(world)}
         return out
     if not isinstance(name, str):
         return {"error": f"get_info: 'name' must be a string, got {type(name).__name__}"}
@@ -189,7 +206,7 @@ def suggest(name: str, names: list[str]) -> str:
     return "; objects here: " + ", ".join(names)
 
 
-def contacts_between(world: "World", bodies_a: set[int] | frozenset[int], bodies_b: set[int] | frozenset[int]
+def contacts_between(world: Seen, bodies_a: set[int] | frozenset[int], bodies_b: set[int] | frozenset[int]
                      ) -> float:
     """Total normal force (N) of contacts between the two body sets; 0 if none."""
     model, data = world.model, world.data
@@ -209,7 +226,7 @@ def contacts_between(world: "World", bodies_a: set[int] | frozenset[int], bodies
     return total
 
 
-def finger_contacts(world: "World", name: str) -> tuple[bool, bool]:
+def finger_contacts(world: Seen, name: str) -> tuple[bool, bool]:
     """Whether the left and the right finger touch the object."""
     model, data, rig = world.model, world.data, world.rig
     me = rig.object_bodies[name]
@@ -223,3 +240,24 @@ def finger_contacts(world: "World", name: str) -> tuple[bool, bool]:
         left |= other == rig.finger_bodies[0]
         right |= other == rig.finger_bodies[1]
     return left, right
+
+
+def person_hands(world: Seen) -> dict[str, str]:
+    """{object: hand} for every object a person's hand holds, read off the active hand welds (Feeding)."""
+    person = world.info.person
+    if person is None or person.handover is None:
+        return {}
+    out = {}
+    for eq in np.nonzero(world.data.eq_active)[0]:
+        eq_name = world.model.equality(int(eq)).name
+        for hand in person.handover.hands:
+            prefix = person_hand_weld(hand, "")
+            if eq_name.startswith(prefix):
+                out[eq_name[len(prefix):]] = hand
+    return out
+
+
+def person_holding(world: Seen) -> list[str]:
+    """Objects the person holds, in scene order."""
+    held = person_hands(world)
+    return [o.name for o in world.info.objects if o.name in held]

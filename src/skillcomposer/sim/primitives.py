@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from skillcomposer.program.bind import bind
-from skillcomposer.sim import grip, handover, observe
+from skillcomposer.sim import handover, observe
 from skillcomposer.sim.carry import (DEEP, OnStep, check_held, guard_info, interrupted, move, resolve,
                                      support_below, unknown)
 from skillcomposer.sim.grasp import close_gently, grasp_object
@@ -21,16 +21,17 @@ from skillcomposer.sim.results import (BAD_ARGS, NOTHING_HELD, UNKNOWN_OBJECT, U
 
 if TYPE_CHECKING:
     from skillcomposer.program.model import Call
-    from skillcomposer.sim.world import World
+    from skillcomposer.sim.body import Body
 
 
-def dispatch(world: "World", call: "Call", on_step: OnStep) -> CallResult:
+def dispatch(world: "Body", call: "Call", on_step: OnStep) -> CallResult:
     fn = call.function
     args, problem = bind(fn, call.args)
     if problem:
         return failure(fn, BAD_ARGS, problem)
     if fn == "get_info":
-        info = world.get_info(args["name"])
+        with world.lock:
+            info = observe.get_info(world, args["name"])
         if "error" in info:
             return failure(fn, UNKNOWN_OBJECT, info["error"], result=info)
         return success(fn, result=info)
@@ -38,7 +39,7 @@ def dispatch(world: "World", call: "Call", on_step: OnStep) -> CallResult:
 
 
 # ---- primitives ------------------------------------------------------------------------------------------
-def move_to_object(world: "World", on_step: OnStep, name: str, offset_x: float, offset_y: float, offset_z: float,
+def move_to_object(world: "Body", on_step: OnStep, name: str, offset_x: float, offset_y: float, offset_z: float,
                    duration: float) -> CallResult:
     fn = "move_to_object"
     offset = np.array([offset_x, offset_y, offset_z])
@@ -68,7 +69,7 @@ def move_to_object(world: "World", on_step: OnStep, name: str, offset_x: float, 
     return fail or success(fn, target=observe.r(target), gripper=observe.r(world.tcp()), **guard_info(world))
 
 
-def _serving_yaws(world: "World") -> list[float]:
+def _serving_yaws(world: "Body") -> list[float]:
     """Tool yaws for serving at the mouth, best first: the 21 cm wide hand turned parallel to the face (fingers
     closing along x), preferring the one that points the held object's far end at the person; the current yaw
     last."""
@@ -85,7 +86,7 @@ def _serving_yaws(world: "World") -> list[float]:
     return [yaw for _, yaw in sorted(scored, reverse=True)] + [current]
 
 
-def move_to_position(world: "World", on_step: OnStep, x: float, y: float, z: float, duration: float,
+def move_to_position(world: "Body", on_step: OnStep, x: float, y: float, z: float, duration: float,
                      relative: bool) -> CallResult:
     fn = "move_to_position"
     p = np.array([x, y, z])
@@ -94,12 +95,12 @@ def move_to_position(world: "World", on_step: OnStep, x: float, y: float, z: flo
     return fail or success(fn, target=observe.r(target), gripper=observe.r(world.tcp()), **guard_info(world))
 
 
-def release_object(world: "World", on_step: OnStep, lift_before_release: bool, lift_height: float) -> CallResult:
+def release_object(world: "Body", on_step: OnStep, lift_before_release: bool, lift_height: float) -> CallResult:
     fn = "release_object"
     name = world.held
     if name is None:
         return failure(fn, NOTHING_HELD, "the gripper is not holding anything")
-    taken = handover.hand_over(world, on_step, move, grip.detach)  # in front of the person: they take it
+    taken = handover.hand_over(world, on_step, move)  # in front of the person: they take it
     if taken is not None:
         return taken
     if lift_before_release:
@@ -117,11 +118,7 @@ def release_object(world: "World", on_step: OnStep, lift_before_release: bool, l
             fail = move(world, fn, world.tcp() - np.array([0, 0, drop]), max(0.6, drop / 0.15), on_step)
             if fail and fail.kind != UNREACHABLE:
                 return fail
-    grip.detach(world, name)
-    world.set_gripper_ctrl(0.04)
-    world.gripper_open = True
-    stop = world.follow(None, on_step, hold=0.5)
-    world.held = None
+    stop = world.release(on_step, hold=0.5)
     if stop is not None:
         return interrupted(fn, stop)
     fail = handover.retreat(world, fn, on_step, move, otherwise_up=0.08)  # away from the person if near
@@ -137,7 +134,7 @@ def release_object(world: "World", on_step: OnStep, lift_before_release: bool, l
 
 
 # ---- manual control --------------------------------------------------------------------------------------
-def jog(world: "World", dx: float, dy: float, dz: float) -> CallResult:
+def jog(world: "Body", dx: float, dy: float, dz: float) -> CallResult:
     for v in (dx, dy, dz):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             return failure("jog", BAD_ARGS, f"jog needs three finite numbers, got {(dx, dy, dz)!r}")
@@ -146,30 +143,22 @@ def jog(world: "World", dx: float, dy: float, dz: float) -> CallResult:
     return fail or success("jog", gripper=observe.r(world.tcp()))
 
 
-def set_gripper(world: "World", open_: bool) -> CallResult:
+def set_gripper(world: "Body", open_: bool) -> CallResult:
     if open_:
-        if world.held is not None:
-            grip.detach(world, world.held)
-        world.set_gripper_ctrl(0.04)
-        world.gripper_open = True
-        stop = world.follow(None, None, hold=0.5)
-        world.held = None
+        stop = world.release(None, hold=0.5)
         return interrupted("set_gripper", stop) if stop else success("set_gripper", open=True)
-    world.gripper_open = False
     # Close at the same limited speed as a grasp, then squeeze about 15 N.
     stop = close_gently(world, 0.0, 0.01, None)
     if stop:
         return interrupted("set_gripper", stop)
     for o in world.info.objects:
         if o.graspable and all(observe.finger_contacts(world, o.name)):
-            grip.attach(world, o.name)
-            world.held = o.name
-            world.held_offset = observe.in_hand(world, o.name)
+            world.grip(o.name)
             break
     return success("set_gripper", open=False, holding=world.held)
 
 
-def home(world: "World") -> CallResult:
+def home(world: "Body") -> CallResult:
     def point(q: np.ndarray) -> np.ndarray:
         return world.ik.forward(q)[0]
     traj: Trajectory = plan_joints(world.arm_q(), world.home_q, 2.0, point, world.ik.max_speed)

@@ -1,0 +1,322 @@
+"""The simulated body: one MuJoCo scene with the Panda, its grip, and the stepping engine the primitives drive.
+
+`Body` owns the state a grasp changes. What is held, its grip weld (sim/grip.py) and the fingers change only
+through its methods (close_fingers, grip, open_fingers, release, let_go, slipped), so they cannot disagree:
+between calls `grip_problems()` is empty. The primitives (sim/primitives.py and the modules it uses) ask; they
+never write these fields. `World` (sim/world.py) adds the calls and the observations on top.
+
+Threading: `lock` (an RLock) is held while the physics steps (one short control chunk at a time) and while a
+renderer copies the state out, so frames can be drawn between chunks. `on_step` callbacks run outside the lock
+about every 1/30 s of simulated time.
+"""
+
+from __future__ import annotations
+
+import copy
+import threading
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import mujoco
+import numpy as np
+
+from skillcomposer.sim import grip, observe
+from skillcomposer.sim.ik import ArmIK, RailFollow
+from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
+from skillcomposer.sim.results import COLLISION_PERSON
+from skillcomposer.sim.rig import Rig
+from skillcomposer.sim.scenes import build_scene
+from skillcomposer.sim.scenes.builder import SceneInfo
+
+CHUNK_STEPS = 5          # control updates every 5 physics steps (20 ms at the 4 ms timestep)
+FRAME_PERIOD = 1 / 30    # on_step cadence in simulated seconds
+SETTLE_MAX = 0.6         # extra seconds a motion may take to converge on its end point
+OPEN = 0.04              # each finger's opening when fully open (8 cm between the pads)
+_STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+# MuJoCo resets the data itself when these fire (auto-reset); the warning counters are how we notice.
+_BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
+
+
+class Unstable(Exception):
+    """Physics produced NaN or diverged; execute() restores the pre-call snapshot and reports it."""
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    state: np.ndarray
+    held: str | None
+    held_offset: np.ndarray
+    gripper_open: bool
+    grip_relpose: dict[str, np.ndarray]
+    safety: dict[str, Any]
+
+
+@dataclass
+class Interrupt:
+    kind: str
+    reason: str
+    info: dict[str, Any] = field(default_factory=dict)
+
+
+class Body:
+    def __init__(self, scene: str = "objects", seed: int = 0):
+        built = build_scene(scene, seed)
+        self._setup(scene, seed, built.model, built.info)
+        self.reset()
+
+    def _setup(self, scene: str, seed: int, model: mujoco.MjModel, info: SceneInfo) -> None:
+        self.scene = scene
+        self.seed = seed
+        self.model = model
+        self.data = mujoco.MjData(model)
+        self.info = info
+        self.rig = Rig.of(model, info)
+        self.lock = threading.RLock()
+        self.home_q = np.array(info.home_q, float)
+        self.ik = ArmIK(model, self.rig.arm_qpos, self.rig.arm_dof, self.rig.tcp_site, self.home_q,
+                        *_rail_follow(info, len(self.home_q)))
+        self._held: str | None = None
+        self._held_offset = np.zeros(3)  # held object centre in the tool frame at grasp time
+        self._open = True
+        self.last_guard: Any = None  # the last move's guarded stop (sim/carry.py), None if it went as asked
+        self.safety: dict[str, Any] = fresh_safety(info)
+        self._call_safety: dict[str, Any] = fresh_safety(info)
+        self.recorder: Any = None  # a sim.trajectory.Recorder while an episode records; forks start without
+
+    # ---- state -----------------------------------------------------------------------------------------
+    def reset(self) -> None:
+        with self.lock:
+            m, d, rig = self.model, self.data, self.rig
+            mujoco.mj_resetData(m, d)
+            d.eq_active[:] = 0
+            d.qpos[rig.arm_qpos] = self.home_q
+            d.qpos[rig.finger_qpos] = OPEN
+            d.ctrl[rig.arm_act] = self.home_q
+            d.ctrl[rig.gripper_act] = OPEN
+            mujoco.mj_forward(m, d)
+            self._held, self._held_offset, self._open = None, np.zeros(3), True
+            self.safety = fresh_safety(self.info)
+            # Let the objects settle onto the table so the first state is at rest.
+            mujoco.mj_step(m, d, nstep=int(0.5 / m.opt.timestep))
+            d.time = 0.0
+            mujoco.mj_forward(m, d)
+
+    def snapshot(self) -> Snapshot:
+        with self.lock:
+            size = mujoco.mj_stateSize(self.model, _STATE_SPEC)
+            state = np.empty(size)
+            mujoco.mj_getState(self.model, self.data, state, _STATE_SPEC)
+            relpose = {n: self.model.eq_data[i].copy() for n, i in self.rig.grip_eq.items()}
+            return Snapshot(state, self._held, self._held_offset.copy(), self._open, relpose,
+                            copy.deepcopy(self.safety))
+
+    def restore(self, snap: Snapshot) -> None:
+        with self.lock:
+            for n, i in self.rig.grip_eq.items():
+                self.model.eq_data[i] = snap.grip_relpose[n]
+            mujoco.mj_setState(self.model, self.data, snap.state, _STATE_SPEC)
+            mujoco.mj_forward(self.model, self.data)
+            self._held, self._held_offset, self._open = snap.held, snap.held_offset.copy(), snap.gripper_open
+            self.safety = copy.deepcopy(snap.safety)
+
+    def fork(self):
+        """An independent copy in the same state (its own model copy: grip welds write model.eq_data)."""
+        with self.lock:
+            snap = self.snapshot()
+            other = type(self).__new__(type(self))
+            other._setup(self.scene, self.seed, copy.deepcopy(self.model), self.info)
+            other.restore(snap)
+            return other
+
+    # ---- the grip: what is held, its weld and the fingers ------------------------------------------------
+    @property
+    def held(self) -> str | None:
+        return self._held
+
+    @property
+    def held_offset(self) -> np.ndarray:
+        """The held object's centre in the tool frame when it was gripped."""
+        return self._held_offset.copy()
+
+    @property
+    def gripper_open(self) -> bool:
+        return self._open
+
+    def close_fingers(self, opening_per_finger: float) -> None:
+        """Command the fingers toward `opening_per_finger` (a closing ramp calls this step by step)."""
+        with self.lock:
+            self._open = False
+            self.data.ctrl[self.rig.gripper_act] = opening_per_finger
+
+    def open_fingers(self, opening_per_finger: float = OPEN) -> None:
+        """Command the fingers open; whatever they held is let go at once (a hand-over: the person has it).
+        A release onto a support is `release`, which lets the object count as in the hand while they open."""
+        with self.lock:
+            self.let_go()
+            self._open = True
+            self.data.ctrl[self.rig.gripper_act] = opening_per_finger
+
+    def grip(self, name: str) -> None:
+        """The closed fingers hold `name`: weld it at the hand-relative pose it has right now."""
+        with self.lock:
+            grip.weld(self.model, self.data, self.rig, name)
+            self._held, self._open = name, False
+            self._held_offset = observe.in_hand(self, name)
+
+    def let_go(self) -> str | None:
+        """End the hold (weld off) without moving the fingers; the name of what was held, if anything."""
+        name = self._held
+        with self.lock:
+            if name is not None:
+                grip.unweld(self.data, self.rig, name)
+            self._held, self._held_offset = None, np.zeros(3)
+        return name
+
+    def release(self, on_step: Callable[[], None] | None, hold: float) -> Interrupt | None:
+        """Open the fingers on what they hold and wait `hold` seconds. The object counts as in the hand until
+        they have opened (what it touches meanwhile, the robot touches); then nothing is held."""
+        name = self._held
+        with self.lock:
+            if name is not None:
+                grip.unweld(self.data, self.rig, name)
+            self._open = True
+            self.data.ctrl[self.rig.gripper_act] = OPEN
+        stop = self.follow(None, on_step, hold=hold)
+        self.let_go()
+        return stop
+
+    def slipped(self) -> str | None:
+        """After a motion: if the held object was torn out of the hand (its weld broke, or it sits more than
+        grip.TEAR off where it sat when gripped), let go of it and return its name; else None."""
+        name = self._held
+        if name is None:
+            return None
+        drift = float(np.linalg.norm(observe.in_hand(self, name) - self._held_offset))
+        if drift < grip.TEAR and grip.welded(self.data, self.rig, name):
+            return None
+        self.let_go()
+        return name
+
+    def grip_problems(self) -> list[str]:
+        """Where held object, grip welds and fingers disagree (empty between calls; tests assert it)."""
+        out = []
+        welded = [n for n in self.rig.grip_eq if grip.welded(self.data, self.rig, n)]
+        if [n for n in welded if n != self._held]:
+            out.append(f"grip welds active on {welded} while holding {self._held}")
+        if self._held is not None:
+            if self._held not in welded:
+                out.append(f"{self._held} is held without its grip weld")
+            if self._open:
+                out.append(f"{self._held} is held with the gripper open")
+            if self._held in observe.person_holding(self):
+                out.append(f"{self._held} is held by the robot and by the person")
+        elif self._held_offset.any():
+            out.append("a held offset is kept with nothing held")
+        return out
+
+    # ---- stepping engine (used by primitives) ------------------------------------------------------------
+    def tcp(self) -> np.ndarray:
+        return observe.tcp(self)
+
+    def arm_q(self) -> np.ndarray:
+        return self.data.qpos[self.rig.arm_qpos].copy()
+
+    def follow(self, traj: Trajectory | None, on_step: Callable[[], None] | None, hold: float = 0.0,
+               settle: bool = True) -> Interrupt | None:
+        """Track a joint trajectory (or just hold the current targets for `hold` seconds)."""
+        m, d, rig = self.model, self.data, self.rig
+        dt_chunk = CHUNK_STEPS * m.opt.timestep
+        t = 0.0
+        end = (traj.duration if traj is not None else 0.0) + hold
+        limit = end + (SETTLE_MAX if (settle and traj is not None) else 0.0)
+        next_frame = d.time + FRAME_PERIOD
+        prev_tcp = d.site_xpos[rig.tcp_site].copy()
+        while t < limit - 1e-9:
+            with self.lock:
+                if traj is not None:
+                    d.ctrl[rig.arm_act] = traj.q_at(t)
+                self._step_chunk()
+                t += dt_chunk
+                tcp = d.site_xpos[rig.tcp_site].copy()
+                stop = self._watch_person(prev_tcp, tcp, dt_chunk)
+                prev_tcp = tcp
+                if stop is not None:
+                    d.ctrl[rig.arm_act] = d.qpos[rig.arm_qpos]
+                    mujoco.mj_forward(m, d)
+                    if self.recorder is not None:
+                        self.recorder.tick(self, motion_end=True)
+                    return stop
+                if self.recorder is not None:
+                    self.recorder.tick(self)
+                settled = t >= end and (traj is None or (
+                    np.linalg.norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
+            if on_step is not None and d.time >= next_frame:
+                next_frame = d.time + FRAME_PERIOD
+                on_step()
+            if settled:
+                break
+        self._refresh()
+        if self.recorder is not None:
+            self.recorder.tick(self, motion_end=True)  # where the arm arrived
+        return None
+
+    def _step_chunk(self) -> None:
+        """One control chunk of physics; a held object torn far off its welded pose loses the weld first."""
+        m, d = self.model, self.data
+        if self._held is not None:
+            grip.tear_check(m, d, self.rig, self._held)
+        mujoco.mj_step(m, d, nstep=CHUNK_STEPS)
+        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or any(
+                d.warning[w].number > 0 for w in _BAD):
+            for w in _BAD:
+                d.warning[w].number = 0
+            raise Unstable("non-finite or diverging positions, velocities or accelerations")
+
+    def _refresh(self) -> None:
+        # mj_step leaves positions of bodies and sites one step behind the state; recompute them so that what
+        # the primitives read next (and what a restored snapshot shows) is the current state.
+        with self.lock:
+            mujoco.mj_forward(self.model, self.data)
+
+    def _watch_person(self, prev: np.ndarray, tcp: np.ndarray, dt: float) -> Interrupt | None:
+        person = self.info.person
+        if person is None:
+            return None
+        d, rig = self.data, self.rig
+        head = d.geom_xpos[rig.head_geom]
+        gap = float(np.linalg.norm(tcp - head)) - person.head_radius
+        for s in (self.safety, self._call_safety):
+            s["min_head_distance"] = round(min(s["min_head_distance"], gap), 4)
+        if gap < person.slow_zone:
+            speed = float(np.linalg.norm(tcp - prev)) / dt
+            for s in (self.safety, self._call_safety):
+                s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
+        touching = set(rig.robot_bodies)
+        if self._held is not None:
+            touching.add(rig.object_bodies[self._held])
+        force = observe.contacts_between(self, touching, {rig.person_body})
+        if force > 0.0:
+            for s in (self.safety, self._call_safety):
+                s["max_person_contact_force"] = round(max(s["max_person_contact_force"], force), 3)
+                s["person_contacts"] += 1
+            return Interrupt(COLLISION_PERSON, f"the robot touched the person with {force:.1f} N; it stopped",
+                             {"force": round(force, 3)})
+        return None
+
+
+def _rail_follow(info: SceneInfo, n: int) -> tuple[RailFollow | None, np.ndarray]:
+    speed = np.full(n, MAX_JOINT_SPEED)
+    if info.rail is None:
+        return None, speed
+    axis = np.asarray(info.rail.axis, float)
+    speed[-1] = info.rail.max_speed
+    return RailFollow(n - 1, axis, float(np.asarray(info.robot_base) @ axis)), speed
+
+
+def fresh_safety(info: SceneInfo) -> dict[str, Any]:
+    """An empty safety log for the scene's person (empty where there is none)."""
+    if info.person is None:
+        return {}
+    return {"speed_cap_near_head": info.person.slow_speed, "slow_zone": info.person.slow_zone,
+            "max_speed_near_head": 0.0, "min_head_distance": 99.0, "max_person_contact_force": 0.0,
+            "person_contacts": 0}
