@@ -23,127 +23,21 @@ Tolerances are derived from object sizes where a fixed number would be wrong for
 
 from __future__ import annotations
 
-import functools
 import itertools
 import math
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
-from typing import Any
 
-State = dict[str, Any]
-Vec = tuple[float, float, float]
+from skillcomposer.sim.state_read import (Check, State, UnknownName, Vec, all_of, as_vec, bottom, cm, extents,
+                                          half_extents, is_held, negate, position, record, safe, top, yaw_of)
+
+# The public predicates, and the readers and verdict type (sim/state_read.py) callers take from here.
+__all__ = ["Check", "PLATE", "State", "TABLE", "UnknownName", "Vec", "all_of", "at_mouth", "backmost", "behind",
+           "bottom", "closest_to", "distance", "frontmost", "gap", "half_extents", "held", "held_by_person",
+           "in_front_of", "left_of", "leftmost", "matching", "moved_by", "near", "negate", "off_table", "on",
+           "on_plate", "on_table", "position", "right_of", "rightmost", "stacked", "top"]
 
 TABLE = "Table"
 PLATE = "Plate"
-
-
-@dataclass(frozen=True)
-class Check:
-    """A predicate's verdict: truthy iff `ok`; `why` is one short sentence for logs and benchmark output."""
-
-    ok: bool
-    why: str
-
-    def __bool__(self) -> bool:
-        return self.ok
-
-    def __str__(self) -> str:
-        return f"{'ok' if self.ok else 'FAIL'}: {self.why}"
-
-
-def all_of(*checks: Check) -> Check:
-    """Conjunction; the reason lists the failing checks (or all of them when everything holds)."""
-    failed = [c for c in checks if not c.ok]
-    shown = failed or list(checks)
-    return Check(not failed, "; ".join(c.why for c in shown) or "nothing to check")
-
-
-def negate(check: Check) -> Check:
-    """The opposite verdict with the same reason (the reason describes the fact, not the verdict)."""
-    return Check(not check.ok, check.why)
-
-
-# ---------------------------------------------------------------- lookups
-
-
-class UnknownName(LookupError):
-    """A name that is not in the state. Predicates turn it into a failed Check; helpers raise it."""
-
-
-def _obj(s: State, name: str) -> dict[str, Any]:
-    objects = s.get("objects", {})
-    if name not in objects:
-        known = ", ".join(sorted(objects)) or "none"
-        raise UnknownName(f"no object named {name!r} in this world (known: {known})")
-    return objects[name]
-
-
-def _safe(fn):
-    """Unknown names come back as a failed Check naming them, never as an exception mid-benchmark."""
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        try:
-            return fn(*args, **kwargs)
-        except UnknownName as e:
-            return Check(False, str(e))
-
-    return wrapper
-
-
-def position(s: State, name: str) -> Vec:
-    """Centre of an object, or the gripper / mouth point. Raises `UnknownName` for unknown names."""
-    if name == "gripper":
-        return _vec(s["gripper"]["position"])
-    if name == "mouth":
-        if not s.get("person"):
-            raise UnknownName("this scene has no person, so no mouth")
-        return _vec(s["person"]["mouth"])
-    return _vec(_obj(s, name)["position"])
-
-
-def _vec(v: Sequence[float]) -> Vec:
-    return (float(v[0]), float(v[1]), float(v[2]))
-
-
-def _size(s: State, name: str) -> Vec:
-    if name in ("gripper", "mouth"):
-        return (0.0, 0.0, 0.0)
-    return _vec(_obj(s, name)["size"])
-
-
-def _yaw(s: State, name: str) -> float:
-    if name in ("gripper", "mouth"):
-        return 0.0
-    return math.radians(float(_obj(s, name).get("yaw_deg", 0.0) or 0.0))
-
-
-def _half_aabb(s: State, name: str) -> Vec:
-    """Half extents of the world-axis-aligned box around the yawed object."""
-    dx, dy, dz = _size(s, name)
-    c, sn = abs(math.cos(_yaw(s, name))), abs(math.sin(_yaw(s, name)))
-    return (0.5 * (c * dx + sn * dy), 0.5 * (sn * dx + c * dy), 0.5 * dz)
-
-
-def half_extents(s: State, name: str) -> Vec:
-    """Half extents of the world-axis-aligned box around the (yawed) object."""
-    return _half_aabb(s, name)
-
-
-def bottom(s: State, name: str) -> float:
-    return position(s, name)[2] - 0.5 * _size(s, name)[2]
-
-
-def top(s: State, name: str) -> float:
-    return position(s, name)[2] + 0.5 * _size(s, name)[2]
-
-
-def _is_held(s: State, name: str) -> bool:
-    return bool(_obj(s, name).get("held")) or s.get("gripper", {}).get("holding") == name
-
-
-def _cm(metres: float) -> str:
-    return f"{round(metres * 100, 1) + 0.0:.1f} cm"  # + 0.0 turns -0.0 into 0.0
 
 
 # ---------------------------------------------------------------- distances and selection helpers
@@ -156,11 +50,11 @@ def distance(s: State, a: str, b: str) -> float:
 
 def gap(s: State, a: str, b: str | Sequence[float]) -> float:
     """Distance between the boxes of a and b (0 when they overlap); b may be a point [x, y, z]."""
-    pa, ha = position(s, a), _half_aabb(s, a)
+    pa, ha = position(s, a), half_extents(s, a)
     if isinstance(b, str):
-        pb, hb = position(s, b), _half_aabb(s, b)
+        pb, hb = position(s, b), half_extents(s, b)
     else:
-        pb, hb = _vec(b), (0.0, 0.0, 0.0)
+        pb, hb = as_vec(b), (0.0, 0.0, 0.0)
     return math.sqrt(sum(max(0.0, abs(pa[i] - pb[i]) - ha[i] - hb[i]) ** 2 for i in range(3)))
 
 
@@ -175,7 +69,7 @@ def _pick(s: State, names: Iterable[str], key) -> str:
     if not names:
         raise ValueError("no candidate objects to choose from")
     for n in names:
-        _obj(s, n)
+        record(s, n)
     return min(names, key=key)
 
 
@@ -199,7 +93,7 @@ def backmost(s: State, names: Iterable[str]) -> str:
 
 def closest_to(s: State, names: Iterable[str], target: str | Sequence[float]) -> str:
     """The candidate whose centre is closest to an object / "gripper" / "mouth" or a point."""
-    p = position(s, target) if isinstance(target, str) else _vec(target)
+    p = position(s, target) if isinstance(target, str) else as_vec(target)
     return _pick(s, names, lambda n: math.dist(position(s, n), p))
 
 
@@ -208,10 +102,10 @@ def closest_to(s: State, names: Iterable[str], target: str | Sequence[float]) ->
 
 def _above_tol(s: State, a: str) -> float:
     # Bounding boxes of meshes are a little loose and objects settle: allow 1 cm plus 10% of a's height of air.
-    return 0.01 + 0.1 * _size(s, a)[2]
+    return 0.01 + 0.1 * extents(s, a)[2]
 
 
-@_safe
+@safe
 def on(s: State, a: str, b: str) -> Check:
     """a rests on b: not held, a's bottom at b's top, a's centre over b's footprint.
 
@@ -223,45 +117,45 @@ def on(s: State, a: str, b: str) -> Check:
         return on_table(s, a)
     if a == b:
         return Check(False, f"{a} cannot be on itself")
-    if _is_held(s, a):
+    if is_held(s, a):
         return Check(False, f"{a} is held by the gripper, not resting on {b}")
     g = bottom(s, a) - top(s, b)
-    hb = _size(s, b)[2]
+    hb = extents(s, b)[2]
     if g > _above_tol(s, a):
-        return Check(False, f"{a} is {_cm(g)} above {b}'s top, not resting on it")
+        return Check(False, f"{a} is {cm(g)} above {b}'s top, not resting on it")
     if g < -max(0.005, 0.9 * hb):
-        return Check(False, f"{a}'s bottom is {_cm(-g)} below {b}'s top: it is beside or under {b}, not on it")
+        return Check(False, f"{a}'s bottom is {cm(-g)} below {b}'s top: it is beside or under {b}, not on it")
     out = _outside_footprint(s, a, b, margin=0.005)
     if out:
         return Check(False, f"{a}'s centre is {out} outside {b}'s footprint, so not on {b}")
-    return Check(True, f"{a} rests on {b} (bottom {_cm(g)} from {b}'s top, centre over {b})")
+    return Check(True, f"{a} rests on {b} (bottom {cm(g)} from {b}'s top, centre over {b})")
 
 
 def _outside_footprint(s: State, a: str, b: str, margin: float) -> str:
     """'' if a's centre projects into b's rectangle (+margin); else how far out, e.g. '3.0 cm along x'."""
     pa, pb = position(s, a), position(s, b)
-    yaw = _yaw(s, b)
+    yaw = yaw_of(s, b)
     dx, dy = pa[0] - pb[0], pa[1] - pb[1]
     # Into b's frame: rotate the offset by -yaw.
     u = math.cos(yaw) * dx + math.sin(yaw) * dy
     v = -math.sin(yaw) * dx + math.cos(yaw) * dy
-    sx, sy, _ = _size(s, b)
+    sx, sy, _ = extents(s, b)
     ou, ov = abs(u) - 0.5 * sx - margin, abs(v) - 0.5 * sy - margin
     axes = ("x", "y") if yaw == 0.0 else (f"{b}'s length", f"{b}'s width")
-    return " and ".join(f"{_cm(o)} along {axis}" for o, axis in zip((ou, ov), axes) if o > 0)
+    return " and ".join(f"{cm(o)} along {axis}" for o, axis in zip((ou, ov), axes) if o > 0)
 
 
-@_safe
+@safe
 def on_table(s: State, a: str) -> Check:
     """a rests directly on the table top (not on another object), inside the table's x/y range, not held."""
-    if _is_held(s, a):
+    if is_held(s, a):
         return Check(False, f"{a} is held by the gripper, not resting on the table")
     t = s["table"]
     g = bottom(s, a) - float(t["height"])
     if g > _above_tol(s, a):
-        return Check(False, f"{a}'s bottom is {_cm(g)} above the table top (on something else or in the air)")
+        return Check(False, f"{a}'s bottom is {cm(g)} above the table top (on something else or in the air)")
     if g < -0.01:
-        return Check(False, f"{a}'s bottom is {_cm(-g)} below the table top (fallen off)")
+        return Check(False, f"{a}'s bottom is {cm(-g)} below the table top (fallen off)")
     x, y, _ = position(s, a)
     if not _in_range(x, t["x_range"]) or not _in_range(y, t["y_range"]):
         return Check(False, f"{a} at x={x:.2f}, y={y:.2f} is outside the table's area")
@@ -272,12 +166,12 @@ def _in_range(v: float, r: Sequence[float], margin: float = 0.0) -> bool:
     return float(r[0]) - margin <= v <= float(r[1]) + margin
 
 
-@_safe
+@safe
 def on_plate(s: State, a: str) -> Check:
     return on(s, a, PLATE)
 
 
-@_safe
+@safe
 def off_table(s: State, a: str) -> Check:
     """a is off the table: its centre is outside the table's x/y area, or below the table top, or in a
     designated zone (the state's optional "zones", e.g. a bin or side shelf)."""
@@ -288,13 +182,13 @@ def off_table(s: State, a: str) -> Check:
     t = s["table"]
     x, y, zc = position(s, a)
     if zc < float(t["height"]):
-        return Check(True, f"{a}'s centre is {_cm(float(t['height']) - zc)} below the table top")
+        return Check(True, f"{a}'s centre is {cm(float(t['height']) - zc)} below the table top")
     if not _in_range(x, t["x_range"]) or not _in_range(y, t["y_range"]):
         return Check(True, f"{a} at x={x:.2f}, y={y:.2f} is outside the table's area")
     return Check(False, f"{a} at x={x:.2f}, y={y:.2f} is still over the table")
 
 
-@_safe
+@safe
 def stacked(s: State, names: Sequence[str], ordered: bool = False) -> Check:
     """The objects form one stack.
 
@@ -319,7 +213,7 @@ def stacked(s: State, names: Sequence[str], ordered: bool = False) -> Check:
 
 def _side_margin(s: State, a: str, b: str, axis: int) -> float:
     # Half the smaller object's extent along the axis, at least 1 cm: a 1 mm difference is not "left of".
-    ha, hb = _half_aabb(s, a)[axis], _half_aabb(s, b)[axis]
+    ha, hb = half_extents(s, a)[axis], half_extents(s, b)[axis]
     return max(0.01, min(ha, hb))
 
 
@@ -328,29 +222,29 @@ def _relation(s, a, b, axis, sign, word, margin):
     m = _side_margin(s, a, b, axis) if margin is None else margin
     d = sign * (pb[axis] - pa[axis])  # how far a is on the asked side of b
     if d >= m:
-        return Check(True, f"{a} is {_cm(d)} {word} {b}")
-    return Check(False, f"{a} is {_cm(d)} {word} {b}, needs at least {_cm(m)}")
+        return Check(True, f"{a} is {cm(d)} {word} {b}")
+    return Check(False, f"{a} is {cm(d)} {word} {b}, needs at least {cm(m)}")
 
 
-@_safe
+@safe
 def left_of(s: State, a: str, b: str, margin: float | None = None) -> Check:
     """a's centre is to the user's left of b's (smaller x) by at least `margin` (default: half the smaller
     object's width along x, min 1 cm). Only x counts."""
     return _relation(s, a, b, 0, +1, "left of", margin)
 
 
-@_safe
+@safe
 def right_of(s: State, a: str, b: str, margin: float | None = None) -> Check:
     return _relation(s, a, b, 0, -1, "right of", margin)
 
 
-@_safe
+@safe
 def in_front_of(s: State, a: str, b: str, margin: float | None = None) -> Check:
     """a is closer to the user than b (smaller y) by at least `margin` (default as left_of, along y)."""
     return _relation(s, a, b, 1, +1, "in front of", margin)
 
 
-@_safe
+@safe
 def behind(s: State, a: str, b: str, margin: float | None = None) -> Check:
     return _relation(s, a, b, 1, -1, "behind", margin)
 
@@ -358,36 +252,36 @@ def behind(s: State, a: str, b: str, margin: float | None = None) -> Check:
 # ---------------------------------------------------------------- proximity, holding, motion
 
 
-@_safe
+@safe
 def near(s: State, a: str, target: str | Sequence[float], tol: float = 0.05) -> Check:
     """a is within `tol` of target. For a point [x, y, z]: a's centre distance. For an object name: the gap
     between the two boxes (so a big box next to another is near even though the centres are far apart)."""
     if isinstance(target, str):
         d, what = gap(s, a, target), target
     else:
-        d, what = math.dist(position(s, a), _vec(target)), _fmt_point(target)
+        d, what = math.dist(position(s, a), as_vec(target)), _fmt_point(target)
     if d <= tol:
-        return Check(True, f"{a} is {_cm(d)} from {what} (within {_cm(tol)})")
-    return Check(False, f"{a} is {_cm(d)} from {what}, more than {_cm(tol)}")
+        return Check(True, f"{a} is {cm(d)} from {what} (within {cm(tol)})")
+    return Check(False, f"{a} is {cm(d)} from {what}, more than {cm(tol)}")
 
 
 def _fmt_point(p: Sequence[float]) -> str:
     return "(" + ", ".join(f"{float(c):.2f}" for c in p) + ")"
 
 
-@_safe
+@safe
 def at_mouth(s: State, a: str, tol: float = 0.05) -> Check:
     """Some part of a's box is within `tol` (default 5 cm) of the person's mouth. a may be "gripper"."""
     mouth = position(s, "mouth")
     d = gap(s, a, mouth)
     if d <= tol:
-        return Check(True, f"{a} is {_cm(d)} from the mouth")
-    return Check(False, f"{a} is {_cm(d)} from the mouth, more than {_cm(tol)}")
+        return Check(True, f"{a} is {cm(d)} from the mouth")
+    return Check(False, f"{a} is {cm(d)} from the mouth, more than {cm(tol)}")
 
 
-@_safe
+@safe
 def held(s: State, a: str) -> Check:
-    obj_says = bool(_obj(s, a).get("held"))
+    obj_says = bool(record(s, a).get("held"))
     holding = s.get("gripper", {}).get("holding")
     if obj_says or holding == a:
         return Check(True, f"{a} is held by the gripper")
@@ -395,15 +289,15 @@ def held(s: State, a: str) -> Check:
     return Check(False, f"{a} is not held by the gripper{other}")
 
 
-@_safe
+@safe
 def held_by_person(s: State, a: str) -> Check:
     """The person holds a (a hand-over): the object's "held_by_person" flag or the person's "holding" list."""
-    if _obj(s, a).get("held_by_person") or a in ((s.get("person") or {}).get("holding") or []):
+    if record(s, a).get("held_by_person") or a in ((s.get("person") or {}).get("holding") or []):
         return Check(True, f"the person holds {a}")
     return Check(False, f"the person does not hold {a}")
 
 
-@_safe
+@safe
 def moved_by(s0: State, s1: State, a: str, vector: Sequence[float], tol: float | None = None) -> Check:
     """a's displacement from s0 to s1 equals `vector` within `tol`.
 
@@ -418,5 +312,5 @@ def moved_by(s0: State, s1: State, a: str, vector: Sequence[float], tol: float |
     got = [p1[i] - p0[i] for i in range(n)]
     t = max(0.03, 0.1 * math.hypot(*want)) if tol is None else tol
     err = math.dist(got, want)
-    msg = f"{a} moved by {_fmt_point(got)}, wanted {_fmt_point(want)}: off by {_cm(err)} (tol {_cm(t)})"
+    msg = f"{a} moved by {_fmt_point(got)}, wanted {_fmt_point(want)}: off by {cm(err)} (tol {cm(t)})"
     return Check(err <= t, msg)
