@@ -116,7 +116,7 @@ def held_support(world: "Body", target: np.ndarray) -> Guard:
     top, label = 0.0, "floor"
     for p in probes:
         xy = p[:2] + shift[:2]
-        hit, what = _ray_down(world, np.array([xy[0], xy[1], max(target[2], tcp[2]) + 0.3]), name)
+        hit, what = ray_down(world, np.array([xy[0], xy[1], max(target[2], tcp[2]) + 0.3]), name)
         if hit is not None and hit > top:
             top, label = hit, what
     rest_z = top + hang + REST_GAP
@@ -132,13 +132,13 @@ def support_below(world: "Body", name: str) -> float:
     c = pts.mean(0)
     best = 0.0
     for p in [c] + [c + 0.6 * (q - c) for q in pts[:4]]:
-        hit, _ = _ray_down(world, np.array([p[0], p[1], c[2]]), name)
+        hit, _ = ray_down(world, np.array([p[0], p[1], c[2]]), name)
         if hit is not None:
             best = max(best, hit)
     return best
 
 
-def _ray_down(world: "Body", start: np.ndarray, exclude: str) -> tuple[float | None, str]:
+def ray_down(world: "Body", start: np.ndarray, exclude: str) -> tuple[float | None, str]:
     m, d = world.model, world.data
     geomid = np.array([-1], dtype=np.int32)
     with world.lock:

@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING, Any, Iterator
+from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 import mujoco
 import numpy as np
 
 from skillcomposer.sim import handover, observe
-from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
+from skillcomposer.sim.carry import OnStep, interrupted, move, ray_down, resolve, support_below, unknown
 from skillcomposer.sim.ik import closing_direction, top_down_rotation
 from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, UNREACHABLE, CallResult, failure,
                                        success)
@@ -29,6 +29,10 @@ APPROACH = 0.10         # pre-grasp height above the object's top
 PAD_BELOW_TCP = 0.0095  # fingertips reach this far below the tool point
 HAND_ABOVE_TCP = 0.03   # the palm starts this far above the tool point: the fingers' usable depth
 PRE_OPEN = 0.008        # each finger opens this much wider than the object's half width
+FINGER_REACH = (0.002, 0.01, 0.018)  # outward from a pad's face: where a finger's foot covers the ground
+FINGER_SPAN = 0.009     # half the finger's width along the object
+PAD_BITE = 0.003         # a raised grasp needs the object's section this far below the tool point, within the pads
+SHIFTS = (0.01, 0.02, 0.03, 0.04, 0.05)  # grasp-point shifts along a long object where a finger lands on something
 CLOSE_TRIES = 3         # closures tried (re-centred in between) before a one-finger touch is a miss
 NEIGHBOUR_STEP = 0.015  # a re-closure steps this far along the object away from a neighbour a finger met
 LIFT_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)  # of lift_height, tried in turn where the arm cannot rise that far
@@ -50,6 +54,7 @@ def grasp_object(world: "Body", on_step: OnStep, name: str, lift_height: float) 
     with world.lock:
         gp, phi, width, bottom, top = geometry(world, real)
         grasp_z = _grasp_height(world, real, gp, bottom, top)
+        gp, grasp_z = _clear_fingers(world, real, gp, phi, width, grasp_z, spec.shape in ROUND_SHAPES)
         # A rolled ball's bounding box is wider than the ball: judge the fit by its real section where it exists.
         span = _span(world, real, np.array([gp[0], gp[1], grasp_z]), np.array([math.cos(phi), math.sin(phi), 0.0]))
     if span is not None:
@@ -90,7 +95,8 @@ def _approach(world: "Body", fn: str, real: str, gp: np.ndarray, top: float, gra
               width: float, on_step: OnStep) -> float | CallResult:
     """Drive to a pre-grasp pose above the object and down to the grasp height; the tool yaw, or the failure."""
     spec = world.info.object(real)
-    approaches = _approaches(world, gp, top, grasp_z, phi, spec.shape in ROUND_SHAPES)
+    approaches = _approaches(world, gp, top, grasp_z, phi, spec.shape in ROUND_SHAPES,
+                             _clear_yaw(world, real, gp, width, grasp_z))
     reach = float(np.linalg.norm(gp - np.asarray(world.info.robot_base)))
     unreachable = failure(fn, UNREACHABLE, f"{real} at {observe.r(gp, 3)} is out of reach for a grasp from above "
                                            f"({reach:.2f} m from the robot base)", distance_from_base=round(reach, 3))
@@ -131,6 +137,65 @@ def _grasp_height(world: "Body", real: str, gp: np.ndarray, bottom: float, top: 
     return max(float(gp[2]), top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001, support + PAD_BELOW_TCP + 0.002)
 
 
+def _finger_floor(world: "Body", real: str, p: np.ndarray, phi: float, width: float) -> float:
+    """Highest surface other than the object under the two fingers as they come down open beside it at p."""
+    across = np.array([math.cos(phi), math.sin(phi), 0.0])
+    along = np.array([-across[1], across[0], 0.0])
+    half = min(MAX_OPENING / 2, width / 2 + PRE_OPEN)
+    floor = 0.0
+    for side, out, a in itertools.product((-1.0, 1.0), FINGER_REACH, (-FINGER_SPAN, 0.0, FINGER_SPAN)):
+        q = p + side * (half + out) * across + a * along
+        hit, _ = ray_down(world, np.array([q[0], q[1], p[2] + 0.3]), real)
+        floor = max(floor, hit or 0.0)
+    return floor
+
+
+def _clear_fingers(world: "Body", real: str, gp: np.ndarray, phi: float, width: float, grasp_z: float,
+                   round_: bool) -> tuple[np.ndarray, float]:
+    """Grasp point and height with both fingertips above whatever lies beside the object: an object resting
+    across two others has a support under a finger, not only under itself, and a finger landing on it stops the
+    hand before the pads reach the object. The fingers are raised where the pads still overlap the object there;
+    else the grasp point moves along a long object to where they land clear; else it stays as it was."""
+    across = np.array([math.cos(phi), math.sin(phi), 0.0])
+    along = np.array([-across[1], across[0], 0.0])
+
+    def need(p: np.ndarray) -> float:
+        return _finger_floor(world, real, p, phi, width) + PAD_BELOW_TCP + 0.002
+
+    def holds(p: np.ndarray, z: float) -> bool:
+        q = np.array([p[0], p[1], z - PAD_BITE])
+        return _ray_hit(world, real, q + 0.1 * across, -across) is not None and \
+            _ray_hit(world, real, q - 0.1 * across, across) is not None
+
+    if round_:  # any closing direction will do: _grasp_yaws prefers the clear ones
+        return gp, grasp_z
+    z = need(gp)
+    if z <= grasp_z:
+        return gp, grasp_z
+    if holds(gp, z):
+        return gp, z
+    for shift, sign in itertools.product(SHIFTS, (1.0, -1.0)):
+        p = gp + sign * shift * along
+        if holds(p, grasp_z):
+            z = need(p)
+            if z <= grasp_z or holds(p, z):
+                return p, max(z, grasp_z)
+    return gp, grasp_z
+
+
+def _clear_yaw(world: "Body", real: str, gp: np.ndarray, width: float, grasp_z: float) -> Callable[[float], bool]:
+    """Whether, closing at tool yaw y, both fingertips at grasp_z stay above everything beside the object."""
+    seen: dict[float, bool] = {}
+
+    def clear(yaw: float) -> bool:
+        if yaw not in seen:
+            d = closing_direction(yaw)
+            floor = _finger_floor(world, real, gp, math.atan2(d[1], d[0]), width)
+            seen[yaw] = floor + PAD_BELOW_TCP + 0.002 <= grasp_z + 1e-4
+        return seen[yaw]
+    return clear
+
+
 def _surface_at(world: "Body", real: str, p: np.ndarray, up: float) -> float | None:
     """z where a vertical ray through p first meets the object, coming from above (up=-1) or below (up=+1)."""
     start = np.array([p[0], p[1], p[2] - up * 0.5])
@@ -138,18 +203,18 @@ def _surface_at(world: "Body", real: str, p: np.ndarray, up: float) -> float | N
     return None if hit is None else float(start[2] + up * hit)
 
 
-def _grasp_yaws(world: "Body", phi: float, round_: bool) -> list[float]:
-    """Tool yaws closing along angle phi (any of eight directions for a round object), the ones needing the
-    smaller wrist turn first."""
+def _grasp_yaws(world: "Body", phi: float, round_: bool, clear: Callable[[float], bool]) -> list[float]:
+    """Tool yaws closing along angle phi (any of eight directions for a round object): those whose fingers land
+    clear of everything beside the object first, then the ones needing the smaller wrist turn."""
     current = observe.tcp_yaw(world)
     steps = range(8) if round_ else (0, 4)
     cands = [phi + math.pi / 2 + k * math.pi / 4 for k in steps]
     turns = [(c - current + math.pi) % (2 * math.pi) - math.pi for c in cands]
-    return [current + t for t in sorted(turns, key=abs)]
+    return [current + t for t in sorted(turns, key=lambda t: (not clear(current + t), abs(t)))]
 
 
-def _approaches(world: "Body", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool
-                ) -> Iterator[tuple[float, float]]:
+def _approaches(world: "Body", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool,
+                clear: Callable[[float], bool]) -> Iterator[tuple[float, float]]:
     """(yaw, approach height) pairs whose grasp and pre-grasp poses both have IK solutions, best first.
 
     Lazy: the caller stops at the first approach it can actually drive to."""
@@ -160,7 +225,7 @@ def _approaches(world: "Body", gp: np.ndarray, top: float, grasp_z: float, phi: 
     # fingers level on the way down); second pass: anything with a solution.
     for margin in (0.05, 0.0):
         for height in (APPROACH, 0.06, 0.035):
-            for yaw in _grasp_yaws(world, phi, round_):
+            for yaw in _grasp_yaws(world, phi, round_, clear):
                 rot = top_down_rotation(yaw)
                 if yaw not in grasp_ok:
                     at = ik.solve(q0, np.array([gp[0], gp[1], grasp_z]), rot, iterations=200)
