@@ -155,3 +155,19 @@ def test_a_validated_lift_is_never_refused_by_the_dry_run(world):
     assert res.kind != "bad_args", res
     res = world.execute(C("release_object", lift_before_release=True, lift_height=0.7))
     assert res.kind == "bad_args" and "at most 0.5" in res.reason
+
+
+def test_a_finger_beside_a_banana_does_not_come_down_on_the_block_next_to_it(world):
+    """A block touching the banana's side at its middle lies under one finger's landing spot (the grasp_bench
+    misses: a banana resting against or across blocks). The grasp moves along the banana to where both fingers
+    land clear and closes on its body: before, the finger stood on the block and the pads pinched the tip."""
+    m, d = world.model, world.data
+    b = observe.center(world, "Banana1")
+    width = float(observe.size(world, "Banana1")[1])
+    adr = m.jnt_qposadr[m.body("Cube2").jntadr[0]]
+    d.qpos[adr:adr + 3] = [b[0] + width / 2 + 0.026, b[1], world.info.table_height + 0.023]
+    mujoco.mj_forward(m, d)
+    world.follow(None, None, hold=0.5)
+    res = world.execute(C("grasp_object", name="Banana1"))
+    assert res.ok, res
+    assert res.info["opening"] > 0.5 * width
