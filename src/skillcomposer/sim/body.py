@@ -15,7 +15,7 @@ from __future__ import annotations
 import copy
 import threading
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any, Callable, Self
 
 import mujoco
 import numpy as np
@@ -119,7 +119,7 @@ class Body:
             self._held, self._held_offset, self._open = snap.held, snap.held_offset.copy(), snap.gripper_open
             self.safety = copy.deepcopy(snap.safety)
 
-    def fork(self):
+    def fork(self) -> Self:
         """An independent copy in the same state (its own model copy: grip welds write model.eq_data)."""
         with self.lock:
             snap = self.snapshot()

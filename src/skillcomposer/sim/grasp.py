@@ -1,6 +1,11 @@
 """grasp_object: approach from above across the object's short axis, close until both fingers touch it, weld the
 grip (sim/grip.py), lift.
 
+The fingers come down beside the object, so what lies there matters as much as what it rests on: a block under
+one finger (an object resting against or across others) stops the hand above the object. The closing height is
+raised over it where the pads still meet the object, a long object is taken at another point along it, and a
+round one is closed from a direction whose fingers land clear.
+
 A closure is confirmed only when both finger bodies touch the object; a one-finger touch (the object sat off the
 closing line, or the first finger pushed it) is re-centred on where the object now is and closed again. The thin
 slices with a documented grasp assist (`grasp_assist: weld`) are held once the fingers close on them at all.
@@ -164,8 +169,8 @@ def _clear_fingers(world: "Body", real: str, gp: np.ndarray, phi: float, width: 
 
     def holds(p: np.ndarray, z: float) -> bool:
         q = np.array([p[0], p[1], z - PAD_BITE])
-        return _ray_hit(world, real, q + 0.1 * across, -across) is not None and \
-            _ray_hit(world, real, q - 0.1 * across, across) is not None
+        sides = (_ray_hit(world, real, q + 0.1 * across, -across), _ray_hit(world, real, q - 0.1 * across, across))
+        return None not in sides
 
     if round_:  # any closing direction will do: _grasp_yaws prefers the clear ones
         return gp, grasp_z
