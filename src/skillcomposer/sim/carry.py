@@ -139,6 +139,8 @@ def support_below(world: "Body", name: str) -> float:
 
 
 def ray_down(world: "Body", start: np.ndarray, exclude: str) -> tuple[float | None, str]:
+    """Height of the first scene surface straight below `start`, ignoring the object `exclude` and the robot,
+    and what it belongs to (None and 'floor' where nothing is below)."""
     m, d = world.model, world.data
     geomid = np.array([-1], dtype=np.int32)
     with world.lock:
