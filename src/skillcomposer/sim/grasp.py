@@ -1,10 +1,8 @@
 """grasp_object: approach from above across the object's short axis, close until both fingers touch it, weld the
 grip (sim/grip.py), lift.
 
-The fingers come down beside the object, so what lies there matters as much as what it rests on: a block under
-one finger (an object resting against or across others) stops the hand above the object. The closing height is
-raised over it where the pads still meet the object, a long object is taken at another point along it, and a
-round one is closed from a direction whose fingers land clear.
+The fingers come down beside the object, so where they land is probed first (sim/grasp_probe.py): a block under
+one finger raises the closing height, moves the grasp along a long object, or turns a round one's closing line.
 
 A closure is confirmed only when both finger bodies touch the object; a one-finger touch (the object sat off the
 closing line, or the first finger pushed it) is re-centred on where the object now is and closed again. The thin
@@ -17,11 +15,12 @@ import itertools
 import math
 from typing import TYPE_CHECKING, Any, Callable, Iterator
 
-import mujoco
 import numpy as np
 
 from skillcomposer.sim import handover, observe
-from skillcomposer.sim.carry import OnStep, interrupted, move, ray_down, resolve, support_below, unknown
+from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
+from skillcomposer.sim.grasp_probe import (MAX_OPENING, PAD_BELOW_TCP, PRE_OPEN, clear_fingers, clear_yaw, section,
+                                           surface_at)
 from skillcomposer.sim.ik import closing_direction, top_down_rotation
 from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, UNREACHABLE, CallResult, failure,
                                        success)
@@ -29,15 +28,8 @@ from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, U
 if TYPE_CHECKING:
     from skillcomposer.sim.body import Body, Interrupt
 
-MAX_OPENING = 0.08
 APPROACH = 0.10         # pre-grasp height above the object's top
-PAD_BELOW_TCP = 0.0095  # fingertips reach this far below the tool point
 HAND_ABOVE_TCP = 0.03   # the palm starts this far above the tool point: the fingers' usable depth
-PRE_OPEN = 0.008        # each finger opens this much wider than the object's half width
-FINGER_REACH = (0.002, 0.01, 0.018)  # outward from a pad's face: where a finger's foot covers the ground
-FINGER_SPAN = 0.009     # half the finger's width along the object
-PAD_BITE = 0.003         # a raised grasp needs the object's section this far below the tool point, within the pads
-SHIFTS = (0.01, 0.02, 0.03, 0.04, 0.05)  # grasp-point shifts along a long object where a finger lands on something
 CLOSE_TRIES = 3         # closures tried (re-centred in between) before a one-finger touch is a miss
 NEIGHBOUR_STEP = 0.015  # a re-closure steps this far along the object away from a neighbour a finger met
 LIFT_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)  # of lift_height, tried in turn where the arm cannot rise that far
@@ -59,9 +51,9 @@ def grasp_object(world: "Body", on_step: OnStep, name: str, lift_height: float) 
     with world.lock:
         gp, phi, width, bottom, top = geometry(world, real)
         grasp_z = _grasp_height(world, real, gp, bottom, top)
-        gp, grasp_z = _clear_fingers(world, real, gp, phi, width, grasp_z, spec.shape in ROUND_SHAPES)
+        gp, grasp_z = clear_fingers(world, real, gp, phi, width, grasp_z, spec.shape in ROUND_SHAPES)
         # A rolled ball's bounding box is wider than the ball: judge the fit by its real section where it exists.
-        span = _span(world, real, np.array([gp[0], gp[1], grasp_z]), np.array([math.cos(phi), math.sin(phi), 0.0]))
+        span = section(world, real, np.array([gp[0], gp[1], grasp_z]), np.array([math.cos(phi), math.sin(phi), 0.0]))
     if span is not None:
         width = min(width, span[1])
     if width > MAX_OPENING - 0.006:
@@ -101,7 +93,7 @@ def _approach(world: "Body", fn: str, real: str, gp: np.ndarray, top: float, gra
     """Drive to a pre-grasp pose above the object and down to the grasp height; the tool yaw, or the failure."""
     spec = world.info.object(real)
     approaches = _approaches(world, gp, top, grasp_z, phi, spec.shape in ROUND_SHAPES,
-                             _clear_yaw(world, real, gp, width, grasp_z))
+                             clear_yaw(world, real, gp, width, grasp_z))
     reach = float(np.linalg.norm(gp - np.asarray(world.info.robot_base)))
     unreachable = failure(fn, UNREACHABLE, f"{real} at {observe.r(gp, 3)} is out of reach for a grasp from above "
                                            f"({reach:.2f} m from the robot base)", distance_from_base=round(reach, 3))
@@ -137,75 +129,9 @@ def _grasp_height(world: "Body", real: str, gp: np.ndarray, bottom: float, top: 
         support = support_below(world, real)
         # The bounding box of a tilted object reaches above and below the object itself: where they exist, use
         # its real surfaces on the vertical through the grasp point.
-        top = _surface_at(world, real, gp, -1.0) or top
-        bottom = _surface_at(world, real, gp, 1.0) or bottom
+        top = surface_at(world, real, gp, -1.0) or top
+        bottom = surface_at(world, real, gp, 1.0) or bottom
     return max(float(gp[2]), top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001, support + PAD_BELOW_TCP + 0.002)
-
-
-def _finger_floor(world: "Body", real: str, p: np.ndarray, phi: float, width: float) -> float:
-    """Highest surface other than the object under the two fingers as they come down open beside it at p."""
-    across = np.array([math.cos(phi), math.sin(phi), 0.0])
-    along = np.array([-across[1], across[0], 0.0])
-    half = min(MAX_OPENING / 2, width / 2 + PRE_OPEN)
-    floor = 0.0
-    for side, out, a in itertools.product((-1.0, 1.0), FINGER_REACH, (-FINGER_SPAN, 0.0, FINGER_SPAN)):
-        q = p + side * (half + out) * across + a * along
-        hit, _ = ray_down(world, np.array([q[0], q[1], p[2] + 0.3]), real)
-        floor = max(floor, hit or 0.0)
-    return floor
-
-
-def _clear_fingers(world: "Body", real: str, gp: np.ndarray, phi: float, width: float, grasp_z: float,
-                   round_: bool) -> tuple[np.ndarray, float]:
-    """Grasp point and height with both fingertips above whatever lies beside the object: an object resting
-    across two others has a support under a finger, not only under itself, and a finger landing on it stops the
-    hand before the pads reach the object. The fingers are raised where the pads still overlap the object there;
-    else the grasp point moves along a long object to where they land clear; else it stays as it was."""
-    across = np.array([math.cos(phi), math.sin(phi), 0.0])
-    along = np.array([-across[1], across[0], 0.0])
-
-    def need(p: np.ndarray) -> float:
-        return _finger_floor(world, real, p, phi, width) + PAD_BELOW_TCP + 0.002
-
-    def holds(p: np.ndarray, z: float) -> bool:
-        q = np.array([p[0], p[1], z - PAD_BITE])
-        sides = (_ray_hit(world, real, q + 0.1 * across, -across), _ray_hit(world, real, q - 0.1 * across, across))
-        return None not in sides
-
-    if round_:  # any closing direction will do: _grasp_yaws prefers the clear ones
-        return gp, grasp_z
-    z = need(gp)
-    if z <= grasp_z:
-        return gp, grasp_z
-    if holds(gp, z):
-        return gp, z
-    for shift, sign in itertools.product(SHIFTS, (1.0, -1.0)):
-        p = gp + sign * shift * along
-        if holds(p, grasp_z):
-            z = need(p)
-            if z <= grasp_z or holds(p, z):
-                return p, max(z, grasp_z)
-    return gp, grasp_z
-
-
-def _clear_yaw(world: "Body", real: str, gp: np.ndarray, width: float, grasp_z: float) -> Callable[[float], bool]:
-    """Whether, closing at tool yaw y, both fingertips at grasp_z stay above everything beside the object."""
-    seen: dict[float, bool] = {}
-
-    def clear(yaw: float) -> bool:
-        if yaw not in seen:
-            d = closing_direction(yaw)
-            floor = _finger_floor(world, real, gp, math.atan2(d[1], d[0]), width)
-            seen[yaw] = floor + PAD_BELOW_TCP + 0.002 <= grasp_z + 1e-4
-        return seen[yaw]
-    return clear
-
-
-def _surface_at(world: "Body", real: str, p: np.ndarray, up: float) -> float | None:
-    """z where a vertical ray through p first meets the object, coming from above (up=-1) or below (up=+1)."""
-    start = np.array([p[0], p[1], p[2] - up * 0.5])
-    hit = _ray_hit(world, real, start, np.array([0.0, 0.0, up]))
-    return None if hit is None else float(start[2] + up * hit)
 
 
 def _grasp_yaws(world: "Body", phi: float, round_: bool, clear: Callable[[float], bool]) -> list[float]:
@@ -314,7 +240,7 @@ def _centre(world: "Body", fn: str, real: str, yaw: float, on_step: OnStep) -> f
     width (None where the pads' line misses the object: keep the estimate), or a failure."""
     with world.lock:
         tcp = world.tcp()
-        span = _span(world, real, tcp, closing_direction(yaw))
+        span = section(world, real, tcp, closing_direction(yaw))
     if span is None:
         return None
     mid, across = span
@@ -323,30 +249,6 @@ def _centre(world: "Body", fn: str, real: str, yaw: float, on_step: OnStep) -> f
         if fail is not None and fail.kind != UNREACHABLE:
             return fail
     return across
-
-
-def _span(world: "Body", real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float] | None:
-    """Middle point and width of the object along the closing line d, at the pads' heights (widest wins)."""
-    best = None
-    for dz in (-0.008, -0.004, 0.0, 0.004):
-        p = tcp + np.array([0.0, 0.0, dz])
-        a = _ray_hit(world, real, p + 0.1 * d, -d)
-        b = _ray_hit(world, real, p - 0.1 * d, d)
-        if a is None or b is None:
-            continue
-        s1, s2 = p + (0.1 - a) * d, p - (0.1 - b) * d
-        across = float(np.linalg.norm(s1 - s2))
-        if best is None or across > best[1]:
-            best = ((s1 + s2) / 2, across)
-    return best
-
-
-def _ray_hit(world: "Body", real: str, start: np.ndarray, vec: np.ndarray) -> float | None:
-    m, d = world.model, world.data
-    hits = [mujoco.mju_rayGeom(d.geom_xpos[g], d.geom_xmat[g], m.geom_size[g], start, vec, int(m.geom_type[g]))
-            for g in world.rig.object_geoms[real]]
-    hits = [h for h in hits if h >= 0]
-    return min(hits) if hits else None
 
 
 def _touching(world: "Body", real: str, on_step: OnStep) -> tuple[bool, bool] | "Interrupt":
