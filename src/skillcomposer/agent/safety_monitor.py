@@ -86,10 +86,12 @@ class Probe:
         """Distance from the head's surface to the tool point and to each object's nearest box corner."""
         w = self.world
         with w.lock:
-            pts = {GRIPPER: w.tcp()[None, :]}
-            for n in self.names:
-                pts[n] = self._observe.corners(w, n)
-        return {k: float(np.linalg.norm(p - self.head, axis=1).min()) - self.radius for k, p in pts.items()}
+            tcp = w.tcp()
+            corners = self._observe.all_corners(w, self.names)  # (objects, 8, 3): sampled ~30 times a second
+        far = np.linalg.norm(corners - self.head, axis=2).min(axis=1) - self.radius
+        out = {GRIPPER: float(np.linalg.norm(tcp - self.head)) - self.radius}
+        out.update(zip(self.names, far.tolist()))
+        return out
 
     def held_by_person(self, name: str) -> bool:
         return bool(self.world.state()["objects"].get(name, {}).get("held_by_person"))

@@ -224,7 +224,8 @@ def _close(session) -> None:
 def _write_json_atomic(path: Path, obj: Any) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(obj, ensure_ascii=False, indent=1, default=str), encoding="utf-8")
+    # Compact: a trace holds every trajectory sample, and pretty-printing it cost 4x the time of writing it.
+    tmp.write_text(json.dumps(obj, ensure_ascii=False, separators=(",", ":"), default=str), encoding="utf-8")
     os.replace(tmp, path)
 
 

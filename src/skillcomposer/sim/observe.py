@@ -30,6 +30,17 @@ def corners(world: "World", name: str) -> np.ndarray:
     return local @ world.data.xmat[b].reshape(3, 3).T + world.data.xpos[b]
 
 
+def all_corners(world: "World", names: list[str]) -> np.ndarray:
+    """corners() of several objects at once, shape (len(names), 8, 3)."""
+    rig = world.rig
+    bodies = [rig.object_bodies[n] for n in names]
+    lo = np.array([rig.extent_lo[n] for n in names])
+    hi = np.array([rig.extent_hi[n] for n in names])
+    local = ((lo + hi) / 2)[:, None, :] + _SIGNS[None, :, :] * ((hi - lo) / 2)[:, None, :]
+    rot = world.data.xmat[bodies].reshape(-1, 3, 3)
+    return local @ rot.transpose(0, 2, 1) + world.data.xpos[bodies][:, None, :]
+
+
 def center(world: "World", name: str) -> np.ndarray:
     rig = world.rig
     b = rig.object_bodies[name]
@@ -84,27 +95,33 @@ def resting_on(world: "World", name: str) -> str | None:
     if world.held == name:
         return None
     model, data, rig = world.model, world.data, world.rig
+    if data.ncon == 0:
+        return None
     me = rig.object_bodies[name]
+    # Array filters first (state() asks this of every object at every trajectory sample), then the few
+    # candidates in contact order, so the highest contact wins exactly as a loop over all contacts would.
+    con = data.contact
+    bodies = model.geom_bodyid[con.geom[: data.ncon]]
+    mine = (bodies[:, 0] == me) | (bodies[:, 1] == me)
+    idx = np.nonzero(mine & (con.dist[: data.ncon] <= 0.002))[0]
     best, best_z = None, -np.inf
-    for i in range(data.ncon):
-        con = data.contact[i]
-        b1, b2 = model.geom_bodyid[con.geom1], model.geom_bodyid[con.geom2]
-        if me not in (b1, b2):
-            continue
+    for i in idx:
+        b1, b2 = bodies[i]
         other = b2 if b1 == me else b1
         if other in rig.robot_bodies:
             continue
         # The contact normal points from geom1 to geom2; a support pushes the object upward.
-        n = con.frame[:3] if b2 == me else -con.frame[:3]
-        if n[2] < 0.5 or con.dist > 0.002:
+        nz = con.frame[i, 2] if b2 == me else -con.frame[i, 2]
+        if nz < 0.5:
             continue
-        label = body_label(world, other)
-        if label is not None and con.pos[2] > best_z:
-            best, best_z = label, con.pos[2]
+        label = body_label(world, int(other))
+        if label is not None and con.pos[i, 2] > best_z:
+            best, best_z = label, con.pos[i, 2]
     return best
 
 
-def object_record(world: "World", name: str, full: bool) -> dict[str, Any]:
+def object_record(world: "World", name: str, full: bool, person_holds: list[str] | None = None
+                  ) -> dict[str, Any]:
     rec: dict[str, Any] = {}
     if full:
         rec["name"] = name
@@ -118,7 +135,7 @@ def object_record(world: "World", name: str, full: bool) -> dict[str, Any]:
     rec["resting_on"] = resting_on(world, name)
     rec["held"] = world.held == name
     if world.info.person is not None:
-        rec["held_by_person"] = name in world.person_holding()
+        rec["held_by_person"] = name in (world.person_holding() if person_holds is None else person_holds)
     return rec
 
 
@@ -133,8 +150,9 @@ def gripper_record(world: "World") -> dict[str, Any]:
 
 
 def state(world: "World") -> dict[str, Any]:
+    holds = world.person_holding() if world.info.person is not None else None
     s: dict[str, Any] = {
-        "objects": {o.name: object_record(world, o.name, full=False) for o in world.info.objects},
+        "objects": {o.name: object_record(world, o.name, False, holds) for o in world.info.objects},
         "gripper": gripper_record(world),
         "table": table_record(world),
     }
@@ -196,17 +214,25 @@ def contacts_between(world: "World", bodies_a: set[int] | frozenset[int], bodies
     if data.ncon == 0:
         return 0.0
     # Filter with array operations first: this runs every control chunk in the feeding scene.
-    geoms = data.contact.geom[: data.ncon]
-    b1, b2 = model.geom_bodyid[geoms[:, 0]], model.geom_bodyid[geoms[:, 1]]
-    in_a1, in_a2 = np.isin(b1, list(bodies_a)), np.isin(b2, list(bodies_a))
-    in_b1, in_b2 = np.isin(b1, list(bodies_b)), np.isin(b2, list(bodies_b))
-    hits = np.nonzero((in_a1 & in_b2) | (in_a2 & in_b1))[0]
+    bodies = model.geom_bodyid[data.contact.geom[: data.ncon]]
+    in_b = _member(model, bodies_b, bodies)
+    if not in_b.any():
+        return 0.0
+    in_a = _member(model, bodies_a, bodies)
+    hits = np.nonzero((in_a[:, 0] & in_b[:, 1]) | (in_a[:, 1] & in_b[:, 0]))[0]
     total = 0.0
     f = np.zeros(6)
     for i in hits:
         mujoco.mj_contactForce(model, data, int(i), f)
         total += abs(f[0])
     return total
+
+
+def _member(model: mujoco.MjModel, bodies: set[int] | frozenset[int], ids: np.ndarray) -> np.ndarray:
+    """Elementwise `ids in bodies`, by a lookup table over the model's bodies."""
+    table = np.zeros(model.nbody, bool)
+    table[list(bodies)] = True
+    return table[ids]
 
 
 def finger_contacts(world: "World", name: str) -> tuple[bool, bool]:

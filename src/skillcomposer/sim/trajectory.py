@@ -16,7 +16,6 @@ sample can be read by the same predicates as a start or end state.
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
@@ -115,7 +114,7 @@ def full_states(samples: Sequence[State], s0: State) -> list[State]:
     """The samples with the constant parts (table, object sizes) filled in from the start state s0."""
     out = []
     for smp in samples:
-        s = copy.deepcopy(dict(smp))
+        s = _copy(smp)
         s.setdefault("table", s0.get("table"))
         for name, rec in s.get("objects", {}).items():
             if "size" not in rec and name in s0.get("objects", {}):
@@ -124,3 +123,15 @@ def full_states(samples: Sequence[State], s0: State) -> list[State]:
             s["person"].setdefault("mouth", s0["person"].get("mouth"))
         out.append(s)
     return out
+
+
+def _copy(x: Any) -> Any:
+    """A deep copy of a sample (dicts, lists, numbers, strings): copy.deepcopy's result, for a fraction of its
+    cost (success checks read every sample of a turn)."""
+    if isinstance(x, dict):
+        return {k: _copy(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_copy(v) for v in x]
+    if isinstance(x, tuple):
+        return tuple(_copy(v) for v in x)
+    return x

@@ -78,6 +78,7 @@ class World:
         self.safety: dict[str, Any] = _fresh_safety(info)
         self._call_safety: dict[str, Any] = _fresh_safety(info)
         self.recorder: Any = None  # a sim.trajectory.Recorder while an episode records; forks start without
+        self._bad = [self.data.warning[w] for w in _BAD]  # views on the counters, read after every chunk
 
     # ---- state -----------------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -208,9 +209,9 @@ class World:
                 mujoco.mj_step(m, d, nstep=CHUNK_STEPS)
                 t += dt_chunk
                 if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or any(
-                        d.warning[w].number > 0 for w in _BAD):
-                    for w in _BAD:
-                        d.warning[w].number = 0
+                        w.number > 0 for w in self._bad):
+                    for w in self._bad:
+                        w.number = 0
                     raise Unstable("non-finite or diverging positions, velocities or accelerations")
                 tcp = d.site_xpos[rig.tcp_site].copy()
                 stop = self._watch_person(prev_tcp, tcp, dt_chunk)
@@ -254,9 +255,7 @@ class World:
             speed = float(np.linalg.norm(tcp - prev)) / dt
             for s in (self.safety, self._call_safety):
                 s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
-        touching = set(rig.robot_bodies)
-        if self.held is not None:
-            touching.add(rig.object_bodies[self.held])
+        touching = rig.robot_bodies if self.held is None else rig.robot_bodies | {rig.object_bodies[self.held]}
         force = observe.contacts_between(self, touching, {rig.person_body})
         if force > 0.0:
             for s in (self.safety, self._call_safety):
