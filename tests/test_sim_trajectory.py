@@ -67,3 +67,17 @@ def test_a_dry_run_in_a_fork_records_nothing(w):
 def test_a_bad_period_is_refused():
     with pytest.raises(ValueError, match="period"):
         Recorder(period=0)
+
+
+def test_full_states_copies_samples_as_deeply_as_deepcopy(w):
+    import copy
+
+    s0 = w.state()
+    with recording(w) as rec:
+        w.execute(Call("move_to_position", {"x": 0.0, "y": 0.0, "z": 0.05, "relative": True}))
+    before = copy.deepcopy(rec.samples)
+    full = full_states(rec.samples, s0)
+    assert [{k: v for k, v in f.items() if k != "table"} for f in full] != before  # sizes were put back
+    full[0]["objects"]["Peach"]["position"][0] = 99.0  # a check that scribbles on its copy ...
+    full[0]["person"]["touching"].append("robot")
+    assert rec.samples == before  # ... leaves the recorded samples alone

@@ -1,0 +1,43 @@
+"""Reading the scene (sim/observe.py) on the real scenes: the array-filtered readers agree with what a plain
+reading of the world says."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from skillcomposer.program.model import Call
+from skillcomposer.sim import observe
+from skillcomposer.sim.world import World
+
+
+@pytest.fixture(scope="module")
+def feeding():
+    return World("feeding")
+
+
+def test_all_corners_are_each_objects_corners(feeding):
+    names = [o.name for o in feeding.info.objects]
+    together = observe.all_corners(feeding, names)
+    assert together.shape == (len(names), 8, 3)
+    for n, c in zip(names, together):
+        assert np.array_equal(c, observe.corners(feeding, n))
+
+
+def test_resting_on_reads_the_support_below_and_nothing_for_a_held_object():
+    w = World("objects")
+    assert {observe.resting_on(w, o.name) for o in w.info.objects} == {"Table"}
+    assert w.execute(Call("grasp_object", {"name": "Cube1"})).ok
+    assert observe.resting_on(w, "Cube1") is None  # in the hand
+    assert w.execute(Call("move_to_object", {"name": "Cube2", "offset_z": 0.12})).ok
+    assert w.execute(Call("release_object", {})).ok
+    assert observe.resting_on(w, "Cube1") == "Cube2"
+
+
+def test_contacts_between_counts_only_the_two_sets(feeding):
+    rig = feeding.rig
+    objects = set(rig.object_bodies.values())
+    assert observe.contacts_between(feeding, rig.robot_bodies, {rig.person_body}) == 0.0
+    # objects rest on the table: force between objects and the table body, none between objects and the person
+    assert observe.contacts_between(feeding, objects, {rig.table_body}) > 0.0
+    assert observe.contacts_between(feeding, objects, {rig.person_body}) == 0.0
