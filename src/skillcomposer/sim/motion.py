@@ -9,6 +9,7 @@ speed cap (near the person's face).
 from __future__ import annotations
 
 import math
+from bisect import bisect_right
 from dataclasses import dataclass
 from typing import Callable
 
@@ -30,18 +31,24 @@ class Trajectory:
     qs: np.ndarray      # (K, n) arm joint targets (n: the IK's arm vector size, 8 with a rail)
     points: np.ndarray  # (K, 3) tool-point targets
 
+    def __post_init__(self) -> None:
+        # q_at runs every control chunk: plain floats and the steps between waypoints, computed once (the same
+        # float64 arithmetic as on the arrays, so the servo targets are bit for bit the same).
+        object.__setattr__(self, "_t", self.times.tolist())
+        object.__setattr__(self, "_dq", self.qs[1:] - self.qs[:-1])
+
     @property
     def duration(self) -> float:
         return float(self.times[-1])
 
     def q_at(self, t: float) -> np.ndarray:
-        if t >= self.times[-1]:
+        ts = self._t
+        if t >= ts[-1]:
             return self.qs[-1]
-        k = int(np.searchsorted(self.times, t, side="right"))
-        k = min(max(k, 1), len(self.times) - 1)
-        t0, t1 = self.times[k - 1], self.times[k]
+        k = min(max(bisect_right(ts, t), 1), len(ts) - 1)
+        t0, t1 = ts[k - 1], ts[k]
         a = 0.0 if t1 <= t0 else (t - t0) / (t1 - t0)
-        return self.qs[k - 1] + a * (self.qs[k] - self.qs[k - 1])
+        return self.qs[k - 1] + a * self._dq[k - 1]
 
 
 @dataclass(frozen=True)
