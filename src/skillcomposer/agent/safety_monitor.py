@@ -89,7 +89,7 @@ class Probe:
             tcp = w.tcp()
             corners = self._observe.all_corners(w, self.names)  # (objects, 8, 3): sampled ~30 times a second
         far = np.linalg.norm(corners - self.head, axis=2).min(axis=1) - self.radius
-        out = {GRIPPER: float(np.linalg.norm(tcp - self.head)) - self.radius}
+        out = {GRIPPER: float(np.linalg.norm(tcp[None, :] - self.head, axis=1).min()) - self.radius}
         out.update(zip(self.names, far.tolist()))
         return out
 
