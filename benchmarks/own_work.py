@@ -58,7 +58,7 @@ class _RoleClock:
 
 
 def _worker(out: Path, variants: tuple[str, ...], prompts: tuple[int, ...] | None) -> None:
-    """Runs in a subprocess with the measured code first on sys.path; writes one JSON line per episode."""
+    """Runs in a subprocess with the measured code first on sys.path; writes own_work.json (one row per episode)."""
     from skillcomposer.bench.episodes import EpisodeLog
     from skillcomposer.bench.runner import BenchPlan, default_session_factory, run_sequence
     from skillcomposer.bench.suite import SCENES
