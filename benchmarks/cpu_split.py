@@ -1,10 +1,10 @@
 """Where a prompt's CPU goes: a pick-and-place and a many-object prompt through a real session, split by part.
 
     PYTHONPATH=src .venv/bin/python benchmarks/cpu_split.py [--variant full]
-                                                            [--prompt objects "Put the red cube on the blue cube"]
+        [--prompt objects "Put the red cube on the blue cube"]
 
-Defaults: benchmark prompts 10 (one pick-and-place: "Move the orange to the center of the table") and 17 ("Remove
-the non-food items on the table": the planner moves five objects, 15 primitive calls).
+Defaults: benchmark prompts 10 (one pick-and-place: "Move the orange to the center of the table") and 17
+("Remove the non-food items on the table": the planner moves five objects, 15 primitive calls).
 
 Each prompt runs in a fresh offline session (the planner as the coder) under cProfile with time.process_time
 as its clock, followed by the benchmark's success check, as one benchmark episode does. The parts are
@@ -48,9 +48,11 @@ PARTS = (
     ("person watch", [("sim/world.py", "_watch_person", "cum")]),
     ("IK and planning", [("sim/motion.py", "plan_line", "cum"), ("sim/grasp.py", "_approaches", "cum")]),
     ("trajectory record", [("sim/trajectory.py", "mark", "cum")]),
-    ("safety monitor", [("agent/safety_monitor.py", "sample", "cum"), ("agent/safety_monitor.py", "after", "cum"),
+    ("safety monitor", [("agent/safety_monitor.py", "sample", "cum"),
+                        ("agent/safety_monitor.py", "after", "cum"),
                         ("agent/safety_monitor.py", "__init__", "cum")]),
-    ("safety rules", [("agent/safety.py", "check_request", "cum"), ("agent/safety.py", "check_program", "cum")]),
+    ("safety rules", [("agent/safety.py", "check_request", "cum"),
+                      ("agent/safety.py", "check_program", "cum")]),
     ("dry-run fork", [("sim/world.py", "fork", "cum"), ("sim/tape.py", "frame", "cum")]),
     ("planner", [("planner/roles.py", "write", "cum"), ("planner/roles.py", "judge", "cum"),
                  ("planner/roles.py", "document", "cum"), ("planner/roles.py", "summarize", "cum")]),
@@ -84,7 +86,7 @@ def _profile(prompt: BenchPrompt, variant: str) -> tuple[dict[str, float], float
     for t in data.timer:
         t.duration, t.number = 0.0, 0
     prof = cProfile.Profile(time.process_time)
-    c0, s0 = time.process_time(), float(data.time)
+    c0 = time.process_time()
     prof.enable()
     episode, _trace = run_episode(session, SequenceSpec(variant, prompt.env, 1), prompt)
     prof.disable()
@@ -112,8 +114,8 @@ def main() -> None:
         for part, sec in parts.items():
             print(f"  {part:18} {sec:7.3f} s  {100 * sec / cpu:5.1f} %")
         if timers["step"] > 0:
-            print(f"  inside mj_step (MuJoCo's timers): collision {100 * timers['pos_collision'] / timers['step']:.0f} %, "
-                  f"constraint solver {100 * timers['constraint'] / timers['step']:.0f} %")
+            col, con = (100 * timers[k] / timers["step"] for k in ("pos_collision", "constraint"))
+            print(f"  inside mj_step (MuJoCo's timers): collision {col:.0f} %, constraint solver {con:.0f} %")
 
 
 if __name__ == "__main__":

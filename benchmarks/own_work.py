@@ -58,7 +58,8 @@ class _RoleClock:
 
 
 def _worker(out: Path, variants: tuple[str, ...], prompts: tuple[int, ...] | None) -> None:
-    """Runs in a subprocess with the measured code first on sys.path; writes own_work.json (one row per episode)."""
+    """Runs in a subprocess with the measured code first on sys.path; writes own_work.json (a row per
+    episode)."""
     from skillcomposer.bench.episodes import EpisodeLog
     from skillcomposer.bench.runner import BenchPlan, default_session_factory, run_sequence
     from skillcomposer.bench.suite import SCENES
@@ -89,8 +90,9 @@ def _worker(out: Path, variants: tuple[str, ...], prompts: tuple[int, ...] | Non
         seq = f"{e.variant.replace('+', '-')}_{e.scene}_run{e.run}"
         role_cpu, role_wall = marks.get((seq, e.prompt_id), (0.0, 0.0))
         cpu, wall = float(e.extra["cpu_s"]), float(e.extra["wall_s"])
-        rows.append({"prompt_id": e.prompt_id, "category": e.category, "variant": e.variant, "success": e.success,
-                     "cpu_s": cpu, "wall_s": wall, "model_cpu_s": role_cpu, "own_cpu_s": max(0.0, cpu - role_cpu),
+        rows.append({"prompt_id": e.prompt_id, "category": e.category, "variant": e.variant,
+                     "success": e.success, "cpu_s": cpu, "wall_s": wall, "model_cpu_s": role_cpu,
+                     "own_cpu_s": max(0.0, cpu - role_cpu),
                      "own_wall_s": max(0.0, wall - role_wall), "program": _program(out / e.trace)})
     (out / "own_work.json").write_text(json.dumps(rows), encoding="utf-8")
 
@@ -137,19 +139,24 @@ def _summary(rows: list[dict]) -> dict[str, dict[str, float]]:
 
 
 def _print(results: dict[str, list[dict]]) -> None:
-    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; own work = turn CPU minus the roles' "
-          "CPU (seconds per prompt)")
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; own work = turn CPU minus the "
+          "roles' CPU (seconds per prompt)")
     print(f"{'code':22} {'prompts':14} {'n':>3} {'median':>7} {'p90':>7} {'max':>7} {'wall med':>8} "
           f"{'planner':>7} {'ok':>3}")
     for name, rows in results.items():
         for group, s in _summary(rows).items():
             print(f"{name:22} {group:14} {s['n']:3} {s['median']:7.3f} {s['p90']:7.3f} {s['max']:7.3f} "
                   f"{s['median_wall']:8.3f} {s['planner_median']:7.3f} {s['ok']:3}")
-        print(f"{name:22} total own CPU {sum(r['own_cpu_s'] for r in rows):.1f} s, turns {sum(r['cpu_s'] for r in rows):.1f} s")
-    (a, ra), (b, rb) = list(results.items())
-    key = lambda rows: {(r["variant"], r["prompt_id"]): (r["success"], r["program"]) for r in rows}  # noqa: E731
-    diff = sorted(k[1] for k in key(ra) if key(ra)[k] != key(rb).get(k))
+        own, turns = sum(r["own_cpu_s"] for r in rows), sum(r["cpu_s"] for r in rows)
+        print(f"{name:22} total own CPU {own:.1f} s, turns {turns:.1f} s")
+    ra, rb = list(results.values())
+    ka, kb = _keyed(ra), _keyed(rb)
+    diff = sorted(k[1] for k in ka if ka[k] != kb.get(k))
     print(f"same successes and programs: {not diff}" + (f" (differ: prompts {diff})" if diff else ""))
+
+
+def _keyed(rows: list[dict]) -> dict:
+    return {(r["variant"], r["prompt_id"]): (r["success"], r["program"]) for r in rows}
 
 
 def main() -> None:

@@ -255,7 +255,9 @@ class World:
             speed = float(np.linalg.norm(tcp - prev)) / dt
             for s in (self.safety, self._call_safety):
                 s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
-        touching = rig.robot_bodies if self.held is None else rig.robot_bodies | {rig.object_bodies[self.held]}
+        touching = rig.robot_bodies
+        if self.held is not None:
+            touching = touching | {rig.object_bodies[self.held]}
         force = observe.contacts_between(self, touching, {rig.person_body})
         if force > 0.0:
             for s in (self.safety, self._call_safety):
