@@ -83,6 +83,7 @@ class Body:
         self.safety: dict[str, Any] = fresh_safety(info)
         self._call_safety: dict[str, Any] = fresh_safety(info)
         self.recorder: Any = None  # a sim.trajectory.Recorder while an episode records; forks start without
+        self._bad = [self.data.warning[w] for w in _BAD]  # views on the counters, read after every chunk
 
     # ---- state -----------------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -268,9 +269,9 @@ class Body:
             grip.tear_check(m, d, self.rig, self._held)
         mujoco.mj_step(m, d, nstep=CHUNK_STEPS)
         if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or any(
-                d.warning[w].number > 0 for w in _BAD):
-            for w in _BAD:
-                d.warning[w].number = 0
+                w.number > 0 for w in self._bad):
+            for w in self._bad:
+                w.number = 0
             raise Unstable("non-finite or diverging positions, velocities or accelerations")
 
     def _refresh(self) -> None:
@@ -292,9 +293,9 @@ class Body:
             speed = float(np.linalg.norm(tcp - prev)) / dt
             for s in (self.safety, self._call_safety):
                 s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
-        touching = set(rig.robot_bodies)
+        touching = rig.robot_bodies
         if self._held is not None:
-            touching.add(rig.object_bodies[self._held])
+            touching = touching | {rig.object_bodies[self._held]}
         force = observe.contacts_between(self, touching, {rig.person_body})
         if force > 0.0:
             for s in (self.safety, self._call_safety):
