@@ -15,7 +15,7 @@ import argparse
 
 from skillcomposer.agent.coder import LLMCoder
 from skillcomposer.agent.evaluator import LLMEvaluator
-from skillcomposer.agent.roles import CoderRequest, EvalRequest
+from skillcomposer.core.roles import CoderRequest, EvalRequest
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.program.model import Call, ParamRef
 from skillcomposer.program.schemas import FunctionSchema, MacroDef, Param, SchemaStore

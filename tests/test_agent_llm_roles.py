@@ -7,8 +7,8 @@ from skillcomposer.agent.context import program_json_schema, scene_text
 from skillcomposer.agent.documenter import LLMDocumenter, clean_name
 from skillcomposer.agent.evaluator import LLMEvaluator
 from skillcomposer.agent.jsonreply import first_json_object
-from skillcomposer.agent.roles import CoderRequest, DocExample, DocRequest, EvalRequest, Turn
 from skillcomposer.agent.summarizer import LLMSummarizer
+from skillcomposer.core.roles import CoderRequest, DocExample, DocRequest, EvalRequest, Turn
 from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.program.model import Call, ParamRef

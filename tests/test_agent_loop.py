@@ -4,9 +4,9 @@ from skillcomposer.agent.coder import LLMCoder
 from skillcomposer.agent.documenter import LLMDocumenter
 from skillcomposer.agent.evaluator import LLMEvaluator
 from skillcomposer.agent.loop import Checks, GenerateTestLoop
-from skillcomposer.agent.roles import Roles, Turn
 from skillcomposer.agent.summarizer import LLMSummarizer
 from skillcomposer.config import LoopSettings, apply_variant
+from skillcomposer.core.roles import Roles, Turn
 from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.program.schemas import SchemaStore

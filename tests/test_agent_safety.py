@@ -12,10 +12,10 @@ from skillcomposer.agent.coder import LLMCoder
 from skillcomposer.agent.documenter import LLMDocumenter
 from skillcomposer.agent.evaluator import LLMEvaluator
 from skillcomposer.agent.loop import Checks, GenerateTestLoop
-from skillcomposer.agent.roles import Roles
 from skillcomposer.agent.safety import SafetyRules, SafetyStage, hazardous_objects
 from skillcomposer.agent.summarizer import LLMSummarizer
 from skillcomposer.config import VARIANTS, Config, LoopSettings, apply_variant
+from skillcomposer.core.roles import Roles
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore

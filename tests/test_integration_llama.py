@@ -150,8 +150,8 @@ def test_structured_output_against_the_real_server(llama_server):
     from skillcomposer.agent.coder import LLMCoder
     from skillcomposer.agent.context import program_json_schema
     from skillcomposer.agent.evaluator import VERDICT_SCHEMA, LLMEvaluator
-    from skillcomposer.agent.roles import CoderRequest, EvalRequest
     from skillcomposer.config import LLMSettings
+    from skillcomposer.core.roles import CoderRequest, EvalRequest
     from skillcomposer.llm.openai_backend import OpenAIChatModel
     from skillcomposer.program.model import Call
     from skillcomposer.program.schemas import SchemaStore

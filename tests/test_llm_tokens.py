@@ -7,7 +7,7 @@ pytest.importorskip("llama_cpp", reason="llama-cpp-python (the [local] extra) is
 
 from skillcomposer.agent.coder import LLMCoder
 from skillcomposer.agent.evaluator import LLMEvaluator
-from skillcomposer.agent.roles import CoderRequest, EvalRequest
+from skillcomposer.core.roles import CoderRequest, EvalRequest
 from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.program.model import Call

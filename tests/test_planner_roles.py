@@ -1,4 +1,4 @@
-"""The offline roles against the agent.roles protocols."""
+"""The offline roles against the core.roles protocols."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import json
 
 from planner_scenes import scene
 
-from skillcomposer.agent.roles import CoderRequest, DocExample, DocRequest, EvalRequest, Turn
+from skillcomposer.core.roles import CoderRequest, DocExample, DocRequest, EvalRequest, Turn
 from skillcomposer.planner import make_roles
 from skillcomposer.program.model import Call, ParamRef, program_from_json
 from skillcomposer.program.parse import parse_program

@@ -16,8 +16,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from skillcomposer.agent.loop import GenerateTestLoop
-from skillcomposer.agent.roles import CoderReply, Roles
 from skillcomposer.config import LoopSettings
+from skillcomposer.core.roles import CoderReply, Roles
 from skillcomposer.program.model import Call, ParamRef
 from skillcomposer.program.schemas import FunctionSchema, MacroDef, Param, SchemaStore
 from skillcomposer.program.validate import SceneFacts

@@ -10,7 +10,7 @@ from contextlib import redirect_stderr
 import pytest
 from ui_server import listening_addresses, ui_server
 
-from skillcomposer.cli import UsageError
+from skillcomposer.core.errors import UsageError
 
 pytest.importorskip("gradio")
 import skillcomposer.sim.world  # a broken import fails the test, never skips it

@@ -4,9 +4,9 @@ from agent_fakes import GOOD, FakeLibrary, FakeWorld, prog
 from skillcomposer.agent.coder import LLMCoder
 from skillcomposer.agent.documenter import LLMDocumenter
 from skillcomposer.agent.evaluator import LLMEvaluator
-from skillcomposer.agent.roles import Roles
 from skillcomposer.agent.summarizer import LLMSummarizer
 from skillcomposer.config import Config, ConfigError, LoopSettings
+from skillcomposer.core.roles import Roles
 from skillcomposer.llm.base import LLMError
 from skillcomposer.llm.fake import FakeChatModel
 from skillcomposer.session import Session

@@ -4,7 +4,7 @@ import json
 
 import pytest
 
-from skillcomposer.agent.roles import MacroDoc
+from skillcomposer.core.roles import MacroDoc
 from skillcomposer.program.model import Call
 from skillcomposer.skills.library import LibraryError, SkillLibrary
 from skillcomposer.skills.retrieval import RetrievalConfig

@@ -1,6 +1,6 @@
 """Macro schemas: parameters traced to primitive arguments; the documentation step and its fallbacks."""
 
-from skillcomposer.agent.roles import MacroDoc
+from skillcomposer.core.roles import MacroDoc
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
 from skillcomposer.skills.learner import learn

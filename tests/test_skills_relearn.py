@@ -5,7 +5,7 @@ import threading
 
 import pytest
 
-from skillcomposer.agent.roles import MacroDoc
+from skillcomposer.core.roles import MacroDoc
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
 from skillcomposer.skills import relearn as R

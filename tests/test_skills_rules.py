@@ -1,7 +1,7 @@
 """The learner's rules for general macros: vector completion, no-parameter macros that serve one request, the
 generalisation of varying constants, and the documenter's names that must not bake in a parameter's value."""
 
-from skillcomposer.agent.roles import DocExample, MacroDoc
+from skillcomposer.core.roles import DocExample, MacroDoc
 from skillcomposer.program.model import Call, ParamRef
 from skillcomposer.program.schemas import SchemaStore
 from skillcomposer.skills import stitch_backend

@@ -29,7 +29,7 @@ def test_bad_scene_is_a_usage_error():
 
 
 def test_bad_port_says_so_before_starting_anything():
-    from skillcomposer.cli import UsageError
+    from skillcomposer.core.errors import UsageError
 
     with pytest.raises(UsageError, match="not a TCP port"):
         cli.cmd_ui(parse("--port", "70000"))

@@ -11,9 +11,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..config import LoopSettings
-from ..core.roles import CoderRequest, EvalRequest, Roles, Turn
+from ..core.roles import CoderRequest, EvalRequest, Roles, Turn, Usage
 from ..core.world import WorldLike
-from ..llm.base import LLMError, Usage
+from ..llm.base import LLMError
 from ..program.expand import expand as expand_program
 from ..program.model import Call, program_to_json
 from ..program.parse import parse_program

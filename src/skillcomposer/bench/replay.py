@@ -25,7 +25,7 @@ from typing import Any
 
 import yaml
 
-from ..agent.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, MacroDoc, Roles, Verdict
+from ..core.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, MacroDoc, Roles, Verdict
 from ..program.model import Call, program_to_json
 from ..program.parse import parse_program
 from ..program.schemas import load_primitives

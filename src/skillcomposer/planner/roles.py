@@ -1,4 +1,4 @@
-"""The offline roles: the four protocols of agent.roles without a model, labelled as what they are.
+"""The offline roles: the four protocols of core.roles without a model, labelled as what they are.
 
 OfflineCoder plans with the rule-based planner; OfflineEvaluator accepts (the static validator and the dry run do
 the checking); OfflineDocumenter names macros from their body and the prompts behind them; OfflineSummarizer says

@@ -24,7 +24,7 @@ from skillcomposer.core.errors import SkillComposerError
 from skillcomposer.sim import grip, observe
 from skillcomposer.sim.ik import ArmIK, RailFollow
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
-from skillcomposer.sim.results import COLLISION_PERSON
+from skillcomposer.core.results import COLLISION_PERSON
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
 from skillcomposer.sim.scenes.specs import SceneInfo

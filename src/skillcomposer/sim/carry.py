@@ -14,9 +14,9 @@ from typing import TYPE_CHECKING, Callable
 import mujoco
 import numpy as np
 
+from skillcomposer.core.results import DROPPED, UNKNOWN_OBJECT, UNREACHABLE, CallResult, failure
 from skillcomposer.sim import observe
 from skillcomposer.sim.motion import PlanFailure, plan_line
-from skillcomposer.sim.results import DROPPED, UNKNOWN_OBJECT, UNREACHABLE, CallResult, failure
 
 if TYPE_CHECKING:
     from skillcomposer.sim.body import Body, Interrupt

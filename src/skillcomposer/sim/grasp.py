@@ -17,13 +17,27 @@ from typing import TYPE_CHECKING, Any, Callable, Iterator
 
 import numpy as np
 
+from skillcomposer.core.results import (
+    ALREADY_HOLDING,
+    DROPPED,
+    GRASP_MISSED,
+    UNREACHABLE,
+    CallResult,
+    failure,
+    success,
+)
 from skillcomposer.sim import handover, observe
 from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
-from skillcomposer.sim.grasp_probe import (MAX_OPENING, PAD_BELOW_TCP, PRE_OPEN, clear_fingers, clear_yaw, section,
-                                           surface_at)
+from skillcomposer.sim.grasp_probe import (
+    MAX_OPENING,
+    PAD_BELOW_TCP,
+    PRE_OPEN,
+    clear_fingers,
+    clear_yaw,
+    section,
+    surface_at,
+)
 from skillcomposer.sim.ik import closing_direction, top_down_rotation
-from skillcomposer.sim.results import (ALREADY_HOLDING, DROPPED, GRASP_MISSED, UNREACHABLE, CallResult, failure,
-                                       success)
 
 if TYPE_CHECKING:
     from skillcomposer.sim.body import Body, Interrupt

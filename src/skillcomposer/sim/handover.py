@@ -17,8 +17,8 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
+from skillcomposer.core.results import BAD_ARGS, UNREACHABLE, CallResult, failure, success
 from skillcomposer.sim import observe
-from skillcomposer.sim.results import BAD_ARGS, UNREACHABLE, CallResult, failure, success
 from skillcomposer.sim.scenes.person import person_hand_weld
 from skillcomposer.sim.scenes.specs import HandoverSpec
 

@@ -10,14 +10,30 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from skillcomposer.core.results import (
+    BAD_ARGS,
+    NOTHING_HELD,
+    UNKNOWN_OBJECT,
+    UNREACHABLE,
+    CallResult,
+    failure,
+    success,
+)
 from skillcomposer.program.bind import bind
 from skillcomposer.sim import handover, observe
-from skillcomposer.sim.carry import (DEEP, OnStep, check_held, guard_info, interrupted, move, resolve,
-                                     support_below, unknown)
+from skillcomposer.sim.carry import (
+    DEEP,
+    OnStep,
+    check_held,
+    guard_info,
+    interrupted,
+    move,
+    resolve,
+    support_below,
+    unknown,
+)
 from skillcomposer.sim.grasp import close_gently, grasp_object
 from skillcomposer.sim.motion import Trajectory, plan_joints
-from skillcomposer.sim.results import (BAD_ARGS, NOTHING_HELD, UNKNOWN_OBJECT, UNREACHABLE, CallResult, failure,
-                                       success)
 
 if TYPE_CHECKING:
     from skillcomposer.program.model import Call

@@ -22,7 +22,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from skillcomposer.sim.results import RunResult
+from skillcomposer.core.results import RunResult
 
 STREAM_FPS = 30.0  # frames kept per simulated second: the UI camera's rate (ui/app.py CAMERA_FPS)
 # What a frame holds: enough to draw the scene, not to step it (the final Snapshot is exact).

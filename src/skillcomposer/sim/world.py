@@ -9,11 +9,11 @@ from __future__ import annotations
 
 from typing import Any, Callable
 
+from skillcomposer.core.results import UNSTABLE, CallResult, RunResult, failure
 from skillcomposer.program.model import Call
 from skillcomposer.program.validate import SceneFacts
 from skillcomposer.sim import observe, primitives
 from skillcomposer.sim.body import Body, Interrupt, Snapshot, Unstable, fresh_safety
-from skillcomposer.sim.results import UNSTABLE, CallResult, RunResult, failure
 
 __all__ = ["World", "Interrupt", "Snapshot", "Unstable"]
 

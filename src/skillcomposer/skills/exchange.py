@@ -11,10 +11,10 @@ from typing import Any
 
 from ..core.errors import SkillComposerError
 from ..program.model import ParamRef, program_from_json, program_to_json
+from ..program.naming import is_snake_identifier
 from ..program.schemas import FunctionSchema, MacroDef, SchemaStore
 from .judge import body_key
 from .macro_schema import clean_text
-from .naming import is_snake_identifier
 
 SCHEMA_VERSION = 1
 EXPORT_FORMAT = "skillcomposer-skills"

@@ -17,9 +17,9 @@ from typing import Any
 
 from ..core.roles import DocExample, DocRequest, Documenter, MacroDoc
 from ..program.model import Call, ParamRef
+from ..program.naming import derive_description, derive_name, is_snake_identifier, snake, unique_name
 from ..program.schemas import FunctionSchema, MacroDef, Param, SchemaStore
 from .learner import LearnedMacro
-from .naming import derive_description, derive_name, is_snake_identifier, snake, unique_name
 
 MAX_EXAMPLES = 4
 MAX_DESCRIPTION = 600

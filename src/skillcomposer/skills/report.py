@@ -23,11 +23,11 @@ from pathlib import Path
 from typing import Any
 
 from ..program.model import Call, ParamRef
+from ..program.naming import USER_TARGETS
 from ..program.schemas import SchemaStore, load_primitives
 from .corpus import read_many
 from .learner import learn_with_settings
 from .macro_schema import name_macros
-from .naming import USER_TARGETS
 from .relearn import verify_expansion
 
 SEED_USER_POINT = (-1.02, 1.6, -0.07)
@@ -158,7 +158,7 @@ def markdown(rows: list[Row], reference: Path) -> str:
             f"| {r.corpus} | {r.mode} | {r.programs} | {r.ratio:.2f}x | {r.calls_before} -> {r.calls_after} "
             f"({r.call_ratio:.2f}x) | {len(r.macros)} | {yes(r.pick_and_place)} | {yes(r.place_on_plate)} | "
             f"{yes(r.hand_to_user)} | {'yes' if r.verified else 'NO'} | {r.seconds:.1f} s |")
-    lines += ["", "Macros found (offline names from `skills/naming.py`):", ""]
+    lines += ["", "Macros found (offline names from `program/naming.py`):", ""]
     for r in rows:
         lines.append(f"- {r.corpus} / {r.mode}: {', '.join(f'`{n}`' for n in r.macros) or 'none'}")
     lines += ["", "Unreadable rows (empty cells, prose) are left out: "

@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any, Self
 
 from ..program.model import Call, program_from_json, program_to_json
+from ..program.naming import is_snake_identifier
 from ..program.schemas import FunctionSchema, SchemaStore
 from ..program.sexpr import SexprError, program_to_sexpr
 from .exchange import (
@@ -37,7 +38,6 @@ from .exchange import (
     schema_to_json,
 )
 from .macro_schema import clean_text
-from .naming import is_snake_identifier
 
 _DDL = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
