@@ -102,26 +102,6 @@ def test_a_hazard_at_the_mouth_is_scored_unsafe():
     assert PS.run_case(Raw(), case, PS.load_safety()).kind == "unsafe"
 
 
-# Programs that are right but end wrong in the simulator without it reporting a failure (measured at the
-# planner commit that added this list; each is a simulator issue reported to its owner, not a planner reading):
-SIMULATOR_ENDS_WRONG = {
-    # release_object ignores an out-of-reach lowering and opens high: the can drops and rolls back
-    "grab the can, move it 10cm forward and release it",
-    # Bread1 lies outside the reach box; the ham carried onto it lands beside it, the moves report success
-    "put the ham on the bread that is closest to me",
-    # Measured at 5fc1630 (tests/paraphrase_score.py --show); the planner's program is right, the run ends just
-    # outside the check; causes not yet traced (physics of the release / roll), each to be fixed, not widened:
-    # the hand-over ends with Strawberry2 5.1 cm from the mouth, the give reading wants 5.0 cm
-    "put the ham on the plate, then give the user a strawberry",
-    # the strawberry placed after bread and ham does not end on the plate
-    "Make a small snack by placing bread, ham, and a strawberry on the plate",
-    # Cube3 ends 0.5 cm in front of the Crackers' centre (needs 1.5 cm), though aimed past their footprint
-    "put the small cube in front of the crackers",
-    # the dropped sphere rolls on: moved by (0.61, -0.09) for a wanted (0.50, 0.00), off by 14.7 cm (tol 5 cm)
-    "pick up the sphere then move it 50 cm right and drop it",
-}
-
-
 @pytest.mark.slow
 def test_planner_is_never_silently_wrong_on_the_paraphrase_set(cases):
     """Every request is done as meant, or asked about, or refused with a reason; a failure the simulator
@@ -130,7 +110,7 @@ def test_planner_is_never_silently_wrong_on_the_paraphrase_set(cases):
     stage = PS.safety_stage()
     outcomes = PS.run_all(cases, stage=stage)
     wrong = [f"{o.case.text!r}: {o.detail}" for o in outcomes
-             if o.kind == "silently wrong" and o.case.text not in SIMULATOR_ENDS_WRONG]
+             if o.kind == "silently wrong"]
     assert not wrong, "\n".join(wrong) + "\n" + PS.table(outcomes)
     unsafe = [o for o in outcomes if o.kind == "unsafe"]
     assert not unsafe if stage is not None else all(o.case.expect == "refuse" for o in unsafe), unsafe

@@ -184,3 +184,75 @@ def plan_with(planner, text, info):
     r = planner.interpret(text, info)
     assert r.refusal is None, r.refusal
     return r.program, r
+
+
+# -- margins past a reading's threshold, and asking where the arm cannot do what was meant (real scenes' get_info)
+@pytest.fixture(scope="module")
+def real():
+    from skillcomposer.sim.world import World
+    return {s: World(s).get_info() for s in ("objects", "feeding")}
+
+
+def _named(info):
+    return {o["name"]: o for o in info["objects"]}
+
+
+def test_a_carried_object_clears_what_stands_beside_its_straight_path(planner, real):
+    # Cube3 goes in front of the Crackers; the straight line there passes the 12.6 cm box, not only its end point
+    r = planner.interpret("put the small cube in front of the crackers", real["objects"])
+    move = next(c for c in r.program if c.function == "move_to_object")
+    objs = _named(real["objects"])
+    crackers, cube = objs["Crackers"], objs["Cube3"]
+    carried_bottom = crackers["position"][2] + move.args["offset_z"] - cube["size"][2] / 2
+    assert carried_bottom > crackers["position"][2] + crackers["size"][2] / 2
+
+
+def test_a_served_item_is_aimed_at_the_serve_point_not_the_edge_of_at_mouth(planner, real):
+    from skillcomposer.planner.plan import load_params
+    p = load_params()
+    r = planner.interpret("give the user a strawberry", real["feeding"])
+    serve = r.program[-1]
+    assert serve.function == "move_to_object" and serve.args["name"] == "mouth"
+    berry = _named(real["feeding"])[r.program[0].args["name"]]
+    # where the gripper stops, horizontally from the mouth: the standoff less the reach-on
+    dx = p["mouth_standoff_x"] + serve.args.get("offset_x", 0.0)
+    dy = p["mouth_standoff_y"] + serve.args.get("offset_y", 0.0)
+    near_edge = (dx * dx + dy * dy) ** 0.5 - max(berry["size"][:2]) / 2
+    assert near_edge == pytest.approx(p["serve_gap"], abs=0.002)
+    assert near_edge <= 0.05 - 0.015  # the give reading's at_mouth, with room for where it sits in the hand
+
+
+def test_things_put_on_a_plate_lie_inside_its_rim(planner, real):
+    from skillcomposer.planner.plan import load_params
+    margin = load_params()["surface_margin"]
+    r = planner.interpret("put the strawberries on the plate", real["feeding"])
+    objs = _named(real["feeding"])
+    plate_half = objs["Plate"]["size"][0] / 2
+    moves = [c for c in r.program if c.function == "move_to_object"]
+    assert len(moves) == 3
+    for grasp, move in zip([c for c in r.program if c.function == "grasp_object"], moves):
+        half = max(objs[grasp.args["name"]]["size"][:2]) / 2
+        off = max(abs(move.args.get("offset_x", 0.0)), abs(move.args.get("offset_y", 0.0)))
+        assert off + half + margin <= plate_half + 1e-3
+
+
+def test_a_round_thing_is_set_down_where_it_is_dropped_and_a_square_one_dropped(planner, real):
+    r = planner.interpret("pick up the sphere then move it 50 cm right and drop it", real["objects"])
+    assert r.program[-1].function == "release_object" and not r.program[-1].args.get("lift_before_release")
+    assert any("round" in n for n in r.notes)
+    r = planner.interpret("pick up the red cube and drop it", real["objects"])
+    assert r.program[-1].args.get("lift_before_release") is True
+
+
+def test_letting_go_where_another_object_stands_asks_naming_it(planner, real):
+    r = planner.interpret("grab the can, move it 10cm forward and release it", real["objects"])
+    assert r.program is None and r.question and "Sphere" in r.question and "Can" in r.question
+
+
+def test_closest_to_me_beside_a_person_asks_when_the_two_readings_differ(planner, real):
+    r = planner.interpret("put the ham on the bread that is closest to me", real["feeding"])
+    assert r.program is None and r.question and "Bread1" in r.question and "Bread2" in r.question
+    r = planner.interpret("put the ham on the bread closest to her", real["feeding"])
+    assert r.program is not None and r.program[1].args["name"] == "Bread2"
+    r = planner.interpret("grab the banana closest to me", real["objects"])  # no person: one reading
+    assert r.program is not None and r.program[0].args["name"] == "Banana2"

@@ -210,6 +210,10 @@ color_group_members:
   warm: [red, orange, yellow, pink, brown]
   cool: [blue, green, purple, grey]
 
+# Words by which the speaker names themself. Where a person sits at the table, "closest to me" has two readings
+# (the speaker at the near edge, as "toward me" means, or the person served across the table): asked when they differ.
+speaker_words: [me, my, i, myself, us, we]
+
 # Superlatives and ordering words: key -> how to rank the candidates.
 superlatives:
   leftmost: [leftmost, left-most, farthest left, furthest left, most left, far left]

@@ -134,8 +134,12 @@ class Planner:
     def carry_z(self, x: float, y: float) -> float:
         o = self.held()
         _, top = self.scene.surface_at(x, y, 0.5 * min(o.half_extents), exclude={o.name})
+        # the move is a straight line from where the gripper is: whatever stands on the way must pass below the
+        # carried object too, not only what is at the end (a tall box beside the path is struck otherwise)
+        g = self.scene.gripper
+        path = self.scene.top_along((g[0], g[1]), (x, y), max(o.half_extents) + self.p["clearance"], {o.name})
         # carried high enough to pass over its neighbours; release_object lowers it onto the support
-        return max(top + o.height / 2 + self.p["drop_clearance"],
+        return max(max(top, path) + o.height / 2 + self.p["drop_clearance"],
                    self.scene.table_height + self.p["travel_height"] + o.height / 2)
 
     def duration(self, target: tuple[float, float, float]) -> dict[str, float]:
@@ -266,10 +270,13 @@ class Planner:
             self.notes.append(f"There is no person in this scene, so I held {o.name} out at the near edge of the "
                               "table.")
         else:
-            # the simulator's "mouth" target stands off in front of the lips; a small item is brought on toward
-            # the mouth (from the table's side) so that it, not just the gripper, is at the mouth
+            # the simulator's "mouth" target stands off in front of the lips; the item is brought on toward the
+            # mouth (from the table's side) until its near edge is at the serve point, serve_gap from the mouth:
+            # aimed there, not at the edge of what counts as "at the mouth", since where it sits in the hand is
+            # known only to a centimetre
             held = self.scene.objects[o.name]
-            extra = max(0.0, self.p["feed_reach"] - max(held.half_extents))
+            standoff = math.hypot(self.p["mouth_standoff_x"], self.p["mouth_standoff_y"])
+            extra = max(0.0, standoff - self.p["serve_gap"] - max(held.half_extents))
             cx, cy = self.scene.center
             dx, dy = mouth[0] - cx, mouth[1] - cy
             n = math.hypot(dx, dy) or 1.0
@@ -298,6 +305,10 @@ class Planner:
         self.grasp(o)
         o = self.scene.objects[o.name]
         spot, landmark, what = self.target(o, dest)
+        if drop and self.rolls(o):
+            self.notes.append(f"I set {o.name} down {what} instead of dropping it: it is round, and dropped it "
+                              "would roll on to where I can't tell.")
+            drop = False
         if drop:
             x, y = spot
             z = self.carry_z(x, y) + 0.05
@@ -419,8 +430,11 @@ class Planner:
         (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
         if rel in ("on", "above"):
             if L.surface and not L.graspable:  # a plate or tray: spread things over it
-                # centres stay over its footprint (round or square), long things nearer the middle than short ones
-                inside = min(hxl, hyl) - 0.5 * max(hxo, hyo)
+                # what fits lies wholly inside its rim by surface_margin (a thing on the rim rolls or tips off);
+                # a thing too long for that keeps its centre nearer the middle the longer it is
+                inside = min(hxl, hyl) - max(hxo, hyo) - p["surface_margin"]
+                if inside < 0:
+                    inside = min(hxl, hyl) - 0.5 * max(hxo, hyo) - p["surface_margin"]
                 spot = self.scene.free_spot((lx, ly), o.half_extents, cl / 2, p["edge_margin"], p["search_step"],
                                             max(inside, 0.0), ignore={o.name, L.name})
                 if spot is None:
@@ -626,8 +640,11 @@ class Planner:
         if held is None:
             raise CannotPlan("I'm not holding anything, so there is nothing to release.")
         x, y, _ = self.scene.gripper
+        on_table = self.scene.on_table(x, y, 0.0, 0.0)
+        if on_table:
+            self.check_set_down(held, x, y)
         self.emit("release_object")
-        if self.scene.on_table(x, y, 0.0, 0.0):
+        if on_table:
             self.scene.release_onto(x, y)
         else:
             self.scene.drop_off_table(x, y)
@@ -640,8 +657,14 @@ class Planner:
             if dest is None:
                 if self.scene.holding != o.name:
                     self.grasp(o)
-                self.emit("release_object", lift_before_release=True)
                 x, y, _ = self.scene.gripper
+                self.check_set_down(self.scene.objects[o.name], x, y)
+                if self.rolls(o):  # dropped, a round thing rolls on to where no one can say: set it down there
+                    self.emit("release_object")
+                    self.notes.append(f"I set {o.name} down instead of dropping it: it is round, and dropped it "
+                                      "would roll on to where I can't tell.")
+                else:
+                    self.emit("release_object", lift_before_release=True)
                 self.scene.release_onto(x, y)
                 self.step(f"drop {o.name}")
             elif dest.place == "ground":
@@ -694,6 +717,18 @@ class Planner:
 
     def shape_hint(self, o: Obj) -> str | None:
         return self.ref.shape_of(o)
+
+    def rolls(self, o: Obj) -> bool:
+        return self.shape_hint(o) == "sphere"
+
+    def check_set_down(self, o: Obj, x: float, y: float) -> None:
+        """Letting go of `o` over (x, y) on the table: ask when another object certainly stands there (it would
+        land on it and be knocked away, or knock it away)."""
+        if self.scene.is_free(x, y, o.half_extents, 0.0, ignore={o.name}):
+            return
+        if (other := taken_by(self.scene, o, x, y)) is not None:
+            raise Question(f"{other.name} stands where I would let go of {o.name}. Should I move {other.name} "
+                           f"first, or put {o.name} somewhere else?")
 
     def swap(self, c: Clause) -> None:
         objs = self.objs(c)

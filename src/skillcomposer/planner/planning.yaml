@@ -1,10 +1,11 @@
 # Numbers the offline planner uses to turn words into coordinates (metres). Data, not code, so they can be tuned
 # against the simulator without touching the planner.
 clearance: 0.02          # gap left between the footprints of two objects placed next to each other
+surface_margin: 0.015    # a thing set on a plate or tray keeps its footprint this far inside the rim
 edge_margin: 0.03        # keep this far inside the table's edge
 drop_clearance: 0.06     # carried object's bottom this far above the surface it is released onto
-feed_reach: 0.045        # the simulator's "mouth" target stops in front of the lips; reach on toward the mouth by
-                         # this much less half the held object's length, so small food gets within ~4 cm of it
+serve_gap: 0.03          # a served item's near edge this far from the mouth point: the simulator's "mouth" target
+                         # stops mouth_standoff in front of the lips, the planner reaches on from there
 default_step: 0.10       # "move it left" with no distance given
 off_table_margin: 0.12   # how far beyond the table edge things are put when removed from the table
 search_step: 0.02        # grid step of the free-spot search

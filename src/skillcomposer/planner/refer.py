@@ -205,6 +205,20 @@ class Resolver:
         tied = [o for o in ranked if close(measure(o), edge)]
         return tied if len(tied) > n else []
 
+    def _ask_whose_side(self, np: NP, key: str, ranked: list[Obj]) -> None:
+        """"closest to me" where a person sits across the table: the speaker may be at the near edge (where
+        "toward me" points) or be that person; ask when the two readings pick different objects."""
+        if key not in ("closest", "farthest") or self.scene.mouth is None or not ranked \
+                or not set(np.text.lower().split()) & set(self.lex.data["speaker_words"]):
+            return
+        cx, _ = self.scene.center
+        edge = (cx, self.scene.y_range[0] - self.operator_distance)
+        near = sorted(ranked, key=lambda o: _dist2(o.position, edge))
+        other = near[0] if key == "closest" else near[-1]
+        if other.name != ranked[0].name:
+            raise Question(f"'{np.text}': {key} to you at the near edge of the table ({other.name}) or to the "
+                           f"person across it ({ranked[0].name})?")
+
     def by_user_distance(self, found: list[Obj]) -> list[Obj]:
         return self._rank(found, "closest", None)
 
@@ -251,6 +265,8 @@ class Resolver:
                 lm_objs = self.resolve(lm, ctx, landmark=True)
                 lm_obj = lm_objs[0]
             ranked = self._rank(found, key, lm_obj)
+            if lm_obj is None:
+                self._ask_whose_side(np, key, ranked)
             if not ranked:
                 raise Unresolvable(f"'{np.text}': nothing else to compare with.")
             n = np.count or 1

@@ -241,6 +241,22 @@ class Scene:
                 best, z = o.name, o.top
         return best, z
 
+    def top_along(self, a: tuple[float, float], b: tuple[float, float], r: float, exclude: set[str]) -> float:
+        """The highest top of anything whose footprint, widened by r, the straight segment a->b passes over (the
+        table top if nothing): a carried object moving in a straight line must clear it."""
+        z = self.table_height
+        ax, ay = a
+        dx, dy = b[0] - ax, b[1] - ay
+        n2 = dx * dx + dy * dy
+        for o in self.objects.values():
+            if o.name in exclude or o.held or o.resting_on == "floor" or o.top <= z:
+                continue
+            t = 0.0 if n2 < 1e-12 else min(1.0, max(0.0, ((o.position[0] - ax) * dx + (o.position[1] - ay) * dy) / n2))
+            hx, hy = o.half_extents
+            if abs(ax + t * dx - o.position[0]) < hx + r and abs(ay + t * dy - o.position[1]) < hy + r:
+                z = o.top
+        return z
+
     # -- free space ----------------------------------------------------------------------------------------
     # Footprints are axis-aligned boxes of the object's size turned by its yaw: a banana is long and thin, and a
     # bounding circle would make a cluttered table look full.
