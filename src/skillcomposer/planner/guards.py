@@ -8,6 +8,10 @@ from collections.abc import Callable
 from .scene import Obj, Scene
 
 
+class CannotPlan(Exception):
+    """A request the planner understood but cannot (or will not) carry out; the message says why."""
+
+
 def taken_by(scene: Scene, o: Obj, x: float, y: float) -> Obj | None:
     """The object certainly standing where `o` would go: centres closer than the two objects' thinnest half-sizes
     (box footprints of diagonal or curved things are mostly air, so a footprint overlap alone is no proof)."""

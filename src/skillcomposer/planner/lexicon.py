@@ -29,6 +29,40 @@ class Reading:
     value: Any = None
 
 
+# lexicon.yaml sections as (section, reading kind, layout), in the order their readings are added: a phrase keeps
+# every reading, in this order. Layouts: grouped {value: [phrases]}, listed [phrases] (no value), self [phrases]
+# (the phrase is the value), words {value: {words: [phrases]}}, scaled {value: {words, scale}} (the scale is the
+# value), valued {phrase: number}.
+_SECTIONS = (
+    ("verbs", "verb", "grouped"), ("unsupported_verbs", "unsupported", "self"), ("determiners", "det", "grouped"),
+    ("relations", "rel", "grouped"), ("places", "place", "grouped"), ("directions", "dir", "words"),
+    ("units", "unit", "scaled"), ("numbers", "num", "valued"), ("colors", "color", "grouped"),
+    ("color_groups", "color_group", "grouped"), ("superlatives", "super", "grouped"), ("sizes", "size", "grouped"),
+    ("ordinals", "ordinal", "counted"), ("shapes", "shape", "grouped"), ("category_words", "category", "grouped"),
+    ("generic_nouns", "generic", "listed"), ("negations", "neg", "listed"), ("sort_keys", "sort_key", "grouped"),
+    ("gripper_words", "gripper", "listed"), ("clause_breaks", "break", "listed"),
+    ("sequence_markers", "seq", "listed"), ("pronouns", "pron", "grouped"), ("together_words", "together", "listed"),
+    ("by_words", "by", "listed"),
+)
+
+
+def _readings(section: Any, kind: str, style: str):
+    """(phrase, reading) for every phrase of one lexicon section laid out as `style`."""
+    if style == "grouped":
+        return ((p, Reading(kind, value)) for value, phrases in section.items() for p in phrases)
+    if style == "listed":
+        return ((p, Reading(kind)) for p in section)
+    if style == "self":
+        return ((p, Reading(kind, p)) for p in section)
+    if style == "words":
+        return ((p, Reading(kind, value)) for value, spec in section.items() for p in spec["words"])
+    if style == "scaled":
+        return ((p, Reading(kind, float(spec["scale"]))) for spec in section.values() for p in spec["words"])
+    if style == "valued":
+        return ((p, Reading(kind, float(v))) for p, v in section.items())
+    return ((p, Reading(kind, int(v))) for p, v in section.items())  # counted
+
+
 @dataclass
 class Lexicon:
     data: dict[str, Any]
@@ -57,68 +91,9 @@ class Lexicon:
 
     def _build(self) -> None:
         d = self.data
-        for cls, phrases in d["verbs"].items():
-            for p in phrases:
-                self.add(p, Reading("verb", cls))
-        for verb in d["unsupported_verbs"]:
-            self.add(verb, Reading("unsupported", verb))
-        for kind, phrases in d["determiners"].items():
-            for p in phrases:
-                self.add(p, Reading("det", kind))
-        for rel, phrases in d["relations"].items():
-            for p in phrases:
-                self.add(p, Reading("rel", rel))
-        for place, phrases in d["places"].items():
-            for p in phrases:
-                self.add(p, Reading("place", place))
-        for name, spec in d["directions"].items():
-            for p in spec["words"]:
-                self.add(p, Reading("dir", name))
-        for name, spec in d["units"].items():
-            for p in spec["words"]:
-                self.add(p, Reading("unit", float(spec["scale"])))
-        for p, value in d["numbers"].items():
-            self.add(p, Reading("num", float(value)))
-        for color, phrases in d["colors"].items():
-            for p in phrases:
-                self.add(p, Reading("color", color))
-        for group, phrases in d["color_groups"].items():
-            for p in phrases:
-                self.add(p, Reading("color_group", group))
-        for key, phrases in d["superlatives"].items():
-            for p in phrases:
-                self.add(p, Reading("super", key))
-        for key, phrases in d["sizes"].items():
-            for p in phrases:
-                self.add(p, Reading("size", key))
-        for p, n in d["ordinals"].items():
-            self.add(p, Reading("ordinal", int(n)))
-        for shape, phrases in d["shapes"].items():
-            for p in phrases:
-                self.add(p, Reading("shape", shape))
-        for cat, phrases in d["category_words"].items():
-            for p in phrases:
-                self.add(p, Reading("category", cat))
-        for p in d["generic_nouns"]:
-            self.add(p, Reading("generic"))
-        for p in d["negations"]:
-            self.add(p, Reading("neg"))
-        for key, phrases in d["sort_keys"].items():
-            for p in phrases:
-                self.add(p, Reading("sort_key", key))
-        for p in d["gripper_words"]:
-            self.add(p, Reading("gripper"))
-        for p in d["clause_breaks"]:
-            self.add(p, Reading("break"))
-        for p in d["sequence_markers"]:
-            self.add(p, Reading("seq"))
-        for number, phrases in d["pronouns"].items():
-            for p in phrases:
-                self.add(p, Reading("pron", number))
-        for p in d["together_words"]:
-            self.add(p, Reading("together"))
-        for p in d["by_words"]:
-            self.add(p, Reading("by"))
+        for section, kind, style in _SECTIONS:
+            for phrase, reading in _readings(d[section], kind, style):
+                self.add(phrase, reading)
         self.add("and", Reading("and"))
         for members in d["categories"].values():
             for m in members:

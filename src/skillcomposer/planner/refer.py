@@ -248,14 +248,27 @@ class Resolver:
         if kind == "name":
             return [self.scene.objects[value]]
         found = self._filter(np, self._head_candidates(np, pool))
-        singular_pick = False
+        found, by_size = self._by_size(np, found)
+        found, by_rank = self._by_rank(np, found, ctx)
+        found, by_order = self._by_ordinal(np, found)
+        if by_size or by_rank or by_order:
+            return found
+        return self._choose(np, found, surface)
+
+    def _by_size(self, np: NP, found: list[Obj]) -> tuple[list[Obj], bool]:
+        """Size words: the scene's size class where it states one, else the largest / smallest (a pick)."""
+        picked = False
         for size in np.sizes:
             classed = [o for o in found if (o.size_class or "").lower() == size]
             if classed:
                 found = classed
             elif len(found) > 1:
                 found = self._rank(found, "largest" if size == "large" else "smallest", None)[:1]
-                singular_pick = True
+                picked = True
+        return found, picked
+
+    def _by_rank(self, np: NP, found: list[Obj], ctx: Context | None) -> tuple[list[Obj], bool]:
+        picked = False
         for key, lm in np.supers:
             if key == "medium":
                 found = self._medium(found, np)
@@ -274,17 +287,22 @@ class Resolver:
             if tied and not np.plural and np.det != "indefinite":
                 raise Ambiguous(" ".join(w for w in np.text.split() if w != "the"), [o.name for o in tied])
             found = ranked[:n] if not (np.plural and np.count is None and np.det == "universal") else ranked
-            singular_pick = True
-        if np.ordinal is not None:
-            ranked = sorted(found, key=lambda o: o.position[0])
-            idx = np.ordinal - 1 if np.ordinal > 0 else len(ranked) + np.ordinal
-            if not 0 <= idx < len(ranked):
-                raise Unresolvable(f"'{np.text}': there are only {len(ranked)}.")
-            found = [ranked[idx]]
-            self.notes.append(f"I counted '{np.text}' from the left: {found[0].name}.")
-            singular_pick = True
-        if singular_pick:
-            return found
+            picked = True
+        return found, picked
+
+    def _by_ordinal(self, np: NP, found: list[Obj]) -> tuple[list[Obj], bool]:
+        if np.ordinal is None:
+            return found, False
+        ranked = sorted(found, key=lambda o: o.position[0])
+        idx = np.ordinal - 1 if np.ordinal > 0 else len(ranked) + np.ordinal
+        if not 0 <= idx < len(ranked):
+            raise Unresolvable(f"'{np.text}': there are only {len(ranked)}.")
+        self.notes.append(f"I counted '{np.text}' from the left: {ranked[idx].name}.")
+        return [ranked[idx]], True
+
+    def _choose(self, np: NP, found: list[Obj], surface: bool) -> list[Obj]:
+        """What a phrase with no ranking word denotes among the objects it fits: a count of them, all of them,
+        the one surface, or one of them (asked about when "the" says a particular one was meant)."""
         if np.count is not None:
             if len(found) < np.count:
                 raise Unresolvable(f"'{np.text}': there are only {len(found)} "
