@@ -256,3 +256,8 @@ def test_closest_to_me_beside_a_person_asks_when_the_two_readings_differ(planner
     assert r.program is not None and r.program[1].args["name"] == "Bread2"
     r = planner.interpret("grab the banana closest to me", real["objects"])  # no person: one reading
     assert r.program is not None and r.program[0].args["name"] == "Banana2"
+
+
+def test_nothing_is_put_on_top_of_a_ball(planner, real):
+    r = planner.interpret("put the orange on the sphere", real["objects"])
+    assert r.program is None and "round" in r.refusal and "Sphere" in r.refusal

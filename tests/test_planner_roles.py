@@ -88,3 +88,32 @@ def test_retry_that_cannot_widen_gaps_falls_back_to_the_plain_plan():
                                      previous_text=first.text))
     # whatever the wider gaps give, the answer is a program or the honest "no other plan" with the feedback
     assert again.refusal is None or ("no other plan" in again.refusal and "grasp missed" in again.refusal)
+
+
+def test_the_summary_says_when_a_released_thing_did_not_stay_where_it_was_set_down():
+    """The run reports no failure, but the step result puts the object elsewhere: no "Done". The planner is
+    shown the scene without the Sphere, so it sets the Can down where the Sphere really stands (in the World)."""
+    from skillcomposer.planner.core import OfflinePlanner
+    from skillcomposer.planner.roles import OfflineSummarizer, PlanMemory
+    from skillcomposer.sim.world import World
+
+    world = World("objects")
+    info = world.get_info()
+    blind = dict(info, objects=[o for o in info["objects"] if o["name"] != "Sphere"])
+    text = "grab the can, move it 10cm forward and release it"
+    interp = OfflinePlanner().interpret(text, blind)
+    assert interp.program is not None and interp.set_downs[-1].name == "Can"
+    run = world.run(interp.program)
+    assert run.ok
+    memory = PlanMemory()
+    memory.remember(text, interp)
+    outcome = {"ok": run.ok, "failed_index": run.failed_index, "infos": [r.info for r in run.results]}
+    summary = OfflineSummarizer(memory).summarize(text, interp.program, outcome)
+    assert summary.startswith("The program ran, but not as planned: Can ended"), summary
+    # where it stays, the summary says done
+    world = World("objects")
+    interp = OfflinePlanner().interpret("put the apple on the can", world.get_info())
+    run = world.run(interp.program)
+    memory.remember("put the apple on the can", interp)
+    outcome = {"ok": run.ok, "failed_index": run.failed_index, "infos": [r.info for r in run.results]}
+    assert OfflineSummarizer(memory).summarize("put the apple on the can", interp.program, outcome).startswith("Done")

@@ -260,7 +260,8 @@ def _macros_called(program: list[Call], store: SchemaStore) -> list[str]:
 
 
 def _outcome(run, program: list[Call]) -> dict[str, Any]:
-    d: dict[str, Any] = {"ok": bool(run.ok), "calls": len(program), "failed_index": run.failed_index}
+    d: dict[str, Any] = {"ok": bool(run.ok), "calls": len(program), "failed_index": run.failed_index,
+                         "infos": [dict(getattr(r, "info", None) or {}) for r in run.results]}  # step results
     i = run.failed_index
     if not run.ok and i is not None and i < len(run.results):
         r = run.results[i]

@@ -42,12 +42,22 @@ def is_user(dest: Dest | None) -> bool:
     return dest is not None and dest.place == "user" and dest.rel != "away_from"
 
 
+@dataclass(frozen=True)
+class SetDown:
+    """program[call] (a release_object) should leave `name` with its centre over `at` (x, y)."""
+
+    call: int
+    name: str
+    at: tuple[float, float]
+
+
 @dataclass
 class PlanResult:
     program: list[Call]
     notes: list[str] = field(default_factory=list)
     steps: list[str] = field(default_factory=list)  # one plain line per action: what it was read as
     step_ends: list[int] = field(default_factory=list)  # steps[k] ends before program[step_ends[k]]
+    set_downs: list[SetDown] = field(default_factory=list)
 
 
 class PlanContext:
@@ -64,6 +74,7 @@ class PlanContext:
         self.handed: set[str] = set()  # objects held out to the user (returned before the next grasp)
         self.off_table_slots = 0
         self.current: Clause | None = None  # the clause being planned: what a question says it understood
+        self.set_downs: list[SetDown] = []  # where each release on the table should leave its object
 
     # -- phrases ---------------------------------------------------------------------------------------------
     def objs(self, c: Clause, default_it: bool = True) -> list[Obj]:
@@ -176,7 +187,14 @@ class PlanContext:
             self.emit("move_to_position", x=x, y=y, z=z, **slow)
         self.scene.move_gripper((x, y, z))
         self.emit("release_object")
+        self.settle(x, y)
+
+    def settle(self, x: float, y: float) -> None:
+        """The release just emitted leaves the held object at (x, y) on what is there: so the scene says, and so
+        the run's step result is checked against (a summary never says "done" for a thing that ended elsewhere)."""
+        name = self.scene.holding
         self.scene.release_onto(x, y)
+        self.set_downs.append(SetDown(len(self.calls) - 1, name, (x, y)))
 
     def check_set_down(self, o: Obj, x: float, y: float) -> None:
         """Letting go of `o` over (x, y) on the table: ask when another object certainly stands there (it would

@@ -11,7 +11,7 @@ from . import arrange, needs, phrasing
 from .frames import parse
 from .lexicon import Lexicon
 from .macros import apply_macros
-from .plan import CannotPlan, Planner, load_params
+from .plan import CannotPlan, Planner, SetDown, load_params
 from .refer import Context, Question, Unresolvable
 from .scene import Scene
 from .tokens import tag
@@ -27,6 +27,7 @@ class Interpretation:
     primitive_program: list[Call] = field(default_factory=list)  # before macro substitution
     macros_used: list[str] = field(default_factory=list)
     question: str | None = None  # set when refused to ask which of several readings was meant (also in refusal)
+    set_downs: list[SetDown] = field(default_factory=list)  # where each release should leave its object
 
 
 class OfflinePlanner:
@@ -70,4 +71,5 @@ class OfflinePlanner:
         if store is not None and store.macros():
             program = apply_macros(program, store)
             used = [c.function for c in program if (s := store.get(c.function)) is not None and s.kind == "macro"]
-        return Interpretation(program, None, result.notes, result.steps, result.step_ends, result.program, used)
+        return Interpretation(program, None, result.notes, result.steps, result.step_ends, result.program, used,
+                              set_downs=result.set_downs)

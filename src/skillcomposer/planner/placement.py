@@ -226,6 +226,9 @@ def _between(sc: Scene, p: Params, o: Obj, dest: Dest, pair: list[Obj]) -> Targe
 def _on(sc: Scene, p: Params, o: Obj, L: Obj, shape_of: ShapeOf, notes: list[str]) -> Target:
     lx, ly = L.position[0], L.position[1]
     if not (L.surface and not L.graspable):
+        if shape_of(L) == "sphere":
+            raise CannotPlan(f"I can't put {o.name} on {L.name}: {L.name} is round, and nothing stays on top "
+                             "of a ball.")
         return (lx, ly), L, f"on top of {L.name}"
     # a plate or tray: spread things over it; what fits lies wholly inside its rim by surface_margin (a thing on
     # the rim rolls or tips off); a thing too long for that keeps its centre nearer the middle the longer it is

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from .context import DEFAULT_LIFT, MAX_LIFT, PlanContext, PlanResult, is_user, load_params, r3
+from .context import DEFAULT_LIFT, MAX_LIFT, PlanContext, PlanResult, SetDown, is_user, load_params, r3
 from .frames import Clause, Dest
 from .guards import CannotPlan
 from .intents import gripper, several
@@ -21,7 +21,7 @@ from .scene import Scene
 Handler = Callable[[PlanContext, Clause, "Dest | None"], None]
 
 __all__ = ["DEFAULT_LIFT", "MAX_LIFT", "VERBS", "CannotPlan", "PlanContext", "PlanResult", "Planner",
-           "Unresolvable", "is_user", "load_params", "plan_clauses", "r3"]
+           "SetDown", "Unresolvable", "is_user", "load_params", "plan_clauses", "r3"]
 
 
 def _feed(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
@@ -111,7 +111,7 @@ class Planner(PlanContext):
         for c in clauses:
             self.current = c  # what a question or refusal says it understood
             self.clause(c)
-        return PlanResult(self.calls, self.notes, self.steps, self.step_ends)
+        return PlanResult(self.calls, self.notes, self.steps, self.step_ends, self.set_downs)
 
     def clause(self, c: Clause) -> None:
         verb = _verb(self, c)

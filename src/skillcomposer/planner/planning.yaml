@@ -6,6 +6,8 @@ edge_margin: 0.03        # keep this far inside the table's edge
 drop_clearance: 0.06     # carried object's bottom this far above the surface it is released onto
 serve_gap: 0.03          # a served item's near edge this far from the mouth point: the simulator's "mouth" target
                          # stops mouth_standoff in front of the lips, the planner reaches on from there
+set_down_tolerance: 0.04  # a thing released this far (horizontally) from where it was set down did not stay: the
+                          # summary says so instead of "done"
 default_step: 0.10       # "move it left" with no distance given
 off_table_margin: 0.12   # how far beyond the table edge things are put when removed from the table
 search_step: 0.02        # grid step of the free-spot search

@@ -9,6 +9,7 @@ global) so the summary can state the rules the coder applied ("I took Banana2, t
 from __future__ import annotations
 
 import json
+import math
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
@@ -17,6 +18,7 @@ from ..agent.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, Mac
 from ..program.model import Call, ParamRef, program_to_json
 from .core import Interpretation, OfflinePlanner
 from .lexicon import words
+from .plan import load_params
 
 LABEL = "offline planner"
 
@@ -115,8 +117,9 @@ class OfflineEvaluator:
 class OfflineSummarizer:
     label = LABEL
 
-    def __init__(self, memory: PlanMemory | None = None):
+    def __init__(self, memory: PlanMemory | None = None, params: dict[str, float] | None = None):
         self.memory = memory if memory is not None else PlanMemory()
+        self.tolerance = (params or load_params())["set_down_tolerance"]
 
     def summarize(self, prompt: str, program: list[Call], outcome: dict[str, Any]) -> str:
         interp = self.memory.get(prompt)
@@ -124,7 +127,10 @@ class OfflineSummarizer:
         ends = list(interp.step_ends) if interp is not None else []
         notes = list(interp.notes) if interp is not None else []
         failed = outcome.get("failed_index")
-        if outcome.get("ok"):
+        astray = self._astray(interp, outcome) if outcome.get("ok") else []
+        if astray:
+            text = f"The program ran, but not as planned: {_join(astray)}."
+        elif outcome.get("ok"):
             done = _join(steps) if steps else f"ran {len(program)} call{'s' if len(program) != 1 else ''}"
             text = f"Done: {done}."
         else:
@@ -139,6 +145,22 @@ class OfflineSummarizer:
         if notes:
             text += " " + " ".join(notes[:3])
         return text
+
+
+    def _astray(self, interp: Interpretation | None, outcome: dict[str, Any]) -> list[str]:
+        """Releases whose step result puts the object farther than the tolerance from where it was set down
+        (it rolled, tipped or was knocked away): the run reports no failure, yet the target was not reached."""
+        infos = outcome.get("infos") or []
+        out = []
+        for sd in interp.set_downs if interp is not None else []:
+            info = infos[sd.call] if sd.call < len(infos) and isinstance(infos[sd.call], dict) else {}
+            pos = info.get("position")
+            if info.get("object") != sd.name or not isinstance(pos, (list, tuple)) or len(pos) < 2:
+                continue
+            off = math.hypot(float(pos[0]) - sd.at[0], float(pos[1]) - sd.at[1])
+            if off > self.tolerance:
+                out.append(f"{sd.name} ended {off * 100:.0f} cm from where I set it down")
+        return out
 
 
 def _join(parts: list[str]) -> str:

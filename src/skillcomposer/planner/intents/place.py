@@ -95,7 +95,7 @@ def place(pc: PlanContext, o: Obj, dest: Dest, drop: bool = False) -> None:
         pc.emit("move_to_position", x=x, y=y, z=z)
         pc.scene.move_gripper((x, y, z))
         pc.emit("release_object", lift_before_release=True)
-        pc.scene.release_onto(x, y)
+        pc.settle(x, y)
     else:
         pc.carry_to(spot, landmark)
     pc.step(f"put {o.name} {what}")
@@ -152,7 +152,7 @@ def move_by(pc: PlanContext, c: Clause) -> None:
         pc.scene.move_gripper((gx + v[0], gy + v[1], gz + v[2]))
         if not was_held or len(objs) > 1:
             pc.emit("release_object")
-            pc.scene.release_onto(tx, ty)
+            pc.settle(tx, ty)
             pc.step(f"move {o.name} {pc.describe_vector(v)}")
         else:
             pc.step(f"carry {o.name} {pc.describe_vector(v)} (still holding it)")
@@ -175,7 +175,7 @@ def release(pc: PlanContext, c: Clause) -> None:
         pc.check_set_down(held, x, y)
     pc.emit("release_object")
     if on_table:
-        pc.scene.release_onto(x, y)
+        pc.settle(x, y)
     else:
         pc.scene.drop_off_table(x, y)
     pc.ctx.last = [held.name]
@@ -196,7 +196,7 @@ def drop(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
                                 "would roll on to where I can't tell.")
             else:
                 pc.emit("release_object", lift_before_release=True)
-            pc.scene.release_onto(x, y)
+            pc.settle(x, y)
             pc.step(f"drop {o.name}")
         elif dest.place == "ground":
             off_table(pc, o)

@@ -41,7 +41,7 @@ def stack(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
         pc.emit("move_to_object", name=bz.name, offset_z=z - bz.position[2])
         pc.scene.move_gripper((bz.position[0], bz.position[1], z))
         pc.emit("release_object")
-        pc.scene.release_onto(bz.position[0], bz.position[1])
+        pc.settle(bz.position[0], bz.position[1])
         pc.step(f"put {o.name} on {bz.name}")
         below = pc.scene.objects[o.name]
     pc.ctx.last = [base.name] + [o.name for o in objs]
