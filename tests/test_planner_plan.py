@@ -252,8 +252,9 @@ def test_letting_go_where_another_object_stands_asks_naming_it(planner, real):
 def test_closest_to_me_beside_a_person_asks_when_the_two_readings_differ(planner, real):
     r = planner.interpret("put the ham on the bread that is closest to me", real["feeding"])
     assert r.program is None and r.question and "Bread1" in r.question and "Bread2" in r.question
-    r = planner.interpret("put the ham on the bread closest to her", real["feeding"])
-    assert r.program is not None and r.program[1].args["name"] == "Bread2"
+    for text in ("put the ham on the bread closest to her", "put the ham on the bread that is closest to the person"):
+        r = planner.interpret(text, real["feeding"])
+        assert r.program is not None and r.program[1].args["name"] == "Bread2", text
     r = planner.interpret("grab the banana closest to me", real["objects"])  # no person: one reading
     assert r.program is not None and r.program[0].args["name"] == "Banana2"
 

@@ -257,6 +257,8 @@ def _post_supers(toks: list[Tok], i: int, c: Clause, np: NP) -> int:
         j = i + 1
         if j < len(toks) and toks[j].has("rel") and toks[j].value("rel") in ("to", "next_to", "from"):
             j += 1
+        if j + 1 < len(toks) and toks[j].has("det") and toks[j + 1].value("place") == "user":
+            j += 1  # "closest to the person"
         if j < len(toks) and toks[j].has("place") and toks[j].value("place") == "user":
             np.supers.append([key, None])
             i = j + 1
