@@ -40,7 +40,6 @@ def handover(pc: PlanContext, o: Obj) -> None:
     pc.grasp(o)
     mouth = pc.scene.mouth
     if mouth is None:
-        cx, _ = pc.scene.center
         p = (o.position[0], pc.scene.area_y[0], pc.scene.table_height + 0.25)
         pc.emit("move_to_position", x=p[0], y=p[1], z=p[2])
         pc.scene.move_gripper(p)
@@ -86,8 +85,7 @@ def place(pc: PlanContext, o: Obj, dest: Dest, drop: bool = False) -> None:
     spot, landmark, what = placement.target(pc.scene, pc.p, o, dest, pc.landmarks_of(dest), pc.shape_hint,
                                              pc.notes)
     if drop and pc.rolls(o):
-        pc.notes.append(f"I set {o.name} down {what} instead of dropping it: it is round, and dropped it "
-                        "would roll on to where I can't tell.")
+        _not_dropped(pc, o, f" {what}")
         drop = False
     if drop:
         x, y = spot
@@ -192,8 +190,7 @@ def drop(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
             pc.check_set_down(pc.scene.objects[o.name], x, y)
             if pc.rolls(o):  # dropped, a round thing rolls on to where no one can say: set it down there
                 pc.emit("release_object")
-                pc.notes.append(f"I set {o.name} down instead of dropping it: it is round, and dropped it "
-                                "would roll on to where I can't tell.")
+                _not_dropped(pc, o, "")
             else:
                 pc.emit("release_object", lift_before_release=True)
             pc.settle(x, y)
@@ -202,3 +199,8 @@ def drop(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
             off_table(pc, o)
         else:
             place(pc, o, dest, drop=True)
+
+
+def _not_dropped(pc: PlanContext, o: Obj, where: str) -> None:
+    pc.notes.append(f"I set {o.name} down{where} instead of dropping it: it is round, and dropped it would roll "
+                    "on to where I can't tell.")
