@@ -216,7 +216,8 @@ class Resolver:
         near = sorted(ranked, key=lambda o: _dist2(o.position, edge))
         other = near[0] if key == "closest" else near[-1]
         if other.name != ranked[0].name:
-            raise Question(f"'{np.text}': {key} to you at the near edge of the table ({other.name}) or to the "
+            how = "closest to" if key == "closest" else "farthest from"
+            raise Question(f"'{np.text}': {how} you at the near edge of the table ({other.name}) or {how} the "
                            f"person across it ({ranked[0].name})?")
 
     def by_user_distance(self, found: list[Obj]) -> list[Obj]:
