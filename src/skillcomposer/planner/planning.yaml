@@ -6,6 +6,7 @@ edge_margin: 0.03        # keep this far inside the table's edge
 drop_clearance: 0.06     # carried object's bottom this far above the surface it is released onto
 serve_gap: 0.03          # a served item's near edge this far from the mouth point: the simulator's "mouth" target
                          # stops mouth_standoff in front of the lips, the planner reaches on from there
+sharp_serve_gap: 0.045   # the same for a thing the scene marks sharp (a fork: held 9 mm from the lips at 3 cm)
 set_down_tolerance: 0.04  # a thing released this far (horizontally) from where it was set down did not stay: the
                           # summary says so instead of "done"
 default_step: 0.10       # "move it left" with no distance given

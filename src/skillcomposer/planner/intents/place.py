@@ -52,7 +52,10 @@ def handover(pc: PlanContext, o: Obj) -> None:
         # known only to a centimetre
         held = pc.scene.objects[o.name]
         standoff = math.hypot(pc.p["mouth_standoff_x"], pc.p["mouth_standoff_y"])
-        extra = max(0.0, standoff - pc.p["serve_gap"] - max(held.half_extents))
+        # a sharp utensil stays farther off: where along it the fingers hold it is not known here, and its
+        # point may reach past the box the scene states
+        gap = pc.p["sharp_serve_gap"] if "sharp" in held.categories else pc.p["serve_gap"]
+        extra = max(0.0, standoff - gap - max(held.half_extents))
         cx, cy = pc.scene.center
         dx, dy = mouth[0] - cx, mouth[1] - cy
         n = math.hypot(dx, dy) or 1.0
