@@ -2,8 +2,9 @@
 
 An honest, rule-based component (labelled "offline planner" wherever it is shown): a lexicon and synonym tables in
 lexicon.yaml, clause splitting and slot-filling clause frames (frames.py), referring expressions resolved against
-the scene (refer.py), placement computed from object footprints (plan.py, scene.py), and learned macros used
-where their bodies fit the plan (macros.py).
+the scene (refer.py), intent handlers over a planning context (plan.py, context.py, intents/), placement computed
+from object footprints (placement.py, scene.py), and learned macros used where their bodies fit the plan
+(macros.py).
 """
 
 from .core import Interpretation, OfflinePlanner
