@@ -2,7 +2,7 @@
 
 The parser fills slots rather than matching a fixed word order, because English moves arguments around freely
 ("move it to the right 50cm" / "move it 50cm to the right" / "50 cm right, the banana"). Noun phrases have a fixed
-inner structure: determiner, number, modifiers, head, post-modifiers ("the strawberry closest to the ham").
+inner structure (nps.py): determiner, number, modifiers, head, post-modifiers ("the strawberry closest to the ham").
 """
 
 from __future__ import annotations
