@@ -5,7 +5,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
+from ..core.errors import SkillComposerError
 from .scene import Obj, Scene
+
+
+class CannotPlan(SkillComposerError):
+    """A request the planner understood but cannot (or will not) carry out; the message says why."""
 
 
 def taken_by(scene: Scene, o: Obj, x: float, y: float) -> Obj | None:
