@@ -1,6 +1,7 @@
-"""The body owns its grip: what is held, its grip weld and the fingers agree after every call and state change
-(grasp, release, hand-over and taking back, an injected slip, closing and opening the gripper by hand, fork,
-snapshot/restore). Real MuJoCo physics in the real scenes."""
+"""The body owns its grip: what is held, its grip weld, the held object's contacts with the hand (off while the weld
+holds) and the fingers agree after every call and state change (grasp, release, hand-over and taking back, an
+injected slip, closing and opening the gripper by hand, fork, snapshot/restore). Real MuJoCo physics in the real
+scenes."""
 
 from __future__ import annotations
 
@@ -22,6 +23,7 @@ def consistent(w: World) -> None:
     welded = [n for n in w.rig.grip_eq if grip.welded(w.data, w.rig, n)]
     assert welded == ([w.held] if w.held is not None else [])
     assert not (w.held is not None and w.gripper_open)
+    assert grip.hand_contacts_off(w.model, w.rig) == welded
     assert w.state()["gripper"]["holding"] == w.held
 
 
@@ -46,6 +48,42 @@ def test_grasp_and_release_keep_held_weld_and_fingers_in_step(world):
     consistent(world)
     assert world.execute(C("release_object")).ok
     assert world.held is None and world.gripper_open
+    consistent(world)
+
+
+def _collide(m, g1: int, g2: int) -> bool:
+    """MuJoCo's bit-mask rule for whether two geoms may touch."""
+    return bool(m.geom_contype[g1] & m.geom_conaffinity[g2] or m.geom_contype[g2] & m.geom_conaffinity[g1])
+
+
+def _touching(w: World, bodies: set[int], name: str) -> bool:
+    me = w.rig.object_bodies[name]
+    pairs = [(w.model.geom_bodyid[c.geom1], w.model.geom_bodyid[c.geom2]) for c in w.data.contact[:w.data.ncon]]
+    return any((a == me and b in bodies) or (b == me and a in bodies) for a, b in pairs)
+
+
+def test_a_held_object_meets_everything_but_the_hand(world):
+    m, rig = world.model, world.rig
+    gripping = {rig.hand_body, *rig.finger_bodies}
+    assert world.execute(C("grasp_object", name="Cube3", lift_height=0.0)).ok
+    cube = rig.object_geoms["Cube3"]
+    collidable = [g for g in range(m.ngeom) if m.geom_contype[g] or m.geom_conaffinity[g]]
+    for g in collidable:
+        if g in cube:
+            continue
+        was = bool(m.geom_conaffinity[g] & 1 or m.geom_contype[g] & 1)  # as the cube's world bits met it
+        assert _collide(m, cube[0], g) == (was and m.geom_bodyid[g] not in gripping), m.geom(g).name
+    # In the physics: still resting on the table in the closed hand, no pad contact left (the contacts of the
+    # state after the grip: the last step ran before it).
+    mujoco.mj_forward(m, world.data)
+    assert _touching(world, {rig.table_body}, "Cube3")
+    assert not _touching(world, gripping, "Cube3")
+    consistent(world)
+    assert world.execute(C("release_object")).ok
+    assert all(m.geom_contype[g] == 1 for g in cube)
+    for g in collidable:
+        if m.geom_bodyid[g] in gripping:
+            assert _collide(m, cube[0], g)
     consistent(world)
 
 
@@ -79,6 +117,7 @@ def test_fork_and_snapshot_restore_carry_the_grip_whole(world):
     holding = world.snapshot()
     fork = world.fork()
     assert fork.held == "Cube3" and np.array_equal(fork.held_offset, world.held_offset)
+    assert grip.hand_contacts_off(fork.model, fork.rig) == ["Cube3"]
     consistent(fork)
     assert fork.execute(C("release_object")).ok
     consistent(fork)
@@ -89,12 +128,23 @@ def test_fork_and_snapshot_restore_carry_the_grip_whole(world):
     world.restore(holding)
     assert world.held == "Cube3"
     consistent(world)
+    world.restore(empty)
+    assert grip.hand_contacts_off(world.model, world.rig) == []
+    consistent(world)
 
 
 def test_a_weld_the_body_did_not_make_is_reported(world):
     """The check can fail: a grip weld switched on behind the body's back is a disagreement."""
     world.data.eq_active[world.rig.grip_eq["Cube2"]] = 1
     assert any("Cube2" in p for p in world.grip_problems())
+
+
+def test_a_contact_filter_the_body_did_not_set_is_reported(world):
+    world.model.geom_contype[world.rig.object_geoms["Cube1"][0]] = 8
+    try:
+        assert any("Cube1" in p for p in world.grip_problems())
+    finally:
+        world.model.geom_contype[world.rig.object_geoms["Cube1"][0]] = 1
 
 
 def test_hand_over_and_taking_it_back():

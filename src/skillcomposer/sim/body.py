@@ -1,8 +1,8 @@
 """The simulated body: one MuJoCo scene with the Panda, its grip, and the stepping engine the primitives drive.
 
-`Body` owns the state a grasp changes. What is held, its grip weld (sim/grip.py) and the fingers change only
-through its methods (close_fingers, grip, open_fingers, release, let_go, slipped), so they cannot disagree:
-between calls `grip_problems()` is empty. The primitives (sim/primitives.py and the modules it uses) ask; they
+`Body` owns the state a grasp changes. What is held, its grip weld (sim/grip.py), the held object's contacts with
+the hand (off while the weld holds) and the fingers change only through its methods (close_fingers, grip,
+open_fingers, release, let_go, slipped), so they cannot disagree: between calls `grip_problems()` is empty. The primitives (sim/primitives.py and the modules it uses) ask; they
 never write these fields. `World` (sim/world.py) adds the calls and the observations on top.
 
 Threading: `lock` (an RLock) is held while the physics steps (one short control chunk at a time) and while a
@@ -50,6 +50,8 @@ class Snapshot:
     gripper_open: bool
     grip_relpose: dict[str, np.ndarray]
     safety: dict[str, Any]
+    contact_types: np.ndarray  # model.geom_contype: which object's hand contacts are off (not in MuJoCo's state)
+    squeeze: float | None
 
 
 @dataclass
@@ -79,6 +81,9 @@ class Body:
         self._held: str | None = None
         self._held_offset = np.zeros(3)  # held object centre in the tool frame at grasp time
         self._open = True
+        # While something is held the fingers stay where they closed on it (its pad contacts are off, so a squeeze
+        # would close them through it); the squeeze they were commanded resumes when the weld ends without opening.
+        self._squeeze: float | None = None
         self.last_guard: Any = None  # the last move's guarded stop (sim/carry.py), None if it went as asked
         self.safety: dict[str, Any] = fresh_safety(info)
         self._call_safety: dict[str, Any] = fresh_safety(info)
@@ -91,12 +96,14 @@ class Body:
             m, d, rig = self.model, self.data, self.rig
             mujoco.mj_resetData(m, d)
             d.eq_active[:] = 0
+            for n in rig.grip_eq:
+                grip.unweld(m, d, rig, n)
             d.qpos[rig.arm_qpos] = self.home_q
             d.qpos[rig.finger_qpos] = OPEN
             d.ctrl[rig.arm_act] = self.home_q
             d.ctrl[rig.gripper_act] = OPEN
             mujoco.mj_forward(m, d)
-            self._held, self._held_offset, self._open = None, np.zeros(3), True
+            self._held, self._held_offset, self._open, self._squeeze = None, np.zeros(3), True, None
             self.safety = fresh_safety(self.info)
             # Let the objects settle onto the table so the first state is at rest.
             mujoco.mj_step(m, d, nstep=int(0.5 / m.opt.timestep))
@@ -110,19 +117,22 @@ class Body:
             mujoco.mj_getState(self.model, self.data, state, _STATE_SPEC)
             relpose = {n: self.model.eq_data[i].copy() for n, i in self.rig.grip_eq.items()}
             return Snapshot(state, self._held, self._held_offset.copy(), self._open, relpose,
-                            copy.deepcopy(self.safety))
+                            copy.deepcopy(self.safety), self.model.geom_contype.copy(), self._squeeze)
 
     def restore(self, snap: Snapshot) -> None:
         with self.lock:
             for n, i in self.rig.grip_eq.items():
                 self.model.eq_data[i] = snap.grip_relpose[n]
+            self.model.geom_contype[:] = snap.contact_types
             mujoco.mj_setState(self.model, self.data, snap.state, _STATE_SPEC)
             mujoco.mj_forward(self.model, self.data)
             self._held, self._held_offset, self._open = snap.held, snap.held_offset.copy(), snap.gripper_open
+            self._squeeze = snap.squeeze
             self.safety = copy.deepcopy(snap.safety)
 
     def fork(self) -> Self:
-        """An independent copy in the same state (its own model copy: grip welds write model.eq_data)."""
+        """An independent copy in the same state (its own model copy: grip welds write model.eq_data and
+        model.geom_contype)."""
         with self.lock:
             snap = self.snapshot()
             other = type(self).__new__(type(self))
@@ -145,10 +155,14 @@ class Body:
         return self._open
 
     def close_fingers(self, opening_per_finger: float) -> None:
-        """Command the fingers toward `opening_per_finger` (a closing ramp calls this step by step)."""
+        """Command the fingers toward `opening_per_finger` (a closing ramp calls this step by step). While
+        something is held they stay on it; the command is the squeeze that resumes when the hold ends."""
         with self.lock:
             self._open = False
-            self.data.ctrl[self.rig.gripper_act] = opening_per_finger
+            if self._held is not None:
+                self._squeeze = opening_per_finger
+            else:
+                self.data.ctrl[self.rig.gripper_act] = opening_per_finger
 
     def open_fingers(self, opening_per_finger: float = OPEN) -> None:
         """Command the fingers open; whatever they held is let go at once (a hand-over: the person has it).
@@ -159,9 +173,13 @@ class Body:
             self.data.ctrl[self.rig.gripper_act] = opening_per_finger
 
     def grip(self, name: str) -> None:
-        """The closed fingers hold `name`: weld it at the hand-relative pose it has right now."""
+        """The closed fingers hold `name`: weld it at the hand-relative pose it has right now, switch its contacts
+        with the hand off, and keep the fingers where they are."""
         with self.lock:
+            if self._held is None:
+                self._squeeze = float(self.data.ctrl[self.rig.gripper_act])
             grip.weld(self.model, self.data, self.rig, name)
+            self.data.ctrl[self.rig.gripper_act] = observe.gripper_opening(self) / 2
             self._held, self._open = name, False
             self._held_offset = observe.in_hand(self, name)
 
@@ -170,9 +188,16 @@ class Body:
         name = self._held
         with self.lock:
             if name is not None:
-                grip.unweld(self.data, self.rig, name)
+                grip.unweld(self.model, self.data, self.rig, name)
+                self._resume_squeeze()
             self._held, self._held_offset = None, np.zeros(3)
         return name
+
+    def _resume_squeeze(self) -> None:
+        # The hold ended with the fingers closed: they take up the squeeze they were commanded before it.
+        if not self._open and self._squeeze is not None:
+            self.data.ctrl[self.rig.gripper_act] = self._squeeze
+        self._squeeze = None
 
     def release(self, on_step: Callable[[], None] | None, hold: float) -> Interrupt | None:
         """Open the fingers on what they hold and wait `hold` seconds. The object counts as in the hand until
@@ -180,8 +205,8 @@ class Body:
         name = self._held
         with self.lock:
             if name is not None:
-                grip.unweld(self.data, self.rig, name)
-            self._open = True
+                grip.unweld(self.model, self.data, self.rig, name)
+            self._open, self._squeeze = True, None
             self.data.ctrl[self.rig.gripper_act] = OPEN
         stop = self.follow(None, on_step, hold=hold)
         self.let_go()
@@ -214,6 +239,11 @@ class Body:
                 out.append(f"{self._held} is held by the robot and by the person")
         elif self._held_offset.any():
             out.append("a held offset is kept with nothing held")
+        off = grip.hand_contacts_off(self.model, self.rig)
+        if off != [n for n in welded if n == self._held]:
+            out.append(f"hand contacts are off for {off} while the grip welds {welded} hold {self._held}")
+        if (self._squeeze is None) != (self._held is None):
+            out.append(f"a finger squeeze {self._squeeze} is kept while holding {self._held}")
         return out
 
     # ---- stepping engine (used by primitives) ------------------------------------------------------------
@@ -265,8 +295,8 @@ class Body:
     def _step_chunk(self) -> None:
         """One control chunk of physics; a held object torn far off its welded pose loses the weld first."""
         m, d = self.model, self.data
-        if self._held is not None:
-            grip.tear_check(m, d, self.rig, self._held)
+        if self._held is not None and grip.tear_check(m, d, self.rig, self._held):
+            self._resume_squeeze()
         mujoco.mj_step(m, d, nstep=CHUNK_STEPS)
         if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()) or any(
                 w.number > 0 for w in self._bad):

@@ -7,6 +7,11 @@ RCareWorld attached grasped objects. The weld is never made on a miss or a one-f
 object falls, when something tears the object more than `TEAR` (4 cm) away from that pose (an injected slip, a
 collision strong enough to move it): Body.slipped then lets go of it and the move reports the slip.
 
+While the weld holds, the object's contacts with the hand and fingers are switched off (collision bits,
+sim/scenes/specs.py): they would only press on what the weld already holds, and they made a carry four times
+dearer to simulate than moving empty. The object still collides with everything else; the grasp itself (both
+fingers closing on it) is detected before the weld, with every contact on.
+
 These are the weld's mechanics on one model; sim/body.py's Body alone calls them, so what is held, its weld and
 the fingers change together.
 """
@@ -17,6 +22,7 @@ import mujoco
 import numpy as np
 
 from skillcomposer.sim.rig import Rig
+from skillcomposer.sim.scenes.specs import CONTACT_HELD, CONTACT_WORLD
 
 TEAR = 0.04  # metres off the welded pose that count as torn out of the hand (a fast move lags ~1 cm)
 
@@ -32,12 +38,19 @@ def weld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> Non
     model.eq_data[eq, 6:10] = relq
     model.eq_data[eq, 10] = 1.0
     data.eq_active[eq] = 1
+    _set_type(model, rig, name, CONTACT_WORLD, CONTACT_HELD)
 
 
-def unweld(data: mujoco.MjData, rig: Rig, name: str) -> None:
+def unweld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> None:
     eq = rig.grip_eq.get(name)
     if eq is not None:
         data.eq_active[eq] = 0
+        _set_type(model, rig, name, CONTACT_HELD, CONTACT_WORLD)
+
+
+def hand_contacts_off(model: mujoco.MjModel, rig: Rig) -> list[str]:
+    """The objects whose contacts with the hand are switched off (the held one while its weld holds)."""
+    return [n for n, gs in rig.object_geoms.items() if any(model.geom_contype[g] == CONTACT_HELD for g in gs)]
 
 
 def welded(data: mujoco.MjData, rig: Rig, name: str) -> bool:
@@ -45,14 +58,22 @@ def welded(data: mujoco.MjData, rig: Rig, name: str) -> bool:
     return eq is not None and bool(data.eq_active[eq])
 
 
-def tear_check(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> None:
-    """Break the weld of a held object that something moved far off its welded pose (called every chunk)."""
+def tear_check(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> bool:
+    """Break the weld of a held object that something moved far off its welded pose (called every chunk);
+    whether it broke now."""
     if not welded(data, rig, name):
-        return
+        return False
     eq = rig.grip_eq[name]
     relp, _ = _relative_pose(data, rig, name)
     if float(np.linalg.norm(relp - model.eq_data[eq, 3:6])) > TEAR:
-        data.eq_active[eq] = 0
+        unweld(model, data, rig, name)
+        return True
+    return False
+
+
+def _set_type(model: mujoco.MjModel, rig: Rig, name: str, old: int, new: int) -> None:
+    geoms = np.asarray(rig.object_geoms[name], int)
+    model.geom_contype[geoms[model.geom_contype[geoms] == old]] = new
 
 
 def _relative_pose(data: mujoco.MjData, rig: Rig, name: str) -> tuple[np.ndarray, np.ndarray]:

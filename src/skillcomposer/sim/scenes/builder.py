@@ -20,7 +20,8 @@ import yaml
 
 from skillcomposer.sim.assets import panda_spec
 from skillcomposer.sim.scenes.person import add_person, add_person_hands
-from skillcomposer.sim.scenes.specs import (COLORS, GRIPPER_CTRL, GRIPPER_FORCE, GRIPPER_KP, GRIPPER_KV,
+from skillcomposer.sim.scenes.specs import (COLORS, CONTACT_HELD, CONTACT_RAIL, CONTACT_ROBOT, CONTACT_WORLD,
+                                            GRIPPER_CTRL, GRIPPER_FORCE, GRIPPER_KP, GRIPPER_KV,
                                             GRIP_WELD_TIMECONST, RAIL_ACTUATOR, RAIL_BODY, RAIL_JOINT, ROBOT_PREFIX,
                                             TABLE_BODY, TCP_IN_HAND, _GEOM_TYPES, BuiltScene, ObjectSpec, RailSpec,
                                             Region, SceneInfo, grip_weld_name)
@@ -140,11 +141,13 @@ def _robot(spec: mujoco.MjSpec, robot: dict[str, Any], th: float
         body.gravcomp = 1.0  # gravity compensation: the position servos only fight motion, not weight
     hand = panda.body("hand")
     hand.add_site(name="tcp", pos=list(TCP_IN_HAND), size=[0.006, 0.006, 0.006], rgba=[1, 0, 0, 0.0], group=4)
+    gripping = {"hand", "left_finger", "right_finger"}
     for geom in panda.geoms:
         if geom.contype:
-            # Robot links collide with the world (type 1) but not with each other: IK keeps the arm clear of
-            # itself, and skipping those mesh pairs saves collision time.
-            geom.contype, geom.conaffinity = 2, 1
+            # Robot links collide with the world but not with each other: IK keeps the arm clear of itself, and
+            # skipping those mesh pairs saves collision time. The hand and fingers do not meet a held object.
+            geom.contype = CONTACT_ROBOT
+            geom.conaffinity = CONTACT_WORLD | (0 if geom.parent.name in gripping else CONTACT_HELD)
         if geom.classname.name.startswith("fingertip_pad"):
             geom.friction = [1.5, 0.02, 0.0005]
             geom.condim = 4  # torsional friction keeps elongated objects from pivoting between the pads
@@ -196,7 +199,7 @@ def _rail_body(spec: mujoco.MjSpec, rail: RailSpec, raw: dict[str, Any], base: t
     gray = [0.28, 0.29, 0.31, 1]
     beam = spec.worldbody.add_body(name="rail", pos=[mid[0], mid[1], z - 0.02], euler=[0, 0, math.degrees(yaw)])
     top = beam.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[half, 0.06, 0.02], rgba=gray)
-    top.contype, top.conaffinity = 4, 1
+    top.contype, top.conaffinity = CONTACT_RAIL, CONTACT_WORLD | CONTACT_HELD
     for sx in (-1, 1):
         post = beam.add_geom(type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.03, 0.03, (z - 0.04) / 2],
                              pos=[sx * (half - 0.03), 0, -0.02 - (z - 0.04) / 2], rgba=gray)

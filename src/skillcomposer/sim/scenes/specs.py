@@ -33,6 +33,14 @@ GRIPPER_KV = 40.0
 GRIPPER_FORCE = 80.0
 GRIPPER_CTRL = (-0.03, 0.04)
 GRIP_WELD_TIMECONST = 0.01
+# Collision bit masks. MuJoCo makes a contact between two geoms when either one's contype shares a bit with the
+# other's conaffinity. World geoms (floor, table, objects, person) are type and affinity WORLD; robot links are type
+# ROBOT (so links never touch each other), affinity WORLD; the rail beam type RAIL. A held object's geoms are
+# switched to type HELD while its grip weld holds it (sim/grip.py): every geom but the hand's and the fingers'
+# carries HELD in its affinity, so the held object still meets the world, the rail and the rest of the arm, and
+# only its contacts with the gripping pads (which the weld makes redundant, and which cost most of a carry's
+# solver time) are gone.
+CONTACT_WORLD, CONTACT_ROBOT, CONTACT_RAIL, CONTACT_HELD = 1, 2, 4, 8
 
 COLORS = {
     "red": (0.85, 0.12, 0.1, 1), "blue": (0.12, 0.3, 0.85, 1), "green": (0.15, 0.7, 0.2, 1),
