@@ -11,6 +11,9 @@ import pytest
 
 from skillcomposer.program.model import Call
 from skillcomposer.sim import grip
+from skillcomposer.sim.scenes import feeding as feeding_scene
+from skillcomposer.sim.scenes import objects as objects_scene
+from skillcomposer.sim.scenes.builder import build_from_data, load_scene_data
 from skillcomposer.sim.world import World
 
 
@@ -23,13 +26,32 @@ def consistent(w: World) -> None:
     welded = [n for n in w.rig.grip_eq if grip.welded(w.data, w.rig, n)]
     assert welded == ([w.held] if w.held is not None else [])
     assert not (w.held is not None and w.gripper_open)
-    assert grip.hand_contacts_off(w.model, w.rig) == welded
+    assert grip.without_hand_contacts(w.model, w.rig) == (welded if w.info.hand_contacts_off_while_held else [])
     assert w.state()["gripper"]["holding"] == w.held
 
 
+def cut_world(module) -> World:
+    """The scene with a held object's hand contacts switched off while its weld holds (the scene option)."""
+    data = load_scene_data(module.DATA)
+    data["grip"] = {"hand_contacts_off_while_held": True}
+    return World.of_scene(build_from_data(data))
+
+
+@pytest.fixture(scope="module", params=["default", "cut"])
+def objects(request):
+    return World("objects") if request.param == "default" else cut_world(objects_scene)
+
+
 @pytest.fixture(scope="module")
-def objects():
-    return World("objects")
+def cut_objects():
+    return cut_world(objects_scene)
+
+
+@pytest.fixture
+def cut(cut_objects):
+    snap = cut_objects.snapshot()
+    yield cut_objects
+    cut_objects.restore(snap)
 
 
 @pytest.fixture
@@ -62,7 +84,8 @@ def _touching(w: World, bodies: set[int], name: str) -> bool:
     return any((a == me and b in bodies) or (b == me and a in bodies) for a, b in pairs)
 
 
-def test_a_held_object_meets_everything_but_the_hand(world):
+def test_a_held_object_meets_everything_but_the_hand(cut):
+    world = cut
     m, rig = world.model, world.rig
     gripping = {rig.hand_body, *rig.finger_bodies}
     assert world.execute(C("grasp_object", name="Cube3", lift_height=0.0)).ok
@@ -117,7 +140,8 @@ def test_fork_and_snapshot_restore_carry_the_grip_whole(world):
     holding = world.snapshot()
     fork = world.fork()
     assert fork.held == "Cube3" and np.array_equal(fork.held_offset, world.held_offset)
-    assert grip.hand_contacts_off(fork.model, fork.rig) == ["Cube3"]
+    assert grip.without_hand_contacts(fork.model, fork.rig) == (["Cube3"] if fork.info.hand_contacts_off_while_held
+                                                                 else [])
     consistent(fork)
     assert fork.execute(C("release_object")).ok
     consistent(fork)
@@ -129,7 +153,7 @@ def test_fork_and_snapshot_restore_carry_the_grip_whole(world):
     assert world.held == "Cube3"
     consistent(world)
     world.restore(empty)
-    assert grip.hand_contacts_off(world.model, world.rig) == []
+    assert grip.without_hand_contacts(world.model, world.rig) == []
     consistent(world)
 
 
@@ -137,6 +161,19 @@ def test_a_weld_the_body_did_not_make_is_reported(world):
     """The check can fail: a grip weld switched on behind the body's back is a disagreement."""
     world.data.eq_active[world.rig.grip_eq["Cube2"]] = 1
     assert any("Cube2" in p for p in world.grip_problems())
+
+
+def test_without_the_option_a_held_object_keeps_its_pad_contacts(objects):
+    if objects.info.hand_contacts_off_while_held:
+        pytest.skip("the option is on in this scene")
+    snap = objects.snapshot()
+    try:
+        assert objects.execute(C("grasp_object", name="Cube3", lift_height=0.0)).ok
+        mujoco.mj_forward(objects.model, objects.data)
+        assert all(objects.model.geom_contype[g] == 1 for g in objects.rig.object_geoms["Cube3"])
+        assert _touching(objects, set(objects.rig.finger_bodies), "Cube3")
+    finally:
+        objects.restore(snap)
 
 
 def test_a_contact_filter_the_body_did_not_set_is_reported(world):
@@ -147,8 +184,9 @@ def test_a_contact_filter_the_body_did_not_set_is_reported(world):
         world.model.geom_contype[world.rig.object_geoms["Cube1"][0]] = 1
 
 
-def test_hand_over_and_taking_it_back():
-    w = World("feeding")
+@pytest.mark.parametrize("option", ["default", "cut"])
+def test_hand_over_and_taking_it_back(option):
+    w = World("feeding") if option == "default" else cut_world(feeding_scene)
     for call in (C("grasp_object", name="Cup"), C("move_to_object", name="mouth")):
         assert w.execute(call).ok
         consistent(w)

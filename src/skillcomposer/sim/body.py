@@ -27,7 +27,7 @@ from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
 from skillcomposer.sim.results import COLLISION_PERSON
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
-from skillcomposer.sim.scenes.specs import SceneInfo
+from skillcomposer.sim.scenes.specs import BuiltScene, SceneInfo
 
 CHUNK_STEPS = 5          # control updates every 5 physics steps (20 ms at the 4 ms timestep)
 FRAME_PERIOD = 1 / 30    # on_step cadence in simulated seconds
@@ -66,6 +66,14 @@ class Body:
         built = build_scene(scene, seed)
         self._setup(scene, seed, built.model, built.info)
         self.reset()
+
+    @classmethod
+    def of_scene(cls, built: BuiltScene, seed: int = 0) -> Self:
+        """A body in an already built scene (scene data changed in a test or a benchmark)."""
+        body = cls.__new__(cls)
+        body._setup(built.info.name, seed, built.model, built.info)
+        body.reset()
+        return body
 
     def _setup(self, scene: str, seed: int, model: mujoco.MjModel, info: SceneInfo) -> None:
         self.scene = scene
@@ -155,11 +163,12 @@ class Body:
         return self._open
 
     def close_fingers(self, opening_per_finger: float) -> None:
-        """Command the fingers toward `opening_per_finger` (a closing ramp calls this step by step). While
-        something is held they stay on it; the command is the squeeze that resumes when the hold ends."""
+        """Command the fingers toward `opening_per_finger` (a closing ramp calls this step by step). While they
+        hold an object whose hand contacts are off they stay on it; the command is the squeeze that resumes when
+        the hold ends."""
         with self.lock:
             self._open = False
-            if self._held is not None:
+            if self._squeeze is not None:
                 self._squeeze = opening_per_finger
             else:
                 self.data.ctrl[self.rig.gripper_act] = opening_per_finger
@@ -173,13 +182,15 @@ class Body:
             self.data.ctrl[self.rig.gripper_act] = opening_per_finger
 
     def grip(self, name: str) -> None:
-        """The closed fingers hold `name`: weld it at the hand-relative pose it has right now, switch its contacts
-        with the hand off, and keep the fingers where they are."""
+        """The closed fingers hold `name`: weld it at the hand-relative pose it has right now. Where the scene
+        switches a held object's hand contacts off, switch them off and keep the fingers where they are."""
         with self.lock:
-            if self._held is None:
-                self._squeeze = float(self.data.ctrl[self.rig.gripper_act])
             grip.weld(self.model, self.data, self.rig, name)
-            self.data.ctrl[self.rig.gripper_act] = observe.gripper_opening(self) / 2
+            if self.info.hand_contacts_off_while_held:
+                if self._held is None:
+                    self._squeeze = float(self.data.ctrl[self.rig.gripper_act])
+                grip.hand_contacts_off(self.model, self.rig, name)
+                self.data.ctrl[self.rig.gripper_act] = observe.gripper_opening(self) / 2
             self._held, self._open = name, False
             self._held_offset = observe.in_hand(self, name)
 
@@ -239,10 +250,11 @@ class Body:
                 out.append(f"{self._held} is held by the robot and by the person")
         elif self._held_offset.any():
             out.append("a held offset is kept with nothing held")
-        off = grip.hand_contacts_off(self.model, self.rig)
-        if off != [n for n in welded if n == self._held]:
+        off = grip.without_hand_contacts(self.model, self.rig)
+        cut = self.info.hand_contacts_off_while_held
+        if off != [n for n in welded if cut and n == self._held]:
             out.append(f"hand contacts are off for {off} while the grip welds {welded} hold {self._held}")
-        if (self._squeeze is None) != (self._held is None):
+        if (self._squeeze is None) != (not cut or self._held is None):
             out.append(f"a finger squeeze {self._squeeze} is kept while holding {self._held}")
         return out
 

@@ -7,9 +7,9 @@ RCareWorld attached grasped objects. The weld is never made on a miss or a one-f
 object falls, when something tears the object more than `TEAR` (4 cm) away from that pose (an injected slip, a
 collision strong enough to move it): Body.slipped then lets go of it and the move reports the slip.
 
-While the weld holds, the object's contacts with the hand and fingers are switched off (collision bits,
-sim/scenes/specs.py): they would only press on what the weld already holds, and they made a carry four times
-dearer to simulate than moving empty. The object still collides with everything else; the grasp itself (both
+Where the scene asks for it (SceneInfo.hand_contacts_off_while_held), the object's contacts with the hand and
+fingers are switched off while the weld holds (collision bits, sim/scenes/specs.py): they would only press on what
+the weld already holds, and they made a carry four times dearer to simulate than moving empty. The object still collides with everything else; the grasp itself (both
 fingers closing on it) is detected before the weld, with every contact on.
 
 These are the weld's mechanics on one model; sim/body.py's Body alone calls them, so what is held, its weld and
@@ -38,7 +38,12 @@ def weld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> Non
     model.eq_data[eq, 6:10] = relq
     model.eq_data[eq, 10] = 1.0
     data.eq_active[eq] = 1
-    _set_type(model, rig, name, CONTACT_WORLD, CONTACT_HELD)
+
+
+def hand_contacts_off(model: mujoco.MjModel, rig: Rig, name: str) -> None:
+    """Switch the welded object's contacts with the hand and fingers off (unweld switches them on again)."""
+    if name in rig.grip_eq:
+        _set_type(model, rig, name, CONTACT_WORLD, CONTACT_HELD)
 
 
 def unweld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> None:
@@ -48,7 +53,7 @@ def unweld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> N
         _set_type(model, rig, name, CONTACT_HELD, CONTACT_WORLD)
 
 
-def hand_contacts_off(model: mujoco.MjModel, rig: Rig) -> list[str]:
+def without_hand_contacts(model: mujoco.MjModel, rig: Rig) -> list[str]:
     """The objects whose contacts with the hand are switched off (the held one while its weld holds)."""
     return [n for n, gs in rig.object_geoms.items() if any(model.geom_contype[g] == CONTACT_HELD for g in gs)]
 

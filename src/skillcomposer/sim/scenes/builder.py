@@ -74,7 +74,8 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
         name=data["scene"], table_height=th, table_x=tuple(table["x_range"]), table_y=tuple(table["y_range"]),
         objects=objects, workspace_lo=ws_lo, workspace_hi=ws_hi, robot_base=base,
         home_q=home_q, person=person, scale=scale, initial_positions=initial, rail=rail,
-        layout_area=layout, drop_zones=drops)
+        layout_area=layout, drop_zones=drops,
+        hand_contacts_off_while_held=bool(data.get("grip", {}).get("hand_contacts_off_while_held", False)))
     return BuiltScene(spec, model, info)
 
 

@@ -149,6 +149,10 @@ class SceneInfo:
     # What the arm is promised to reach pointing down (see sim/reach.py and the scene data's `reach:`).
     layout_area: Region | None = None
     drop_zones: tuple[Region, ...] = ()
+    # Scene data `grip: {hand_contacts_off_while_held: true}`: a held object's contacts with the hand and fingers
+    # are off while its weld holds (sim/grip.py). Off by default: it moves a held object by the fraction of a
+    # millimetre the pads' squeeze pushed it off its welded pose, and that changed an outcome (docs/results/speed.md).
+    hand_contacts_off_while_held: bool = False
 
     def object(self, name: str) -> ObjectSpec:
         for o in self.objects:
