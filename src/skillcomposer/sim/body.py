@@ -1,9 +1,10 @@
 """The simulated body: one MuJoCo scene with the Panda, its grip, and the stepping engine the primitives drive.
 
 `Body` owns the state a grasp changes. What is held, its grip weld (sim/grip.py), the held object's contacts with
-the hand (off while the weld holds) and the fingers change only through its methods (close_fingers, grip,
-open_fingers, release, let_go, slipped), so they cannot disagree: between calls `grip_problems()` is empty. The primitives (sim/primitives.py and the modules it uses) ask; they
-never write these fields. `World` (sim/world.py) adds the calls and the observations on top.
+the hand (off while the weld holds, where the scene asks for it) and the fingers change only through its methods
+(close_fingers, grip, open_fingers, release, let_go, slipped), so they cannot disagree: between calls
+`grip_problems()` is empty. The primitives (sim/primitives.py and the modules it uses) ask; they never write these
+fields. `World` (sim/world.py) adds the calls and the observations on top.
 
 Threading: `lock` (an RLock) is held while the physics steps (one short control chunk at a time) and while a
 renderer copies the state out, so frames can be drawn between chunks. `on_step` callbacks run outside the lock
@@ -89,8 +90,9 @@ class Body:
         self._held: str | None = None
         self._held_offset = np.zeros(3)  # held object centre in the tool frame at grasp time
         self._open = True
-        # While something is held the fingers stay where they closed on it (its pad contacts are off, so a squeeze
-        # would close them through it); the squeeze they were commanded resumes when the weld ends without opening.
+        # With a held object's hand contacts off, the fingers stay where they closed on it (a squeeze would close
+        # them through it); the squeeze they were commanded resumes when the weld ends without opening. None
+        # while they squeeze as commanded.
         self._squeeze: float | None = None
         self.last_guard: Any = None  # the last move's guarded stop (sim/carry.py), None if it went as asked
         self.safety: dict[str, Any] = fresh_safety(info)

@@ -9,8 +9,9 @@ collision strong enough to move it): Body.slipped then lets go of it and the mov
 
 Where the scene asks for it (SceneInfo.hand_contacts_off_while_held), the object's contacts with the hand and
 fingers are switched off while the weld holds (collision bits, sim/scenes/specs.py): they would only press on what
-the weld already holds, and they made a carry four times dearer to simulate than moving empty. The object still collides with everything else; the grasp itself (both
-fingers closing on it) is detected before the weld, with every contact on.
+the weld already holds, and they made a carry four times dearer to simulate than moving empty. The object still
+collides with everything else; the grasp itself (both fingers closing on it) is detected before the weld, with
+every contact on.
 
 These are the weld's mechanics on one model; sim/body.py's Body alone calls them, so what is held, its weld and
 the fingers change together.
