@@ -38,9 +38,9 @@ def _carry(w: World, name: str, duration: float) -> tuple[float, float, float, n
     start = w.tcp()
     c0 = time.process_time()
     for dx in (0.25, -0.25):
-        res = w.execute(Call("move_to_position", {"x": float(start[0] + dx), "y": float(start[1]),
-                                                  "z": float(start[2]), "duration": duration / 2, "relative": False}),
-                        on_step=watch)
+        to = {"x": float(start[0] + dx), "y": float(start[1]), "z": float(start[2]), "duration": duration / 2,
+              "relative": False}
+        res = w.execute(Call("move_to_position", to), on_step=watch)
         if not res.ok:
             raise SystemExit(f"the carry failed: {res}")
     cpu = time.process_time() - c0
