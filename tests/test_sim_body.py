@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from skillcomposer.program.model import Call
-from skillcomposer.sim import grip
+from skillcomposer.sim import grip, observe
 from skillcomposer.sim.scenes import feeding as feeding_scene
 from skillcomposer.sim.scenes import objects as objects_scene
 from skillcomposer.sim.scenes.builder import build_from_data, load_scene_data
@@ -101,6 +101,13 @@ def test_a_held_object_meets_everything_but_the_hand(cut):
     mujoco.mj_forward(m, world.data)
     assert _touching(world, {rig.table_body}, "Cube3")
     assert not _touching(world, gripping, "Cube3")
+    consistent(world)
+    # The fingers stay where they closed on it through a carry: a squeeze with no pad contacts would close them
+    # through the cube.
+    gap = observe.gripper_opening(world)
+    assert gap > 0.025
+    assert world.execute(C("move_to_position", x=0.1, y=0.0, z=0.1, relative=True)).ok
+    assert abs(observe.gripper_opening(world) - gap) < 0.001
     consistent(world)
     assert world.execute(C("release_object")).ok
     assert all(m.geom_contype[g] == 1 for g in cube)
