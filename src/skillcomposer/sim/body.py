@@ -218,7 +218,7 @@ class Body:
         name = self._held
         with self.lock:
             if name is not None:
-                grip.unweld(self.model, self.data, self.rig, name)
+                grip.end_weld(self.data, self.rig, name)  # its hand contacts come back once the fingers opened
             self._open, self._squeeze = True, None
             self.data.ctrl[self.rig.gripper_act] = OPEN
         stop = self.follow(None, on_step, hold=hold)

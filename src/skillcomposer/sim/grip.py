@@ -48,10 +48,18 @@ def hand_contacts_off(model: mujoco.MjModel, rig: Rig, name: str) -> None:
 
 
 def unweld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> None:
+    """End the weld and switch the object's hand contacts on again."""
+    end_weld(data, rig, name)
+    if name in rig.grip_eq:
+        _set_type(model, rig, name, CONTACT_HELD, CONTACT_WORLD)
+
+
+def end_weld(data: mujoco.MjData, rig: Rig, name: str) -> None:
+    """End the weld only: a release keeps the hand contacts off while the fingers open, so that pads resting a
+    millimetre inside the object do not kick it as their contacts come back."""
     eq = rig.grip_eq.get(name)
     if eq is not None:
         data.eq_active[eq] = 0
-        _set_type(model, rig, name, CONTACT_HELD, CONTACT_WORLD)
 
 
 def without_hand_contacts(model: mujoco.MjModel, rig: Rig) -> list[str]:
