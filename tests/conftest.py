@@ -9,3 +9,21 @@ import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
+
+import pytest  # noqa: E402 - after the environment above
+
+
+@pytest.fixture(scope="module")
+def objects_world():
+    """One objects scene per test module (building it costs about a second)."""
+    from skillcomposer.sim.world import World  # here, not at the top: collecting must not load mujoco
+
+    return World("objects")
+
+
+@pytest.fixture
+def world(objects_world):
+    """The objects scene, put back as it was after each test. A module with its own `world` fixture wins."""
+    snap = objects_world.snapshot()
+    yield objects_world
+    objects_world.restore(snap)

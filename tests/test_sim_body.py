@@ -8,6 +8,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from test_sim_grasp import tear_mid_move
 
 from skillcomposer.program.model import Call
 from skillcomposer.sim import grip, observe
@@ -118,15 +119,7 @@ def test_a_held_object_meets_everything_but_the_hand(cut):
 
 
 def test_an_injected_slip_lets_go_of_the_object(world):
-    assert world.execute(C("grasp_object", name="Cube3")).ok
-    adr = world.model.jnt_qposadr[world.model.body("Cube3").jntadr[0]]
-
-    def tear():
-        if world.held == "Cube3" and world.tcp()[0] > 0.05:
-            world.data.qpos[adr:adr + 3] = [0.0, -0.2, 0.8]
-            mujoco.mj_forward(world.model, world.data)
-
-    res = world.execute(C("move_to_position", x=0.2, y=0.0, z=0.0, relative=True), on_step=tear)
+    res = tear_mid_move(world)
     assert res.kind == "dropped"
     assert world.held is None
     consistent(world)

@@ -10,7 +10,7 @@ import pytest
 from skillcomposer.program import SchemaStore, SceneFacts, bind, validate
 from skillcomposer.program.model import Call
 from skillcomposer.sim import carry, observe
-from test_sim_primitives import C, feeding, feeding_world, objects_world, world  # noqa: F401 (shared fixtures)
+from test_sim_primitives import C, feeding, feeding_world  # noqa: F401 (shared fixtures)
 
 
 def in_hand_drift(world, name):
@@ -41,17 +41,21 @@ def test_the_highest_lift_the_schema_allows_is_accepted(world):
         assert "out of reach" in res.info["note"]
 
 
-def test_a_torn_away_object_is_reported_as_a_slip(world):
-    """The injected slip of the reliability tests: something tears the object out of the hand mid-move."""
-    assert world.execute(C("grasp_object", name="Cube3")).ok
-    adr = world.model.jnt_qposadr[world.model.body("Cube3").jntadr[0]]
+def tear_mid_move(world, name: str = "Cube3"):
+    """The injected slip of the reliability tests: grasp `name`, then tear it out of the hand mid-move."""
+    assert world.execute(C("grasp_object", name=name)).ok
+    adr = world.model.jnt_qposadr[world.model.body(name).jntadr[0]]
 
     def tear():
-        if world.held == "Cube3" and world.tcp()[0] > 0.05:
+        if world.held == name and world.tcp()[0] > 0.05:
             world.data.qpos[adr:adr + 3] = [0.0, -0.2, 0.8]
             mujoco.mj_forward(world.model, world.data)
 
-    res = world.execute(C("move_to_position", x=0.2, y=0.0, z=0.0, relative=True), on_step=tear)
+    return world.execute(C("move_to_position", x=0.2, y=0.0, z=0.0, relative=True), on_step=tear)
+
+
+def test_a_torn_away_object_is_reported_as_a_slip(world):
+    res = tear_mid_move(world)
     assert not res.ok and res.kind == "dropped" and "slipped out" in res.reason
     assert world.held is None and not world.data.eq_active.any()
 

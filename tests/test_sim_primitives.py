@@ -15,18 +15,6 @@ from skillcomposer.sim.world import World
 
 
 @pytest.fixture(scope="module")
-def objects_world():
-    return World("objects")
-
-
-@pytest.fixture
-def world(objects_world):
-    snap = objects_world.snapshot()
-    yield objects_world
-    objects_world.restore(snap)
-
-
-@pytest.fixture(scope="module")
 def feeding_world():
     return World("feeding")
 

@@ -12,24 +12,10 @@ import numpy as np
 import pytest
 
 from skillcomposer.sim import render as R
-from skillcomposer.sim.world import World
 
 TINY = """
 <mujoco><worldbody><geom type="box" size="0.1 0.1 0.1"/></worldbody></mujoco>
 """
-
-
-@pytest.fixture(scope="module")
-def scene_world():
-    return World("objects")
-
-
-@pytest.fixture
-def world(scene_world):
-    """The objects scene, put back as it was after each test."""
-    snap = scene_world.snapshot()
-    yield scene_world
-    scene_world.restore(snap)
 
 
 def teleport(world, name: str, dx: float, dy: float = 0.0, dz: float = 0.0) -> None:
@@ -42,9 +28,9 @@ def teleport(world, name: str, dx: float, dy: float = 0.0, dz: float = 0.0) -> N
 
 
 @pytest.fixture(scope="module")
-def shared_renderer(scene_world):
+def shared_renderer(objects_world):
     # One GL context for the module: making one uploads the Panda's meshes, the slow part on llvmpipe.
-    with R.Renderer(scene_world, width=160, height=120) as r:
+    with R.Renderer(objects_world, width=160, height=120) as r:
         yield r
 
 
@@ -200,11 +186,11 @@ def test_closed_renderer_says_so(world):
         r.render("main")
 
 
-def test_a_replaced_model_is_refused_not_read(scene_world):
+def test_a_replaced_model_is_refused_not_read(objects_world):
     class Swappable:
-        model = scene_world.model
-        data = scene_world.data
-        lock = scene_world.lock
+        model = objects_world.model
+        data = objects_world.data
+        lock = objects_world.lock
 
     w = Swappable()
     with R.Renderer(w, width=64, height=48) as r:

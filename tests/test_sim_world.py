@@ -15,18 +15,6 @@ from skillcomposer.sim.world import World
 ARRAYS = ("qpos", "qvel", "act", "ctrl", "qacc_warmstart", "mocap_pos", "mocap_quat", "eq_active")
 
 
-@pytest.fixture(scope="module")
-def base():
-    return World("objects")
-
-
-@pytest.fixture
-def world(base):
-    snap = base.snapshot()
-    yield base
-    base.restore(snap)
-
-
 def arrays(world):
     d = world.data
     return {k: np.array(getattr(d, k)).copy() for k in ARRAYS} | {"time": np.array([d.time])}

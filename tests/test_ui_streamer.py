@@ -13,22 +13,8 @@ from PIL import Image
 from test_sim_render import teleport
 
 from skillcomposer.sim.render import AUTO_WINDOW, OrbitCamera, RenderError
-from skillcomposer.sim.world import World
 from skillcomposer.ui.jpeg import jpeg_comment
 from skillcomposer.ui.streamer import FrameStreamer
-
-
-@pytest.fixture(scope="module")
-def scene_world():
-    return World("objects")
-
-
-@pytest.fixture
-def world(scene_world):
-    """The objects scene, put back as it was after each test."""
-    snap = scene_world.snapshot()
-    yield scene_world
-    scene_world.restore(snap)
 
 
 def jpeg_size(data: bytes) -> tuple[int, int]:
