@@ -23,6 +23,7 @@ in `learning.yaml` (`learn_with_settings`); they were chosen on held-out figures
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 from importlib import resources
@@ -91,6 +92,7 @@ class Settings:
     canonical_numbers: bool = False
 
 
+@functools.cache  # read once per process: every relearn after every prompt asks for it, Settings is frozen
 def settings_for(mode: str) -> Settings:
     if mode not in MODES:
         raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
