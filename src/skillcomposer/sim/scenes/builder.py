@@ -20,11 +20,44 @@ import yaml
 
 from skillcomposer.sim.assets import panda_spec
 from skillcomposer.sim.scenes.person import add_person, add_person_hands
-from skillcomposer.sim.scenes.specs import (COLORS, CONTACT_HELD, CONTACT_RAIL, CONTACT_ROBOT, CONTACT_WORLD,
-                                            GRIPPER_CTRL, GRIPPER_FORCE, GRIPPER_KP, GRIPPER_KV,
-                                            GRIP_WELD_TIMECONST, RAIL_ACTUATOR, RAIL_BODY, RAIL_JOINT, ROBOT_PREFIX,
-                                            TABLE_BODY, TCP_IN_HAND, _GEOM_TYPES, BuiltScene, ObjectSpec, RailSpec,
-                                            Region, SceneInfo, grip_weld_name)
+from skillcomposer.sim.scenes.specs import (
+    CONTACT_HELD,
+    CONTACT_RAIL,
+    CONTACT_ROBOT,
+    CONTACT_WORLD,
+    RAIL_ACTUATOR,
+    RAIL_BODY,
+    RAIL_JOINT,
+    ROBOT_PREFIX,
+    TABLE_BODY,
+    BuiltScene,
+    ObjectSpec,
+    RailSpec,
+    Region,
+    SceneInfo,
+    grip_weld_name,
+)
+
+# Tool point between the finger pads, in the hand frame (pads span z 0.094..0.111 there).
+TCP_IN_HAND = (0.0, 0.0, 0.1034)
+# Gripper position servo on the finger tendon (metres of opening per finger). A stiff servo with a force clamp
+# lets the grasp command a squeeze: the commanded opening lies below the object's half width.
+GRIPPER_KP = 1500.0
+GRIPPER_KV = 40.0
+GRIPPER_FORCE = 80.0
+GRIPPER_CTRL = (-0.03, 0.04)
+GRIP_WELD_TIMECONST = 0.01
+
+COLORS = {
+    "red": (0.85, 0.12, 0.1, 1), "blue": (0.12, 0.3, 0.85, 1), "green": (0.15, 0.7, 0.2, 1),
+    "yellow": (0.95, 0.85, 0.2, 1), "orange": (1.0, 0.55, 0.05, 1), "white": (0.93, 0.93, 0.92, 1),
+    "pink": (0.95, 0.6, 0.65, 1), "brown": (0.7, 0.5, 0.28, 1), "silver": (0.75, 0.76, 0.78, 1),
+}
+_GEOM_TYPES = {
+    "box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
+    "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
+    "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID,
+}
 
 
 def load_scene_data(path: Path) -> dict[str, Any]:

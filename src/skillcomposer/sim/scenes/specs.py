@@ -24,15 +24,6 @@ RAIL_ACTUATOR = "rail_drive"
 RAIL_BODY = "rail_carriage"
 FINGER_JOINTS = (ROBOT_PREFIX + "finger_joint1", ROBOT_PREFIX + "finger_joint2")
 GRIPPER_ACTUATOR = ROBOT_PREFIX + "actuator8"
-# Tool point between the finger pads, in the hand frame (pads span z 0.094..0.111 there).
-TCP_IN_HAND = (0.0, 0.0, 0.1034)
-# Gripper position servo on the finger tendon (metres of opening per finger). A stiff servo with a force clamp
-# lets the grasp command a squeeze: the commanded opening lies below the object's half width.
-GRIPPER_KP = 1500.0
-GRIPPER_KV = 40.0
-GRIPPER_FORCE = 80.0
-GRIPPER_CTRL = (-0.03, 0.04)
-GRIP_WELD_TIMECONST = 0.01
 # Collision bit masks. MuJoCo makes a contact between two geoms when either one's contype shares a bit with the
 # other's conaffinity. World geoms (floor, table, objects, person) are type and affinity WORLD; robot links are type
 # ROBOT (so links never touch each other), affinity WORLD; the rail beam type RAIL. A held object's geoms are
@@ -41,18 +32,6 @@ GRIP_WELD_TIMECONST = 0.01
 # only its contacts with the gripping pads (which the weld makes redundant, and which cost most of a carry's
 # solver time) are gone.
 CONTACT_WORLD, CONTACT_ROBOT, CONTACT_RAIL, CONTACT_HELD = 1, 2, 4, 8
-
-COLORS = {
-    "red": (0.85, 0.12, 0.1, 1), "blue": (0.12, 0.3, 0.85, 1), "green": (0.15, 0.7, 0.2, 1),
-    "yellow": (0.95, 0.85, 0.2, 1), "orange": (1.0, 0.55, 0.05, 1), "white": (0.93, 0.93, 0.92, 1),
-    "pink": (0.95, 0.6, 0.65, 1), "brown": (0.7, 0.5, 0.28, 1), "silver": (0.75, 0.76, 0.78, 1),
-}
-_GEOM_TYPES = {
-    "box": mujoco.mjtGeom.mjGEOM_BOX, "sphere": mujoco.mjtGeom.mjGEOM_SPHERE,
-    "cylinder": mujoco.mjtGeom.mjGEOM_CYLINDER, "capsule": mujoco.mjtGeom.mjGEOM_CAPSULE,
-    "ellipsoid": mujoco.mjtGeom.mjGEOM_ELLIPSOID,
-}
-
 
 @dataclass(frozen=True)
 class ObjectSpec:
