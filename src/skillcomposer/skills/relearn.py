@@ -14,6 +14,7 @@ the documenter is never called while a lock is held.
 
 from __future__ import annotations
 
+import ctypes
 import json
 import sqlite3
 import time
@@ -112,7 +113,17 @@ def _learn(snap: Snapshot, prims: SchemaStore, mode: Mode, max_macros: int, on_s
                 break  # the remembered macros do not fit any more: search from scratch
     result = learn_with_settings(programs, prims, mode, max_macros, exclude=snap.exclude, on_step=on_step,
                                  sources=[e.prompt for e in snap.entries])
+    _return_freed_memory()
     return result, True, False
+
+
+def _return_freed_memory() -> None:
+    """A full search allocates and frees much (Stitch's candidates); glibc keeps the freed pages in the process
+    unless asked to give them back, so a long-running UI's RSS grew with every search although nothing was live."""
+    try:
+        ctypes.CDLL(None).malloc_trim(0)
+    except (OSError, AttributeError):  # not glibc (macOS, musl): nothing to ask
+        pass
 
 
 def _name(store: LibraryStore, snap: Snapshot, result: LearnResult, prims: SchemaStore,
