@@ -86,7 +86,7 @@ def test_a_viewer_sees_the_taped_frames_at_the_stream_rate():
     assert adopt(world, tape, on_step=lambda: times.append(float(world.data.time))) is not None
     assert len(times) == len(tape.frames)
     assert all(b > a for a, b in pairwise(times)), "frames play in order"
-    # 30 per simulated second (the camera's rate), each at most one 20 ms control chunk late
+    # 50 per simulated second (one per control chunk, above the camera's rate), each at most a chunk late
     assert len(times) == pytest.approx(tape.seconds * STREAM_FPS, rel=0.05)
     assert np.diff(times).max() <= 1 / STREAM_FPS + 0.02 + 1e-9
     real.run(PICK_PLACE[:3])

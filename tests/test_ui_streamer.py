@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import os
 import threading
+from itertools import pairwise
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported; CI sets it too
 
@@ -152,26 +153,78 @@ def test_streamer_rejects_bad_fps_and_detail(world):
 
 
 
-# ------------------------------------------------------------------- FrameTokens (pure)
+# ------------------------------------------------------------------- FrameGrid (pure, simulated time)
 
 
-def test_tokens_let_every_taped_frame_through_at_its_own_time():
-    # A taped run's frames reach the world at whole 20 ms control chunks past each 1/30 s: 40, 20, 40, 40, 20 ms
-    # apart. A fixed 30 fps grid would see two of them in some periods and none in others.
-    from skillcomposer.ui.streamer import FrameTokens
+def _drawn(grid, changes, look=0.004, cost=0.0):
+    """Simulate the render thread on `grid`: the world takes the states at `changes` (seconds); the thread looks
+    every `look` s and draws (taking `cost` s) whenever a new state is there and its slot is open, then sleeps
+    until the next slot, as FrameStreamer._tick does. Returns the times frames were drawn and the slots missed."""
+    from skillcomposer.ui.streamer import FrameGrid
 
-    tokens, now, taken = FrameTokens(30.0, burst=2.0), 0.0, 0
-    for gap in [0.04, 0.02, 0.04, 0.04, 0.02, 0.04] * 50:
-        now += gap
-        taken += tokens.take(now)
-    assert taken == 300
+    assert isinstance(grid, FrameGrid)
+    now, seen, drawn, missed, since = 0.0, -1, [], 0, None
+    end = changes[-1] + 0.1
+    while now < end:
+        newest = max((i for i, t in enumerate(changes) if t <= now), default=-1)
+        if newest > seen:
+            late = grid.take(now, since if since is not None else now)
+            if late is None:
+                since = now if since is None else since
+                now = max(now + 1e-6, now + grid.wait(now))
+                continue
+            drawn.append(now)
+            missed += late
+            seen, since = newest, now
+            now += cost
+            now += grid.wait(now)
+            continue
+        else:
+            since = None
+        now += look
+    return drawn, missed
 
 
-def test_tokens_hold_a_faster_world_to_the_frame_rate():
-    from skillcomposer.ui.streamer import FrameTokens
+def test_grid_draws_a_world_changing_every_chunk_at_the_configured_rate_without_drift():
+    from skillcomposer.ui.streamer import FrameGrid
 
-    tokens, taken = FrameTokens(30.0, burst=2.0), 0
-    for i in range(1, 1001):  # a world changing every 10 ms for 10 s
-        taken += tokens.take(i * 0.01)
-    assert 300 <= taken <= 302  # 30 a second, plus the burst kept at the start
-    assert 0 < tokens.wait(10.0, 1.0) <= 1 / 30 and tokens.wait(10.0, 0.001) == 0.001  # the next token
+    # A moving arm: a new state every 20 ms control chunk for 10 s, drawn on a 40 fps grid with 4 ms looks
+    # (looks that land 0-4 ms after a slot: a grid that restarted from each frame's time would drift to ~36).
+    drawn, missed = _drawn(FrameGrid(40.0), [i * 0.02 for i in range(501)], look=0.0037)
+    assert len(drawn) == pytest.approx(400, abs=2) and missed == 0
+    gaps = [b - a for a, b in pairwise(drawn)]
+    assert min(gaps) >= 0.025 - 1e-9  # never two frames in one slot
+    assert max(gaps) < 0.025 + 0.02 + 1e-9
+
+
+def test_grid_draws_every_change_of_a_slower_world():
+    from skillcomposer.ui.streamer import FrameGrid
+
+    # A live run's changes come at 40 ms: each is drawn when seen, none is skipped.
+    drawn, missed = _drawn(FrameGrid(40.0), [i * 0.04 for i in range(100)])
+    assert len(drawn) == 100 and missed == 0
+
+
+def test_grid_counts_the_slots_a_slow_renderer_could_not_serve():
+    from skillcomposer.ui.streamer import FrameGrid
+
+    # Each frame takes 1.5 periods to draw while the world changes every 10 ms: about two frames in three slots,
+    # the third counted missed. A slot only partly passed when the grid restarts is not counted, so drawn +
+    # missed comes near the configured rate from below, never above it.
+    drawn, missed = _drawn(FrameGrid(40.0), [i * 0.01 for i in range(1001)], cost=0.0375)
+    assert len(drawn) == pytest.approx(10 / 0.0375, abs=2)
+    assert 0.9 * 400 <= len(drawn) + missed <= 400 and missed >= 0.3 * len(drawn)
+
+
+def test_grid_waits_for_the_next_slot_and_starts_again_after_a_pause():
+    from skillcomposer.ui.streamer import FrameGrid
+
+    grid = FrameGrid(40.0)
+    assert grid.take(1.0) == 0 and grid.take(1.01) is None
+    assert grid.wait(1.01) == pytest.approx(0.015)
+    assert grid.take(1.025) == 0  # on its slot
+    assert grid.take(5.0) == 0  # after a still world nothing is owed, and the grid starts from now
+    assert grid.take(5.02) is None and grid.wait(5.02) == pytest.approx(0.005)
+    assert grid.take(5.21, since=5.02) == 7  # waiting from 5.02: seven whole slots since 5.025 had no frame
+    with pytest.raises(ValueError, match="fps"):
+        FrameGrid(0)

@@ -31,7 +31,6 @@ class RenderSettings:
     up_margin: float
     hold_s: float
     poll_s: float
-    burst: float
 
 
 @cache

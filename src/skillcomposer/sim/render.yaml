@@ -15,11 +15,8 @@ plane_grid_m: 0.1
 auto_window: 10
 up_margin: 0.7
 hold_s: 5.0
-# The stream (ui/streamer.py) looks for a change this often and draws it when seen: a taped run's frames reach
-# the world at the end of whole 20 ms control chunks, 20 or 40 ms apart, so a look every 4 ms sees each one
-# within a fifth of a chunk. It costs a lock and a comparison of the joint positions (microseconds); a world
-# that has been still for two periods is looked at once a period until it moves.
+# The stream (ui/streamer.py) draws a change at the next slot of its 1/fps frame grid and sleeps until that slot
+# after each frame. When a slot opens with nothing new, it looks for a change this often while the world may still
+# be moving (a lock and a comparison of the joint positions: microseconds), so a late change is drawn within 4 ms;
+# a world that has been still for two periods is looked at once a period until it moves.
 poll_s: 0.004
-# Frames drawn are held to the stream's fps on average; up to this many may come back to back after a pause
-# (a 20 ms gap after a 40 ms one), so no taped frame waits for a grid tick that has passed.
-burst: 2.0

@@ -3,8 +3,8 @@
 The physics is deterministic: the same program from the same state reaches bit-for-bit the same state (tests/
 test_sim_tape.py proves it against a real second run). So once a program's dry run is accepted, running it again
 in the real world only repeats the work. A `Tape` forks the world and keeps, while the fork runs:
-  - `frames`: what a camera needs to draw (time, positions, mocap) at the stream's frame rate (STREAM_FPS of
-    simulated time, taken after the control chunk that crosses each 1/30 s), and once after every call;
+  - `frames`: what a camera needs to draw (time, positions, mocap) after every 20 ms control chunk (STREAM_FPS
+    of simulated time), and once after every call;
   - the trajectory samples a `Recorder` on the real world would have taken (a branch of it rides on the fork);
   - `final`: the fork's exact end state (a World Snapshot: physics state, grasp welds, what is held, safety log),
     and the run's per-call results.
@@ -24,7 +24,10 @@ import numpy as np
 
 from skillcomposer.core.results import RunResult
 
-STREAM_FPS = 30.0  # frames kept per simulated second: the UI camera's rate (ui/app.py CAMERA_FPS)
+# Frames kept per simulated second: one per 20 ms control chunk (sim/body.py), more than the UI camera draws
+# (ui/app.py CAMERA_FPS), so every tick of the camera's frame grid has a new state to show; at 30 a second, on
+# 20 ms chunks, they came 20 or 40 ms apart and the camera could never draw more than 30.
+STREAM_FPS = 50.0
 # What a frame holds: enough to draw the scene, not to step it (the final Snapshot is exact).
 _FRAME_SPEC = (mujoco.mjtState.mjSTATE_TIME | mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_MOCAP_POS
                | mujoco.mjtState.mjSTATE_MOCAP_QUAT)

@@ -30,7 +30,9 @@ log = logging.getLogger(__name__)
 
 STEP_CHOICES = {"1 cm": 0.01, "2 cm": 0.02, "5 cm": 0.05, "10 cm": 0.10}
 DEFAULT_STEP = "5 cm"
-CAMERA_FPS = 30.0
+# The camera's frame grid: above the 30 fps a moving arm should be watched at, with room for a frame now and then
+# drawn late on a busy machine; the world changes 50 times a second while the arm moves (sim/tape.py).
+CAMERA_FPS = 40.0
 DEFAULT_VIEW = "front"
 
 

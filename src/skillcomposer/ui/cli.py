@@ -42,8 +42,8 @@ def register(subparsers, study_loader: StudyLoader | None = None) -> None:
                    "about half the triangles, ~1.4x cheaper), coarse (a fifth of them, ~2x cheaper), fast "
                    "(collision shapes, ~2.7x cheaper), or auto (full until it cannot keep up, then a step down at a "
                    "time; default)")
-    p.add_argument("--camera-fps", dest="camera_fps", type=float, default=30.0,
-                   help="most frames per second the camera renders (default 30)")
+    p.add_argument("--camera-fps", dest="camera_fps", type=float, default=None,
+                   help="most frames per second the camera renders (default: ui/app.py CAMERA_FPS, 40)")
     p.add_argument("--study", default=None, metavar="STUDY.yaml",
                    help="serve the user-study page for this study file instead of the main page")
     p.add_argument("--study-out", dest="study_out", default="study-data", metavar="DIR",
@@ -59,15 +59,16 @@ def cmd_ui(args: argparse.Namespace) -> int:
         raise UsageError("--max-sessions must be at least 1")
     if not args.speed > 0:
         raise UsageError("--speed must be positive (1 = real time)")
-    if not 1 <= args.camera_fps <= 60:
+    if args.camera_fps is not None and not 1 <= args.camera_fps <= 60:
         raise UsageError("--camera-fps must be between 1 and 60")
     auth = parse_auth(args.auth if args.auth is not None else os.environ.get(AUTH_ENV))
     config = config_from_args(args)
     select_gl_backend()  # before anything imports mujoco (a study's checks do): EGL if it works here, else OSMesa
     serve_study = _load_study(args, config) if args.study else None
-    from .app import streamer_factory
+    from .app import CAMERA_FPS, streamer_factory
     from .page import launch  # gradio is slow to import; only the ui command pays for it
 
+    camera = streamer_factory(args.camera_detail, args.camera_fps or CAMERA_FPS)
     where = "this machine only" if args.host in LOOPBACK else "the network"
     print(f"SkillComposer on http://{args.host}:{args.port} ({where}"
           f"{', sign-in required' if auth else ''}); "
@@ -77,10 +78,10 @@ def cmd_ui(args: argparse.Namespace) -> int:
               f"pass --auth USER:PASS or set {AUTH_ENV}", file=sys.stderr)
     if serve_study is not None:
         serve_study(host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
-                    make_streamer=streamer_factory(args.camera_detail, args.camera_fps), auth=auth)
+                    make_streamer=camera, auth=auth)
         return 0
     launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
-           make_streamer=streamer_factory(args.camera_detail, args.camera_fps), auth=auth)
+           make_streamer=camera, auth=auth)
     return 0
 
 

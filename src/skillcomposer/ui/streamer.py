@@ -1,7 +1,8 @@
 """A world's camera as a stream of JPEG frames: a `FrameStreamer` thread that owns its Renderer (a GL context is
 current in one thread only, sim/render.py) and hands out the latest JPEG to any thread (the page's generator,
-ui/stream.py). It draws only when the world or the camera changed, and with detail "auto" it steps the render
-detail down when frames do not fit the period and back up when they would (sim/detail.py).
+ui/stream.py). It draws only when the world or the camera changed, at most once per slot of a 1/fps grid
+(`FrameGrid`), and with detail "auto" it steps the render detail down when frames do not fit the period and back
+up when they would (sim/detail.py).
 """
 
 from __future__ import annotations
@@ -34,33 +35,34 @@ def _name_os_thread(name: bytes) -> None:
         pass
 
 
-class FrameTokens:
-    """At most `fps` frames a second on average, but not on a grid: a frame may be drawn whenever a token is
-    there. Tokens come at `fps` a second and up to `burst` are kept, so a change that comes 20 ms after the last
-    frame is drawn at once if the one before came 40 ms after its own."""
+class FrameGrid:
+    """Deadline-based pacing: frames at most `fps` a second, each on a grid of 1/fps that never drifts.
 
-    def __init__(self, fps: float, burst: float | None = None) -> None:
-        self.rate = float(fps)
-        self.burst = settings().burst if burst is None else burst
-        self._tokens = self.burst
-        self._at: float | None = None
+    `take(now)` says whether a frame may be drawn now (see there). A frame taken in its slot moves the next slot
+    on by one period from the slot, not from `now`, so a frame drawn 3 ms late does not push every later frame
+    3 ms back (a `sleep(1/fps)` after each frame would, and a 30 fps stream would show 28). A frame taken a
+    whole period or more late, or after a pause, starts the grid again from `now`: no rushing to catch up.
+    """
 
-    def _fill(self, now: float) -> None:
-        if self._at is not None:
-            self._tokens = min(self.burst, self._tokens + (now - self._at) * self.rate)
-        self._at = now
+    def __init__(self, fps: float) -> None:
+        if not fps > 0:
+            raise ValueError(f"fps must be positive, got {fps}")
+        self.period = 1.0 / fps
+        self._due: float | None = None  # when the next slot opens; None: at once
 
-    def take(self, now: float) -> bool:
-        self._fill(now)
-        if self._tokens >= 1.0:
-            self._tokens -= 1.0
-            return True
-        return False
+    def take(self, now: float, since: float | None = None) -> int | None:
+        """None before the next slot opens; else the frame is taken, and the result is how many whole slots
+        opened after `since` (when the change to draw may date from; default now) and before now unused."""
+        due = self._due
+        if due is not None and now < due:
+            return None
+        late = 0 if due is None else max(0, int((now - max(due, now if since is None else since)) / self.period))
+        self._due = due + self.period if due is not None and now - due < self.period else now + self.period
+        return late
 
-    def wait(self, now: float, at_most: float) -> float:
-        """Seconds until the next token (at most `at_most`)."""
-        self._fill(now)
-        return max(0.0, min(at_most, (1.0 - self._tokens) / self.rate))
+    def wait(self, now: float) -> float:
+        """Seconds until the next slot opens (0 if it is open)."""
+        return 0.0 if self._due is None else max(0.0, self._due - now)
 
 
 def _fingerprint(data: Any) -> bytes:
@@ -76,8 +78,8 @@ class FrameStreamer:
     the level above is predicted to fit (sim/detail.py); `detail` says which is drawn now.
 
     Each JPEG carries "sc n=<frame> m=<missed> d=<detail>" in a comment segment: a page that counts the frames
-    it draws can tell those it never drew (gaps in n) from ticks the renderer could not serve while the world
-    kept changing (m, also in stats()).
+    it draws can tell those it never drew (gaps in n) from grid slots the renderer could not serve while the
+    world kept changing (m, also in stats()).
 
     Other threads read `latest_jpeg()`, `frame_count`, `fps`, or block in `wait_for_frame(after)`. Camera
     controls (set_camera, orbit, zoom, reset_camera) may be called from any thread. The constructor returns once
@@ -110,9 +112,10 @@ class FrameStreamer:
         self._frames = 0
         self._missed = 0  # frame ticks the world changed in but no frame was drawn (rendering fell behind)
         self._last_change: float | None = None  # when the previous frame of an unbroken run of changes began
+        self._since: float | None = None  # since when the change now waiting for a frame may date
         self._last_print: bytes | None = None  # the world state and camera version the last frame drew
         self._last_camera = -1
-        self._tokens = FrameTokens(fps)
+        self._grid = FrameGrid(fps)
         self._renderer: Renderer | None = None  # made, used and closed by the render thread only
         self._pixels: np.ndarray | None = None  # the readback buffer, reused frame after frame
         self._stamps: deque[float] = deque(maxlen=30)
@@ -240,12 +243,13 @@ class FrameStreamer:
             self._renderer.close()
 
     def _tick(self) -> bool:
-        """One look at the world: draw it if it changed and the frame rate allows. False once stopped.
+        """One look at the world: draw it if it changed and its slot on the frame grid is open. False once stopped.
 
-        The world is looked at every POLL_S, not once a period: a taped run's frames reach the world every 20 or
-        40 ms (whole control chunks, 30 a second on average), and a fixed 1/fps grid drifting against them sees
-        two in one period and none in the next, so about a fifth were never drawn. Drawing each change when it
-        is seen, with the rate held to fps on average by `FrameTokens`, draws them all.
+        A change is drawn at the first open slot of `FrameGrid` after it is seen. While the arm moves the world
+        changes every 20 ms control chunk (a taped run's frames, sim/tape.py, or the live physics), faster than
+        the grid, so every slot has a new state to draw and the frames come evenly at fps; the thread sleeps
+        until the next slot after each frame rather than polling. A world that stops changing is looked at every
+        POLL_S for two periods, then once a period (a camera control wakes the thread at once anyway).
         """
         started = time.monotonic()
         self._wake.clear()  # before reading the inputs, so a change made after this wakes the next wait
@@ -263,21 +267,28 @@ class FrameStreamer:
                 return True
             fp = _fingerprint(world.data)
             changed = dirty or fp != self._last_print or version != self._last_camera
-            draw = changed and self._tokens.take(started)
-            if draw:
+            late = self._grid.take(started, self._since if self._since is not None else started) if changed \
+                else None
+            if late is not None:
                 renderer.update_scene(camera)
-        if draw:
+        if late is not None:
             self._last_print, self._last_camera = fp, version
-            self._publish(renderer, started)
-        elif changed and dirty:  # held back by the frame rate: the forced redraw is still owed
-            with self._cond:
-                self._dirty = True
-        elif not changed and self._last_change is not None and started - self._last_change > 2 * self._period:
-            self._last_change = None  # the world has been still: the next change starts a new run
-        # A still world is looked at once a period (a camera control wakes the thread at once anyway): a
-        # still tab costs a few dozen looks a second, not 250.
-        look = POLL_S if self._last_change is not None or changed else self._period
-        self._wake.wait(self._tokens.wait(time.monotonic(), POLL_S) if changed and not draw else look)
+            self._publish(renderer, started, late)
+            self._since = started  # blind while drawing: a change seen next may date from the frame's start
+        elif changed:  # waiting for its slot
+            if dirty:  # the forced redraw is still owed
+                with self._cond:
+                    self._dirty = True
+            if self._since is None:
+                self._since = started
+        else:
+            self._since = None
+            if self._last_change is not None and started - self._last_change > 2 * self._period:
+                self._last_change = None  # the world has been still: the next change starts a new run
+        if changed:
+            self._wake.wait(self._grid.wait(time.monotonic()))
+        else:
+            self._wake.wait(POLL_S if self._last_change is not None else self._period)
         return True
 
     def _current_renderer(self, world: Any) -> bool:
@@ -295,15 +306,11 @@ class FrameStreamer:
         self._renderer = self._make_renderer(world)
         return True
 
-    def _count_missed(self, started: float) -> int:
-        """Whole frame periods since the last frame of this run of changes that got no frame of their own."""
-        last, self._last_change = self._last_change, started
-        if last is None:
-            return 0
-        return max(0, int((started - last) / self._period + 0.5) - 1)
-
-    def _publish(self, renderer: Renderer, started: float) -> None:
-        missed = self._count_missed(started)
+    def _publish(self, renderer: Renderer, started: float, late: int) -> None:
+        """Draw, encode and hand out a frame; `late`: grid slots that passed with a change waiting and no frame
+        (counted as missed only within a run of changes: a world at rest asks for no frames)."""
+        missed = late if self._last_change is not None else 0
+        self._last_change = started
         t0 = time.monotonic()
         shape = (renderer.height, renderer.width, 3)
         if self._pixels is None or self._pixels.shape != shape:
