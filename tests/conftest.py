@@ -11,6 +11,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
 
 import pytest  # noqa: E402 - after the environment above
+from world_snapshots import restored
 
 
 @pytest.fixture(scope="module")
@@ -24,6 +25,18 @@ def objects_world():
 @pytest.fixture
 def world(objects_world):
     """The objects scene, put back as it was after each test. A module with its own `world` fixture wins."""
-    snap = objects_world.snapshot()
-    yield objects_world
-    objects_world.restore(snap)
+    yield from restored(objects_world)
+
+
+@pytest.fixture(scope="module")
+def feeding_world():
+    """One feeding scene per test module."""
+    from skillcomposer.sim.world import World
+
+    return World("feeding")
+
+
+@pytest.fixture
+def feeding(feeding_world):
+    """The feeding scene, put back as it was after each test."""
+    yield from restored(feeding_world)

@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 from test_sim_grasp import tear_mid_move
+from world_snapshots import restored
 
 from skillcomposer.program.model import Call
 from skillcomposer.sim import grip, observe
@@ -50,16 +51,12 @@ def cut_objects():
 
 @pytest.fixture
 def cut(cut_objects):
-    snap = cut_objects.snapshot()
-    yield cut_objects
-    cut_objects.restore(snap)
+    yield from restored(cut_objects)
 
 
 @pytest.fixture
 def world(objects):
-    snap = objects.snapshot()
-    yield objects
-    objects.restore(snap)
+    yield from restored(objects)
 
 
 def test_grasp_and_release_keep_held_weld_and_fingers_in_step(world):

@@ -10,7 +10,7 @@ import pytest
 from skillcomposer.program import SchemaStore, SceneFacts, bind, validate
 from skillcomposer.program.model import Call
 from skillcomposer.sim import carry, observe
-from test_sim_primitives import C, feeding, feeding_world  # noqa: F401 (shared fixtures)
+from test_sim_primitives import C
 
 
 def in_hand_drift(world, name):

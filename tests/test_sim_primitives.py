@@ -11,19 +11,6 @@ import pytest
 from skillcomposer.program.model import Call
 from skillcomposer.sim import observe
 from skillcomposer.sim import predicates as P
-from skillcomposer.sim.world import World
-
-
-@pytest.fixture(scope="module")
-def feeding_world():
-    return World("feeding")
-
-
-@pytest.fixture
-def feeding(feeding_world):
-    snap = feeding_world.snapshot()
-    yield feeding_world
-    feeding_world.restore(snap)
 
 
 def C(fn, **args):

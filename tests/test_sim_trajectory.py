@@ -10,18 +10,9 @@ from skillcomposer.program.model import Call
 from skillcomposer.sim.trajectory import PERIOD, Recorder, full_states, recording
 
 
-@pytest.fixture(scope="module")
-def world():
-    from skillcomposer.sim.world import World
-
-    return World("feeding")
-
-
 @pytest.fixture
-def w(world):
-    snap = world.snapshot()
-    yield world
-    world.restore(snap)
+def w(feeding):  # the feeding scene (tests/conftest.py), restored after each test
+    return feeding
 
 
 def test_a_motion_is_sampled_at_the_period_and_at_its_end(w):
