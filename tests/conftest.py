@@ -11,15 +11,13 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
 
 import pytest  # noqa: E402 - after the environment above
-from world_snapshots import restored
+from world_snapshots import restored, scene
 
 
 @pytest.fixture(scope="module")
 def objects_world():
     """One objects scene per test module (building it costs about a second)."""
-    from skillcomposer.sim.world import World  # here, not at the top: collecting must not load mujoco
-
-    return World("objects")
+    return scene("objects")
 
 
 @pytest.fixture
@@ -31,9 +29,7 @@ def world(objects_world):
 @pytest.fixture(scope="module")
 def feeding_world():
     """One feeding scene per test module."""
-    from skillcomposer.sim.world import World
-
-    return World("feeding")
+    return scene("feeding")
 
 
 @pytest.fixture

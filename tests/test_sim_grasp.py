@@ -6,11 +6,11 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from test_sim_primitives import C
 
-from skillcomposer.program import SchemaStore, SceneFacts, bind, validate
+from skillcomposer.program import SceneFacts, SchemaStore, bind, validate
 from skillcomposer.program.model import Call
 from skillcomposer.sim import carry, observe
-from test_sim_primitives import C
 
 
 def in_hand_drift(world, name):

@@ -12,3 +12,10 @@ def restored(world: Any) -> Iterator[Any]:
     snap = world.snapshot()
     yield world
     world.restore(snap)
+
+
+def scene(name: str) -> Any:
+    """A real World of the named scene; mujoco is imported only when a test asks for one (collecting must not)."""
+    from skillcomposer.sim.world import World
+
+    return World(name)
