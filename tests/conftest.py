@@ -14,25 +14,20 @@ import pytest  # noqa: E402 - after the environment above
 from world_snapshots import restored, scene
 
 
-@pytest.fixture(scope="module")
-def objects_world():
-    """One objects scene per test module (building it costs about a second)."""
-    return scene("objects")
+def scene_fixtures(name: str, each: str):
+    """Two fixtures for a scene: `<name>_world`, one World per test module (building one costs about a second),
+    and `each`, that World put back as it was after every test. A module with its own fixture of a name wins."""
+
+    @pytest.fixture(scope="module", name=f"{name}_world")
+    def built():
+        return scene(name)
+
+    @pytest.fixture(name=each)
+    def per_test(request):
+        yield from restored(request.getfixturevalue(f"{name}_world"))
+
+    return built, per_test
 
 
-@pytest.fixture
-def world(objects_world):
-    """The objects scene, put back as it was after each test. A module with its own `world` fixture wins."""
-    yield from restored(objects_world)
-
-
-@pytest.fixture(scope="module")
-def feeding_world():
-    """One feeding scene per test module."""
-    return scene("feeding")
-
-
-@pytest.fixture
-def feeding(feeding_world):
-    """The feeding scene, put back as it was after each test."""
-    yield from restored(feeding_world)
+objects_world, world = scene_fixtures("objects", "world")
+feeding_world, feeding = scene_fixtures("feeding", "feeding")
