@@ -24,6 +24,7 @@ sys.path.insert(0, str(ROOT / "tests"))  # the tests' real-server helper: one wa
 
 from ui_server import ui_server
 
+from skillcomposer.ui.app import CAMERA_FPS
 from skillcomposer.ui.stream import dropped_frames
 
 CHROMIUM = "/usr/bin/chromium"
@@ -136,7 +137,7 @@ def report(label: str, r: dict) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--detail", nargs="+", default=["auto"], choices=("auto", "full", "reduced", "coarse", "fast"))
-    ap.add_argument("--fps", type=float, default=30.0)
+    ap.add_argument("--fps", type=float, default=CAMERA_FPS)
     ap.add_argument("--prompt", default="Stack all the cubes")
     ap.add_argument("--trace", action="store_true", help="also a Chromium timeline trace, summarised")
     ap.add_argument("--ways", nargs="+", default=["direct", "gradio"], choices=("direct", "gradio"),

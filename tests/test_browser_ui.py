@@ -66,18 +66,23 @@ def open_page(browser, url):
     return ctx, page
 
 
-# The picture the <img> shows, as the page decoded it (its src is a blob URL when the direct stream is read).
-DRAWN = """img => { const c = document.createElement("canvas"); c.width = img.naturalWidth;
-  c.height = img.naturalHeight; c.getContext("2d").drawImage(img, 0, 0); return c.toDataURL("image/png"); }"""
+# The picture the camera shows, as the page decoded it: the canvas while the direct stream draws there, else the
+# <img> that Gradio's data URIs go to.
+DRAWN = """cam => { const c = cam.querySelector("canvas.sc-camcanvas"), img = cam.querySelector("img.sc-camimg");
+  if (c && !c.hidden) return c.toDataURL("image/png");
+  const d = document.createElement("canvas"); d.width = img.naturalWidth; d.height = img.naturalHeight;
+  d.getContext("2d").drawImage(img, 0, 0); return d.toDataURL("image/png"); }"""
+SHOWN = """cam => { const c = cam.querySelector("canvas.sc-camcanvas");
+  return c && !c.hidden ? "canvas" : cam.querySelector("img.sc-camimg").src.slice(0, 60); }"""
 
 
 def frame(page) -> np.ndarray:
     """The image the camera shows now, decoded."""
     from PIL import Image
 
-    src = page.eval_on_selector("#sc-camera img.sc-camimg", "img => img.src")
-    assert src.startswith(("blob:", "data:image/jpeg;base64,")), src[:60]
-    png = page.eval_on_selector("#sc-camera img.sc-camimg", DRAWN)
+    shown = page.eval_on_selector("#sc-camera .sc-cam", SHOWN)
+    assert shown == "canvas" or shown.startswith("data:image/jpeg;base64,"), shown
+    png = page.eval_on_selector("#sc-camera .sc-cam", DRAWN)
     image = Image.open(io.BytesIO(base64.b64decode(png.split(",", 1)[1])))
     assert image.size == (640, 480), image.size
     return np.asarray(image.convert("L"), dtype=float)

@@ -43,6 +43,7 @@ def test_message_uri_is_an_svg_with_the_text_escaped():
 
 def test_template_keeps_one_img_and_js_counts_loads():
     assert stream.TEMPLATE.count("<img") == 1 and "${value}" in stream.TEMPLATE
+    assert stream.TEMPLATE.count('<canvas class="sc-camcanvas" width="640" height="480" hidden') == 1
     assert "__scFrames" in stream.camera_js()
 
 
@@ -102,4 +103,4 @@ def test_the_link_rides_in_the_placeholders_fragment():
     assert uri.startswith(stream.PLACEHOLDER) and uri.endswith("#sc-stream=/sc-camera/abc")
     assert "#" not in stream.PLACEHOLDER  # the only fragment is the link
     js = stream.camera_js()
-    assert "#sc-stream=" in js and "fetch(" in js and "createObjectURL" in js
+    assert "#sc-stream=" in js and "fetch(" in js and "ImageDecoder" in js and "canvas.sc-camcanvas" in js

@@ -21,8 +21,10 @@ from typing import Protocol
 POLL_SECONDS = 0.008  # how often the generator looks for a new frame: a quarter of a frame at 30 fps
 PLACEHOLDER = ("data:image/svg+xml;utf8,<svg xmlns='http://www.w3.org/2000/svg' width='640' height='480'>"
                "<rect width='100%25' height='100%25' fill='%23223'/></svg>")
+# The <img> shows Gradio's data URIs; the canvas over it, the direct stream's frames (assets/camera.js).
 TEMPLATE = ('<div class="sc-cam"><img class="sc-camimg" alt="live camera view of the robot" width="640" '
-            'height="480" src="${value}"><div class="sc-fps"></div></div>')
+            'height="480" src="${value}"><canvas class="sc-camcanvas" width="640" height="480" hidden '
+            'aria-label="live camera view of the robot"></canvas><div class="sc-fps"></div></div>')
 
 
 class FrameSource(Protocol):

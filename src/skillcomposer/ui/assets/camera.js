@@ -1,12 +1,13 @@
 // Runs once when the camera component mounts (`element` is its root). Counts frames actually decoded and drawn
-// (an <img> fires `load` per new src) and shows frames per second over the image. The count is also on
-// window.__scFrames so a browser test can measure what the page draws, not what the server sends.
+// and shows frames per second over the image. The count is also on window.__scFrames so a browser test can
+// measure what the page draws, not what the server sends.
 // Each frame's JPEG starts with a comment "sc n=<frame> m=<missed> d=<detail>" (ui/streamer.py): gaps in n are
-// frames the server rendered that this page never drew, m counts ticks the server could not render in time.
+// frames the server rendered that this page never drew, m counts grid slots the server could not render in time.
 // Frames come one of two ways. The server's first value is a placeholder whose fragment names this tab's direct
-// stream (ui/camera_route.py): read with fetch(), each frame a 4-byte length and a JPEG, shown from a blob URL,
-// with no base64 or Gradio message per frame. Until that stream is read (or if it ends), frames come as data
-// URIs through Gradio's own stream, as before.
+// stream (ui/camera_route.py): read with fetch(), each frame a 4-byte length and a JPEG, decoded from the bytes
+// (ImageDecoder, else createImageBitmap) and drawn on the canvas over the <img>: no base64, no Gradio message, no
+// blob URL for the browser process to serve and no image tiles to raster per frame. Until that stream is read
+// (or if it ends), frames come as data URIs into the <img> through Gradio's own stream, as before.
 window.__scFrames = window.__scFrames || 0;
 window.__scFrameTimes = window.__scFrameTimes || [];  // performance.now() of recent drawn frames
 window.__scFrameInfo = window.__scFrameInfo || [];  // {t, n, m, d} of recent drawn frames, when tagged
@@ -19,33 +20,43 @@ function parseTag(head) {  // head: the first bytes of a JPEG, as a string of ch
   const m = /^sc n=(\d+) m=(\d+) d=(\w+)/.exec(head.substr(6, len - 2));
   return m ? { n: Number(m[1]), m: Number(m[2]), d: m[3] } : null;
 }
-const blobTags = new Map();  // blob URL -> its frame's tag, until drawn or passed over
 function frameTag(src) {
-  if (src.startsWith("blob:")) return blobTags.get(src) || null;
   if (!src.startsWith(JPEG_URI)) return null;
   let head;
   try { head = atob(src.substr(JPEG_URI.length, 96)); } catch (e) { return null; }
   return parseTag(head);
 }
-function camImg() { return element.querySelector("img.sc-camimg"); }
-function showJpeg(bytes) {
-  const img = camImg();
-  if (!img) return;
-  const url = URL.createObjectURL(new Blob([bytes], { type: "image/jpeg" }));
-  blobTags.set(url, parseTag(String.fromCharCode.apply(null, bytes.subarray(0, 72))));
-  img.src = url;
-}
-let shownBlob = "";
-function doneWith(src) {  // a frame was drawn: free its predecessor and every frame passed over before it
-  if (!src.startsWith("blob:")) return;
-  for (const url of [...blobTags.keys()]) {
-    if (url === src) break;
-    URL.revokeObjectURL(url);
-    blobTags.delete(url);
+function camCanvas() { return element.querySelector("canvas.sc-camcanvas"); }
+async function decodeJpeg(bytes) {  // an image drawImage takes; close() it after
+  if (typeof ImageDecoder !== "undefined") {
+    const decoder = new ImageDecoder({ data: bytes, type: "image/jpeg" });
+    try { return (await decoder.decode()).image; } finally { decoder.close(); }
   }
-  blobTags.delete(src);
-  if (shownBlob) URL.revokeObjectURL(shownBlob);
-  shownBlob = src;
+  return createImageBitmap(new Blob([bytes], { type: "image/jpeg" }));
+}
+let newest = null;  // the latest frame not yet decoded: one that a newer one overtakes is never decoded
+let drawing = false;
+async function drawFrames() {
+  drawing = true;
+  try {
+    while (newest) {
+      const bytes = newest;
+      newest = null;
+      let image;
+      try { image = await decodeJpeg(bytes); } catch (e) { continue; }
+      const canvas = camCanvas();
+      if (canvas) {
+        canvas.getContext("2d").drawImage(image, 0, 0, canvas.width, canvas.height);
+        canvas.hidden = false;
+        counted(parseTag(String.fromCharCode.apply(null, bytes.subarray(0, 72))));
+      }
+      image.close();
+    }
+  } finally { drawing = false; }
+}
+function showJpeg(bytes) {
+  newest = bytes;
+  if (!drawing) drawFrames();
 }
 let reading = "";
 async function readStream(path) {
@@ -75,21 +86,17 @@ async function readStream(path) {
   } catch (e) {
     // the tab is closing or the server went away: Gradio's own stream takes over again
   } finally {
-    if (reading === path) { reading = ""; window.__scStream = ""; }
+    if (reading === path) {
+      reading = "";
+      window.__scStream = "";
+      const canvas = camCanvas();
+      if (canvas) canvas.hidden = true;  // Gradio's stream fills the <img> again
+    }
   }
 }
 let recent = [];
 let detail = "";  // the detail of the last drawn frame, shown beside the fps: a step down is not hidden
-element.addEventListener("load", (ev) => {
-  if (!ev.target || !ev.target.classList || !ev.target.classList.contains("sc-camimg")) return;
-  const src = ev.target.src;
-  if (src.startsWith("data:image/svg")) {
-    const at = src.indexOf(LINK);
-    if (at >= 0 && reading !== src.substr(at + LINK.length)) readStream(src.substr(at + LINK.length));
-    return;
-  }
-  const tag = frameTag(src);
-  doneWith(src);
+function counted(tag) {  // a frame was drawn
   window.__scFrames += 1;
   const now = performance.now();
   window.__scFrameTimes.push(now);
@@ -101,6 +108,16 @@ element.addEventListener("load", (ev) => {
   }
   recent.push(now);
   while (recent.length && now - recent[0] > 2000) recent.shift();
+}
+element.addEventListener("load", (ev) => {
+  if (!ev.target || !ev.target.classList || !ev.target.classList.contains("sc-camimg")) return;
+  const src = ev.target.src;
+  if (src.startsWith("data:image/svg")) {
+    const at = src.indexOf(LINK);
+    if (at >= 0 && reading !== src.substr(at + LINK.length)) readStream(src.substr(at + LINK.length));
+    return;
+  }
+  counted(frameTag(src));
 }, true);
 setInterval(() => {
   const now = performance.now();
