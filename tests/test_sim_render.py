@@ -137,6 +137,20 @@ def test_the_draw_copy_follows_colour_changes_and_leaves_the_world_model_alone(w
     assert np.array_equal(m.geom_size[m.geom_type == mujoco.mjtGeom.mjGEOM_PLANE, 2], floor_grid)
 
 
+def test_a_second_reduced_copy_reuses_the_clustering_and_equals_a_fresh_one(world):
+    from skillcomposer.sim import meshlod
+
+    m, cell = world.model, R.COARSE_CELL_M * 1.25  # a cell no other test clusters with
+    first = meshlod.reduced_model(m, cell)
+    assert any(key[1] == cell for key in meshlod._CLUSTERED)  # kept after the first time
+    again = meshlod.reduced_model(m, cell)
+    assert np.array_equal(again.mesh_facenum, first.mesh_facenum) and np.array_equal(again.mesh_face, first.mesh_face)
+    mid = meshlod.visual_mesh_ids(m)[0]
+    va, nv, fa, nf = (int(a[mid]) for a in (m.mesh_vertadr, m.mesh_vertnum, m.mesh_faceadr, m.mesh_facenum))
+    kept, faces = meshlod.cluster_faces(m.mesh_vert[va:va + nv], m.mesh_face[fa:fa + nf], cell)
+    assert np.array_equal(again.mesh_face[fa:fa + len(kept)], faces) and again.mesh_facenum[mid] == len(kept)
+
+
 def test_cluster_faces_drops_collapsed_and_duplicate_faces():
     from skillcomposer.sim.meshlod import cluster_faces
 

@@ -14,6 +14,8 @@ the physics model are never touched: the copy is for a renderer's GL context onl
 from __future__ import annotations
 
 import copy
+import hashlib
+import threading
 from typing import Any
 
 import numpy as np
@@ -78,11 +80,30 @@ def reduced_model(model: Any, cell: float, group: int = VISUAL_GROUP) -> Any:
     return out
 
 
+# Clustered faces by mesh content and cell: a camera stepping between details (ui/streamer.py) and every tab's
+# world (the same Panda meshes) would otherwise cluster the same meshes again, about 0.25 s of CPU each time.
+_CLUSTERED: dict[tuple[bytes, float], tuple[np.ndarray, np.ndarray]] = {}
+_CLUSTERED_LOCK = threading.Lock()
+
+
+def _clustered(vertices: np.ndarray, faces: np.ndarray, cell: float) -> tuple[np.ndarray, np.ndarray]:
+    digest = hashlib.blake2b(np.ascontiguousarray(vertices).tobytes(), digest_size=16)
+    digest.update(np.ascontiguousarray(faces).tobytes())
+    key = (digest.digest(), float(cell))
+    with _CLUSTERED_LOCK:
+        hit = _CLUSTERED.get(key)
+    if hit is None:
+        hit = cluster_faces(vertices, faces, cell)
+        with _CLUSTERED_LOCK:
+            _CLUSTERED[key] = hit
+    return hit
+
+
 def _reduce_in_place(m: Any, cell: float, group: int = VISUAL_GROUP) -> None:
     for mid in visual_mesh_ids(m, group):
         va, nv = int(m.mesh_vertadr[mid]), int(m.mesh_vertnum[mid])
         fa, nf = int(m.mesh_faceadr[mid]), int(m.mesh_facenum[mid])
-        kept, faces = cluster_faces(m.mesh_vert[va:va + nv], m.mesh_face[fa:fa + nf], cell)
+        kept, faces = _clustered(m.mesh_vert[va:va + nv], m.mesh_face[fa:fa + nf], cell)
         k = len(kept)
         # Fancy indexing copies, so each right-hand side is read in full before its slice is overwritten.
         m.mesh_face[fa:fa + k] = faces
