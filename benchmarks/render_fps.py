@@ -4,6 +4,7 @@ level, interleaved round by round in one run so a loaded machine weighs on all o
 then wall-clock breakdowns and the FrameStreamer's achieved rate per detail while physics runs in another thread.
 
     MUJOCO_GL=egl .venv/bin/python benchmarks/render_fps.py [--frames 150] [--scene objects] [--quality 80]
+    MUJOCO_GL=egl .venv/bin/python benchmarks/render_fps.py --stages   # CPU per stage (update, GL, raster, ...)
 
 CPU time is the process's (time.process_time), which includes llvmpipe's raster threads; nothing else runs in
 the process during the CPU rounds. Prints figures only; nothing here is asserted (speed does not belong in tests).
@@ -25,6 +26,7 @@ import numpy as np
 
 from skillcomposer.sim import meshlod
 from skillcomposer.sim.render import REDUCED_CELL_M, Renderer, gl_backend
+from skillcomposer.ui.app import CAMERA_FPS
 from skillcomposer.ui.jpeg import encode_jpeg
 from skillcomposer.ui.stream import data_uri
 from skillcomposer.ui.streamer import FrameStreamer
@@ -175,6 +177,38 @@ def pipeline_cpu(world, camera: str, frames: int, quality: int, rounds: int = 5)
               f"({1 / med:5.1f} fps of CPU; pixels clearly unlike full: {clear * 100:4.1f}%)")
 
 
+def stage_cpu(world, camera: str, frames: int, quality: int) -> None:
+    """CPU ms per frame of each stage of a streamed frame, per detail: the figure that does not depend on load.
+    Thread CPU (time.thread_time) of the calling thread per stage; llvmpipe's raster threads are the process's
+    CPU over the GL calls minus the calling thread's."""
+    print(f"CPU ms per frame by stage (median of {frames}; load average {os.getloadavg()[0]:.1f}):")
+    print(f"  {'detail':8s} {'update':>7s} {'GL calls':>9s} {'raster thr':>10s} {'readback':>9s} {'JPEG':>6s} "
+          f"{'all':>6s}  JPEG bytes")
+    for detail in ("full", "reduced", "coarse", "fast"):
+        with Renderer(world, 640, 480, detail=detail) as r:
+            r.render(camera)  # warm-up: the first frame uploads meshes and textures
+            mj, buf = r._renderer, np.empty((480, 640, 3), np.uint8)  # a measurement: mujoco's stages one by one
+            cols: dict[str, list[float]] = {k: [] for k in ("update", "gl", "raster", "read", "jpeg", "all")}
+            for n in range(frames):
+                step_world(world, 2)
+                p0, t0 = time.process_time(), time.thread_time()
+                r.update_scene(camera)
+                p1, t1 = time.process_time(), time.thread_time()
+                mujoco.mjr_render(mj._rect, mj._scene, mj._mjr_context)
+                t2 = time.thread_time()
+                mujoco.mjr_readPixels(buf, None, mj._rect, mj._mjr_context)
+                image = np.flipud(buf)
+                p3, t3 = time.process_time(), time.thread_time()
+                jpeg = encode_jpeg(np.ascontiguousarray(image), quality, comment=f"sc n={n} m=0 d={detail}")
+                p4, t4 = time.process_time(), time.thread_time()
+                for k, v in (("update", t1 - t0), ("gl", t2 - t1), ("raster", (p3 - p1) - (t3 - t1)),
+                             ("read", t3 - t2), ("jpeg", t4 - t3), ("all", p4 - p0)):
+                    cols[k].append(v)
+        med = {k: statistics.median(v) * 1000 for k, v in cols.items()}
+        print(f"  {detail:8s} {med['update']:7.2f} {med['gl']:9.2f} {med['raster']:10.2f} {med['read']:9.2f} "
+              f"{med['jpeg']:6.2f} {med['all']:6.2f}  {len(jpeg)}")
+
+
 def report(label: str, t: dict[str, list[float]]) -> None:
     render = [u + d for u, d in zip(t["update"], t["draw"], strict=True)]
     total = [r + e for r, e in zip(render, t["encode"], strict=True)]
@@ -220,6 +254,7 @@ def main() -> None:
     ap.add_argument("--stream-seconds", type=float, default=5.0)
     ap.add_argument("--skip-slow", action="store_true", help="skip the shadows+MSAA comparison")
     ap.add_argument("--walls", action="store_true", help="also the wall-clock breakdown per detail")
+    ap.add_argument("--stages", action="store_true", help="only the CPU per stage and detail, then stop")
     args = ap.parse_args()
 
     world, what = load_world(args.scene)
@@ -227,6 +262,9 @@ def main() -> None:
     print(f"scene: {what}; camera {args.camera!r}; 640x480; backend {gl_backend()}; "
           f"{os.cpu_count()} CPUs ({platform.processor() or platform.machine()}); "
           f"load average {load[0]:.2f}; mujoco {mujoco.__version__}")
+    if args.stages:
+        stage_cpu(world, args.camera, args.frames, args.quality)
+        return
     pipeline_cpu(world, args.camera, args.frames, args.quality)
     if args.walls:
         for detail in ("full", "reduced", "coarse", "fast"):
@@ -236,7 +274,7 @@ def main() -> None:
         report("shadows + reflections + MSAA on, 10 frames",
                time_renderer(world, args.camera, 10, args.quality, shadows=True, reflections=True, msaa=True))
     for detail in ("full", "reduced", "auto"):
-        streamer_fps(world, args.camera, args.stream_seconds, 30.0, args.quality, detail)
+        streamer_fps(world, args.camera, args.stream_seconds, CAMERA_FPS, args.quality, detail)
     print(f"load average at the end: {os.getloadavg()[0]:.2f}")
 
 
