@@ -1,5 +1,6 @@
 import asyncio
 import base64
+import contextlib
 
 import pytest
 from ui_fakes import FakeStreamer, FakeWorld
@@ -104,3 +105,22 @@ def test_the_link_rides_in_the_placeholders_fragment():
     assert "#" not in stream.PLACEHOLDER  # the only fragment is the link
     js = stream.camera_js()
     assert "#sc-stream=" in js and "fetch(" in js and "ImageDecoder" in js and "canvas.sc-camcanvas" in js
+
+
+def test_a_tab_served_another_way_is_asked_again_rarely():
+    # While the tab reads its direct stream, current() is None: the generator must not spin at the frame poll.
+    asked, alive = [], [True]
+
+    def current():
+        asked.append(1)
+
+    async def run():
+        gen = stream.jpegs(current, lambda: alive[0], poll=0.001)
+        task = asyncio.ensure_future(gen.__anext__())
+        await asyncio.sleep(0.35)
+        alive[0] = False
+        with contextlib.suppress(StopAsyncIteration):
+            await task
+
+    asyncio.run(run())
+    assert 1 <= len(asked) <= 0.35 / stream.UNSERVED_POLL_SECONDS + 2  # a sleep may run long, never short

@@ -18,7 +18,10 @@ from collections.abc import AsyncIterator, Callable
 from importlib import resources
 from typing import Protocol
 
-POLL_SECONDS = 0.008  # how often the generator looks for a new frame: a quarter of a frame at 30 fps
+POLL_SECONDS = 0.008  # how often the generator looks for a new frame: a third of a frame at 40 fps
+# How often it asks again while there is nothing to send (the tab reads its direct stream instead): the way back
+# to Gradio's stream, when that one ends, is this much slower; every open tab no longer wakes 125 times a second.
+UNSERVED_POLL_SECONDS = 0.1
 PLACEHOLDER = ("data:image/svg+xml;utf8,<svg xmlns='http://www.w3.org/2000/svg' width='640' height='480'>"
                "<rect width='100%25' height='100%25' fill='%23223'/></svg>")
 # The <img> shows Gradio's data URIs; the canvas over it, the direct stream's frames (assets/camera.js).
@@ -57,7 +60,7 @@ async def jpegs(current: Callable[[], FrameSource | None], alive: Callable[[], b
                 if jpeg is not None:
                     last = key
                     yield jpeg
-        await asyncio.sleep(poll)
+        await asyncio.sleep(poll if source is not None else max(poll, UNSERVED_POLL_SECONDS))
 
 
 async def frames(current: Callable[[], FrameSource | None], alive: Callable[[], bool],
