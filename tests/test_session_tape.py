@@ -11,6 +11,7 @@ import pytest
 
 from skillcomposer.config import ConfigError, load_config
 from skillcomposer.session import Session
+from skillcomposer.sim.tape import STREAM_FPS
 from skillcomposer.sim.trajectory import recording
 from skillcomposer.ui.pacing import Pacer
 
@@ -67,7 +68,7 @@ def test_the_ui_pacer_plays_the_taped_frames_at_real_speed():
     times = [t for t, _ in seen]
     duration = times[-1] - t0
     assert duration > 1.0 and all(b > a for a, b in pairwise(times))
-    assert len(seen) == pytest.approx(duration * 30, rel=0.06)  # the camera's 30 frames per second
+    assert len(seen) == pytest.approx(duration * STREAM_FPS, rel=0.06)  # one per control chunk, above the camera
     assert len({q for _, q in seen}) > 0.8 * len(seen)  # each frame shows the arm somewhere new
     assert sum(slept) == pytest.approx(duration - (times[0] - t0), rel=0.01)  # the viewer waits real time
 

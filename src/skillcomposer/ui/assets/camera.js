@@ -46,7 +46,7 @@ async function drawFrames() {
       try { image = await decodeJpeg(bytes); } catch (e) { continue; }
       const canvas = camCanvas();
       if (canvas) {
-        canvas.getContext("2d").drawImage(image, 0, 0, canvas.width, canvas.height);
+        canvas.getContext("2d", { alpha: false }).drawImage(image, 0, 0, canvas.width, canvas.height);
         canvas.hidden = false;
         counted(parseTag(String.fromCharCode.apply(null, bytes.subarray(0, 72))));
       }
