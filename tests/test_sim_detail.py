@@ -60,6 +60,32 @@ def test_does_not_step_up_when_the_prediction_would_not_fit():
     assert feed(ladder, 0.015, 50, clock) == [] and ladder.level == "reduced"  # 45 ms predicted: no
 
 
+def test_a_step_up_taken_back_at_once_doubles_the_next_hold_and_one_that_lasts_resets_it():
+    clock = Clock()
+    ladder = DetailLadder(LEVELS, period=0.033, window=5, hold_s=2.0, clock=clock)
+    feed(ladder, 0.060, 5, clock)  # full does not fit: reduced; full is 2x reduced here
+    feed(ladder, 0.030, 5, clock)
+    holds = []
+    for _ in range(4):  # the load comes and goes: up after the hold, down again at once
+        waited = 0.0
+        while feed(ladder, 0.010, 1, clock) != ["full"]:
+            waited += 0.033
+        holds.append(waited)
+        assert feed(ladder, 0.060, 5, clock) == ["reduced"]
+        feed(ladder, 0.030, 5, clock)
+    assert holds[1] > 1.8 * holds[0] and holds[2] > 1.8 * holds[1]  # each flap doubles the wait...
+    assert holds[3] <= ladder.max_hold_s + 0.1  # ...up to max_hold_s
+    while feed(ladder, 0.010, 1, clock) != ["full"]:
+        pass
+    clock.t += ladder.max_hold_s  # full lasts this time
+    assert feed(ladder, 0.060, 5, clock) == ["reduced"]
+    feed(ladder, 0.030, 5, clock)
+    start = clock.t
+    while feed(ladder, 0.010, 1, clock) != ["full"]:
+        pass
+    assert clock.t - start < 2.0 + 0.5  # back to the base hold
+
+
 def test_rejects_nonsense():
     with pytest.raises(ValueError, match="at least one"):
         DetailLadder((), period=0.1)
@@ -70,4 +96,5 @@ def test_rejects_nonsense():
 def test_settings_come_from_the_data_file_with_every_key():
     cfg = settings()
     assert 0 < cfg.reduced_cell_m < 0.02 and cfg.auto_window >= 1 and 0 < cfg.up_margin < 1 and cfg.hold_s >= 0
+    assert cfg.max_hold_s >= cfg.hold_s
     assert DetailLadder(LEVELS, period=0.033).record(0.1) is None  # defaults from the file: a window to fill

@@ -30,6 +30,7 @@ class RenderSettings:
     auto_window: int
     up_margin: float
     hold_s: float
+    max_hold_s: float
     poll_s: float
 
 
@@ -62,12 +63,15 @@ class DetailLadder:
         import time
 
         self.levels, self.period, self.hold_s = levels, period, hold_s
+        self.max_hold_s = max(hold_s, settings().max_hold_s)
+        self._hold = hold_s  # the hold now: doubled after each step up that did not last (see _move)
         self._clock = clock or time.monotonic
         self._times: deque[float] = deque(maxlen=window)
         self._index = 0
         self._since = self._clock()
         self._ratios: dict[int, float] = {}  # level i -> (median at i) / (median at i + 1), measured at the switch
         self._down_from: float | None = None  # the median that made us step down, until the lower one is known
+        self._went_up = False  # whether the last move was a step up
 
     @property
     def level(self) -> str:
@@ -85,14 +89,24 @@ class DetailLadder:
             self._down_from = median
             return self._move(+1)
         upper = self._index - 1
-        held = self._clock() - self._since < self.hold_s
+        held = self._clock() - self._since < self._hold
         if upper >= 0 and not held and upper in self._ratios \
                 and median * self._ratios[upper] <= UP_MARGIN * self.period:
             return self._move(-1)
         return None
 
     def _move(self, step: int) -> str:
+        """step +1: one level down, -1: one up. A step down within the hold after a step up means that step up
+        was wrong (on a shared machine the load changes by the second): the next step up waits twice as long,
+        up to max_hold_s, because every switch rebuilds a GL context and costs frames. A level stepped up to
+        that lasts a whole hold brings the wait back to hold_s."""
+        now = self._clock()
+        if self._went_up and now - self._since >= self._hold:
+            self._hold = self.hold_s
+        elif self._went_up and step > 0:
+            self._hold = min(2 * self._hold, self.max_hold_s)
+        self._went_up = step < 0
         self._index += step
         self._times.clear()
-        self._since = self._clock()
+        self._since = now
         return self.level
