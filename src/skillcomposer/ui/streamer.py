@@ -110,7 +110,7 @@ class FrameStreamer:
         self._dirty = True
         self._jpeg: bytes | None = None
         self._frames = 0
-        self._missed = 0  # frame ticks the world changed in but no frame was drawn (rendering fell behind)
+        self._missed = 0  # grid slots the world changed in but no frame was drawn (rendering fell behind)
         self._last_change: float | None = None  # when the previous frame of an unbroken run of changes began
         self._since: float | None = None  # since when the change now waiting for a frame may date
         self._last_print: bytes | None = None  # the world state and camera version the last frame drew
