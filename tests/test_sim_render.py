@@ -151,6 +151,20 @@ def test_a_second_reduced_copy_reuses_the_clustering_and_equals_a_fresh_one(worl
     assert np.array_equal(again.mesh_face[fa:fa + len(kept)], faces) and again.mesh_facenum[mid] == len(kept)
 
 
+def test_switching_detail_in_place_draws_what_a_new_renderer_of_that_detail_draws(world):
+    fresh = {}
+    for detail in R.DETAILS:
+        with R.Renderer(world, width=160, height=120, detail=detail) as r:
+            fresh[detail] = r.render("main")
+    with R.Renderer(world, width=160, height=120, detail="full") as r:
+        for detail in ("coarse", "fast", "reduced", "full", "fast", "coarse"):
+            r.set_detail(detail)
+            assert r.detail == detail and np.array_equal(r.render("main"), fresh[detail]), detail
+        with pytest.raises(ValueError, match="detail"):
+            r.set_detail("ultra")
+    assert len({fresh[d].tobytes() for d in R.DETAILS}) == len(R.DETAILS)  # the details do differ
+
+
 def test_cluster_faces_drops_collapsed_and_duplicate_faces():
     from skillcomposer.sim.meshlod import cluster_faces
 

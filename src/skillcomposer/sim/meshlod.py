@@ -100,17 +100,29 @@ def _clustered(vertices: np.ndarray, faces: np.ndarray, cell: float) -> tuple[np
 
 
 def _reduce_in_place(m: Any, cell: float, group: int = VISUAL_GROUP) -> None:
-    for mid in visual_mesh_ids(m, group):
-        va, nv = int(m.mesh_vertadr[mid]), int(m.mesh_vertnum[mid])
-        fa, nf = int(m.mesh_faceadr[mid]), int(m.mesh_facenum[mid])
-        kept, faces = _clustered(m.mesh_vert[va:va + nv], m.mesh_face[fa:fa + nf], cell)
+    set_cell(m, m, cell, group)
+
+
+def set_cell(m: Any, source: Any, cell: float | None, group: int = VISUAL_GROUP) -> list[int]:
+    """Rewrite `m`'s visual meshes from `source`'s (a model of the same sizes whose meshes are as shipped, or `m`
+    itself before any rewrite): clustered on `cell`, or as shipped for None. Returns the meshes rewritten, for a
+    GL context to upload again (sim/render.py switches detail in place that way)."""
+    ids = visual_mesh_ids(source, group)
+    for mid in ids:
+        va, nv = int(source.mesh_vertadr[mid]), int(source.mesh_vertnum[mid])
+        fa, nf = int(source.mesh_faceadr[mid]), int(source.mesh_facenum[mid])
+        if cell is None:
+            kept, faces = np.arange(nf), source.mesh_face[fa:fa + nf]
+        else:
+            kept, faces = _clustered(source.mesh_vert[va:va + nv], source.mesh_face[fa:fa + nf], cell)
         k = len(kept)
         # Fancy indexing copies, so each right-hand side is read in full before its slice is overwritten.
         m.mesh_face[fa:fa + k] = faces
-        m.mesh_facenormal[fa:fa + k] = m.mesh_facenormal[fa:fa + nf][kept]
-        if m.mesh_texcoordadr[mid] >= 0:
-            m.mesh_facetexcoord[fa:fa + k] = m.mesh_facetexcoord[fa:fa + nf][kept]
+        m.mesh_facenormal[fa:fa + k] = source.mesh_facenormal[fa:fa + nf][kept]
+        if source.mesh_texcoordadr[mid] >= 0:
+            m.mesh_facetexcoord[fa:fa + k] = source.mesh_facetexcoord[fa:fa + nf][kept]
         m.mesh_facenum[mid] = k
+    return ids
 
 
 def face_count(model: Any, group: int = VISUAL_GROUP) -> int:

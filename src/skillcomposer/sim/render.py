@@ -22,6 +22,7 @@ from typing import Any, Self
 
 import numpy as np
 
+from . import meshlod
 from .detail import settings
 from .render_camera import PRESET_NAMES, Camera, OrbitCamera, as_orbit, orbit_from_model_camera, preset
 from .render_gl import RenderError, RenderThreadError, Vec3, gl_backend, probe_gl_backend, select_gl_backend
@@ -62,9 +63,8 @@ class Renderer:
         self._model = world.model
         # The GL context draws a copy of the same sizes (so it draws the world's MjData) with cheaper planes and,
         # at "reduced" and "coarse", lighter meshes; the world's own model is never changed.
-        from .meshlod import draw_model
-
-        self._draw_model = draw_model(self._model, CELLS.get(detail), world.lock)
+        self._cell = CELLS.get(detail)
+        self._draw_model = meshlod.draw_model(self._model, self._cell, world.lock)
         self._owner = threading.get_ident()
         self.width, self.height = int(width), int(height)
         self.backend = gl_backend()
@@ -74,11 +74,7 @@ class Renderer:
         flags[mujoco.mjtRndFlag.mjRND_SHADOW] = shadows
         flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = reflections
         self._option = mujoco.MjvOption()
-        if detail == "fast":
-            # Menagerie's convention: group 2 holds the detailed visual meshes (the Panda's are ~135k faces, most
-            # of llvmpipe's per-frame work), group 3 the convex collision shapes (~3k faces).
-            self._option.geomgroup[2] = 0
-            self._option.geomgroup[3] = 1
+        self._show_groups(detail)
         self.detail = detail
         self._camera_names = {mujoco.mj_id2name(self._model, mujoco.mjtObj.mjOBJ_CAMERA, i)
                               for i in range(self._model.ncam)} - {None}
@@ -101,6 +97,29 @@ class Renderer:
         except Exception as e:  # GL errors come as ImportError, RuntimeError or ctypes errors depending on backend
             raise RenderError(f"cannot create a {self.backend} rendering context: {e}. "
                               "Try MUJOCO_GL=osmesa, or call select_gl_backend() before importing mujoco.") from e
+
+    def _show_groups(self, detail: str) -> None:
+        # Menagerie's convention: group 2 holds the detailed visual meshes (the Panda's are ~135k faces, most of
+        # llvmpipe's per-frame work), group 3 the convex collision shapes (~3k faces), drawn at "fast".
+        self._option.geomgroup[2] = int(detail != "fast")
+        self._option.geomgroup[3] = int(detail == "fast")
+
+    def set_detail(self, detail: str) -> None:
+        """Draw at another detail from now on, in this GL context: the visual meshes are rewritten in the draw
+        copy and uploaded again. A new context would cost far more (about 0.15 s to make and 0.3-0.4 s of CPU
+        for llvmpipe to compile its shaders again on the first frame, no frames meanwhile)."""
+        self._check_thread()
+        if detail not in DETAILS:
+            raise ValueError(f"detail must be one of {', '.join(DETAILS)}, got {detail!r}")
+        cell = CELLS.get(detail)
+        if cell != self._cell:  # at "fast" too: a mesh a visual geom uses may serve a shown geom as well
+            ids = meshlod.set_cell(self._draw_model, self._model, cell)  # no lock: nothing writes a model's meshes
+            self._renderer._gl_context.make_current()  # mujoco.Renderer keeps its context and MjrContext here
+            for mid in ids:
+                self._mj.mjr_uploadMesh(self._draw_model, self._renderer._mjr_context, mid)
+            self._cell = cell
+        self._show_groups(detail)
+        self.detail = detail
 
     @property
     def world(self) -> Any:

@@ -292,16 +292,21 @@ class FrameStreamer:
         return True
 
     def _current_renderer(self, world: Any) -> bool:
-        """Make a new Renderer when the detail or the world changed; True if it did (a redraw is due then).
+        """A new Renderer when the world changed, the same one at another detail when only that changed; True if
+        either happened (a redraw is due then).
 
         Outside world.lock: building its model copy and uploading meshes takes a while, and physics must not
         wait for it."""
-        if self._switch_to is None and self._renderer.is_current_for(world):
+        current = self._renderer.is_current_for(world)
+        if self._switch_to is None and current:
             return False
         if self._switch_to is not None:
             log.info("camera detail %s -> %s (frame budget %.0f ms)", self.detail, self._switch_to,
                      self._period * 1000)
             self.detail, self._switch_to = self._switch_to, None
+            if current:  # the same world: the same GL context, its meshes swapped
+                self._renderer.set_detail(self.detail)
+                return True
         self._renderer.close()
         self._renderer = self._make_renderer(world)
         return True
