@@ -16,8 +16,9 @@ auto_window: 10
 up_margin: 0.7
 hold_s: 5.0
 # A step up that had to be taken back within its hold doubles the next hold, up to this: at load 7-10 on the
-# shared 2-core machine the ladder went full/reduced/coarse/fast and back within one 19 s run, and each switch
-# cost 0.1-0.4 s of CPU and 0.3-1.1 s without frames (a new GL context; benchmarks/render_fps.py).
+# shared 2-core machine the ladder went full/reduced/coarse/fast and back within one 19 s run. Each switch costs
+# a re-upload of the visual meshes (5-120 ms of CPU, sim/render.py set_detail) and a window of frames drawn at
+# the wrong level before the ladder can tell.
 max_hold_s: 40.0
 # The stream (ui/streamer.py) draws a change at the next slot of its 1/fps frame grid and sleeps until that slot
 # after each frame. When a slot opens with nothing new, it looks for a change this often while the world may still
