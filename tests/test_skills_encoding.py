@@ -54,3 +54,25 @@ def test_paper_mode_encodes_programs_as_written():
     corpus = [nudge("Cube1", 0), nudge("Cube2", 0.0)]
     assert learn_with_settings(corpus, STORE, "paper").encoding == Encoding(None)
     assert learn(corpus, STORE, "paper").encoding == Encoding(None)
+
+
+def test_the_cost_as_written_is_the_paper_encodings_cost_and_leaves_the_terminator_out():
+    from skillcomposer.skills.encoding import written_cost
+    from skillcomposer.skills.terms import stitch_cost
+
+    prog = [Call("get_info", {})] + nudge("Cube1", 0.1)
+    corpus = [prog, nudge("Cube2", 0.2), nudge("Cube3", -0.1), [Call("release_object", {})]]
+    paper = encode_corpus(corpus, STORE, Encoding(None))
+    seq = encode_corpus(corpus, STORE, Encoding(TERMINATOR))
+    for i, text in enumerate(paper.texts):  # the paper's form is the program as written
+        assert written_cost(paper.originals[paper.where[i]]) == stitch_cost(text)
+    for i, text in enumerate(seq.texts):  # the terminator and its `then` cost 202 in every program
+        assert written_cost(seq.originals[seq.where[i]]) == stitch_cost(text) - 202
+    assert written_cost([Call("release_object", {})]) == 100  # a lone symbol, as Stitch counts it
+    result = learn_with_settings(corpus, STORE, "sequence")
+    before, after = result.written
+    assert before == sum(written_cost(p) for p in result.originals if p is not None)
+    assert after < before and result.written_ratio == before / after
+    # a macro call costs its function and the arguments it passes
+    call = next(c for p in result.programs if p for c in p if result.macro(c.function))
+    assert written_cost([call]) == 101 * (1 + len(call.args)) - 1

@@ -37,9 +37,9 @@ def test_corpus_files_and_markdown_on_the_reference():
     assert files and all(f.name.startswith("eval_") for f in files)
     from skillcomposer.skills.report import Row
 
-    row = Row("feeding", "sequence", 10, 1, 2.5, 2.0, 20, 10, ["a"], ["a"], [], ["a"], True, 0.5)
+    row = Row("feeding", "sequence", 10, 1, 2.5, 2.6, 2.0, 20, 10, ["a"], ["a"], [], ["a"], True, 0.5)
     text = markdown([row], REFERENCE)
-    assert "| feeding | sequence | 10 | 2.50x | 20 -> 10 (2.00x) | 1 | yes (`a`) | no | yes (`a`) | yes |" in text
+    assert "| feeding | sequence | 10 | 2.50x | 2.60x | 20 -> 10 (2.00x) | 1 | yes (`a`) | no | yes (`a`) | yes |" in text
 
 
 def test_table_command_on_a_small_copy_of_the_reference(tmp_path, capsys):
@@ -59,8 +59,8 @@ def test_table_command_on_a_small_copy_of_the_reference(tmp_path, capsys):
     assert main(["table", "--reference", str(tmp_path), "--out", str(out), "--no-benchmark"]) == 0
     text, held = out.read_text().split("## Held-out evaluation")
     rows = [line for line in text.splitlines() if line.startswith(("| objects", "| feeding", "| both"))]
-    assert len(rows) == 6 and all(line.split("|")[10].strip() == "yes" for line in rows)
+    assert len(rows) == 6 and all(line.split("|")[11].strip() == "yes" for line in rows)
     # one run per scene in the copy: learning on run 1 and testing on runs 4-5 finds nothing to test, honestly
     held_rows = [line for line in held.splitlines() if line.startswith(("| objects", "| feeding", "| both"))]
-    assert len(held_rows) == 6 and all(line.split("|")[10].strip() == "yes" for line in held_rows)
+    assert len(held_rows) == 6 and all(line.split("|")[12].strip() == "yes" for line in held_rows)
     assert main(["table", "--reference", str(tmp_path / "nope")]) == 2

@@ -99,6 +99,21 @@ def corpus_cost(texts: list[str]) -> int:
     return sum(stitch_cost(t) for t in texts)
 
 
+def written_cost(program: list[Call]) -> int:
+    """Stitch's cost of `program` as a program is written, whatever the encoding: its calls chained by `then` with
+    the last call last (the paper's form), each call its function and the arguments it passes (a macro call: its
+    parameters without a default). The sequence encoding's terminator symbol and the `then` before it are a device
+    for Stitch to see whole programs, not part of any program, and cost 202 in every one, before and after."""
+    symbols = sum(1 + len(c.args) for c in program) + max(0, len(program) - 1)
+    return 100 if symbols == 1 else 101 * symbols - 1
+
+
+def written_costs(before: list[list[Call] | None], after: list[list[Call] | None]) -> tuple[int, int]:
+    """The corpus's cost as written before and after rewriting (programs that could not be learned from left out)."""
+    pairs = [(b, a) for b, a in zip(before, after) if b is not None and a is not None]
+    return sum(written_cost(b) for b, _ in pairs), sum(written_cost(a) for _, a in pairs)
+
+
 def expand_learned(program: list[Call], macros: dict[str, LearnedMacro]) -> list[Call]:
     """Macro calls replaced by their bodies (parameters substituted); primitives unchanged."""
     out: list[Call] = []

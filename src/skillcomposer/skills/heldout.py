@@ -18,7 +18,7 @@ from pathlib import Path
 from ..program.model import Call
 from ..program.schemas import SchemaStore
 from . import stitch_backend
-from .encoding import Encoded, decode_program, encode_corpus, expand_learned
+from .encoding import Encoded, decode_program, encode_corpus, expand_learned, written_costs
 from .judge import LearnedMacro
 from .learner import LearnError, LearnResult
 from .terms import parse_term, stitch_cost
@@ -36,12 +36,18 @@ class HeldOut:
     uses: dict[str, int]  # stitch name -> macro calls in the rewritten held-out programs
     programs_using: int  # held-out programs (of two or more calls) that call at least one macro
     multi_call: int  # held-out programs of two or more calls (the only ones a macro could shorten)
+    written_before: int = 0  # cost as written (`encoding.written_cost`), before / after
+    written_after: int = 0
     rewritten: list[list[Call] | None] = field(default_factory=list)
     problems: list[str] = field(default_factory=list)  # programs that did not expand back exactly
 
     @property
     def ratio(self) -> float:
         return self.cost_before / self.cost_after if self.cost_after else 1.0
+
+    @property
+    def written_ratio(self) -> float:
+        return self.written_before / self.written_after if self.written_after else 1.0
 
     @property
     def call_ratio(self) -> float:
@@ -69,6 +75,7 @@ def evaluate(result: LearnResult, corpus: list[list[Call]], store: SchemaStore) 
         if expand_learned(prog, by_name) != orig:
             problems.append(f"held-out program {i} expands differently")
     multi = [p for o, p in zip(enc.originals, rewritten) if o is not None and len(o) >= 2]
+    written_before, written_after = written_costs(enc.originals, rewritten)
     return HeldOut(
         programs=sum(1 for o in enc.originals if o is not None),
         cost_before=cost_before,
@@ -78,6 +85,8 @@ def evaluate(result: LearnResult, corpus: list[list[Call]], store: SchemaStore) 
         uses=uses,
         programs_using=sum(1 for p in multi if p and any(c.function in uses for c in p)),
         multi_call=len(multi),
+        written_before=written_before,
+        written_after=written_after,
         rewritten=rewritten,
         problems=problems,
     )

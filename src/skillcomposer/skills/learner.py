@@ -42,6 +42,7 @@ from .encoding import (
     encode_corpus,
     expand_learned,
     with_uses,
+    written_costs,
 )
 from .generalize import callers, generalize
 from .judge import Judge, LearnedMacro, ParamTrace, _inline, _judge, body_key  # noqa: F401 - re-exported
@@ -155,6 +156,16 @@ class LearnResult:
     def ratio(self) -> float:
         """Stitch's compression ratio: corpus cost before / after (1.0 when nothing was learned)."""
         return self.cost_before / self.cost_after if self.cost_after else 1.0
+
+    @property
+    def written(self) -> tuple[int, int]:
+        """The corpus's cost as written before / after (`encoding.written_cost`: no terminator symbols)."""
+        return written_costs(self.originals, self.programs)
+
+    @property
+    def written_ratio(self) -> float:
+        before, after = self.written
+        return before / after if after else 1.0
 
     @property
     def calls_before(self) -> int:

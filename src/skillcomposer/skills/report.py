@@ -41,6 +41,7 @@ class Row:
     programs: int
     unreadable: int
     ratio: float
+    written_ratio: float
     call_ratio: float
     calls_before: int
     calls_after: int
@@ -79,6 +80,7 @@ def build_rows(reference: Path, modes: tuple[str, ...] = ("paper", "sequence"), 
             rows.append(Row(
                 corpus=name, mode=mode, programs=len(corpus.entries) - len(result.skipped),
                 unreadable=len(corpus.problems) + len(result.skipped), ratio=result.ratio,
+                written_ratio=result.written_ratio,
                 call_ratio=result.call_ratio, calls_before=result.calls_before, calls_after=result.calls_after,
                 macros=[n for n, _ in bodies],
                 pick_and_place=[n for n, b in bodies if is_pick_and_place(b)],
@@ -144,18 +146,20 @@ def markdown(rows: list[Row], reference: Path) -> str:
         "Stitch's choice as the paper had it; sequence: arity <= 7, a macro without parameters must serve programs "
         "of two different requests (told apart by the objects their programs touch), vector components completed "
         "as optional parameters, `get_info` calls (queries) left out of what is learned, an integer where the "
-        "schema says number written as that float). Ratio = Stitch's corpus cost before / after; calls = "
+        "schema says number written as that float). Ratio = Stitch's corpus cost before / after; as written = the "
+        "same cost of the programs as they are written (calls chained by `then`, last call last, a call's "
+        "arguments as passed; no terminator symbols), before / after, the same count in both modes; calls = "
         "primitive calls before -> calls after rewriting. Paper mode writes programs as the paper did (last call "
         "in the last `then` slot); sequence mode ends every chain in a terminator symbol and allows a "
         "continuation variable."),
         "",
-        ("| corpus | mode | programs | ratio | calls | valid macros | pick-and-place | place-on-plate "
+        ("| corpus | mode | programs | ratio | as written | calls | valid macros | pick-and-place | place-on-plate "
          "| hand-to-user | expands back exactly | time |"),
-        "|---|---|---:|---:|---|---:|---|---|---|---|---:|",
+        "|---|---|---:|---:|---:|---|---:|---|---|---|---|---:|",
     ]
     for r in rows:
         lines.append(
-            f"| {r.corpus} | {r.mode} | {r.programs} | {r.ratio:.2f}x | {r.calls_before} -> {r.calls_after} "
+            f"| {r.corpus} | {r.mode} | {r.programs} | {r.ratio:.2f}x | {r.written_ratio:.2f}x | {r.calls_before} -> {r.calls_after} "
             f"({r.call_ratio:.2f}x) | {len(r.macros)} | {yes(r.pick_and_place)} | {yes(r.place_on_plate)} | "
             f"{yes(r.hand_to_user)} | {'yes' if r.verified else 'NO'} | {r.seconds:.1f} s |")
     lines += ["", "Macros found (offline names from `program/naming.py`):", ""]
