@@ -12,7 +12,8 @@ CPU seconds of the relearning thread (Stitch runs in it, single-threaded), best 
     expansion, one write transaction);
   - next: the relearn after one more accepted program: the last full run's macros replayed (skills/incremental.py);
   - due fg: the relearn after the corpus grew past `refresh` (10%) since the last full run, in the foreground
-    (the default): a full search the prompt waits for;
+    (the default): a search the prompt waits for, from the last run's first `keep` macros ("kept", learning.yaml)
+    while the corpus has grown by at most `research` since the last search from scratch;
   - due bg: the same with `SkillLibrary(background=True)`: what the prompt waits for (a replay), and "bg full" the
     full run's CPU in its thread, adopted when done; "bg ratio" is the adopted set's ratio beside the foreground's.
 
@@ -145,6 +146,7 @@ def measure(name: str, entries: list[tuple[str, list[Call]]], store: SchemaStore
             "relearn_s": round(t_relearn, 4), "relearn_cpu_s": round(cpu_relearn, 4),
             "next_cpu_s": round(cpu_next, 4), "next_incremental": nxt.incremental,
             "due_fg_cpu_s": round(cpu_due_fg, 4), "due_fg_incremental": due_fg.incremental,
+            "due_fg_kept": due_fg.kept,
             "due_bg_cpu_s": round(due_bg.cpu_s, 4), "due_bg_wall_s": round(wall_due_bg, 4),
             "due_bg_incremental": due_bg.incremental, "bg_full_cpu_s": round(adopted.cpu_s, 4),
             "bg_ratio": round(adopted.result.ratio, 3), "fg_ratio": round(due_fg.result.ratio, 3),
@@ -174,7 +176,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"load average {load:.1f} on {os.cpu_count()} cores; best of {args.repeat}; {args.mode} mode")
         cols = [("corpus", 15, "corpus", "s"), ("programs", 8, "programs", "d"), ("learn", 6, "learn_cpu_s", ".2f"),
                 ("full", 6, "relearn_cpu_s", ".2f"), ("next", 6, "next_cpu_s", ".2f"),
-                ("due fg", 6, "due_fg_cpu_s", ".2f"), ("due bg", 6, "due_bg_cpu_s", ".2f"),
+                ("due fg", 6, "due_fg_cpu_s", ".2f"), ("kept", 4, "due_fg_kept", "d"),
+                ("due bg", 6, "due_bg_cpu_s", ".2f"),
                 ("bg full", 7, "bg_full_cpu_s", ".2f"), ("ratio", 6, "ratio", ".2f"),
                 ("next ratio", 10, "next_ratio", ".2f"), ("full ratio", 10, "full_ratio", ".2f"),
                 ("fg ratio", 8, "fg_ratio", ".2f"), ("bg ratio", 8, "bg_ratio", ".2f")]

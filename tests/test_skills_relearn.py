@@ -42,12 +42,12 @@ def test_a_commit_built_on_a_library_that_changed_meanwhile_is_dropped():
     assert first.names
     prims = SchemaStore().with_macros([])
     snap = R.snapshot(lib)
-    result, searched, _ = R._learn(snap, prims, "sequence", 10, None, False, True)
-    schemas, _ = R._name(lib, snap, result, prims, None, "sequence", 0.0)
+    learned = R._learn(snap, prims, "sequence", 10, None, False, True)
+    schemas, _ = R._name(lib, snap, learned.result, prims, None, "sequence", 0.0)
     lib.delete(first.names[0])  # a user's deletion while the relearn was under way
     runs = len(lib.runs())
     with pytest.raises(R.StaleRelearn):
-        R._commit(lib, snap, result, schemas, "sequence", searched, 10, 0.0)
+        R._commit(lib, snap, learned, schemas, "sequence", 10, 0.0)
     assert len(lib.runs()) == runs and first.names[0] not in {m.name for m in lib.macros()}
     again = lib.relearn()  # a foreground relearn starts from the new state
     assert first.names[0] not in again.names
@@ -98,5 +98,27 @@ def test_background_relearn_answers_with_a_replay_and_adopts_the_full_run_when_d
     assert sorted(m.name for m in lib.macros()) == sorted(full.names)
     nxt = lib.relearn()  # and the next prompt replays the full run's macros
     assert nxt.incremental and not nxt.due and nxt.names == full.names
+    lib.close()
+    ref.close()
+
+
+def test_a_due_search_keeps_the_last_runs_first_macros_until_the_corpus_doubled(tmp_path):
+    from skillcomposer.skills.learner import settings_for
+
+    entries = programs(100)
+    lib = fill(SkillLibrary(tmp_path / "warm.db"), entries[:40])
+    first = lib.relearn()
+    assert first.kept == 0 and not first.incremental  # no earlier run: a search from scratch
+    keep = int(settings_for("sequence").keep * len(first.names))
+    assert keep >= 1
+    fill(lib, entries[40:50])  # grown by a quarter: past `refresh`, a search is due
+    warm = lib.relearn()
+    assert not warm.incremental and warm.kept == keep and warm.names[:keep] == first.names[:keep]
+    assert not R.verify_expansion(warm.result, [lib.macro(n) for n in warm.names], lib.primitives, [])
+    fill(lib, entries[50:85])  # more than doubled since the search from scratch (40): search from scratch again
+    scratch = lib.relearn()
+    assert scratch.kept == 0 and not scratch.incremental
+    ref = fill(SkillLibrary(tmp_path / "ref.db"), entries[:85])
+    assert scratch.result.ratio == ref.relearn().result.ratio  # the same as a fresh library's search
     lib.close()
     ref.close()

@@ -5,8 +5,11 @@ A full learning run costs one Stitch search per macro; rewriting a corpus with k
 macros are, so the library keeps the abstractions of its last full run (`Memo`, in its meta table) and, while the
 corpus has grown by at most `refresh` (a fraction, `learning.yaml`) since then, with the same mode and the same
 excluded bodies, replays them on the whole corpus (`replay`): same macros, the new programs rewritten with them.
-Past that growth a full run searches again. Replaying judges every abstraction again, so it can only give macros
-the full run could have chosen; they are verified by expansion like any others.
+Past that growth a run searches again, but not from scratch while the corpus has grown by at most `research`
+since the last search from scratch: the memo's first macros (`keep`) are kept as the first choices and only the
+later steps are searched (`warm_start`), on a corpus those first macros have already shortened. Replaying judges
+every abstraction again, so it can only give macros the full run could have chosen; they are verified by
+expansion like any others.
 """
 
 from __future__ import annotations
@@ -32,24 +35,43 @@ class Memo:
     exclude: tuple[str, ...]
     abstractions: tuple[tuple[str, str, int], ...]  # (stitch name, Stitch body, arity), in the order chosen
     max_macros: int = 10
+    searched_size: int = 0  # corpus size at the last search from scratch (0: `corpus_size`)
 
     def to_json(self) -> str:
         return json.dumps({"mode": self.mode, "corpus_size": self.corpus_size, "exclude": list(self.exclude),
-                           "abstractions": [list(a) for a in self.abstractions], "max_macros": self.max_macros})
+                           "abstractions": [list(a) for a in self.abstractions], "max_macros": self.max_macros,
+                           "searched_size": self.searched_size or self.corpus_size})
 
     @staticmethod
     def from_json(text: str | None) -> Memo | None:
         try:
             d = json.loads(text or "")
             return Memo(str(d["mode"]), int(d["corpus_size"]), tuple(d["exclude"]),
-                        tuple((str(n), str(b), int(a)) for n, b, a in d["abstractions"]), int(d["max_macros"]))
+                        tuple((str(n), str(b), int(a)) for n, b, a in d["abstractions"]), int(d["max_macros"]),
+                        int(d.get("searched_size", d["corpus_size"])))
         except (ValueError, KeyError, TypeError):
             return None  # no memo, or one this build cannot read: the next run is a full one
 
 
-def memo_of(result: LearnResult, corpus_size: int, exclude: set[str] | frozenset[str], max_macros: int) -> Memo:
+def memo_of(result: LearnResult, corpus_size: int, exclude: set[str] | frozenset[str], max_macros: int,
+            searched_size: int = 0) -> Memo:
+    """`searched_size`: the corpus size at the last search from scratch, when this run kept macros of it."""
     return Memo(result.mode, corpus_size, tuple(sorted(exclude)),
-                tuple((m.stitch_name, m.stitch_body, m.arity) for m in result.macros), max_macros)
+                tuple((m.stitch_name, m.stitch_body, m.arity) for m in result.macros), max_macros,
+                searched_size or corpus_size)
+
+
+def warm_start(memo: Memo | None, mode: str, corpus_size: int, exclude: set[str] | frozenset[str],
+               max_macros: int) -> tuple[tuple[str, str, int], ...]:
+    """The memo's first macros to keep when a search is due (`keep` of learning.yaml), or () to search from scratch:
+    no usable memo, or the corpus grew by more than `research` since the last search from scratch."""
+    if memo is None or memo.mode != mode or set(memo.exclude) != set(exclude) or memo.max_macros != max_macros:
+        return ()
+    s = settings_for(mode)
+    searched = memo.searched_size or memo.corpus_size
+    if s.keep <= 0 or corpus_size < memo.corpus_size or corpus_size > searched * (1 + s.research):
+        return ()
+    return memo.abstractions[:int(s.keep * len(memo.abstractions))]
 
 
 def reusable(memo: Memo | None, mode: str, corpus_size: int, exclude: set[str] | frozenset[str],

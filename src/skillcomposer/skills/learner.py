@@ -34,6 +34,7 @@ import yaml
 from ..core.errors import SkillComposerError
 from ..program.model import Call
 from ..program.schemas import SchemaStore
+from . import stitch_backend
 from .encoding import (
     Encoded,
     Encoding,
@@ -91,6 +92,8 @@ class Settings:
     refresh: float = 0.0  # replay the last full run's macros while the corpus grew by at most this fraction
     queries: frozenset[str] = frozenset()
     canonical_numbers: bool = False
+    keep: float = 0.0  # past `refresh`: keep this fraction of the last run's first macros, search the rest
+    research: float = 0.0  # ... until the corpus grew by this fraction since the last search from scratch
 
 
 @functools.cache  # read once per process: every relearn after every prompt asks for it, Settings is frozen
@@ -105,7 +108,8 @@ def settings_for(mode: str) -> Settings:
     rules = Rules(None if m["generalize"] is None else float(m["generalize"]), int(m["min_sources"]),
                   bool(m.get("complete_vectors", False)), distinct)
     return Settings(int(m["max_arity"]), int(m["lookahead"]), rules, float(m.get("refresh", 0.0)),
-                    frozenset(m.get("queries") or ()), bool(m.get("canonical_numbers", False)))
+                    frozenset(m.get("queries") or ()), bool(m.get("canonical_numbers", False)),
+                    float(m.get("keep", 0.0)), float(m.get("research", 0.0)))
 
 
 def encoding_for(mode: str, terminator: str | bool | None = None) -> Encoding:
@@ -204,6 +208,7 @@ def learn(
     rules: Rules | None = None,
     sources: list[str] | None = None,
     encoding: Encoding | None = None,
+    start: tuple[tuple[str, str, int], ...] = (),
 ) -> LearnResult:
     """Learn up to `max_macros` valid macros from `corpus` (primitive programs) over the primitives in `store`.
 
@@ -225,7 +230,8 @@ def learn(
                Search(max_arity, candidates, max_candidates), rules, enc.where,
                _labels(rules, sources, enc.originals), max_arity, lookahead,
                rules == PAPER_RULES and lookahead <= 1)
-    for it in range(iterations):
+    _warm(run, start[:max_macros])
+    for it in range(len(run.chosen), iterations):
         if len(run.chosen) >= max_macros or not run.texts:
             break
         more = _step(run, it, max_macros)
@@ -270,6 +276,20 @@ def _labels(rules: Rules, sources: list[str] | None, originals: list[list[Call] 
         return ["|".join(sorted({v for c in p for v in c.args.values() if isinstance(v, str)})) if p else ""
                 for p in originals]
     return [sources[i] if sources is not None else str(i) for i in range(len(originals))]
+
+
+def _warm(run: _Run, start: tuple[tuple[str, str, int], ...]) -> None:
+    """The corpus rewritten with `start` (judged like any candidate), as if the search had chosen them."""
+    for name, body, arity in start:
+        cand = stitch_backend.Candidate(len(run.chosen), name, arity, body, 0, 0, 0)
+        macro, reason = run.ctx.judge(cand, run.inlined, run.chosen)
+        if macro is None:
+            raise LearnError(f"a starting abstraction does not hold ({reason})")
+        run.chosen.append(macro)
+        run.inlined[name] = (arity, _inline(parse_term(body), run.inlined, [arity]))
+    if start and run.texts:
+        cands = [stitch_backend.Candidate(i, n, a, b, 0, 0, 0) for i, (n, b, a) in enumerate(start)]
+        run.texts = stitch_backend.rewrite_all(run.texts, cands).programs
 
 
 def _step(run: _Run, it: int, max_macros: int) -> bool:

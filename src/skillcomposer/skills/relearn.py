@@ -50,6 +50,7 @@ class RelearnReport:
     retired: list[str] = field(default_factory=list)
     incremental: bool = False  # the last full run's macros replayed on the grown corpus (no search)
     due: bool = False  # a replay standing in for a full run that is due (run in the background)
+    kept: int = 0  # the last run's first macros kept as they were, the rest searched (`incremental.warm_start`)
     cpu_s: float = 0.0  # CPU seconds of this thread for the whole relearn
 
 
@@ -78,13 +79,13 @@ def relearn(store: LibraryStore, primitives: SchemaStore, documenter: Documenter
         started, cpu = time.perf_counter(), time.thread_time()
         snap = snapshot(store)
         try:
-            result, searched, due = _learn(snap, prims, mode, max_macros, on_step, replay_any, full)
+            learned = _learn(snap, prims, mode, max_macros, on_step, replay_any, full)
         except (LearnError, ValueError) as exc:
             store.record_failed_run(mode, len(snap.entries), str(exc), time.perf_counter() - started)
             raise
-        schemas, documented = _name(store, snap, result, prims, documenter, mode, started)
+        schemas, documented = _name(store, snap, learned.result, prims, documenter, mode, started)
         try:
-            report = _commit(store, snap, result, schemas, mode, searched, max_macros, started)
+            report = _commit(store, snap, learned, schemas, mode, max_macros, started)
         except sqlite3.IntegrityError:  # a name another relearn gave meanwhile: rolled back, so stale
             if attempt + 1 >= (RETRIES if retry else 1):
                 raise StaleRelearn("another relearn took a name meanwhile") from None
@@ -93,28 +94,48 @@ def relearn(store: LibraryStore, primitives: SchemaStore, documenter: Documenter
             if attempt + 1 >= (RETRIES if retry else 1):
                 raise
             continue
-        report.documented, report.due, report.cpu_s = documented, due, time.thread_time() - cpu
+        report.documented, report.due, report.kept = documented, learned.due, learned.kept
+        report.cpu_s = time.thread_time() - cpu
         return report
     raise AssertionError("unreachable")
 
 
+@dataclass(frozen=True)
+class _Learned:
+    result: LearnResult
+    searched_size: int | None  # the memo's last search from scratch after this run; None: replayed, memo kept
+    due: bool = False  # a replay standing in for a full search that is due
+    kept: int = 0  # the last run's first macros kept without searching (`incremental.warm_start`)
+
+
 def _learn(snap: Snapshot, prims: SchemaStore, mode: Mode, max_macros: int, on_step: Any, replay_any: bool,
-           full: bool) -> tuple[LearnResult, bool, bool]:
-    """(result, whether it searched, whether a full search is due)."""
+           full: bool) -> _Learned:
     programs = [e.program for e in snap.entries]
     memo = incremental.Memo.from_json(snap.memo_text)
+    start: tuple[tuple[str, str, int], ...] = ()
     if not full:
         for any_growth in (False, True) if replay_any else (False,):
             if not incremental.reusable(memo, mode, len(programs), snap.exclude, max_macros, any_growth):
                 continue
             try:
-                return incremental.replay(memo, programs, prims, snap.exclude), False, any_growth
+                return _Learned(incremental.replay(memo, programs, prims, snap.exclude), None, any_growth)
             except (LearnError, StitchError, ValueError):
                 break  # the remembered macros do not fit any more: search from scratch
-    result = learn_with_settings(programs, prims, mode, max_macros, exclude=snap.exclude, on_step=on_step,
-                                 sources=[e.prompt for e in snap.entries])
+        start = incremental.warm_start(memo, mode, len(programs), snap.exclude, max_macros)
+    sources = [e.prompt for e in snap.entries]
+    result = None
+    if start and memo is not None:
+        try:
+            result = learn_with_settings(programs, prims, mode, max_macros, exclude=snap.exclude, on_step=on_step,
+                                         sources=sources, start=start)
+        except (LearnError, StitchError, ValueError):
+            start = ()  # a kept macro does not hold any more: search from scratch
+    if result is None:
+        result = learn_with_settings(programs, prims, mode, max_macros, exclude=snap.exclude, on_step=on_step,
+                                     sources=sources)
     _return_freed_memory()
-    return result, True, False
+    searched = (memo.searched_size or memo.corpus_size) if start and memo is not None else len(programs)
+    return _Learned(result, searched, False, len(start))
 
 
 def _return_freed_memory() -> None:
@@ -156,9 +177,9 @@ def _name(store: LibraryStore, snap: Snapshot, result: LearnResult, prims: Schem
     return schemas, sum(1 for _, origin in named if origin != "known")
 
 
-def _commit(store: LibraryStore, snap: Snapshot, result: LearnResult, schemas: list[FunctionSchema], mode: str,
-            searched: bool, max_macros: int, started: float) -> RelearnReport:
-    now = time.time()
+def _commit(store: LibraryStore, snap: Snapshot, learned: _Learned, schemas: list[FunctionSchema], mode: str,
+            max_macros: int, started: float) -> RelearnReport:
+    now, result = time.time(), learned.result
     keys = {m.key for m in result.macros}
     with store.transaction() as db:
         rows = db.execute("SELECT key, name, schema, status, pinned FROM macros").fetchall()
@@ -184,15 +205,17 @@ def _commit(store: LibraryStore, snap: Snapshot, result: LearnResult, schemas: l
                 db.execute("UPDATE macros SET status = 'retired', updated = ? WHERE key = ?", (now, key))
                 event(db, key, "retired", {"name": name})
                 retired.append(name)
-        if searched:
-            memo_text = incremental.memo_of(result, len(snap.entries), snap.exclude, max_macros).to_json()
+        if learned.searched_size is not None:
+            memo_text = incremental.memo_of(result, len(snap.entries), snap.exclude, max_macros,
+                                            learned.searched_size).to_json()
             db.execute("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)", (MEMO_KEY, memo_text))
         cur = db.execute("INSERT INTO runs(at, mode, corpus_size, ratio, call_ratio, macros, seconds, status) "
                          "VALUES (?, ?, ?, ?, ?, ?, ?, 'ok')",
                          (now, mode, len(snap.entries), result.ratio, result.call_ratio,
                           json.dumps([s.name for s in schemas]), time.perf_counter() - started))
     new = [s.name for s, m in zip(schemas, result.macros) if m.key not in existing]
-    return RelearnReport(int(cur.lastrowid or 0), result, [s.name for s in schemas], new, 0, retired, not searched)
+    return RelearnReport(int(cur.lastrowid or 0), result, [s.name for s in schemas], new, 0, retired,
+                         learned.searched_size is None)
 
 
 def verify_expansion(result: LearnResult, schemas: list[FunctionSchema], prims: SchemaStore,
