@@ -34,6 +34,8 @@ ALTERNATIVES: dict[str, dict[str, Any]] = {
     "arity 7, both, 3-candidate look-ahead": {"max_arity": 7, "lookahead": 3,
                                               "rules": Rules(generalize=0.1, min_sources=2)},
     "as chosen, requests told apart by prompt text": {"rules": replace(_CHOSEN, distinct="prompt")},
+    "as chosen, arity 8": {"max_arity": 8},
+    "as chosen, 2-candidate look-ahead": {"lookahead": 2},
     "as chosen, programs encoded as written (queries kept, integers as integers)": {"encoding": Encoding(TERMINATOR)},
 }
 
