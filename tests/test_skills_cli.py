@@ -31,7 +31,7 @@ def test_learn_json_reports_sizes_and_macros(corpus_file, capsys):
     assert out["corpus"]["calls_before"] == 16 and out["corpus"]["calls_after"] == 4
     names = [m["name"] for m in out["macros"]]
     assert names == ["pick_and_place_object", "place_object_on_plate"]
-    assert out["macros"][1]["uses"] == 3 and out["ratio"] > 2
+    assert out["macros"][1]["uses"] == 3 and out["ratio"] > 2 and out["written_ratio"] > 1
     assert out["macros"][0]["body"][0] == {"function": "move_to_object",
                                           "args": {"name": {"$param": "name"}, "offset_x": 0.0, "offset_y": 0.0,
                                                    "offset_z": 0.1, "duration": 2.0}}

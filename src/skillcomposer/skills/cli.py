@@ -232,6 +232,7 @@ def _learn(args: argparse.Namespace) -> int:
                        "cost_before": result.cost_before, "cost_after": result.cost_after},
             "ratio": round(result.ratio, 4),
             "call_ratio": round(result.call_ratio, 4),
+            "written_ratio": round(result.written_ratio, 4),  # cost as the programs are written (no terminator)
             "seconds": round(result.seconds, 3),
             "macros": [_macro_json(m, 0) | {"uses": uses.get(m.name, 0)} for m in learned],
             "skipped": [{"index": i, "reason": r} for i, r in result.skipped],
@@ -316,7 +317,8 @@ def _print_learn(summary: dict[str, Any], learned: list[FunctionSchema], uses: d
     print(f"Corpus: {c['read']} programs read ({len(c['unreadable'])} unreadable, {c['skipped']} skipped); "
           f"library corpus {c['programs_before']} -> {c['programs_after']} programs.")
     print(f"Size: {c['calls_before']} -> {c['calls_after']} calls ({summary['call_ratio']:.2f}x); "
-          f"Stitch cost {c['cost_before']} -> {c['cost_after']} ({summary['ratio']:.2f}x), "
+          f"Stitch cost {c['cost_before']} -> {c['cost_after']} ({summary['ratio']:.2f}x; as written "
+          f"{summary['written_ratio']:.2f}x), "
           f"{summary['mode']} mode, {summary['seconds']:.2f} s.")
     if not learned:
         print("No valid macros found.")
