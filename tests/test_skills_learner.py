@@ -155,3 +155,17 @@ def test_our_cost_is_stitchs_cost():
     assert stitch_cost("END") == 100
     r = learn(CORPUS, STORE, "sequence")
     assert r.cost_before == step.original_cost and r.cost_after < r.cost_before
+
+
+def test_a_search_from_given_first_macros_keeps_them_and_searches_only_the_rest():
+    from skillcomposer.skills.learner import LearnError
+
+    scratch = learn(CORPUS, STORE, "sequence")
+    first = scratch.macros[0]
+    warm = learn(CORPUS, STORE, "sequence", start=((first.stitch_name, first.stitch_body, first.arity),))
+    assert warm.macros[0].body == first.body and len(warm.steps) == len(scratch.steps) - 1  # one search fewer
+    assert [m.body for m in warm.macros] == [m.body for m in scratch.macros]  # the search went on as before
+    assert warm.ratio == scratch.ratio and verify(warm) == []
+    # a given body that is no valid macro (a variable in a sequence position) is refused, not used
+    with pytest.raises(LearnError, match="does not hold"):
+        learn(CORPUS, STORE, "sequence", start=(("fn_0", "(then #0 (then #1 END))", 2),))

@@ -106,7 +106,8 @@ def evaluate_split(sp: Split, mode: str = "sequence", label: str = "chosen (lear
     ho = evaluate(result, [e.program for e in sp.test], sp.store)
     return HeldOutRow(
         corpus=sp.corpus, split=sp.split, rules=label, train_programs=len(sp.train), test_programs=ho.programs,
-        train_ratio=result.ratio, ratio=ho.ratio, train_written=result.written_ratio, written=ho.written_ratio, calls=f"{ho.calls_before} -> {ho.calls_after}",
+        train_ratio=result.ratio, ratio=ho.ratio, train_written=result.written_ratio, written=ho.written_ratio,
+        calls=f"{ho.calls_before} -> {ho.calls_after}",
         macros=len(result.macros), macros_used=ho.macros_used, programs_using=ho.programs_using,
         multi_call=ho.multi_call, without_params=sum(1 for m in result.macros if not m.params),
         verified=not ho.problems and not verify(result), cpu_s=cpu)
@@ -134,8 +135,9 @@ def markdown(rows: list[HeldOutRow], rules: list[HeldOutRow]) -> str:
              ("Learn in sequence mode (settings of `skills/learning.yaml`) on one part of a corpus, then rewrite "
               "the other part with the learned macros (Stitch's `rewrite` with the learned abstractions, in "
               "order) and check that every rewritten program expands back exactly. Ratio = Stitch cost before / "
-              "after (as written: the cost of the programs as written, without the encoding's terminator symbols, see "
-              "the first table); programs using one = held-out programs of two or more calls that call a macro. Run k is "
+              "after (as written: the cost of the programs as written, without the encoding's terminator "
+              "symbols, see the first table); programs using one = held-out programs of two or more calls that "
+              "call a macro. Run k is "
               "file k of each batch of five runs in a folder; the benchmark corpus is the offline planner's "
               "programs for the 40 prompts from each scene's start state, one world seed per run."),
              "", head, rule]
@@ -151,7 +153,8 @@ def markdown(rows: list[HeldOutRow], rules: list[HeldOutRow]) -> str:
 
 def _line(r: HeldOutRow) -> str:
     return (f"| {r.corpus} | {r.split} | {r.train_programs} / {r.test_programs} | {r.train_ratio:.2f}x | "
-            f"{r.ratio:.2f}x | {r.train_written:.2f}x | {r.written:.2f}x | {r.calls} | {r.macros_used} of {r.macros} | {r.programs_using} of {r.multi_call} | "
+            f"{r.ratio:.2f}x | {r.train_written:.2f}x | {r.written:.2f}x | {r.calls} | {r.macros_used} of "
+            f"{r.macros} | {r.programs_using} of {r.multi_call} | "
             f"{r.without_params} | {'yes' if r.verified else 'NO'} | {r.cpu_s:.1f} s |")
 
 

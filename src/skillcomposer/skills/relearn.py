@@ -1,8 +1,8 @@
 """Relearning: macros learned again from the library's whole corpus and made its active set (pinned imports stay).
 
 Three phases, and no lock is held across the slow ones: read a snapshot (corpus, macro rows, the last full run's
-memo); learn (a replay of the memo's macros while the corpus has grown little, else a full Stitch search), name
-the macros (the documenter, only for bodies never seen before) and verify them by expansion; then commit in one
+memo); learn (a replay of the memo's macros while the corpus has grown little, else a Stitch search, from the
+memo's first macros while the corpus has not doubled since the last search from scratch), name the macros (the documenter, only for bodies never seen before) and verify them by expansion; then commit in one
 transaction, which first checks that what the result was built on still holds (the same deleted and pinned
 bodies, the same last full run). If not, the result is dropped (`StaleRelearn`) and a caller in the foreground
 starts again from the new state. So two relearns (a prompt's and a background one) never mix their macro sets, and
@@ -110,6 +110,8 @@ class _Learned:
 
 def _learn(snap: Snapshot, prims: SchemaStore, mode: Mode, max_macros: int, on_step: Any, replay_any: bool,
            full: bool) -> _Learned:
+    """A replay of the memo while the corpus grew little, else a search (from the memo's first macros while
+    `incremental.warm_start` allows it, else from scratch); `full`: from scratch whatever the memo."""
     programs = [e.program for e in snap.entries]
     memo = incremental.Memo.from_json(snap.memo_text)
     start: tuple[tuple[str, str, int], ...] = ()
