@@ -42,21 +42,36 @@ def gap(sc: Scene, a: str, b: str) -> float:
     return gap_at(sc, o, o.position[0], o.position[1], b)
 
 
-def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot, bounded: bool = False) -> Spot | None:
-    """A free spot on `rel`'s side of L: past L's footprint that way, overlapping it across (beside it).
-    `bounded` also keeps it within a hand's width, for "next to"."""
+def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot) -> Spot | None:
+    """A free spot on `rel`'s side of L, beside it: past L's footprint that way, the two footprints at most
+    `beside_gap` apart, and L-to-spot no more than `beside_angle` off that direction unless the spot is within
+    L's own extent across (a long landmark has a long side). Farther is no longer "left of L" but somewhere else
+    on the table; None when nowhere there is free (the caller says so)."""
     lx, ly = L.position[0], L.position[1]
     (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
-    rx, ry = hxl + hxo, hyl + hyo
-    far = 0.08 + p["clearance"] if bounded else 10.0
-    band_x, band_y = max(hxl, 0.06), max(hyl, 0.06)
-    tests = {
-        "left_of": lambda x, y: lx - rx - far <= x <= lx - rx and abs(y - ly) <= band_y,
-        "right_of": lambda x, y: lx + rx <= x <= lx + rx + far and abs(y - ly) <= band_y,
-        "in_front_of": lambda x, y: ly - ry - far <= y <= ly - ry and abs(x - lx) <= band_x,
-        "behind": lambda x, y: ly + ry <= y <= ly + ry + far and abs(x - lx) <= band_x,
-    }
-    return free_spot(sc, p, o, (lx + offset[0], ly + offset[1]), tests[rel])
+    axis, sign = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}[rel]
+    reach = (hxl + hxo, hyl + hyo)[axis]
+    band = max((hyl, hxl)[axis], 0.06)
+    slope = math.tan(math.radians(p["beside_angle"]))
+
+    def beside(x: float, y: float) -> bool:
+        along = sign * ((x - lx, y - ly)[axis])
+        across = abs((y - ly, x - lx)[axis])
+        return (along >= reach and across <= max(band, along * slope)
+                and gap_at(sc, o, x, y, L.name) <= p["beside_gap"])
+    return free_spot(sc, p, o, (lx + offset[0], ly + offset[1]), beside)
+
+
+def crowding(sc: Scene, o: Obj, L: Obj, rel: str, limit: float) -> list[str]:
+    """What stands on `rel`'s side of L within `limit` of it: the objects a spot there would have to avoid."""
+    axis, sign = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}[rel]
+    names = []
+    for b in sc.objects.values():
+        if b.name in (o.name, L.name) or b.held or b.resting_on == L.name:
+            continue
+        if sign * (b.position[axis] - L.position[axis]) > 0 and gap(sc, b.name, L.name) <= limit:
+            names.append(b.name)
+    return names
 
 
 def drop_zone(sc: Scene, start: Vec, right: bool) -> tuple[Vec, Vec] | None:
@@ -257,7 +272,7 @@ def _beside(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, dest: Dest, notes: l
         start = sc.start.get(o.name, o.position)
         order = sorted(sides, key=lambda k: math.hypot(lx + sides[k][0] - start[0], ly + sides[k][1] - start[1]))
         for k in order:
-            spot = side_spot(sc, p, o, L, k, sides[k], bounded=True)
+            spot = side_spot(sc, p, o, L, k, sides[k])
             if spot is not None:
                 if rel == "to":
                     notes.append(f"I read 'to {L.name}' as next to it.")
@@ -266,8 +281,15 @@ def _beside(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, dest: Dest, notes: l
     if rel in sides:
         spot = side_spot(sc, p, o, L, rel, sides[rel])
         if spot is None:
-            raise CannotPlan(f"There is no free room {rel.replace('_', ' ')} {L.name} on the table.")
+            there = crowding(sc, o, L, rel, p["beside_gap"] + 2 * max(o.half_extents))
+            raise CannotPlan(f"There is no free room {rel.replace('_', ' ')} {L.name}"
+                             + (f": {_names(there)} stand{'s' if len(there) == 1 else ''} there." if there
+                                else " on the table."))
         return spot, L, f"{rel.replace('_', ' ')} {L.name}"
     if rel == "from":
         raise CannotPlan(f"'{dest.text}': where should it go?")
     raise CannotPlan(f"I don't know how to put something '{dest.text}'.")
+
+
+def _names(names: list[str]) -> str:
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
