@@ -57,7 +57,7 @@ def feeding_scene():
     return {"scene": "feeding", "frame": "x: user's right, y: away from user, z: up; metres", "objects": objs,
             "gripper": {"position": [0.0, 0.15, TABLE_Z + 0.4], "open": True, "holding": None},
             "table": {"height": TABLE_Z, "x_range": [-0.6, 0.7], "y_range": [-0.3, 0.3]},
-            "person": {"mouth": [0.0, -0.55, TABLE_Z + 0.45]}}
+            "person": {"mouth": [0.0, -0.55, TABLE_Z + 0.45], "serve_point": [0.0, -0.46, TABLE_Z + 0.35]}}
 
 
 def bananas_scene():

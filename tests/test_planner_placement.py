@@ -96,3 +96,21 @@ def test_a_diagonal_spot_within_the_angle_counts_as_beside(planner):
     x, y = _released_at(r.primitive_program, info)
     along, across = px - x, abs(y - py)
     assert along > 0 and across <= max(plate["size"][1] / 2, along * math.tan(math.radians(P["beside_angle"])))
+
+
+def test_a_hand_over_reaches_on_from_the_serve_point_get_info_states(planner):
+    """The planner reads where move_to_object("mouth") stops from get_info: a serve point stated farther off
+    makes it reach on farther, and with none stated it plans no hand-over rather than guess."""
+    def reach(standoff):
+        info = scene("feeding")
+        mouth = info["person"]["mouth"]
+        info["person"]["serve_point"] = [mouth[0], mouth[1] + standoff, mouth[2] - 0.1]
+        r = planner.interpret("give the user a strawberry", info)
+        serve = r.primitive_program[-1]
+        assert serve.function == "move_to_object" and serve.args["name"] == "mouth"
+        return math.hypot(serve.args.get("offset_x", 0.0), serve.args.get("offset_y", 0.0))
+    assert reach(0.14) == pytest.approx(reach(0.09) + 0.05, abs=0.002)
+    info = scene("feeding")
+    del info["person"]["serve_point"]
+    r = planner.interpret("give the user a strawberry", info)
+    assert r.program is None and "serve point" in r.refusal

@@ -214,9 +214,10 @@ def test_a_served_item_is_aimed_at_the_serve_point_not_the_edge_of_at_mouth(plan
     serve = r.program[-1]
     assert serve.function == "move_to_object" and serve.args["name"] == "mouth"
     berry = _named(real["feeding"])[r.program[0].args["name"]]
-    # where the gripper stops, horizontally from the mouth: the standoff less the reach-on
-    dx = p["mouth_standoff_x"] + serve.args.get("offset_x", 0.0)
-    dy = p["mouth_standoff_y"] + serve.args.get("offset_y", 0.0)
+    # where the gripper stops, horizontally from the mouth: get_info's serve point less the reach-on
+    person = real["feeding"]["person"]
+    dx = person["serve_point"][0] - person["mouth"][0] + serve.args.get("offset_x", 0.0)
+    dy = person["serve_point"][1] - person["mouth"][1] + serve.args.get("offset_y", 0.0)
     near_edge = (dx * dx + dy * dy) ** 0.5 - max(berry["size"][:2]) / 2
     assert near_edge == pytest.approx(p["serve_gap"], abs=0.002)
     assert near_edge <= 0.05 - 0.015  # the give reading's at_mouth, with room for where it sits in the hand

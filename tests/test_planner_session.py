@@ -66,13 +66,3 @@ def test_wiping_brings_the_napkin_to_the_lips_and_strokes_past_the_safety_stage(
     verdict = score(35, s0, t.world, info, rec.samples)  # prompt 35's check: at the lips, back and forth
     assert verdict, verdict.reason
     assert not (t.world.get("person") or {}).get("touching")
-
-
-def test_the_planners_mouth_standoff_is_the_scenes_serve_offset():
-    from skillcomposer.planner.plan import load_params
-    from skillcomposer.sim.scenes import feeding
-    from skillcomposer.sim.scenes.builder import load_scene_data
-
-    serve = load_scene_data(feeding.DATA)["person"]["serve_offset"]
-    p = load_params()
-    assert (p["mouth_standoff_x"], p["mouth_standoff_y"]) == pytest.approx((serve[0], serve[1]))

@@ -59,7 +59,7 @@ def test_missing_required_argument():
 @pytest.mark.parametrize("args, expected", [
     ({"x": "0.1"}, "argument 'x' must be a number, got the string '0.1' (write 0.1 without quotes)"),
     ({"x": True}, "argument 'x' must be a number, got the boolean true"),
-    ({"x": [0.1]}, "argument 'x' must be a number, got a list of 1"),
+    ({"x": [0.1]}, "argument 'x' must be a number, got a list of 1 item"),
     ({"x": None}, "argument 'x' is null; give a number"),
     ({"relative": "true"}, "argument 'relative' must be true or false, got the string 'true' (write true without"),
     ({"relative": 1}, "argument 'relative' must be true or false, got the number 1"),

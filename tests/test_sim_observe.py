@@ -41,3 +41,15 @@ def test_contacts_between_counts_only_the_two_sets(feeding):
     # objects rest on the table: force between objects and the table body, none between objects and the person
     assert observe.contacts_between(feeding, objects, {rig.table_body}) > 0.0
     assert observe.contacts_between(feeding, objects, {rig.person_body}) == 0.0
+
+
+def test_get_info_states_the_serve_point_move_to_mouth_aims_at():
+    """person.serve_point is where move_to_object("mouth") aims before its offsets (as an object's position is
+    for move_to_object(name)): with offset_z 0.1 the tool ends 10 cm over it, level with the mouth."""
+    w = World("feeding")
+    person = w.get_info()["person"]
+    assert w.get_info("mouth")["person"]["serve_point"] == person["serve_point"]
+    assert w.execute(Call("move_to_object", {"name": "mouth", "offset_z": 0.1})).ok
+    tcp = np.asarray(w.get_info()["gripper"]["position"])
+    assert np.linalg.norm(tcp - (np.asarray(person["serve_point"]) + [0, 0, 0.1])) < 0.01
+    assert "person" not in World("objects").get_info()

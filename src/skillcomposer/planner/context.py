@@ -161,6 +161,15 @@ class PlanContext:
         self.carry_to(spot)
         self.step(f"put {o.name} back down")
 
+    def serve_standoff(self) -> tuple[float, float]:
+        """Where move_to_object("mouth") stops, horizontally from the mouth point: read from get_info's serve
+        point, which the simulator states; without it a hand-over's end cannot be known, so none is planned."""
+        sc = self.scene
+        if sc.mouth is None or sc.serve_point is None:
+            raise CannotPlan("The scene states the person's mouth but not the serve point in front of it "
+                             "(get_info's person.serve_point), so I can't tell where a hand-over would stop.")
+        return sc.serve_point[0] - sc.mouth[0], sc.serve_point[1] - sc.mouth[1]
+
     def free_spot(self, o: Obj, preferred, accept=lambda x, y: True, clearance: float | None = None):
         return placement.free_spot(self.scene, self.p, o, preferred, accept, clearance)
 

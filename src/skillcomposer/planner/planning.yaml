@@ -5,7 +5,7 @@ surface_margin: 0.015    # a thing set on a plate or tray keeps its footprint th
 edge_margin: 0.03        # keep this far inside the table's edge
 drop_clearance: 0.06     # carried object's bottom this far above the surface it is released onto
 serve_gap: 0.03          # a served item's near edge this far from the mouth point: the simulator's "mouth" target
-                         # stops mouth_standoff in front of the lips, the planner reaches on from there
+                         # stops at get_info's person.serve_point in front of the lips, the planner reaches on
 sharp_serve_gap: 0.045   # the same for a thing the scene marks sharp (a fork: held 9 mm from the lips at 3 cm)
 set_down_tolerance: 0.04  # a thing released this far (horizontally) from where it was set down did not stay: the
                           # summary says so instead of "done"
@@ -21,8 +21,6 @@ beside_angle: 40         # ... and X-to-it at most this many degrees off that di
 wipe_stroke: 0.03        # side-to-side amplitude when wiping
 wipe_gap: 0.01           # a wiping cloth's near edge this far from the mouth point (the lips): close, not touching
 wipe_strokes: 2
-mouth_standoff_x: 0.0    # where move_to_object("mouth") stops, horizontally from the mouth point: the feeding
-mouth_standoff_y: -0.09  # scene's serve_offset (sim/scenes/feeding.yaml; a test keeps the two equal)
 gripper_floor: 0.03      # the gripper may not go lower than this above the table (plus half what it holds)
 operator_distance: 0.35  # where "me" stands when the scene has no person: this far in front of the table's near edge
 travel_height: 0.12      # carry things at least this high over the table top (release lowers them)

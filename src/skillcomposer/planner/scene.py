@@ -93,6 +93,7 @@ class Scene:
     x_range: tuple[float, float]
     y_range: tuple[float, float]
     mouth: Vec | None = None
+    serve_point: Vec | None = None  # where move_to_object("mouth") aims before its offsets (get_info states it)
     scene_name: str = ""
     start: dict[str, Vec] = field(default_factory=dict)  # positions when planning began
     # Where things may be put: the table, narrowed to the arm's reach. get_info may state the reach as
@@ -134,7 +135,10 @@ class Scene:
         y_range = tuple(table.get("y_range") or (min(ys) - 0.1, max(ys) + 0.1))
         grip = info.get("gripper") or {}
         person = info.get("person") or {}
-        mouth = _vec(person["mouth"]) if isinstance(person, dict) and person.get("mouth") is not None else None
+        if not isinstance(person, dict):
+            person = {}
+        mouth = _vec(person["mouth"]) if person.get("mouth") is not None else None
+        serve = _vec(person["serve_point"]) if person.get("serve_point") is not None else None
         holding = grip.get("holding") or next((o.name for o in objects.values() if o.held), None)
         scene = Scene(
             objects=objects,
@@ -144,6 +148,7 @@ class Scene:
             x_range=(float(x_range[0]), float(x_range[1])),
             y_range=(float(y_range[0]), float(y_range[1])),
             mouth=mouth,
+            serve_point=serve,
             scene_name=str(info.get("scene", "")),
         )
         scene.start = {n: o.position for n, o in objects.items()}

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from .describe import kind_of
 from .errors import ParseFailure
 from .jsonscan import MAX_DEPTH
 from .model import Call
@@ -54,8 +55,8 @@ def call_from_value(value: Any, index: int) -> Call:
     if is_tool_call_object(value):
         value = tool_call_to_dict(value)
     if not isinstance(value, dict):
-        raise ParseFailure(f"{label} is {describe_value(value)}, not a call object like "
-                    '{"function": "grasp_object", "args": {"name": "Cube1"}}')
+        raise ParseFailure(f"{label} is {kind_of(value)}, not a call object like "
+                           '{"function": "grasp_object", "args": {"name": "Cube1"}}')
     fn_value = value.get("function")
     if isinstance(fn_value, dict):  # OpenAI tool call: {"type": "function", "function": {"name", "arguments"}}
         inner = dict(fn_value)
@@ -70,7 +71,7 @@ def call_from_value(value: Any, index: int) -> Call:
         present = next((k for k in FUNCTION_KEYS if k in value), None)
         if present is not None:
             raise ParseFailure(f"{label}: '{present}' must be the function name as a string, got "
-                        f"{describe_value(value[present])}")
+                        f"{kind_of(value[present])}")
         raise ParseFailure(f"{label} has no 'function' name (keys: {', '.join(map(str, list(value)[:6])) or 'none'})")
     function = value[name_key].strip()
     if not function:
@@ -101,7 +102,7 @@ def _json_args(args: Any, label: str, function: str) -> dict[str, Any]:
     if isinstance(args, (list, tuple)) and not args:
         return {}
     if not isinstance(args, dict):
-        raise ParseFailure(f"{label} ({function}): arguments must be an object of name: value, got {describe_value(args)}")
+        raise ParseFailure(f"{label} ({function}): arguments must be an object of name: value, got {kind_of(args)}")
     out = {}
     for k, v in args.items():
         if not isinstance(k, str):
@@ -143,16 +144,3 @@ def tool_call_to_dict(x: Any) -> dict[str, Any]:
     return {"id": getattr(x, "id", None), "function": {"name": fn.name, "arguments": getattr(fn, "arguments", None)}}
 
 
-def describe_value(v: Any) -> str:
-    if isinstance(v, bool) or v is None:
-        return json.dumps(v)
-    if isinstance(v, (int, float)):
-        return f"the number {v!r}"
-    if isinstance(v, str):
-        return f"the string {v[:40]!r}"
-    if isinstance(v, (list, tuple)):
-        return f"a list of {len(v)} item{'s' if len(v) != 1 else ''}"
-    if isinstance(v, dict):
-        keys = ", ".join(repr(k) for k in list(v)[:5])
-        return f"an object with keys {keys}" if keys else "an empty object"
-    return f"a {type(v).__name__}"

@@ -19,11 +19,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from .callsyntax import parse_call_lines
+from .describe import kind_of
 from .errors import ParseFailure
 from .jsoncall import (
     WRAPPER_KEYS,
     call_from_value,
-    describe_value,
     is_tool_call_object,
     looks_like_single_call,
     tool_call_to_dict,
@@ -71,7 +71,7 @@ def _parse(raw: Any) -> ParseResult:
         return ParseResult([call_from_value(tool_call_to_dict(raw), 0)], None, "tool_calls")
     program = _calls_from_value(raw, depth=0)
     if program is None:
-        raise ParseFailure(f"expected a list of calls; got {describe_value(raw)}")
+        raise ParseFailure(f"expected a list of calls; got {kind_of(raw)}")
     return ParseResult(program, None, "json")
 
 
@@ -101,7 +101,7 @@ def _parse_text(text: str) -> ParseResult:
     if whole and not looks_like_single_call(values[0]):
         program = _calls_from_value(values[0], depth=0)  # the whole answer is JSON: be strict about it
         if program is None:
-            raise ParseFailure(f"expected a list of calls; got {describe_value(values[0])}")
+            raise ParseFailure(f"expected a list of calls; got {kind_of(values[0])}")
         return ParseResult(program, None, "json" + mended)
     programs: list[tuple[str, list[Call]]] = []  # (form, calls) per candidate
     singles: list[Call] = []
@@ -125,7 +125,7 @@ def _parse_text(text: str) -> ParseResult:
     if first_error is not None:
         raise ParseFailure(first_error)
     if values:
-        raise ParseFailure(f"expected a list of calls; found JSON that is not one ({describe_value(values[0])})")
+        raise ParseFailure(f"expected a list of calls; found JSON that is not one ({kind_of(values[0])})")
     raise ParseFailure("expected a list of calls; found prose with no JSON")
 
 

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from .describe import kind_of
 from .expand import ExpansionError, expand
 from .model import Call, ParamRef
 from .schemas import FunctionSchema, Param, SchemaStore
@@ -77,7 +78,7 @@ def validate(program: Any, store: SchemaStore, facts: SceneFacts | None = None,
 def _validate(program: Any, store: SchemaStore, facts: SceneFacts | None, max_calls: int,
               problems: list[Problem]) -> None:
     if not isinstance(program, (list, tuple)):
-        problems.append(Problem(None, None, f"a program must be a list of calls, got {_kind_of(program)}",
+        problems.append(Problem(None, None, f"a program must be a list of calls, got {kind_of(program)}",
                                 "not_a_program"))
         return
     if not program:
@@ -96,19 +97,19 @@ def _validate(program: Any, store: SchemaStore, facts: SceneFacts | None, max_ca
 
 def _check_call(call: Any, store: SchemaStore, facts: SceneFacts | None, macro_ok: bool) -> list[tuple[str, str]]:
     if not isinstance(call, Call):
-        return [("not_a_call", f"not a call ({_kind_of(call)}); each call is "
+        return [("not_a_call", f"not a call ({kind_of(call)}); each call is "
                                '{"function": name, "args": {...}}')]
     if not isinstance(call.function, str) or not call.function:
-        return [("unknown_function", f"the function name must be a non-empty string, got {_kind_of(call.function)}")]
+        return [("unknown_function", f"the function name must be a non-empty string, got {kind_of(call.function)}")]
     schema = store.get(call.function)
     if schema is None:
         return [("unknown_function", _unknown_function(call.function, store))]
     if not isinstance(call.args, dict):
-        return [("bad_args", f"arguments must be an object of name: value, got {_kind_of(call.args)}")]
+        return [("bad_args", f"arguments must be an object of name: value, got {kind_of(call.args)}")]
     found: list[tuple[str, str]] = []
     for key in call.args:
         if not isinstance(key, str):
-            found.append(("unknown_argument", f"argument names must be strings, got {_kind_of(key)}"))
+            found.append(("unknown_argument", f"argument names must be strings, got {kind_of(key)}"))
         elif schema.param(key) is None:
             found.append(("unknown_argument", _unknown_argument(key, schema)))
     for p in schema.params:
@@ -167,29 +168,29 @@ def _check_value(p: Param, v: Any, facts: SceneFacts | None) -> list[tuple[str, 
 def _type_problem(p: Param, v: Any) -> str | None:
     """What is wrong with v's type for p (None when it fits)."""
     if p.type == "string":
-        return None if isinstance(v, str) else _kind_of(v)
+        return None if isinstance(v, str) else kind_of(v)
     if p.type == "boolean":
         if isinstance(v, bool):
             return None
         if isinstance(v, str) and v.strip().lower() in ("true", "false"):
-            return f"the string {v!r} (write {v.strip().lower()} without quotes)"
-        return _kind_of(v)
+            return f"{kind_of(v)} (write {v.strip().lower()} without quotes)"
+        return kind_of(v)
     if p.type in ("number", "integer"):
         if isinstance(v, bool):
-            return f"the boolean {_show(v)}"
+            return kind_of(v)
         if isinstance(v, str):
             try:
                 as_number = float(v)
             except ValueError:
-                return f"the string {v[:40]!r}"
-            return f"the string {v[:40]!r} (write {as_number!r} without quotes)"
+                return kind_of(v)
+            return f"{kind_of(v)} (write {as_number!r} without quotes)"
         if p.type == "number":
-            return None if isinstance(v, (int, float)) else _kind_of(v)
+            return None if isinstance(v, (int, float)) else kind_of(v)
         if isinstance(v, int):
             return None
         if isinstance(v, float) and math.isfinite(v) and v.is_integer():
             return f"{v!r} (write {int(v)} without the decimal point)"
-        return _kind_of(v)
+        return kind_of(v)
     return None  # an unknown schema type: nothing to check against
 
 
@@ -320,20 +321,6 @@ def _show(v: Any) -> str:
         return repr(v[:60])
     if isinstance(v, int):
         return str(v) if abs(v) < 10**30 else f"an integer of {v.bit_length()} bits"
-    return _kind_of(v)
+    return kind_of(v)
 
 
-def _kind_of(v: Any) -> str:
-    if v is None:
-        return "null"
-    if isinstance(v, bool):
-        return f"the boolean {_show(v)}"
-    if isinstance(v, (int, float)):
-        return f"the number {_show(v)}"
-    if isinstance(v, str):
-        return f"the string {v[:40]!r}"
-    if isinstance(v, (list, tuple)):
-        return f"a list of {len(v)}"
-    if isinstance(v, dict):
-        return "an object"
-    return f"a {type(v).__name__}"

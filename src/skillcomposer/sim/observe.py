@@ -183,6 +183,16 @@ def mouth(world: Seen) -> list[float]:
     return r(world.data.site_xpos[world.rig.mouth_site])
 
 
+def person_record(world: Seen) -> dict[str, Any]:
+    """The person as get_info states them. `serve_point` is what move_to_object("mouth") aims at before its
+    offsets, as an object's position is for move_to_object(name): in front of the lips and below them by the
+    scene's serve_offset, so a coder (or the planner) can tell how far from the mouth a hand-over stops."""
+    out: dict[str, Any] = {"mouth": mouth(world)}
+    if world.info.person is not None:
+        out["serve_point"] = r(world.data.site_xpos[world.rig.mouth_site] + np.asarray(world.info.person.serve_offset))
+    return out
+
+
 def get_info(world: Seen, name: str | None = None) -> dict[str, Any]:
     names = [o.name for o in world.info.objects]
     if name is None or (isinstance(name, str) and not name.strip()):
@@ -197,13 +207,13 @@ def get_info(world: Seen, name: str | None = None) -> dict[str, Any]:
             # Inside the workspace, past the table's edges: a release there puts the object on the floor.
             out["drop_zones"] = [z.record() for z in world.info.drop_zones]
         if world.rig.mouth_site is not None:
-            out["person"] = {"mouth": mouth(world), "holding": person_holding(world)}
+            out["person"] = {**person_record(world), "holding": person_holding(world)}
         return out
     if not isinstance(name, str):
         return {"error": f"get_info: 'name' must be a string, got {type(name).__name__}"}
     key = _norm(name)
     if key == "mouth" and world.rig.mouth_site is not None:
-        return {"objects": [], "person": {"mouth": mouth(world)}}
+        return {"objects": [], "person": person_record(world)}
     hits = [n for n in names if key in _norm(n)]
     if not hits:
         return {"error": f"no object matches {name!r}{suggest(name, names)}"}

@@ -108,8 +108,8 @@ def wipe(pc: PlanContext, c: Clause) -> None:
     # the cloth is brought on (keeping that turn, by a relative move: the lips are outside the absolute
     # workspace) until its near edge is wipe_gap from the mouth point: close enough to wipe, never touching
     # (the safety stage refuses contact and the scene caps the speed there)
+    sx, sy = pc.serve_standoff()
     pc.emit("move_to_object", name="mouth", **pc.duration(sc.mouth))
-    sx, sy = pc.p["mouth_standoff_x"], pc.p["mouth_standoff_y"]
     standoff = math.hypot(sx, sy)
     back = pc.p["wipe_gap"] + max(pc.held().half_extents)  # either horizontal half may face the lips
     on = max(0.0, 1.0 - back / standoff)

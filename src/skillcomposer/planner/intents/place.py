@@ -51,7 +51,7 @@ def handover(pc: PlanContext, o: Obj) -> None:
         # aimed there, not at the edge of what counts as "at the mouth", since where it sits in the hand is
         # known only to a centimetre
         held = pc.scene.objects[o.name]
-        standoff = math.hypot(pc.p["mouth_standoff_x"], pc.p["mouth_standoff_y"])
+        standoff = math.hypot(*pc.serve_standoff())
         # a sharp utensil stays farther off: where along it the fingers hold it is not known here, and its
         # point may reach past the box the scene states
         gap = pc.p["sharp_serve_gap"] if "sharp" in held.categories else pc.p["serve_gap"]
