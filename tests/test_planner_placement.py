@@ -114,3 +114,33 @@ def test_a_hand_over_reaches_on_from_the_serve_point_get_info_states(planner):
     del info["person"]["serve_point"]
     r = planner.interpret("give the user a strawberry", info)
     assert r.program is None and "serve point" in r.refusal
+
+
+def _fill(info, x_lo, x_hi, y_lo, y_hi):
+    """Cover a stretch of the table with bread slices (a crowded half)."""
+    k = 0
+    for x in [x_lo + 0.06 + 0.12 * i for i in range(int((x_hi - x_lo) / 0.12))]:
+        for y in [y_lo + 0.06 + 0.12 * j for j in range(int((y_hi - y_lo) / 0.12))]:
+            k += 1
+            info["objects"].append({"name": f"Slice{k}", "position": [x, y, TABLE_Z + 0.01],
+                                    "size": [0.11, 0.11, 0.02], "yaw_deg": 0.0, "color": "brown",
+                                    "shape": "slice", "size_class": "small", "categories": ["food"],
+                                    "graspable": True, "surface": False, "resting_on": "Table", "held": False})
+    return info
+
+
+def test_a_full_half_of_the_table_is_said_not_filled_from_the_other(planner):
+    info = scene("objects")
+    info["objects"] = [o for o in info["objects"] if o["name"] == "Cube3"]
+    (x0, x1), (y0, y1) = info["table"]["x_range"], info["table"]["y_range"]
+    _fill(info, x0, (x0 + x1) / 2, y0, y1)
+    r = planner.interpret("Put the small cube on the left side of the table", info)
+    assert r.program is None and "left side of the table" in r.refusal, r.refusal
+    r = planner.interpret("Put the small cube on the right side of the table", info)
+    assert r.program is not None, r.refusal
+    assert _released_or_target(r.primitive_program)[0] > (x0 + x1) / 2
+
+
+def _released_or_target(program):
+    move = [c for c in program if c.function == "move_to_position"][-1]
+    return move.args["x"], move.args["y"]

@@ -263,3 +263,26 @@ def test_closest_to_me_beside_a_person_asks_when_the_two_readings_differ(planner
 def test_nothing_is_put_on_top_of_a_ball(planner, real):
     r = planner.interpret("put the orange on the sphere", real["objects"])
     assert r.program is None and "round" in r.refusal and "Sphere" in r.refusal
+
+
+@pytest.mark.parametrize("text", ["Put the small cube on the left side of the table",
+                                  "Put the small cube on the table's left side",
+                                  "Put the small cube on the left edge of the table",
+                                  "Put the small cube to the left of the table"])
+def test_a_side_of_the_table_is_that_side_not_the_table_or_the_nearest_side(planner, text):
+    # the table is the frame here: "left of the table" means its left half, not "on the table" where the cube
+    # already is, nor the side nearest the cube (the right one)
+    program, r = plan(planner, text)
+    move = next(c for c in program if c.function == "move_to_position")
+    assert move.args["x"] < 0.0 and r.steps == ["put Cube3 on the left side of the table"]
+
+
+def test_a_second_place_the_plan_would_drop_is_asked_about(planner):
+    r = planner.interpret("put the green cube left next to the can", scene("objects"))
+    assert r.program is None and r.question and "'left'" in r.question and "next to the can" in r.question
+
+
+def test_a_shift_on_the_table_is_a_shift(planner):
+    program, _ = plan(planner, "move the green cube left on the table")
+    move = next(c for c in program if c.function == "move_to_position")
+    assert move.args.get("relative") and move.args["x"] < 0 and move.args["y"] == 0

@@ -134,6 +134,11 @@ def _read_direction(toks: list[Tok], i: int, c: Clause) -> int | None:
     if t.text == "back" and c.distance is None and not _later_distance(toks, i) and c.verb in (
             "place", "move", "pick", None):
         c.dests.append(Dest(None, place="back", text="back"))
+    elif i + 1 < len(toks) and toks[i + 1].value("place") == "table_side" and not toks[i + 1].has("name") \
+            and t.value("dir") in _TABLE_SIDES:
+        # "the table's left side", "the left edge": that side of the table, not a shift and a side
+        c.dests.append(Dest(None, place="side", side=t.value("dir"), text=f"{t.text} {toks[i + 1].text}"))
+        return i + 2
     else:
         c.dirs.append(t.value("dir"))
         c.dir_words.append(t.text)
@@ -181,6 +186,10 @@ def _read_object(toks: list[Tok], i: int, c: Clause) -> int | None:
 _READERS = (_read_verb, _read_amount, _read_direction, _read_destination, _read_object)
 
 
+_TABLE_SIDES = ("left", "right", "toward_user", "away_user")
+_TABLE_SIDE_OF = {"left_of": "left", "right_of": "right", "in_front_of": "toward_user", "behind": "away_user"}
+
+
 def _later_distance(toks: list[Tok], i: int) -> bool:
     return any(t.has("unit") for t in toks[i:])
 
@@ -195,8 +204,17 @@ def _parse_pp(toks: list[Tok], i: int, c: Clause) -> tuple[Dest | None, int]:
         i += 1
     if i < len(toks) and toks[i].has("dir") and rel in ("on", "to", "next_to") and \
             toks[i].value("dir") in ("left", "right", "toward_user", "away_user"):
-        d = Dest(None, place="side", side=toks[i].value("dir"), text=" ".join(x.text for x in toks[start:i + 1]))
-        return d, i + 1
+        end = i + 1
+        if end < len(toks) and toks[end].value("place") in ("table", "table_side") and not toks[end].has("name"):
+            end += 1  # "on the left edge of the table": one side, said in more words
+        d = Dest(None, place="side", side=toks[i].value("dir"), text=" ".join(x.text for x in toks[start:end]))
+        return d, end
+    if i < len(toks) and toks[i].value("place") in ("table", "table_side") and rel in _TABLE_SIDE_OF \
+            and not toks[i].has("name"):
+        # "on the left side of the table", "behind the table": the table is the frame here, so its side is
+        # meant, not a spot past the table's own footprint
+        return Dest(None, place="side", side=_TABLE_SIDE_OF[rel],
+                    text=" ".join(x.text for x in toks[start:i + 1])), i + 1
     if i < len(toks) and toks[i].has("place") and not toks[i].has("name"):
         place = toks[i].value("place")
         i += 1

@@ -162,7 +162,8 @@ def _other_side(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> T
 def _table_side(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Target:
     near_left = o.position[0] < sc.center[0]
     x = sc.x_range[0] + o.radius + p["edge_margin"] if near_left else sc.x_range[1] - o.radius - p["edge_margin"]
-    spot = free_spot(sc, p, o, (x, o.position[1]))
+    cx = sc.center[0]
+    spot = free_spot(sc, p, o, (x, o.position[1]), lambda sx, sy: (sx < cx) == near_left)
     if spot is None:
         raise CannotPlan("There is no free room at the side of the table.")
     notes.append(f"I moved {o.name} to the nearest side of the table ({'left' if near_left else 'right'}).")
@@ -176,9 +177,12 @@ def _side(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Target:
     pref = {"left": (sc.x_range[0] + 0.2 * w, start[1]), "right": (sc.x_range[1] - 0.2 * w, start[1]),
             "toward_user": (start[0], sc.y_range[0] + 0.2 * d),
             "away_user": (start[0], sc.y_range[1] - 0.2 * d)}[dest.side]
-    spot = free_spot(sc, p, o, pref)
+    cx, cy = sc.center
+    half = {"left": lambda x, y: x < cx, "right": lambda x, y: x > cx,
+            "toward_user": lambda x, y: y < cy, "away_user": lambda x, y: y > cy}[dest.side]
+    spot = free_spot(sc, p, o, pref, half)  # a crowded side is said, not filled from the other half
     if spot is None:
-        raise CannotPlan(f"There is no free room on the {dest.side} of the table.")
+        raise CannotPlan(f"There is no free room on the {dest.side.replace('_', ' ')} side of the table.")
     return spot, None, f"on the {dest.side.replace('_', ' ')} side of the table"
 
 
@@ -189,6 +193,9 @@ def _back(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Target:
     spot = free_spot(sc, p, o, (home[0], home[1]))
     if spot is None:
         raise CannotPlan(f"{o.name}'s old spot is taken.")
+    off = math.hypot(spot[0] - home[0], spot[1] - home[1])
+    if off > p["set_down_tolerance"]:
+        notes.append(f"{o.name}'s old spot is taken, so I put it {off * 100:.0f} cm from there.")
     return spot, None, "back where it was"
 
 
@@ -210,8 +217,9 @@ def _away(sc: Scene, p: Params, o: Obj, dest: Dest, marks: list[Obj], notes: lis
     corners = [(x, y) for x in sc.x_range for y in sc.y_range]
     far = max(corners, key=lambda q: math.hypot(q[0] - ref[0], q[1] - ref[1]))
     d0 = math.hypot(start[0] - ref[0], start[1] - ref[1])
+    # 10 cm farther if there is room; else farther at all, never a spot that is not farther
     spot = free_spot(sc, p, o, far, accept=lambda x, y: math.hypot(x - ref[0], y - ref[1]) > d0 + 0.1,
-                     ) or free_spot(sc, p, o, far)
+                     ) or free_spot(sc, p, o, far, accept=lambda x, y: math.hypot(x - ref[0], y - ref[1]) > d0)
     if spot is None:
         raise CannotPlan("There is no free room farther away.")
     notes.append(f"I moved {o.name} to the free spot on the table farthest from "

@@ -15,7 +15,7 @@ from .guards import CannotPlan
 from .intents import gripper, several
 from .intents import place as put
 from .lexicon import Lexicon
-from .refer import Context, Unresolvable
+from .refer import Context, Question, Unresolvable
 from .scene import Scene
 
 Handler = Callable[[PlanContext, Clause, "Dest | None"], None]
@@ -24,9 +24,30 @@ __all__ = ["DEFAULT_LIFT", "MAX_LIFT", "VERBS", "CannotPlan", "PlanContext", "Pl
            "SetDown", "Unresolvable", "is_user", "load_params", "plan_clauses", "r3"]
 
 
+def _on_table(d: Dest) -> bool:
+    return d.place == "table" and d.rel in (None, "on", "to", "at") and not d.landmarks
+
+
+def _implied(d: Dest, dest: Dest) -> bool:
+    """`d` says nothing `dest` leaves out: "on the table" beside a place on the table, or `dest` itself."""
+    return (_on_table(d) and dest.place not in ("ground", "user", "gripper")) or (
+        (d.rel, d.place, d.side, d.text) == (dest.rel, dest.place, dest.side, dest.text))
+
+
+def _place_all(pc: PlanContext, c: Clause, dest: Dest) -> None:
+    """A placement uses one destination: a second place or a sideways direction the clause also states would
+    be dropped without a word, so the planner asks which was meant instead (up/down go with any set-down)."""
+    said = [f"'{d.text}'" for d in c.dests[:-1] if not _implied(d, dest)]
+    said += [f"'{w}'" for d, w in zip(c.dirs, c.dir_words) if d not in ("up", "down")]
+    if said:
+        raise Question(f"I read both {', '.join(said)} and '{dest.text}' as where it should go: which one "
+                       "did you mean?")
+    return put.place_all(pc, c, dest)
+
+
 def _feed(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
     if dest is not None and not is_user(dest) and dest.place != "gripper":
-        return put.place_all(pc, c, dest)
+        return _place_all(pc, c, dest)
     return put.handover_all(pc, c)
 
 
@@ -34,7 +55,7 @@ def _pick(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
     if is_user(dest):
         return put.handover_all(pc, c)
     if dest is not None and dest.place != "gripper":
-        return put.place_all(pc, c, dest)
+        return _place_all(pc, c, dest)
     return put.pick(pc, c)
 
 
@@ -47,8 +68,10 @@ def _move(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
         return put.handover_all(pc, c)
     if dest is not None and dest.place == "together":
         return several.group(pc, c)
+    if dest is not None and _on_table(dest) and any(d not in ("up", "down") for d in c.dirs):
+        dest = None  # "move the cube left on the table": the shift, on the table it stands on
     if dest is not None:
-        return put.place_all(pc, c, dest)
+        return _place_all(pc, c, dest)
     if verb == "place" and c.dirs == ["down"] and c.distance is None and pc.held() is not None:
         return put.release(pc, c)  # "then put it down"
     if c.dirs or c.distance is not None:
