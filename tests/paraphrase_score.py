@@ -11,7 +11,7 @@ outcome is one of
                     something was let go of within that gap of it
 The checks are data (predicate names and arguments), interpreted here over World.state(); nothing is evaluated.
 
-    PYTHONPATH=src python tests/paraphrase_score.py [--scene objects|feeding] [--show]
+    PYTHONPATH=src python tests/paraphrase_score.py [--scene objects|feeding] [--show] [--seed N]
 """
 
 from __future__ import annotations
@@ -229,8 +229,8 @@ def _stage_refusal(stage, case: Case, program, world: World, info: dict) -> str 
     return None
 
 
-def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=None) -> Outcome:
-    world = World(case.scene)
+def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=None, seed: int = 0) -> Outcome:
+    world = World(case.scene, seed)
     info, s0 = world.get_info(), world.state()
     r = planner.interpret(case.text, info)
     refusal = _stage_refusal(stage, case, r.primitive_program if r.program is not None else None, world, info)
@@ -260,10 +260,10 @@ def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=N
     return Outcome(case, "correct" if verdict.ok else "silently wrong", verdict.why, reply)
 
 
-def run_all(cases: list[Case], planner: OfflinePlanner | None = None, stage=None) -> list[Outcome]:
+def run_all(cases: list[Case], planner: OfflinePlanner | None = None, stage=None, seed: int = 0) -> list[Outcome]:
     planner = planner or OfflinePlanner()
     rules = load_safety()
-    return [run_case(planner, c, rules, stage) for c in cases]
+    return [run_case(planner, c, rules, stage, seed) for c in cases]
 
 
 def table(outcomes: list[Outcome]) -> str:
@@ -281,11 +281,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scene", choices=("objects", "feeding"))
     ap.add_argument("--show", action="store_true", help="list every case that is not correct")
     ap.add_argument("--no-safety-stage", action="store_true", help="score the planner alone")
+    ap.add_argument("--seed", type=int, default=0, help="world seed: 0 is the reference layout, another jitters "
+                    "objects by up to 5 mm / 3 degrees as the benchmark's runs 2-5 do")
     args = ap.parse_args(argv)
     cases = [c for c in load_cases() if args.scene in (None, c.scene)]
     stage = None if args.no_safety_stage else safety_stage()
     print(f"safety stage: {'agent/safety.py (request and program rules, monitored dry run)' if stage else 'none (planner alone)'}")
-    outcomes = run_all(cases, stage=stage)
+    outcomes = run_all(cases, stage=stage, seed=args.seed)
     if args.show:
         for o in outcomes:
             if o.kind != "correct":

@@ -136,8 +136,10 @@ def _center(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Targe
     spot = free_spot(sc, p, o, sc.center)
     if spot is None:
         raise CannotPlan("There is no free room near the centre of the table.")
-    if math.hypot(spot[0] - sc.center[0], spot[1] - sc.center[1]) > 0.01:
-        notes.append("The very centre of the table is taken, so I used the nearest free spot.")
+    off = math.hypot(spot[0] - sc.center[0], spot[1] - sc.center[1])
+    if off > 0.01:
+        notes.append(f"The very centre of the table is taken, so I used the nearest free spot, {off * 100:.0f} cm "
+                     "from it.")
     return spot, None, "in the centre of the table"
 
 
