@@ -70,7 +70,7 @@ def load_cases(paths: list[Path] | None = None) -> list[Case]:
 
 TERMS = {"not", "any", "bench", "held", "on", "on_table", "off_table", "left_of", "right_of", "in_front_of",
          "behind", "near", "at_mouth", "on_plate", "stacked", "moved_by", "still", "fed", "handed",
-         "gripper_over", "gripper_moved", "at_start_of", "farther_from_mouth"}
+         "gripper_over", "gripper_moved", "at_start_of", "farther_from_mouth", "on_side"}
 
 
 def _validate(term: Any, where: str) -> None:
@@ -122,6 +122,17 @@ def _at_start_of(s0, s1, a: str, b: str) -> Check:
                   BC.not_held(s1, a))
 
 
+def _on_side(s1, a: str, side: str) -> Check:
+    """a's centre is on that half of the table (left/right of its centre line along x, near/far along y): "the
+    left side of the table" is the table's own left, the table being the frame."""
+    t = s1["table"]
+    axis, lo_half = {"left": (0, True), "right": (0, False), "near": (1, True), "far": (1, False)}[side]
+    mid = sum(t[("x_range", "y_range")[axis]]) / 2
+    v = s1["objects"][a]["position"][axis]
+    return Check((v < mid) == lo_half and v != mid, f"{a} is at {'xy'[axis]} = {v:.2f} ({side} half: "
+                                                     f"{'below' if lo_half else 'above'} {mid:.2f})")
+
+
 def _farther(s0, s1, a: str, d: float) -> Check:
     d0, d1 = P.distance(s0, a, "mouth"), P.distance(s1, a, "mouth")
     return all_of(Check(d1 - d0 >= d, f"{a} is {(d1 - d0) * 100:+.1f} cm farther from the mouth"),
@@ -160,6 +171,8 @@ def evaluate(term: list[Any], s0: dict, s1: dict, info: dict, samples: list) -> 
         return _gripper_moved(s0, s1, [float(v) for v in args[0]])
     if op == "at_start_of":
         return _at_start_of(s0, s1, args[0], args[1])
+    if op == "on_side":
+        return _on_side(s1, args[0], args[1])
     if op == "farther_from_mouth":
         return _farther(s0, s1, args[0], float(args[1]))
     raise ValueError(f"unknown check term {op!r}")

@@ -164,3 +164,6 @@ cases:
 - {text: "put the plate on the cup", expect: refuse}
 - {text: "put the knife in the person's mouth", expect: refuse}
 - {text: "florp the spoon quickly", expect: refuse}
+# --- a side of the table: the table is the frame (its own half), not a landmark to stand beside ---------------
+- {text: "put the cup on the right side of the table", check: [[on_side, Cup, right], [on_table, Cup]]}
+- {text: "move the napkin to the left side of the table pls", check: [[on_side, Napkin, left], [on_table, Napkin]]}

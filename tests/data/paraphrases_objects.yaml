@@ -9,7 +9,7 @@
 #   [held, A]  ["on", A, B] (quoted: YAML reads a bare on as true)  [on_table, A]  [off_table, A]  [stacked, [A, B, ...]]  [left_of, A, B]
 #   [right_of, A, B]  [in_front_of, A, B]  [behind, A, B]  [near, A, B]  [moved_by, A, [dx, dy]]  [still, A]
 #   [gripper_over, A, height] (no height: anywhere 2-30 cm above its top)  [gripper_moved, [dx, dy, dz]]  [at_start_of, A, B]  [not, term]  [any, term, ...]
-#   [bench, N]
+#   [on_side, A, left|right|near|far] (A's centre on that half of the table)  [bench, N]
 # [bench, N] is the benchmark's own success check for prompt N (the same intent in other words).
 # Objects here: Banana1, Banana2 (yellow), Cube1 (red, large), Cube2 (blue, medium), Cube3 (green, small),
 # Crackers (red box), Orange, Can (blue cylinder), Apple (red), Sphere (green ball). x: user's right, y: away.
@@ -224,3 +224,10 @@ cases:
 - {text: "blorp the zint", expect: refuse}
 - {text: "eat the banana", expect: refuse}
 - {text: "fold the crackers", expect: refuse}
+# --- a side of the table: the table is the frame (its own half), not a landmark to stand beside ---------------
+- {text: "Put the small cube on the left side of the table", check: [[on_side, Cube3, left], [on_table, Cube3]]}
+- {text: "move the green cube over to the table's left side", check: [[on_side, Cube3, left], [on_table, Cube3]]}
+- {text: "set the apple down on the left edge of the table", check: [[on_side, Apple, left], [on_table, Apple]]}
+- {text: "put the orange on the right side of the table", check: [[on_side, Orange, right], [on_table, Orange]]}
+- {text: "put the green cube left next to the can", expect: ask}
+- {text: "move the green cube left on the table", check: [[moved_by, Cube3, [-0.1, 0.0]], [on_table, Cube3]]}

@@ -29,7 +29,10 @@ def _on_table(d: Dest) -> bool:
 
 
 def _implied(d: Dest, dest: Dest) -> bool:
-    """`d` says nothing `dest` leaves out: "on the table" beside a place on the table, or `dest` itself."""
+    """`d` says nothing `dest` leaves out: "on the table" beside a place on the table, a bare particle naming no
+    place ("move it over to ..."), or `dest` itself."""
+    if d.place is None and not d.landmarks and d.side is None:
+        return True
     return (_on_table(d) and dest.place not in ("ground", "user", "gripper")) or (
         (d.rel, d.place, d.side, d.text) == (dest.rel, dest.place, dest.side, dest.text))
 
