@@ -22,6 +22,9 @@ def infos():
 
 def _names(term):
     """Object names a term mentions (strings after the predicate name, nested terms included)."""
+    if term[0] == "on_side":  # [on_side, A, left]: the side is a word, not an object
+        yield term[1]
+        return
     for a in term[1:]:
         if isinstance(a, list) and a and a[0] in PS.TERMS:
             yield from _names(a)
