@@ -142,5 +142,3 @@ def tool_call_to_dict(x: Any) -> dict[str, Any]:
         return x
     fn = x.function
     return {"id": getattr(x, "id", None), "function": {"name": fn.name, "arguments": getattr(fn, "arguments", None)}}
-
-

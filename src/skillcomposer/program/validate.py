@@ -322,5 +322,3 @@ def _show(v: Any) -> str:
     if isinstance(v, int):
         return str(v) if abs(v) < 10**30 else f"an integer of {v.bit_length()} bits"
     return kind_of(v)
-
-
