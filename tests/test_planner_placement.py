@@ -53,13 +53,13 @@ def test_glass_left_of_plate_stays_beside_it_in_every_layout(planner, seed):
 
 
 def _crowded():
-    """The fixture's feeding table with the plate's left side filled by two bread slices."""
+    """The fixture's feeding table with the plate's left side filled by three long bread slices."""
     info = scene("feeding")
     plate = _box(info, "Plate")
     px, py = plate["position"][:2]
-    for k, name in enumerate(("Bread3", "Bread4")):
+    for k, name in enumerate(("Bread3", "Bread4", "Bread5")):
         info["objects"].append({"name": name, "position": [px - 0.17 - 0.1 * k, py, TABLE_Z + 0.01],
-                                "size": [0.1, 0.3, 0.02], "yaw_deg": 0.0, "color": "brown", "shape": "slice",
+                                "size": [0.1, 0.5, 0.02], "yaw_deg": 0.0, "color": "brown", "shape": "slice",
                                 "size_class": "small", "categories": ["food"], "graspable": True,
                                 "surface": False, "resting_on": "Table", "held": False})
     return info

@@ -42,11 +42,12 @@ def gap(sc: Scene, a: str, b: str) -> float:
     return gap_at(sc, o, o.position[0], o.position[1], b)
 
 
-def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot) -> Spot | None:
+def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot, limit: float) -> Spot | None:
     """A free spot on `rel`'s side of L, beside it: past L's footprint that way, the two footprints at most
-    `beside_gap` apart, and L-to-spot no more than `beside_angle` off that direction unless the spot is within
-    L's own extent across (a long landmark has a long side). Farther is no longer "left of L" but somewhere else
-    on the table; None when nowhere there is free (the caller says so)."""
+    `limit` apart (planning.yaml's beside_gap; next_to_gap for "next to"), and L-to-spot no more than
+    `beside_angle` off that direction unless the spot is within L's own extent across (a long landmark has a
+    long side). Farther is no longer "left of L" but somewhere else on the table; None when nowhere there is
+    free (the caller says so)."""
     lx, ly = L.position[0], L.position[1]
     (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
     axis, sign = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}[rel]
@@ -58,7 +59,7 @@ def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot) -> S
         along = sign * ((x - lx, y - ly)[axis])
         across = abs((y - ly, x - lx)[axis])
         return (along >= reach and across <= max(band, along * slope)
-                and gap_at(sc, o, x, y, L.name) <= p["beside_gap"])
+                and gap_at(sc, o, x, y, L.name) <= limit)
     return free_spot(sc, p, o, (lx + offset[0], ly + offset[1]), beside)
 
 
@@ -282,14 +283,14 @@ def _beside(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, dest: Dest, notes: l
         start = sc.start.get(o.name, o.position)
         order = sorted(sides, key=lambda k: math.hypot(lx + sides[k][0] - start[0], ly + sides[k][1] - start[1]))
         for k in order:
-            spot = side_spot(sc, p, o, L, k, sides[k])
+            spot = side_spot(sc, p, o, L, k, sides[k], p["next_to_gap"])
             if spot is not None:
                 if rel == "to":
                     notes.append(f"I read 'to {L.name}' as next to it.")
                 return spot, L, f"next to {L.name}"
         raise CannotPlan(f"There is no free room next to {L.name}.")
     if rel in sides:
-        spot = side_spot(sc, p, o, L, rel, sides[rel])
+        spot = side_spot(sc, p, o, L, rel, sides[rel], p["beside_gap"])
         if spot is None:
             there = crowding(sc, o, L, rel, p["beside_gap"] + 2 * max(o.half_extents))
             raise CannotPlan(f"There is no free room {rel.replace('_', ' ')} {L.name}"

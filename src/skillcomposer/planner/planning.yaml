@@ -13,9 +13,12 @@ default_step: 0.10       # "move it left" with no distance given
 off_table_margin: 0.12   # how far beyond the table edge things are put when removed from the table
 search_step: 0.02        # grid step of the free-spot search
 search_radius: 0.6       # give up looking for a free spot farther than this from the preferred point
-beside_gap: 0.10         # "left of / right of / in front of / behind / next to X": the footprints at most this far
-                         # apart, about a hand's width. Farther, another thing fits between and a listener no
-                         # longer calls it beside X but somewhere else on the table: the planner says it can't
+next_to_gap: 0.10        # "next to X": the footprints at most this far apart, about a hand's width (nothing fits
+                         # between)
+beside_gap: 0.15         # "left of / right of / in front of / behind X": at most this far, X's neighbourhood on a
+                         # table (a place setting keeps glass and cutlery within about 15 cm of the plate's rim).
+                         # Farther it is no longer "left of X" but somewhere else on the table: the planner says
+                         # it can't, naming what stands there
 beside_angle: 40         # ... and X-to-it at most this many degrees off that direction (past 45 it is more
                          # "in front of" than "left of"), or within X's own extent across
 wipe_stroke: 0.03        # side-to-side amplitude when wiping
