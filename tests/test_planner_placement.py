@@ -144,3 +144,16 @@ def test_a_full_half_of_the_table_is_said_not_filled_from_the_other(planner):
 def _released_or_target(program):
     move = [c for c in program if c.function == "move_to_position"][-1]
     return move.args["x"], move.args["y"]
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_the_centre_taken_is_the_nearest_free_point_and_said(planner, seed):
+    """A few millimetres of jitter block the coarse grid's point 4 cm from the centre; the next grid point is
+    6 cm off, but a finer search finds free room nearer, and the reply says how far off the centre it is."""
+    info = World("objects", seed).get_info()
+    r = planner.interpret("Move the orange to the center of the table", info)
+    move = next(c for c in r.primitive_program if c.function == "move_to_position")
+    (x0, x1), (y0, y1) = info["table"]["x_range"], info["table"]["y_range"]
+    off = math.hypot(move.args["x"] - (x0 + x1) / 2, move.args["y"] - (y0 + y1) / 2)
+    assert off <= 0.05
+    assert any(f"{off * 100:.0f} cm from it" in n for n in r.notes), r.notes

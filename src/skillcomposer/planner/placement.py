@@ -139,6 +139,13 @@ def _center(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Targe
         raise CannotPlan("There is no free room near the centre of the table.")
     off = math.hypot(spot[0] - sc.center[0], spot[1] - sc.center[1])
     if off > 0.01:
+        # the centre is a point, so nearer is better: a finer grid within what the coarse one found may come
+        # closer to it between the grid's points
+        fine = sc.free_spot(sc.center, o.half_extents, p["clearance"], p["edge_margin"], p["search_step"] / 4, off,
+                            ignore={o.name})
+        if fine is not None:
+            spot, off = fine, math.hypot(fine[0] - sc.center[0], fine[1] - sc.center[1])
+    if off > 0.01:
         notes.append(f"The very centre of the table is taken, so I used the nearest free spot, {off * 100:.0f} cm "
                      "from it.")
     return spot, None, "in the centre of the table"
