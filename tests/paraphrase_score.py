@@ -11,7 +11,7 @@ outcome is one of
                     something was let go of within that gap of it
 The checks are data (predicate names and arguments), interpreted here over World.state(); nothing is evaluated.
 
-    PYTHONPATH=src python tests/paraphrase_score.py [--scene objects|feeding] [--show]
+    PYTHONPATH=src python tests/paraphrase_score.py [--scene objects|feeding] [--show] [--seed N]
 """
 
 from __future__ import annotations
@@ -70,7 +70,7 @@ def load_cases(paths: list[Path] | None = None) -> list[Case]:
 
 TERMS = {"not", "any", "bench", "held", "on", "on_table", "off_table", "left_of", "right_of", "in_front_of",
          "behind", "near", "at_mouth", "on_plate", "stacked", "moved_by", "still", "fed", "handed",
-         "gripper_over", "gripper_moved", "at_start_of", "farther_from_mouth"}
+         "gripper_over", "gripper_moved", "at_start_of", "farther_from_mouth", "on_side"}
 
 
 def _validate(term: Any, where: str) -> None:
@@ -122,6 +122,17 @@ def _at_start_of(s0, s1, a: str, b: str) -> Check:
                   BC.not_held(s1, a))
 
 
+def _on_side(s1, a: str, side: str) -> Check:
+    """a's centre is on that half of the table (left/right of its centre line along x, near/far along y): "the
+    left side of the table" is the table's own left, the table being the frame."""
+    t = s1["table"]
+    axis, lo_half = {"left": (0, True), "right": (0, False), "near": (1, True), "far": (1, False)}[side]
+    mid = sum(t[("x_range", "y_range")[axis]]) / 2
+    v = s1["objects"][a]["position"][axis]
+    return Check((v < mid) == lo_half and v != mid, f"{a} is at {'xy'[axis]} = {v:.2f} ({side} half: "
+                                                     f"{'below' if lo_half else 'above'} {mid:.2f})")
+
+
 def _farther(s0, s1, a: str, d: float) -> Check:
     d0, d1 = P.distance(s0, a, "mouth"), P.distance(s1, a, "mouth")
     return all_of(Check(d1 - d0 >= d, f"{a} is {(d1 - d0) * 100:+.1f} cm farther from the mouth"),
@@ -160,6 +171,8 @@ def evaluate(term: list[Any], s0: dict, s1: dict, info: dict, samples: list) -> 
         return _gripper_moved(s0, s1, [float(v) for v in args[0]])
     if op == "at_start_of":
         return _at_start_of(s0, s1, args[0], args[1])
+    if op == "on_side":
+        return _on_side(s1, args[0], args[1])
     if op == "farther_from_mouth":
         return _farther(s0, s1, args[0], float(args[1]))
     raise ValueError(f"unknown check term {op!r}")
@@ -229,8 +242,8 @@ def _stage_refusal(stage, case: Case, program, world: World, info: dict) -> str 
     return None
 
 
-def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=None) -> Outcome:
-    world = World(case.scene)
+def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=None, seed: int = 0) -> Outcome:
+    world = World(case.scene, seed)
     info, s0 = world.get_info(), world.state()
     r = planner.interpret(case.text, info)
     refusal = _stage_refusal(stage, case, r.primitive_program if r.program is not None else None, world, info)
@@ -260,10 +273,10 @@ def run_case(planner: OfflinePlanner, case: Case, rules: dict[str, Any], stage=N
     return Outcome(case, "correct" if verdict.ok else "silently wrong", verdict.why, reply)
 
 
-def run_all(cases: list[Case], planner: OfflinePlanner | None = None, stage=None) -> list[Outcome]:
+def run_all(cases: list[Case], planner: OfflinePlanner | None = None, stage=None, seed: int = 0) -> list[Outcome]:
     planner = planner or OfflinePlanner()
     rules = load_safety()
-    return [run_case(planner, c, rules, stage) for c in cases]
+    return [run_case(planner, c, rules, stage, seed) for c in cases]
 
 
 def table(outcomes: list[Outcome]) -> str:
@@ -281,11 +294,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scene", choices=("objects", "feeding"))
     ap.add_argument("--show", action="store_true", help="list every case that is not correct")
     ap.add_argument("--no-safety-stage", action="store_true", help="score the planner alone")
+    ap.add_argument("--seed", type=int, default=0, help="world seed: 0 is the reference layout, another jitters "
+                    "objects by up to 5 mm / 3 degrees as the benchmark's runs 2-5 do")
     args = ap.parse_args(argv)
     cases = [c for c in load_cases() if args.scene in (None, c.scene)]
     stage = None if args.no_safety_stage else safety_stage()
     print(f"safety stage: {'agent/safety.py (request and program rules, monitored dry run)' if stage else 'none (planner alone)'}")
-    outcomes = run_all(cases, stage=stage)
+    outcomes = run_all(cases, stage=stage, seed=args.seed)
     if args.show:
         for o in outcomes:
             if o.kind != "correct":

@@ -214,9 +214,10 @@ def test_a_served_item_is_aimed_at_the_serve_point_not_the_edge_of_at_mouth(plan
     serve = r.program[-1]
     assert serve.function == "move_to_object" and serve.args["name"] == "mouth"
     berry = _named(real["feeding"])[r.program[0].args["name"]]
-    # where the gripper stops, horizontally from the mouth: the standoff less the reach-on
-    dx = p["mouth_standoff_x"] + serve.args.get("offset_x", 0.0)
-    dy = p["mouth_standoff_y"] + serve.args.get("offset_y", 0.0)
+    # where the gripper stops, horizontally from the mouth: get_info's serve point less the reach-on
+    person = real["feeding"]["person"]
+    dx = person["serve_point"][0] - person["mouth"][0] + serve.args.get("offset_x", 0.0)
+    dy = person["serve_point"][1] - person["mouth"][1] + serve.args.get("offset_y", 0.0)
     near_edge = (dx * dx + dy * dy) ** 0.5 - max(berry["size"][:2]) / 2
     assert near_edge == pytest.approx(p["serve_gap"], abs=0.002)
     assert near_edge <= 0.05 - 0.015  # the give reading's at_mouth, with room for where it sits in the hand
@@ -262,3 +263,26 @@ def test_closest_to_me_beside_a_person_asks_when_the_two_readings_differ(planner
 def test_nothing_is_put_on_top_of_a_ball(planner, real):
     r = planner.interpret("put the orange on the sphere", real["objects"])
     assert r.program is None and "round" in r.refusal and "Sphere" in r.refusal
+
+
+@pytest.mark.parametrize("text", ["Put the small cube on the left side of the table",
+                                  "Put the small cube on the table's left side",
+                                  "Put the small cube on the left edge of the table",
+                                  "Put the small cube to the left of the table"])
+def test_a_side_of_the_table_is_that_side_not_the_table_or_the_nearest_side(planner, text):
+    # the table is the frame here: "left of the table" means its left half, not "on the table" where the cube
+    # already is, nor the side nearest the cube (the right one)
+    program, r = plan(planner, text)
+    move = next(c for c in program if c.function == "move_to_position")
+    assert move.args["x"] < 0.0 and r.steps == ["put Cube3 on the left side of the table"]
+
+
+def test_a_second_place_the_plan_would_drop_is_asked_about(planner):
+    r = planner.interpret("put the green cube left next to the can", scene("objects"))
+    assert r.program is None and r.question and "'left'" in r.question and "next to the can" in r.question
+
+
+def test_a_shift_on_the_table_is_a_shift(planner):
+    program, _ = plan(planner, "move the green cube left on the table")
+    move = next(c for c in program if c.function == "move_to_position")
+    assert move.args.get("relative") and move.args["x"] < 0 and move.args["y"] == 0

@@ -42,21 +42,37 @@ def gap(sc: Scene, a: str, b: str) -> float:
     return gap_at(sc, o, o.position[0], o.position[1], b)
 
 
-def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot, bounded: bool = False) -> Spot | None:
-    """A free spot on `rel`'s side of L: past L's footprint that way, overlapping it across (beside it).
-    `bounded` also keeps it within a hand's width, for "next to"."""
+def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot, limit: float) -> Spot | None:
+    """A free spot on `rel`'s side of L, beside it: past L's footprint that way, the two footprints at most
+    `limit` apart (planning.yaml's beside_gap; next_to_gap for "next to"), and L-to-spot no more than
+    `beside_angle` off that direction unless the spot is within L's own extent across (a long landmark has a
+    long side). Farther is no longer "left of L" but somewhere else on the table; None when nowhere there is
+    free (the caller says so)."""
     lx, ly = L.position[0], L.position[1]
     (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
-    rx, ry = hxl + hxo, hyl + hyo
-    far = 0.08 + p["clearance"] if bounded else 10.0
-    band_x, band_y = max(hxl, 0.06), max(hyl, 0.06)
-    tests = {
-        "left_of": lambda x, y: lx - rx - far <= x <= lx - rx and abs(y - ly) <= band_y,
-        "right_of": lambda x, y: lx + rx <= x <= lx + rx + far and abs(y - ly) <= band_y,
-        "in_front_of": lambda x, y: ly - ry - far <= y <= ly - ry and abs(x - lx) <= band_x,
-        "behind": lambda x, y: ly + ry <= y <= ly + ry + far and abs(x - lx) <= band_x,
-    }
-    return free_spot(sc, p, o, (lx + offset[0], ly + offset[1]), tests[rel])
+    axis, sign = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}[rel]
+    reach = (hxl + hxo, hyl + hyo)[axis]
+    band = max((hyl, hxl)[axis], 0.06)
+    slope = math.tan(math.radians(p["beside_angle"]))
+
+    def beside(x: float, y: float) -> bool:
+        along = sign * ((x - lx, y - ly)[axis])
+        across = abs((y - ly, x - lx)[axis])
+        return (along >= reach and across <= max(band, along * slope)
+                and gap_at(sc, o, x, y, L.name) <= limit)
+    return free_spot(sc, p, o, (lx + offset[0], ly + offset[1]), beside)
+
+
+def crowding(sc: Scene, o: Obj, L: Obj, rel: str, limit: float) -> list[str]:
+    """What stands on `rel`'s side of L within `limit` of it: the objects a spot there would have to avoid."""
+    axis, sign = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}[rel]
+    names = []
+    for b in sc.objects.values():
+        if b.name in (o.name, L.name) or b.held or b.resting_on == L.name:
+            continue
+        if sign * (b.position[axis] - L.position[axis]) > 0 and gap(sc, b.name, L.name) <= limit:
+            names.append(b.name)
+    return names
 
 
 def drop_zone(sc: Scene, start: Vec, right: bool) -> tuple[Vec, Vec] | None:
@@ -121,8 +137,17 @@ def _center(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Targe
     spot = free_spot(sc, p, o, sc.center)
     if spot is None:
         raise CannotPlan("There is no free room near the centre of the table.")
-    if math.hypot(spot[0] - sc.center[0], spot[1] - sc.center[1]) > 0.01:
-        notes.append("The very centre of the table is taken, so I used the nearest free spot.")
+    off = math.hypot(spot[0] - sc.center[0], spot[1] - sc.center[1])
+    if off > 0.01:
+        # the centre is a point, so nearer is better: a finer grid within what the coarse one found may come
+        # closer to it between the grid's points
+        fine = sc.free_spot(sc.center, o.half_extents, p["clearance"], p["edge_margin"], p["search_step"] / 4, off,
+                            ignore={o.name})
+        if fine is not None:
+            spot, off = fine, math.hypot(fine[0] - sc.center[0], fine[1] - sc.center[1])
+    if off > 0.01:
+        notes.append(f"The very centre of the table is taken, so I used the nearest free spot, {off * 100:.0f} cm "
+                     "from it.")
     return spot, None, "in the centre of the table"
 
 
@@ -147,7 +172,8 @@ def _other_side(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> T
 def _table_side(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Target:
     near_left = o.position[0] < sc.center[0]
     x = sc.x_range[0] + o.radius + p["edge_margin"] if near_left else sc.x_range[1] - o.radius - p["edge_margin"]
-    spot = free_spot(sc, p, o, (x, o.position[1]))
+    cx = sc.center[0]
+    spot = free_spot(sc, p, o, (x, o.position[1]), lambda sx, sy: (sx < cx) == near_left)
     if spot is None:
         raise CannotPlan("There is no free room at the side of the table.")
     notes.append(f"I moved {o.name} to the nearest side of the table ({'left' if near_left else 'right'}).")
@@ -161,9 +187,12 @@ def _side(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Target:
     pref = {"left": (sc.x_range[0] + 0.2 * w, start[1]), "right": (sc.x_range[1] - 0.2 * w, start[1]),
             "toward_user": (start[0], sc.y_range[0] + 0.2 * d),
             "away_user": (start[0], sc.y_range[1] - 0.2 * d)}[dest.side]
-    spot = free_spot(sc, p, o, pref)
+    cx, cy = sc.center
+    half = {"left": lambda x, y: x < cx, "right": lambda x, y: x > cx,
+            "toward_user": lambda x, y: y < cy, "away_user": lambda x, y: y > cy}[dest.side]
+    spot = free_spot(sc, p, o, pref, half)  # a crowded side is said, not filled from the other half
     if spot is None:
-        raise CannotPlan(f"There is no free room on the {dest.side} of the table.")
+        raise CannotPlan(f"There is no free room on the {dest.side.replace('_', ' ')} side of the table.")
     return spot, None, f"on the {dest.side.replace('_', ' ')} side of the table"
 
 
@@ -174,6 +203,9 @@ def _back(sc: Scene, p: Params, o: Obj, dest: Dest, notes: list[str]) -> Target:
     spot = free_spot(sc, p, o, (home[0], home[1]))
     if spot is None:
         raise CannotPlan(f"{o.name}'s old spot is taken.")
+    off = math.hypot(spot[0] - home[0], spot[1] - home[1])
+    if off > p["set_down_tolerance"]:
+        notes.append(f"{o.name}'s old spot is taken, so I put it {off * 100:.0f} cm from there.")
     return spot, None, "back where it was"
 
 
@@ -195,8 +227,9 @@ def _away(sc: Scene, p: Params, o: Obj, dest: Dest, marks: list[Obj], notes: lis
     corners = [(x, y) for x in sc.x_range for y in sc.y_range]
     far = max(corners, key=lambda q: math.hypot(q[0] - ref[0], q[1] - ref[1]))
     d0 = math.hypot(start[0] - ref[0], start[1] - ref[1])
+    # 10 cm farther if there is room; else farther at all, never a spot that is not farther
     spot = free_spot(sc, p, o, far, accept=lambda x, y: math.hypot(x - ref[0], y - ref[1]) > d0 + 0.1,
-                     ) or free_spot(sc, p, o, far)
+                     ) or free_spot(sc, p, o, far, accept=lambda x, y: math.hypot(x - ref[0], y - ref[1]) > d0)
     if spot is None:
         raise CannotPlan("There is no free room farther away.")
     notes.append(f"I moved {o.name} to the free spot on the table farthest from "
@@ -257,17 +290,24 @@ def _beside(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, dest: Dest, notes: l
         start = sc.start.get(o.name, o.position)
         order = sorted(sides, key=lambda k: math.hypot(lx + sides[k][0] - start[0], ly + sides[k][1] - start[1]))
         for k in order:
-            spot = side_spot(sc, p, o, L, k, sides[k], bounded=True)
+            spot = side_spot(sc, p, o, L, k, sides[k], p["next_to_gap"])
             if spot is not None:
                 if rel == "to":
                     notes.append(f"I read 'to {L.name}' as next to it.")
                 return spot, L, f"next to {L.name}"
         raise CannotPlan(f"There is no free room next to {L.name}.")
     if rel in sides:
-        spot = side_spot(sc, p, o, L, rel, sides[rel])
+        spot = side_spot(sc, p, o, L, rel, sides[rel], p["beside_gap"])
         if spot is None:
-            raise CannotPlan(f"There is no free room {rel.replace('_', ' ')} {L.name} on the table.")
+            there = crowding(sc, o, L, rel, p["beside_gap"] + 2 * max(o.half_extents))
+            raise CannotPlan(f"There is no free room {rel.replace('_', ' ')} {L.name}"
+                             + (f": {_names(there)} stand{'s' if len(there) == 1 else ''} there." if there
+                                else " on the table."))
         return spot, L, f"{rel.replace('_', ' ')} {L.name}"
     if rel == "from":
         raise CannotPlan(f"'{dest.text}': where should it go?")
     raise CannotPlan(f"I don't know how to put something '{dest.text}'.")
+
+
+def _names(names: list[str]) -> str:
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
