@@ -261,3 +261,55 @@ def test_utensil_grasp_closes_both_fingers_before_the_grip_holds(feeding):
     assert feeding.data.eq_active[eq] and feeding.data.eq_active.sum() == 1
     assert feeding.execute(C("release_object")).ok
     assert not feeding.data.eq_active.any()
+
+
+# ---- what a release leaves where it was set ------------------------------------------------------------------
+# A released object ends within this of where the fingers let it go (horizontally): a round berry rolls about a
+# centimetre; before the fix a bread slice dropped 5 cm onto the plate slid 13-15 cm off it and a ham slice
+# dropped onto the bread went through it (replay prompts 31, 34, 38).
+STAYS = 0.02
+
+
+def _set_down(world, name, target, lift):
+    """Carry `name` 5 cm over `target` (the seed's programs' habit), release it (lift > 0: rise by `lift` and
+    drop it, the seed's default), settle; how far it moved horizontally from where it was let go, what it rests
+    on, and the grip problems seen while the fingers opened."""
+    run = world.run([C("grasp_object", name=name, lift_height=0.25),
+                     C("move_to_object", name=target, offset_z=0.05)])
+    assert run.ok, run.results[-1]
+    start = observe.center(world, name).copy()
+    problems: list[str] = []
+    run = world.run([C("release_object", lift_before_release=lift > 0, lift_height=lift)],
+                    on_step=lambda: problems.extend(world.grip_problems()))
+    assert run.ok, run.results[-1]
+    settle(world)
+    moved = float(np.linalg.norm((observe.center(world, name) - start)[:2]))
+    return moved, world.state()["objects"][name]["resting_on"], problems
+
+
+@pytest.mark.parametrize("lift", [0.0, 0.05, 0.1])
+def test_a_sandwich_stacked_on_the_plate_stays_where_each_layer_was_let_go(feeding, lift):
+    for name, below in (("Bread2", "Plate"), ("Ham", "Bread2"), ("Bread1", "Ham")):
+        moved, on, problems = _set_down(feeding, name, "Plate", lift)
+        assert moved < STAYS, f"{name} moved {moved * 100:.1f} cm after its release from {lift} m"
+        assert on == below
+        assert problems == [], problems  # nothing counts as held once the weld has let go
+    assert feeding.held is None and feeding.grip_problems() == []
+
+
+@pytest.mark.parametrize("lift", [0.0, 0.1])
+def test_every_graspable_feeding_object_set_on_the_plate_stays_on_it(feeding, lift):
+    snap = feeding.snapshot()
+    for o in feeding.info.objects:
+        if not o.graspable:
+            continue
+        feeding.restore(snap)
+        moved, on, _ = _set_down(feeding, o.name, "Plate", lift)
+        assert moved < STAYS and on == "Plate", (o.name, moved, on)
+
+
+def test_three_berries_collected_on_the_plate_all_stay_on_it(feeding):
+    for name in ("Strawberry1", "Strawberry2", "Strawberry3"):
+        _set_down(feeding, name, "Plate", 0.05)
+    s = feeding.state()
+    assert all(P.on_plate(s, f"Strawberry{i}") for i in (1, 2, 3)), s["objects"]

@@ -89,6 +89,7 @@ class Body:
                         *_rail_follow(info, len(self.home_q)))
         self._held: str | None = None
         self._held_offset = np.zeros(3)  # held object centre in the tool frame at grasp time
+        self._releasing: str | None = None  # let go by `release`, its hand contacts off until the fingers opened
         self._open = True
         # With a held object's hand contacts off, the fingers stay where they closed on it (a squeeze would close
         # them through it); the squeeze they were commanded resumes when the weld ends without opening. None
@@ -114,6 +115,7 @@ class Body:
             d.ctrl[rig.gripper_act] = OPEN
             mujoco.mj_forward(m, d)
             self._held, self._held_offset, self._open, self._squeeze = None, np.zeros(3), True, None
+            self._releasing = None
             self.safety = fresh_safety(self.info)
             # Let the objects settle onto the table so the first state is at rest.
             mujoco.mj_step(m, d, nstep=int(0.5 / m.opt.timestep))
@@ -137,7 +139,7 @@ class Body:
             mujoco.mj_setState(self.model, self.data, snap.state, _STATE_SPEC)
             mujoco.mj_forward(self.model, self.data)
             self._held, self._held_offset, self._open = snap.held, snap.held_offset.copy(), snap.gripper_open
-            self._squeeze = snap.squeeze
+            self._squeeze, self._releasing = snap.squeeze, None
             self.safety = copy.deepcopy(snap.safety)
 
     def fork(self) -> Self:
@@ -213,17 +215,26 @@ class Body:
         self._squeeze = None
 
     def release(self, on_step: Callable[[], None] | None, hold: float) -> Interrupt | None:
-        """Open the fingers on what they hold and wait `hold` seconds. The object counts as in the hand until
-        they have opened (what it touches meanwhile, the robot touches); then nothing is held."""
+        """Let go of what the fingers hold, open them and wait `hold` seconds. Nothing is held from the moment the
+        weld ends (as the seed's release detaches the object). Its contacts with the hand stay off until the
+        fingers have opened: pads resting a millimetre inside it, opening one a little before the other, spun it
+        and pushed it sideways as it fell (a bread slice dropped 5 cm onto the plate slid 13 cm off it). While
+        they open, what it touches the robot still touches (the person watch)."""
         name = self._held
         with self.lock:
             if name is not None:
-                grip.end_weld(self.data, self.rig, name)  # its hand contacts come back once the fingers opened
+                grip.end_weld(self.data, self.rig, name)
+                grip.hand_contacts_off(self.model, self.rig, name)
+                self._held, self._held_offset, self._releasing = None, np.zeros(3), name
             self._open, self._squeeze = True, None
             self.data.ctrl[self.rig.gripper_act] = OPEN
-        stop = self.follow(None, on_step, hold=hold)
-        self.let_go()
-        return stop
+        try:
+            return self.follow(None, on_step, hold=hold)
+        finally:
+            with self.lock:
+                if self._releasing is not None:
+                    grip.unweld(self.model, self.data, self.rig, self._releasing)  # hand contacts back
+                self._releasing = None
 
     def slipped(self) -> str | None:
         """After a motion: if the held object was torn out of the hand (its weld broke, or it sits more than
@@ -254,7 +265,8 @@ class Body:
             out.append("a held offset is kept with nothing held")
         off = grip.without_hand_contacts(self.model, self.rig)
         cut = self.info.hand_contacts_off_while_held
-        if off != [n for n in welded if cut and n == self._held]:
+        opening = [n for n in self.rig.grip_eq if n == self._releasing]  # let go, the fingers still opening
+        if sorted(off) != sorted([n for n in welded if cut and n == self._held] + opening):
             out.append(f"hand contacts are off for {off} while the grip welds {welded} hold {self._held}")
         if (self._squeeze is None) != (not cut or self._held is None):
             out.append(f"a finger squeeze {self._squeeze} is kept while holding {self._held}")
@@ -338,8 +350,9 @@ class Body:
             for s in (self.safety, self._call_safety):
                 s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
         touching = rig.robot_bodies
-        if self._held is not None:
-            touching = touching | {rig.object_bodies[self._held]}
+        for name in (self._held, self._releasing):
+            if name is not None:
+                touching = touching | {rig.object_bodies[name]}
         force = observe.contacts_between(self, touching, {rig.person_body})
         if force > 0.0:
             for s in (self.safety, self._call_safety):
