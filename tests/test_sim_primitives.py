@@ -313,3 +313,19 @@ def test_three_berries_collected_on_the_plate_all_stay_on_it(feeding):
         _set_down(feeding, name, "Plate", 0.05)
     s = feeding.state()
     assert all(P.on_plate(s, f"Strawberry{i}") for i in (1, 2, 3)), s["objects"]
+
+
+def test_a_set_down_whose_lowering_is_out_of_reach_keeps_the_object_and_says_so(world):
+    """Over the floor past the table's end the arm cannot lower a held cube 75 cm: opening there would drop it,
+    which a gentle release did not ask for. The release fails with the reason and the cube stays in the hand;
+    a drop, asked for, lets it fall to the floor."""
+    run = world.run([C("grasp_object", name="Cube1", lift_height=0.15),
+                     C("move_to_position", x=0.645, y=0.0, z=0.95)])
+    assert run.ok, run.results[-1]
+    res = world.execute(C("release_object"))
+    assert not res.ok and res.kind == "unreachable"
+    assert "Cube1 is still held" in res.reason and "lift_before_release=true" in res.reason
+    assert world.held == "Cube1" and world.grip_problems() == []
+    assert world.execute(C("release_object", lift_before_release=True, lift_height=0.0)).ok
+    settle(world)
+    assert pos(world, "Cube1")[2] < 0.1 and world.held is None  # on the floor

@@ -132,7 +132,13 @@ def release_object(world: "Body", on_step: OnStep, lift_before_release: bool, li
         drop = bottom - support - 0.002
         if drop > 0.001:
             fail = move(world, fn, world.tcp() - np.array([0, 0, drop]), max(0.6, drop / 0.15), on_step)
-            if fail and fail.kind != UNREACHABLE:
+            if fail and fail.kind == UNREACHABLE:
+                # Opening here would drop it from `drop` up, which the call did not ask for: keep it, and say so.
+                return failure(fn, UNREACHABLE, f"cannot set {name} down here: lowering it {drop * 100:.1f} cm "
+                               f"onto what is below is out of reach ({fail.reason}); {name} is still held. Move "
+                               f"it over a reachable spot first, or release it with lift_before_release=true "
+                               f"to drop it", object=name, drop=round(drop, 3), still_held=True)
+            if fail:
                 return fail
     stop = world.release(on_step, hold=0.5)
     if stop is not None:
