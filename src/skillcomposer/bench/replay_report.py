@@ -24,6 +24,7 @@ CAUSES = ("slip", "one-finger", "refused placement", "reach", "hand-over", "gras
           "safety refused", "check", "seed program wrong", "other")
 _VERDICTS = {"seed": ("seed program wrong", "(reviewed)"), "check": ("check", "(check questioned)"),
              "body": ("release misplaced", "(reviewed: the program is right)")}
+_STOPS = ("refused placement", "reach")  # stops a review may explain (the program asked for the impossible)
 TARGETS = {"coder": 0.15, "coder+eval": 0.10}  # issue 13's "done when": within this of the paper per category
 
 
@@ -62,11 +63,15 @@ def failure_cause(ep: Episode, trace: dict[str, Any] | None) -> tuple[str, str]:
     prompt is added where it differs from ours (its earlier runs asked for an apple and an orange)."""
     cause, detail = _cause(ep, trace)
     # A program released at the mouth ran to its end too (unlike one stopped on the person), so its review
-    # says whether it was the wrong program.
+    # says whether it was the wrong program. One the body stopped (a placement refused, a point out of reach)
+    # takes a review marked `stopped`: the program was looked at and the stop is not the body's fault.
     ran = cause == "check" or (cause == "hand-over" and detail.startswith(HANDED))
-    if ran and (r := reviewed(ep.variant, ep.prompt_id, ep.run)) is not None:
+    stopped = cause in _STOPS
+    r = reviewed(ep.variant, ep.prompt_id, ep.run) if ran or stopped else None
+    if r is not None and (ran or r.get("stopped")):
+        said = "the check says" if ran else f"it stopped ({cause})"
         cause, tag = _VERDICTS[r["verdict"]]
-        detail = f"{tag} {r['why']}; the check says: {detail}"
+        detail = f"{tag} {r['why']}; {said}: {detail}"
     asked = _seed_prompt(trace)
     if asked and _plain(asked) != _plain(ep.prompt):
         detail = f'{detail} [the seed\'s run asked: "{asked}"]'
