@@ -120,9 +120,6 @@ def _options(spec: mujoco.MjSpec) -> None:
     # Elliptic cones with a raised impedance ratio make friction grasps stick instead of creeping.
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10
-    # Speculative contacts: a thin slice dropped from 10 cm falls 6 mm per 4 ms step, more than a ham slice
-    # (4 mm) or the plate (8 mm) is thick, and passed through the slice or the plate below it.
-    spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_SPECULATIVE
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
     spec.visual.headlight.ambient = [0.3, 0.3, 0.3]
