@@ -323,6 +323,22 @@ def test_three_berries_collected_on_the_plate_all_stay_on_it(feeding):
     assert all(P.on_plate(s, f"Strawberry{i}") for i in (1, 2, 3)), s["objects"]
 
 
+def test_a_berry_set_down_beside_another_leaves_it_where_it_lies(feeding):
+    """Replay prompt 31 run 5: berries set down 1 cm apart at the plate's centre. Opened wide at once, the
+    fingers swept the first berry 5.5 cm, to the plate's edge; they now open just clear of what they let go."""
+    for name, dx in (("Strawberry1", 0.0), ("Strawberry2", 0.01), ("Strawberry3", -0.01)):
+        before = {f"Strawberry{i}": observe.center(feeding, f"Strawberry{i}").copy() for i in (1, 2, 3)}
+        run = feeding.run([C("grasp_object", name=name, lift_height=0.25),
+                           C("move_to_object", name="Plate", offset_x=dx, offset_z=0.05), C("release_object")])
+        assert run.ok, run.results[-1]
+        for other, p in before.items():
+            if other != name and p[2] < 0.9:  # resting (on the plate or still on the table)
+                assert np.linalg.norm((observe.center(feeding, other) - p)[:2]) < STAYS, (name, other)
+        assert feeding.gripper_open and feeding.state()["gripper"]["holding"] is None
+    s = feeding.state()
+    assert all(P.on_plate(s, f"Strawberry{i}") for i in (1, 2, 3)), s["objects"]
+
+
 def test_a_set_down_whose_lowering_is_out_of_reach_keeps_the_object_and_says_so(world):
     """Over the floor past the table's end the arm cannot lower a held cube 75 cm: opening there would drop it,
     which a gentle release did not ask for. The release fails with the reason and the cube stays in the hand;

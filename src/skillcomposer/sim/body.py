@@ -214,12 +214,14 @@ class Body:
             self.data.ctrl[self.rig.gripper_act] = self._squeeze
         self._squeeze = None
 
-    def release(self, on_step: Callable[[], None] | None, hold: float) -> Interrupt | None:
+    def release(self, on_step: Callable[[], None] | None, hold: float,
+                opening_per_finger: float = OPEN) -> Interrupt | None:
         """Let go of what the fingers hold, open them and wait `hold` seconds. Nothing is held from the moment the
         weld ends (as the seed's release detaches the object). Its contacts with the hand stay off until the
         fingers have opened: pads resting a millimetre inside it, opening one a little before the other, spun it
         and pushed it sideways as it fell (a bread slice dropped 5 cm onto the plate slid 13 cm off it). While
-        they open, what it touches the robot still touches (the person watch)."""
+        they open, what it touches the robot still touches (the person watch). `opening_per_finger` less than
+        fully open leaves a neighbour beside the object where it is."""
         name = self._held
         with self.lock:
             if name is not None:
@@ -227,7 +229,7 @@ class Body:
                 grip.hand_contacts_off(self.model, self.rig, name)
                 self._held, self._held_offset, self._releasing = None, np.zeros(3), name
             self._open, self._squeeze = True, None
-            self.data.ctrl[self.rig.gripper_act] = OPEN
+            self.data.ctrl[self.rig.gripper_act] = min(OPEN, opening_per_finger)
         try:
             return self.follow(None, on_step, hold=hold)
         finally:

@@ -40,6 +40,9 @@ if TYPE_CHECKING:
     from skillcomposer.sim.body import Body
 
 
+RELEASE_CLEARANCE = 0.01  # each finger backs off this far from a released object before the hand moves away
+
+
 def dispatch(world: "Body", call: "Call", on_step: OnStep) -> CallResult:
     fn = call.function
     args, problem = bind(fn, call.args)
@@ -140,10 +143,15 @@ def release_object(world: "Body", on_step: OnStep, lift_before_release: bool, li
                                f"to drop it", object=name, drop=round(drop, 3), still_held=True)
             if fail:
                 return fail
-    stop = world.release(on_step, hold=0.5)
+    # Open only enough to clear it: opened wide at once, a finger swept a berry lying beside it 5 cm across
+    # the plate (replay prompt 31). Fully open once the hand has backed off.
+    with world.lock:
+        wide = observe.gripper_opening(world) / 2 + RELEASE_CLEARANCE
+    stop = world.release(on_step, hold=0.5, opening_per_finger=wide)
     if stop is not None:
         return interrupted(fn, stop)
     fail = handover.retreat(world, fn, on_step, move, otherwise_up=0.08)  # away from the person if near
+    world.open_fingers()
     if fail:
         return fail
     stop = world.follow(None, on_step, hold=0.3)
