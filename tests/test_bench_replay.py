@@ -12,14 +12,7 @@ from pathlib import Path
 import pytest
 
 from skillcomposer.bench.episodes import EpisodeLog
-from skillcomposer.bench.frame_map import (
-    FrameMap,
-    MouthApproach,
-    SceneFrame,
-    SeedFrame,
-    grip_reach,
-    stated_distances,
-)
+from skillcomposer.bench.frame_map import FrameMap, SceneFrame, SeedFrame, stated_distances
 from skillcomposer.bench.replay import (
     MISSING_ROW,
     ReplayFactory,
@@ -45,18 +38,10 @@ SEED_DEFAULTS = {  # the seed's primitive defaults, as its schema file states th
 MOUTH = (-1.02, 1.60, -0.07)
 
 
-SERVE = (0.0, -0.09, -0.10)  # our move_to_object("mouth") point from the lips, as feeding.yaml states it
-NAPKIN = {"name": "Napkin", "geoms": [{"type": "box", "size": [0.028, 0.032, 0.002]}]}
-FORK = {"name": "Fork", "grasp_point": [0.0, 0.02, 0.0],
-        "geoms": [{"type": "box", "size": [0.005, 0.026, 0.005], "pos": [0, 0.016, 0]},
-                  {"type": "box", "size": [0.01, 0.017, 0.002], "pos": [0, -0.027, -0.003]}]}
-
-
 def _fmap(scale=0.6, origin=(-1.19, -0.43), th=0.75, person=False) -> FrameMap:
     seed = SeedFrame(table_top_y=1.235, mouth=MOUTH, mouth_radius=0.05, defaults=SEED_DEFAULTS)
-    reach = {o["name"]: grip_reach(o) for o in (NAPKIN, FORK)}
-    return FrameMap(seed, SceneFrame("t", scale, origin, th, person, SERVE if person else (0.0, 0.0, 0.0), reach),
-                    MouthApproach(hand=0.045, gap=0.01))
+    return FrameMap(seed, SceneFrame("t", scale, origin, th, person),
+                    {"offset_x": 0.0, "offset_y": 0.0, "offset_z": 0.1})
 
 
 def _close(a, b, tol=1e-6):
@@ -130,23 +115,14 @@ def test_grasp_and_release_take_the_seed_defaults_then_scale():
     assert f.map_call(Call("release_object", {"lift_before_release": False})).args["lift_before_release"] is False
 
 
-def _tool_from_lips(call: Call) -> tuple[float, float, float]:
-    """Where move_to_object("mouth") with these offsets puts the tool, from the lips."""
-    return tuple(SERVE[k] + call.args[f"offset_{a}"] for k, a in enumerate("xyz"))  # type: ignore[return-value]
-
-
 def test_the_seed_mouth_point_is_our_mouth_only_where_there_is_a_person():
-    """Issue 13: "the seed's mouth point is our mouth". The tool stops level with our lips, in front of them by
-    the held object's reach plus the gap, never nearer than the hand's own standoff."""
     feed = _fmap(scale=0.5, person=True)
     at = feed.map_call(Call("move_to_position", {"x": -1.02, "y": 1.60, "z": -0.07, "duration": 3.0}))
-    assert at.function == "move_to_object" and at.args["name"] == "mouth" and at.args["duration"] == 3.0
-    assert _close(_tool_from_lips(at), (0.0, -0.045, 0.0))  # nothing held: the hand's standoff
+    assert at == Call("move_to_object", {"name": "mouth", "offset_x": 0.0, "offset_y": 0.0, "offset_z": 0.1,
+                                         "duration": 3.0})
     near = feed.map_call(Call("move_to_position", {"x": -1.00, "y": 1.62, "z": -0.07}))
     assert near.function == "move_to_object"
-    assert _close(_tool_from_lips(near), (0.02, -0.045, 0.02))  # the person is real size
-    fork = feed.map_call(Call("move_to_position", {"x": -1.02, "y": 1.60, "z": -0.07}), held="Fork")
-    assert _close(_tool_from_lips(fork), (0.0, -0.074, 0.0))  # tines 6.4 cm past the grip, 1 cm off the lips
+    assert _close((near.args["offset_x"], near.args["offset_z"]), (0.02, 0.12))  # the person is real size
     far = feed.map_call(Call("move_to_position", {"x": -1.02, "y": 1.40, "z": -0.07}))
     assert far.function == "move_to_position"
     assert _fmap().map_call(Call("move_to_position", {"x": -1.02, "y": 1.60, "z": -0.07})).function == \
@@ -161,18 +137,8 @@ def test_relative_moves_at_the_mouth_keep_their_size_elsewhere_they_scale():
             Call("move_to_position", {"x": 0.06, "y": 0.0, "z": 0.0, "relative": True}),
             Call("move_to_object", {"name": "Plate"}),
             Call("move_to_position", {"x": 0.06, "y": 0.0, "z": 0.0, "relative": True})]
-    mapped = feed.map_program(wipe, "Grasp the napkin and wipe the user's mouth")
-    xs = [c.args.get("x") for c in mapped]
+    xs = [c.args.get("x") for c in feed.map_program(wipe, "Grasp the napkin and wipe the user's mouth")]
     assert xs[2:4] == [pytest.approx(-0.03), pytest.approx(0.06)] and xs[5] == pytest.approx(0.03)
-    # the napkin (3.2 cm from its centre) is brought on until its near edge is within the wipe's reach
-    assert _close(_tool_from_lips(mapped[1]), (0.0, -0.045, 0.0))
-
-
-def test_grip_reach_reads_the_geoms_from_the_grasp_point():
-    assert grip_reach(NAPKIN) == pytest.approx(0.032)
-    assert grip_reach(FORK) == pytest.approx(0.064)
-    capsule = {"geoms": [{"type": "capsule", "size": [0.008], "fromto": [-0.046, 0.007, 0.0, 0.025, 0, 0]}]}
-    assert grip_reach(capsule) == pytest.approx(0.054)
 
 
 def test_unknown_calls_and_non_numbers_pass_through_for_the_validator():
@@ -431,19 +397,3 @@ def test_the_hand_review_names_each_prompt_once_per_system():
             runs = [r for e in entries for r in ([1, 2, 3, 4, 5] if e["runs"] == "all" else e["runs"])]
             assert len(runs) == len(set(runs)), f"{system} {pid}: a run reviewed twice"
             assert all(e["verdict"] in ("seed", "check", "body") and e["why"] for e in entries)
-
-
-def test_a_stop_the_body_made_takes_a_review_only_where_it_is_marked_stopped():
-    """12 run 2 lowers the apple 18 cm into the table: refused as a placement, and reviewed (marked `stopped`)
-    as the seed's program aiming through the table; an unmarked review (7) does not explain a stop."""
-    from skillcomposer.bench.episodes import Episode
-
-    refused = {"attempts": [{"program": [{}], "dry_run": {
-        "ok": False, "kind": "unreachable", "function": "move_to_position",
-        "reason": "target z=0.589 is too low: the held Apple would go 18.5 cm into the Table"}}]}
-    ep = Episode("coder+eval", "objects", 2, 12, "Pick up the apple and throw it on the ground", "c", False,
-                 "why", False, 1, 3, 0, 0.0, 0.0)
-    cause, detail = failure_cause(ep, refused)
-    assert cause == "seed program wrong" and "it stopped (refused placement)" in detail and "18.5 cm" in detail
-    unmarked = replace(ep, variant="coder+eval", prompt_id=8, prompt="Move leftmost fruit 15cm closer to me")
-    assert failure_cause(unmarked, refused)[0] == "refused placement"

@@ -5,14 +5,10 @@ Our scenes place the same layout scaled: ours = scale * (X - X0, Z - Z0) on the 
 data's `scale` and `origin_unity` (X0, Z0), the table top at our `table.height` (sim/scenes/<scene>.yaml). So
   - an absolute point (X, Y, Z) maps to (scale (X - X0), scale (Z - Z0), table_height + scale (Y - Y_table)),
     Y_table being the seed's table top;
-  - the seed's mouth point is our mouth (issue 13: "the seed's mouth point (-1.02, 1.60, -0.07) is our mouth"):
-    an absolute target within `mouth_radius` of it becomes move_to_object("mouth") with the offset that brings
-    the tool level with our lips, in front of them by the standoff a real arm would keep: the held object's
-    reach from the grip plus a small gap, and never less than what keeps the hand itself off the face (both
-    in replay.yaml `mouth_approach`). So the seed's napkin wipes at the lips and its food arrives at the mouth,
-    where our own serving point (9 cm in front, for food handed over) kept a 2-3 cm wipe 7-9 cm off them. Our
-    person is at real size (only the table setting is scaled), so the remainder and the relative moves made at
-    the mouth (a wiping stroke) keep their size;
+  - the seed's mouth point is our mouth: an absolute target within `mouth_radius` of it becomes
+    move_to_object("mouth") (our primitive's safe serving point) plus the remainder as an offset. Our person is
+    at real size (only the table setting is scaled), so the remainder and the relative moves made at the mouth
+    (a wiping stroke) keep their size;
   - every other length the program uses (a relative move, an offset, a lift) is read off the seed's layout and
     scales with it, except a distance the prompt states ("20cm above", "50cm to the right"): that keeps its size;
   - an argument the seed's call leaves out takes the seed's default first (its grasp lifts 0.5 m, its release
@@ -48,14 +44,6 @@ class SeedFrame:
 
 
 @dataclass(frozen=True)
-class MouthApproach:
-    """How near the lips a target at the seed's mouth point brings the tool (metres, in front of them)."""
-
-    hand: float  # the hand itself stays off the face
-    gap: float   # the held object's near end this far from the lips
-
-
-@dataclass(frozen=True)
 class SceneFrame:
     """Our side, as a scene's data file states it."""
 
@@ -64,43 +52,16 @@ class SceneFrame:
     origin: tuple[float, float]  # the Unity (X0, Z0) our (0, 0) stands on
     table_height: float
     has_person: bool
-    serve_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # move_to_object("mouth")'s point from the lips
-    grip_reach: dict[str, float] = field(default_factory=dict)  # object -> its reach from the grasp point
 
     @staticmethod
     def from_scene_data(data: dict[str, Any]) -> SceneFrame:
         try:
             x0, z0 = data["origin_unity"]
-            person = data.get("person") or {}
-            serve = tuple(float(v) for v in person.get("serve_offset", (0.0, 0.0, 0.0)))
             return SceneFrame(name=str(data["scene"]), scale=float(data["scale"]), origin=(float(x0), float(z0)),
-                              table_height=float(data["table"]["height"]), has_person="person" in data,
-                              serve_offset=serve,  # type: ignore[arg-type]
-                              grip_reach={str(o["name"]): grip_reach(o) for o in data.get("objects", ())})
+                              table_height=float(data["table"]["height"]), has_person="person" in data)
         except (KeyError, TypeError, ValueError) as e:
             raise ValueError(f"scene data lacks what the seed frame mapping needs (scene, scale, origin_unity, "
-                             f"table.height, objects' geoms): {e}") from None
-
-
-def grip_reach(obj: dict[str, Any]) -> float:
-    """How far an object reaches from its grasp point along either horizontal axis of its own frame (the
-    serving yaw turns the hand, and with it the object's axes, square to the face)."""
-    gx, gy = (float(v) for v in tuple(obj.get("grasp_point", (0.0, 0.0, 0.0)))[:2])
-    reach = 0.0
-    for g in obj.get("geoms", ()):
-        size = [float(v) for v in g["size"]]
-        if "fromto" in g:
-            ft = [float(v) for v in g["fromto"]]
-            xs, ys, rx, ry = (ft[0], ft[3]), (ft[1], ft[4]), size[0], size[0]
-        else:
-            px, py = (float(v) for v in tuple(g.get("pos", (0.0, 0.0, 0.0)))[:2])
-            if g["type"] in ("box", "ellipsoid") and "euler" not in g:
-                rx, ry = size[0], size[1]
-            else:  # round in plan, or turned: its largest half-size every way
-                rx = ry = size[0] if g["type"] in ("sphere", "cylinder", "capsule") else max(size)
-            xs, ys = (px,), (py,)
-        reach = max(reach, *(abs(x - gx) + rx for x in xs), *(abs(y - gy) + ry for y in ys))
-    return reach
+                             f"table.height): {e}") from None
 
 
 def stated_distances(prompt: str) -> tuple[float, ...]:
@@ -121,7 +82,7 @@ def _number(v: Any) -> bool:
 class FrameMap:
     seed: SeedFrame
     scene: SceneFrame
-    approach: MouthApproach = field(default_factory=lambda: MouthApproach(hand=0.0, gap=0.0))
+    ours_mouth_defaults: dict[str, float] = field(default_factory=dict)  # our move_to_object offset defaults
 
     # ---- geometry ---------------------------------------------------------------------------------------
 
@@ -156,13 +117,8 @@ class FrameMap:
         stated = stated_distances(prompt)
         out: list[Call] = []
         at_mouth = False  # the gripper was last sent to the mouth, and only relative moves came since
-        held: str | None = None  # what the program's last grasp picked up (a failed grasp is the run's to say)
         for c in program:
-            m = self.map_call(c, stated, at_mouth=at_mouth, held=held)
-            if m.function == "grasp_object" and isinstance(m.args.get("name"), str):
-                held = m.args["name"]
-            elif m.function == "release_object":
-                held = None
+            m = self.map_call(c, stated, at_mouth=at_mouth)
             if m.function == "move_to_object":
                 at_mouth = m.args.get("name") == "mouth"
             elif m.function == "grasp_object" or (m.function == "move_to_position" and m.args.get("relative") is not True):
@@ -170,14 +126,13 @@ class FrameMap:
             out.append(m)
         return out
 
-    def map_call(self, call: Call, stated: tuple[float, ...] = (), at_mouth: bool = False,
-                 held: str | None = None) -> Call:
+    def map_call(self, call: Call, stated: tuple[float, ...] = (), at_mouth: bool = False) -> Call:
         """One call in our frame. Only a value the seed's program wrote can be a distance the prompt states;
         a default it left out is the seed's habit and scales with the layout. `at_mouth`: the gripper is at
-        the (real-size) person's mouth, where relative moves keep their size; `held`: what the hand holds."""
+        the (real-size) person's mouth, where relative moves keep their size."""
         args = {**self.seed.defaults.get(call.function, {}), **call.args}
         if call.function == "move_to_position":
-            return self._move_to_position(call, args, stated, at_mouth, held)
+            return self._move_to_position(call, args, stated, at_mouth)
         if call.function == "move_to_object":
             return self._move_to_object(call, args, stated)
         if call.function in LENGTH_ARGS:
@@ -196,7 +151,7 @@ class FrameMap:
         return Call(call.function, {**args, "offset_x": _r(mx), "offset_y": _r(my), "offset_z": _r(mz)})
 
     def _move_to_position(self, call: Call, args: dict[str, Any], stated: tuple[float, ...],
-                          at_mouth: bool = False, held: str | None = None) -> Call:
+                          at_mouth: bool = False) -> Call:
         X, Y, Z = args.get("x"), args.get("y"), args.get("z")
         if not (_number(X) and _number(Y) and _number(Z)):
             return call
@@ -210,19 +165,13 @@ class FrameMap:
         if self.at_mouth(X, Y, Z):
             mx, my, mz = self.seed.mouth
             dx, dy, dz = X - mx, Z - mz, Y - my  # person scale: kept
-            standoff = self.standoff(held)
-            sx, sy, sz = self.scene.serve_offset  # our move_to_object("mouth") aims there, from the lips
-            offsets = {"offset_x": _r(dx - sx), "offset_y": _r(dy - standoff - sy), "offset_z": _r(dz - sz)}
+            base = self.ours_mouth_defaults
+            offsets = {"offset_x": _r(base.get("offset_x", 0.0) + dx), "offset_y": _r(base.get("offset_y", 0.0) + dy),
+                       "offset_z": _r(base.get("offset_z", 0.0) + dz)}
             extra = {k: v for k, v in rest.items() if k == "duration"}
             return Call("move_to_object", {"name": "mouth", **offsets, **extra})
         x, y, z = self.point(float(X), float(Y), float(Z))
         return Call(call.function, {"x": _r(x), "y": _r(y), "z": _r(z), **rest})
-
-
-    def standoff(self, held: str | None) -> float:
-        """How far in front of the lips the tool stops at the mouth (the person faces -y)."""
-        reach = self.scene.grip_reach.get(held, 0.0) if held is not None else 0.0
-        return max(self.approach.hand, reach + self.approach.gap if reach > 0 else 0.0)
 
 
 def _is_stated(v: float, stated: tuple[float, ...]) -> bool:

@@ -28,8 +28,9 @@ import yaml
 from ..core.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, MacroDoc, Roles, Verdict
 from ..program.model import Call, program_to_json
 from ..program.parse import parse_program
+from ..program.schemas import load_primitives
 from ..session import Session
-from .frame_map import FrameMap, MouthApproach, SceneFrame, SeedFrame
+from .frame_map import FrameMap, SceneFrame, SeedFrame
 from .reference import PAPER_RUNS
 from .runner import BenchPlan
 from .suite import Suite, load_suite
@@ -103,12 +104,19 @@ def seed_defaults(ref_dir: Path) -> dict[str, dict[str, Any]]:
     return out
 
 
+def our_defaults(function: str) -> dict[str, Any]:
+    for s in load_primitives():
+        if s.name == function:
+            return {p.name: p.default for p in s.params if p.has_default}
+    return {}
+
+
 def frame_map(ref_dir: Path, scene: str) -> FrameMap:
     seed = replay_data()["seed"]
     sf = SeedFrame(table_top_y=float(seed["table_top_y"]), mouth=tuple(float(v) for v in seed["mouth"]),
                    mouth_radius=float(seed["mouth_radius"]), defaults=seed_defaults(ref_dir))
-    approach = replay_data()["mouth_approach"]
-    return FrameMap(sf, scene_frame(scene), MouthApproach(hand=float(approach["hand"]), gap=float(approach["gap"])))
+    mouth = {k: float(v) for k, v in our_defaults("move_to_object").items() if k.startswith("offset_")}
+    return FrameMap(sf, scene_frame(scene), mouth)
 
 
 # ------------------------------------------------------------------------------------------ the scripted roles

@@ -13,14 +13,6 @@ seed:
   mouth: [-1.02, 1.60, -0.07]
   # An absolute target within this distance (seed metres) of the mouth point is read as "at the mouth".
   mouth_radius: 0.05
-# Where our tool stops for a target at the seed's mouth point: level with our lips, in front of them by the
-# held object's reach from its grasp point plus `gap`, and never nearer than `hand` (bench/frame_map.py). The
-# hand, turned parallel to the face as move_to_object("mouth") turns it, touched the face with the tool 2.6 cm
-# in front of the lips (measured: a strawberry brought on in 1 cm steps); at 4.5 cm it is 2 cm clear. `gap`
-# is the planner's wipe_gap (planner/planning.yaml): near, not touching.
-mouth_approach:
-  hand: 0.045
-  gap: 0.01
   # The seed's Unity axes: X right (as the user sees it), Y up, Z forward (away from the user, whose camera is
   # at Z = -1.5 looking +Z). Ours: x right, y away from the user, z up. So (X, Y, Z) -> (x, z, y).
 # Runs behind the paper's Table 1: the newest five run files of each folder (see bench/reference.py).
