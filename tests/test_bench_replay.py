@@ -265,8 +265,7 @@ def test_a_program_that_ran_to_its_end_takes_its_hand_review():
     unreviewed = replace(ep, prompt_id=7, prompt="Move rightmost banana to the left of the can")
     assert failure_cause(unreviewed, ran)[0] == "check"
     assert "the seed's run asked" in failure_cause(unreviewed, ran)[1]  # its wording differs from the prompt's
-    slid = replace(ep, prompt_id=38, run=1, prompt="Make a small snack by placing bread, ham, and a strawberry on "
-                   "the plate", reason="no bread is on the plate")
+    slid = replace(ep, prompt_id=19, run=1, prompt="Stack all the cubes", reason="Cube3 is not on Cube2")
     assert failure_cause(slid, ran)[0] == "release misplaced"
 
 

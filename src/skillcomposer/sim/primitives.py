@@ -134,7 +134,10 @@ def release_object(world: "Body", on_step: OnStep, lift_before_release: bool, li
             support = support_below(world, name)
         drop = bottom - support - 0.002
         if drop > 0.001:
-            fail = move(world, fn, world.tcp() - np.array([0, 0, drop]), max(0.6, drop / 0.15), on_step)
+            # A set-down stops wherever the object comes to rest (the guard), however far that is above the
+            # support measured under its centre: another object may stand under part of it.
+            fail = move(world, fn, world.tcp() - np.array([0, 0, drop]), max(0.6, drop / 0.15), on_step,
+                        rest_floor=-math.inf)
             if fail and fail.kind == UNREACHABLE:
                 # Opening here would drop it from `drop` up, which the call did not ask for: keep it, and say so.
                 return failure(fn, UNREACHABLE, f"cannot set {name} down here: lowering it {drop * 100:.1f} cm "
