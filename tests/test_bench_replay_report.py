@@ -5,14 +5,13 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from skillcomposer.bench.episodes import Episode
 from skillcomposer.bench.replay_report import failure_cause
 
 
 def test_a_stop_the_body_made_takes_a_review_only_where_it_is_marked_stopped():
     """12 run 2 lowers the apple 18 cm into the table: refused as a placement, and reviewed (marked `stopped`)
-    as the seed's program aiming through the table; an unmarked review (7) does not explain a stop."""
-    from skillcomposer.bench.episodes import Episode
-
+    as the seed's program aiming through the table; an unmarked review (8's) does not explain a stop."""
     refused = {"attempts": [{"program": [{}], "dry_run": {
         "ok": False, "kind": "unreachable", "function": "move_to_position",
         "reason": "target z=0.589 is too low: the held Apple would go 18.5 cm into the Table"}}]}
