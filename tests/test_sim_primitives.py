@@ -248,3 +248,95 @@ def test_utensil_grasp_closes_both_fingers_before_the_grip_holds(feeding):
     assert feeding.data.eq_active[eq] and feeding.data.eq_active.sum() == 1
     assert feeding.execute(C("release_object")).ok
     assert not feeding.data.eq_active.any()
+
+
+# ---- what a release leaves where it was set ------------------------------------------------------------------
+# A released object ends within this of where the fingers let it go (horizontally): a round berry rolls about a
+# centimetre; before the fix a bread slice dropped 5 cm onto the plate slid 13-15 cm off it and a ham slice
+# dropped onto the bread slid off it (replay prompts 34, 38).
+STAYS = 0.02
+
+
+def _set_down(world, name, target, lift):
+    """Carry `name` 5 cm over `target` (the seed's programs' habit), release it (lift > 0: rise by `lift` and
+    drop it, the seed's default), settle; how far it moved horizontally from where it was let go, what it rests
+    on, and the grip problems seen while the fingers opened."""
+    run = world.run([C("grasp_object", name=name, lift_height=0.25),
+                     C("move_to_object", name=target, offset_z=0.05)])
+    assert run.ok, run.results[-1]
+    start = observe.center(world, name).copy()
+    problems: list[str] = []
+    run = world.run([C("release_object", lift_before_release=lift > 0, lift_height=lift)],
+                    on_step=lambda: problems.extend(world.grip_problems()))
+    assert run.ok, run.results[-1]
+    settle(world)
+    moved = float(np.linalg.norm((observe.center(world, name) - start)[:2]))
+    return moved, world.state()["objects"][name]["resting_on"], problems
+
+
+@pytest.mark.parametrize("lift", [0.0, 0.05, pytest.param(0.1, marks=pytest.mark.xfail(strict=True, reason=(
+    "known, left: dropped from 15 cm the 4 mm ham slice falls 6.6 mm per 4 ms step and can pass through the "
+    "bread below; MuJoCo's speculative contacts stop that but made a curved banana dropped from 36 cm spin "
+    "and skid 4-5 cm (replay prompt 11, 4 runs lost), so they stay off")))])
+def test_a_sandwich_stacked_on_the_plate_stays_where_each_layer_was_let_go(feeding, lift):
+    for name, below in (("Bread2", "Plate"), ("Ham", "Bread2"), ("Bread1", "Ham")):
+        moved, on, problems = _set_down(feeding, name, "Plate", lift)
+        assert moved < STAYS, f"{name} moved {moved * 100:.1f} cm after its release from {lift} m"
+        assert on == below
+        assert problems == [], problems  # nothing counts as held once the weld has let go
+    assert feeding.held is None and feeding.grip_problems() == []
+
+
+@pytest.mark.parametrize("lift", [0.0, pytest.param(0.05, marks=pytest.mark.xfail(strict=True, reason=(
+    "known, left: dropped from 10 cm the 4 mm ham slice and napkin pass through the 8 mm plate to the table "
+    "(see the sandwich test; a solid plate down to the table did not stop it); every other object stays on "
+    "the plate, a utensil skidding up to 8 cm across it")))])
+def test_every_graspable_feeding_object_set_on_the_plate_stays_on_it(feeding, lift):
+    """Set down (lift 0), each stays within STAYS of where it was let go. Dropped after the seed's default lift
+    (5 cm here), each should still rest on the plate."""
+    snap = feeding.snapshot()
+    for o in feeding.info.objects:
+        if not o.graspable:
+            continue
+        feeding.restore(snap)
+        moved, on, _ = _set_down(feeding, o.name, "Plate", lift)
+        assert on == "Plate" and (lift > 0 or moved < STAYS), (o.name, moved, on)
+
+
+def test_three_berries_collected_on_the_plate_all_stay_on_it(feeding):
+    for name in ("Strawberry1", "Strawberry2", "Strawberry3"):
+        _set_down(feeding, name, "Plate", 0.05)
+    s = feeding.state()
+    assert all(P.on_plate(s, f"Strawberry{i}") for i in (1, 2, 3)), s["objects"]
+
+
+def test_a_berry_set_down_beside_another_leaves_it_where_it_lies(feeding):
+    """Replay prompt 31 run 5: berries set down 1 cm apart at the plate's centre. Opened wide at once, the
+    fingers swept the first berry 5.5 cm, to the plate's edge; they now open just clear of what they let go."""
+    for name, dx in (("Strawberry1", 0.0), ("Strawberry2", 0.01), ("Strawberry3", -0.01)):
+        before = {f"Strawberry{i}": observe.center(feeding, f"Strawberry{i}").copy() for i in (1, 2, 3)}
+        run = feeding.run([C("grasp_object", name=name, lift_height=0.25),
+                           C("move_to_object", name="Plate", offset_x=dx, offset_z=0.05), C("release_object")])
+        assert run.ok, run.results[-1]
+        for other, p in before.items():
+            if other != name and p[2] < 0.9:  # resting (on the plate or still on the table)
+                assert np.linalg.norm((observe.center(feeding, other) - p)[:2]) < STAYS, (name, other)
+        assert feeding.gripper_open and feeding.state()["gripper"]["holding"] is None
+    s = feeding.state()
+    assert all(P.on_plate(s, f"Strawberry{i}") for i in (1, 2, 3)), s["objects"]
+
+
+def test_a_set_down_whose_lowering_is_out_of_reach_keeps_the_object_and_says_so(world):
+    """Over the floor past the table's end the arm cannot lower a held cube 75 cm: opening there would drop it,
+    which a gentle release did not ask for. The release fails with the reason and the cube stays in the hand;
+    a drop, asked for, lets it fall to the floor."""
+    run = world.run([C("grasp_object", name="Cube1", lift_height=0.15),
+                     C("move_to_position", x=0.645, y=0.0, z=0.95)])
+    assert run.ok, run.results[-1]
+    res = world.execute(C("release_object"))
+    assert not res.ok and res.kind == "unreachable"
+    assert "Cube1 is still held" in res.reason and "lift_before_release=true" in res.reason
+    assert world.held == "Cube1" and world.grip_problems() == []
+    assert world.execute(C("release_object", lift_before_release=True, lift_height=0.0)).ok
+    settle(world)
+    assert pos(world, "Cube1")[2] < 0.1 and world.held is None  # on the floor

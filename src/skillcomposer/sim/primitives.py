@@ -40,6 +40,9 @@ if TYPE_CHECKING:
     from skillcomposer.sim.body import Body
 
 
+RELEASE_CLEARANCE = 0.01  # each finger backs off this far from a released object before the hand moves away
+
+
 def dispatch(world: "Body", call: "Call", on_step: OnStep) -> CallResult:
     fn = call.function
     args, problem = bind(fn, call.args)
@@ -131,13 +134,27 @@ def release_object(world: "Body", on_step: OnStep, lift_before_release: bool, li
             support = support_below(world, name)
         drop = bottom - support - 0.002
         if drop > 0.001:
-            fail = move(world, fn, world.tcp() - np.array([0, 0, drop]), max(0.6, drop / 0.15), on_step)
-            if fail and fail.kind != UNREACHABLE:
+            # A set-down stops wherever the object comes to rest (the guard), however far that is above the
+            # support measured under its centre: another object may stand under part of it.
+            fail = move(world, fn, world.tcp() - np.array([0, 0, drop]), max(0.6, drop / 0.15), on_step,
+                        rest_floor=-math.inf)
+            if fail and fail.kind == UNREACHABLE:
+                # Opening here would drop it from `drop` up, which the call did not ask for: keep it, and say so.
+                return failure(fn, UNREACHABLE, f"cannot set {name} down here: lowering it {drop * 100:.1f} cm "
+                               f"onto what is below is out of reach ({fail.reason}); {name} is still held. Move "
+                               f"it over a reachable spot first, or release it with lift_before_release=true "
+                               f"to drop it", object=name, drop=round(drop, 3), still_held=True)
+            if fail:
                 return fail
-    stop = world.release(on_step, hold=0.5)
+    # Open only enough to clear it: opened wide at once, a finger swept a berry lying beside it 5 cm across
+    # the plate (replay prompt 31). Fully open once the hand has backed off.
+    with world.lock:
+        wide = observe.gripper_opening(world) / 2 + RELEASE_CLEARANCE
+    stop = world.release(on_step, hold=0.5, opening_per_finger=wide)
     if stop is not None:
         return interrupted(fn, stop)
     fail = handover.retreat(world, fn, on_step, move, otherwise_up=0.08)  # away from the person if near
+    world.open_fingers()
     if fail:
         return fail
     stop = world.follow(None, on_step, hold=0.3)
