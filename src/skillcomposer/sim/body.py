@@ -99,6 +99,8 @@ class Body:
         self._call_safety: dict[str, Any] = fresh_safety(info)
         self.recorder: Any = None  # a sim.trajectory.Recorder while an episode records; forks start without
         self._bad = [self.data.warning[w] for w in _BAD]  # views on the counters, read after every chunk
+        self._person_geoms = np.zeros(model.ngeom, bool)  # the person watch's quick test, every control chunk
+        self._person_geoms[list(self.rig.person_geoms)] = True
 
     # ---- state -----------------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -337,6 +339,9 @@ class Body:
             speed = float(np.linalg.norm(tcp - prev)) / dt
             for s in (self.safety, self._call_safety):
                 s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
+        n = d.ncon
+        if n == 0 or not self._person_geoms[d.contact.geom[:n]].any():
+            return None  # nothing touches the person
         touching = rig.robot_bodies
         if self._held is not None:
             touching = touching | {rig.object_bodies[self._held]}

@@ -112,34 +112,49 @@ def resting_on(world: Seen, name: str) -> str | None:
     """What the object rests on: the supporting body touching it from below (highest contact wins)."""
     if world.held == name:
         return None
+    return _supports(world, world.rig.object_bodies[name]).get(name)
+
+
+def supports(world: Seen) -> dict[str, str]:
+    """resting_on() of every object at once ({name: support}, objects resting on nothing left out): state()
+    asks it of every object at every trajectory sample, so the contacts are filtered once for all of them."""
+    out = _supports(world, None)
+    if world.held is not None:
+        out.pop(world.held, None)
+    return out
+
+
+def _supports(world: Seen, only: int | None) -> dict[str, str]:
+    # A support touches the object (within 2 mm) from below (the contact normal, which points from geom1 to
+    # geom2, pushes the object up) and has a label; the robot is no support. Among an object's supports the
+    # highest contact wins, the first in contact order on a tie.
     model, data, rig = world.model, world.data, world.rig
-    if data.ncon == 0:
-        return None
-    me = rig.object_bodies[name]
-    # Array filters first (state() asks this of every object at every trajectory sample), then the few
-    # candidates in contact order, so the highest contact wins exactly as a loop over all contacts would.
+    n = data.ncon
+    if n == 0:
+        return {}
     con = data.contact
-    bodies = model.geom_bodyid[con.geom[: data.ncon]]
-    mine = (bodies[:, 0] == me) | (bodies[:, 1] == me)
-    idx = np.nonzero(mine & (con.dist[: data.ncon] <= 0.002))[0]
-    best, best_z = None, -np.inf
-    for i in idx:
-        b1, b2 = bodies[i]
-        other = b2 if b1 == me else b1
-        if other in rig.robot_bodies:
-            continue
-        # The contact normal points from geom1 to geom2; a support pushes the object upward.
-        nz = con.frame[i, 2] if b2 == me else -con.frame[i, 2]
-        if nz < 0.5:
-            continue
-        label = body_label(world, int(other))
-        if label is not None and con.pos[i, 2] > best_z:
-            best, best_z = label, con.pos[i, 2]
-    return best
+    bodies = model.geom_bodyid[con.geom[:n]]
+    near = con.dist[:n] <= 0.002
+    up = con.frame[:n, 2]
+    picked = []
+    for me_side, nz in ((1, up), (0, -up)):
+        me, other = bodies[:, me_side], bodies[:, 1 - me_side]
+        ok = near & rig.object_mask[me] & rig.support_mask[other] & ~(nz < 0.5)
+        if only is not None:
+            ok &= me == only
+        picked += [(int(i), int(me[i]), int(other[i])) for i in np.nonzero(ok)[0]]
+    picked.sort()
+    z = con.pos[:n, 2]
+    best: dict[int, tuple[float, int]] = {}
+    for i, me, other in picked:
+        if z[i] > best.get(me, (-np.inf, 0))[0]:
+            best[me] = (z[i], other)
+    return {rig.body_object[me]: rig.support_labels[other] for me, (_z, other) in best.items()}
 
 
-def object_record(world: Seen, name: str, full: bool, person_holds: list[str] | None = None
-                  ) -> dict[str, Any]:
+def object_record(world: Seen, name: str, full: bool, person_holds: list[str] | None = None,
+                  on: dict[str, str] | None = None) -> dict[str, Any]:
+    """`on`: supports() when the caller has read it for every object."""
     rec: dict[str, Any] = {}
     if full:
         rec["name"] = name
@@ -150,7 +165,7 @@ def object_record(world: Seen, name: str, full: bool, person_holds: list[str] | 
         spec = world.info.object(name)
         rec.update(color=spec.color, shape=spec.shape, size_class=spec.size_class,
                    categories=list(spec.categories), graspable=spec.graspable, surface=spec.surface)
-    rec["resting_on"] = resting_on(world, name)
+    rec["resting_on"] = resting_on(world, name) if on is None else on.get(name)
     rec["held"] = world.held == name
     if world.info.person is not None:
         rec["held_by_person"] = name in (person_holding(world) if person_holds is None else person_holds)
@@ -169,8 +184,9 @@ def gripper_record(world: Seen) -> dict[str, Any]:
 
 def state(world: Seen) -> dict[str, Any]:
     holds = person_holding(world) if world.info.person is not None else None
+    on = supports(world)
     s: dict[str, Any] = {
-        "objects": {o.name: object_record(world, o.name, False, holds) for o in world.info.objects},
+        "objects": {o.name: object_record(world, o.name, False, holds, on) for o in world.info.objects},
         "gripper": gripper_record(world),
         "table": table_record(world),
     }

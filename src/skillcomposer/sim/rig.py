@@ -36,6 +36,11 @@ class Rig:
     person_geoms: frozenset[int]
     head_geom: int | None
     mouth_site: int | None
+    # per body of the model: whether it is an object, and what it is called as an object's support (an object,
+    # "Table", "floor", "Person"; None for the robot and anything unnamed), for observe.supports()
+    object_mask: np.ndarray
+    support_labels: tuple[str | None, ...]
+    support_mask: np.ndarray
 
     @staticmethod
     def of(model: mujoco.MjModel, info: SceneInfo) -> "Rig":
@@ -58,6 +63,10 @@ class Rig:
             lo[n], hi[n] = _body_frame_extent(model, gs)
         welds = {o.name: model.equality(grip_weld_name(o.name)).id for o in info.objects if o.graspable}
         person = model.body(PERSON_BODY).id if info.person is not None else None
+        support = {**{b: n for n, b in objects.items()}, model.body(TABLE_BODY).id: "Table", 0: "floor"}
+        if person is not None:
+            support[person] = "Person"
+        labels = tuple(None if b in robot else support.get(b) for b in range(model.nbody))
         pgeoms = frozenset(int(g) for g in np.nonzero(model.geom_bodyid == person)[0]) if person is not None else frozenset()
         return Rig(
             arm_qpos=np.array([jq(j) for j in joints]), arm_dof=np.array([jd(j) for j in joints]),
@@ -69,7 +78,9 @@ class Rig:
             body_object={b: n for n, b in objects.items()}, extent_lo=lo, extent_hi=hi, grip_eq=welds,
             table_body=model.body(TABLE_BODY).id, floor_geom=model.geom("floor").id, person_body=person,
             person_geoms=pgeoms, head_geom=model.geom("person_head").id if person is not None else None,
-            mouth_site=model.site(MOUTH_SITE).id if person is not None else None)
+            mouth_site=model.site(MOUTH_SITE).id if person is not None else None,
+            object_mask=np.isin(np.arange(model.nbody), list(objects.values())),
+            support_labels=labels, support_mask=np.array([lab is not None for lab in labels]))
 
 
 def _body_frame_extent(model: mujoco.MjModel, geoms: tuple[int, ...]) -> tuple[np.ndarray, np.ndarray]:

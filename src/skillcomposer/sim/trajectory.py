@@ -20,6 +20,8 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from skillcomposer.sim import observe
 
 if TYPE_CHECKING:
@@ -81,15 +83,13 @@ def sample(world: World) -> State:
 def touching_person(world: World) -> list[str]:
     """Names of the objects (and "robot") in contact with the person's body at this instant."""
     model, data, rig = world.model, world.data, world.rig
-    if rig.person_body is None:
+    if rig.person_body is None or data.ncon == 0:
         return []
+    bodies = model.geom_bodyid[data.contact.geom[: data.ncon]]
+    first = bodies[:, 0] == rig.person_body
+    hit = (first | (bodies[:, 1] == rig.person_body)) & ~(data.contact.dist[: data.ncon] > 0.001)
     out: set[str] = set()
-    for i in range(data.ncon):
-        con = data.contact[i]
-        b1, b2 = int(model.geom_bodyid[con.geom1]), int(model.geom_bodyid[con.geom2])
-        if rig.person_body not in (b1, b2) or con.dist > 0.001:
-            continue
-        other = b2 if b1 == rig.person_body else b1
+    for other in np.where(first, bodies[:, 1], bodies[:, 0])[hit].tolist():
         if other in rig.robot_bodies:
             out.add("robot")
         elif other in rig.body_object:
