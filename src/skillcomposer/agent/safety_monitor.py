@@ -73,6 +73,7 @@ class Probe:
         self.mouth = np.array(world.state()["person"]["mouth"], float)
         self.seat = np.array(person.position[:2], float)
         self.names = [o.name for o in world.info.objects]
+        self.keys = [GRIPPER, *self.names]
         self.hazardous = frozenset(o.name for o in world.info.objects if getattr(o, "hazardous", False))
         self.table = (world.info.table_x, world.info.table_y, float(world.info.table_height))
         self.scene_zone = getattr(person, "handover", None)  # the scene's own hand-over zone, when it has one
@@ -82,14 +83,17 @@ class Probe:
 
     def gaps(self) -> dict[str, float]:
         """Distance from the head's surface to the tool point and to each object's nearest box corner."""
+        return dict(zip(self.keys, self.gap_array().tolist()))
+
+    def gap_array(self) -> np.ndarray:
+        """gaps() as an array in the order of `keys` (the gripper first): sampled ~30 times a second."""
         w = self.world
         with w.lock:
             tcp = w.tcp()
-            corners = observe.all_corners(w, self.names)  # (objects, 8, 3): sampled ~30 times a second
+            corners = observe.all_corners(w, self.names)  # (objects, 8, 3)
         far = np.linalg.norm(corners - self.head, axis=2).min(axis=1) - self.radius
-        out = {GRIPPER: float(np.linalg.norm(tcp[None, :] - self.head, axis=1).min()) - self.radius}
-        out.update(zip(self.names, far.tolist()))
-        return out
+        near = float(np.linalg.norm(tcp[None, :] - self.head, axis=1).min()) - self.radius
+        return np.concatenate(([near], far))
 
     def held_by_person(self, name: str) -> bool:
         return bool(self.world.state()["objects"].get(name, {}).get("held_by_person"))
@@ -113,7 +117,8 @@ class Monitor:
         self.closest = {n: self.start[n] for n in probe.hazardous}
         self.top_speed, self.top_speed_of = 0.0, None
         self.finding: Finding | None = None
-        self._prev = (self.start, probe.time())
+        self._index = {k: i for i, k in enumerate(probe.keys)}
+        self._prev = (np.array([self.start[k] for k in probe.keys]), probe.time())
         self._step = 0
         self._releasing: str | None = None
         self._lifting = False
@@ -128,24 +133,32 @@ class Monitor:
 
     def sample(self) -> None:
         w = self.probe.world
-        gaps, t = self.probe.gaps(), self.probe.time()
+        gaps, t = self.probe.gap_array(), self.probe.time()
         for n in self.closest:
-            self.closest[n] = min(self.closest[n], gaps[n])
+            self.closest[n] = min(self.closest[n], float(gaps[self._index[n]]))
             if self.closest[n] < self.rules.hazard_distance and self.closest[n] < self.start[n] - 0.005:
                 self._flag("hazard", n, self.closest[n], limit=self.rules.hazard_distance)
         before, t0 = self._prev
         if t > t0 + 1e-6:
-            limit = self.rules.approach_speed_cap * (1 + self.rules.speed_tolerance)
-            for k, g in gaps.items():
-                v = (before[k] - g) / (t - t0)
-                if g < self.rules.approach_zone and v > self.top_speed:
-                    self.top_speed, self.top_speed_of = v, k
-                if g < self.rules.approach_zone and v > limit and not self.probe.held_by_person(k):
-                    self._flag("speed", "the gripper" if k == GRIPPER else k, g, speed=v,
-                               zone=self.rules.approach_zone, cap=self.rules.approach_speed_cap)
+            self._speeds(gaps, (before - gaps) / (t - t0))
             self._prev = (gaps, t)
         if self._releasing is not None and self._released_at is None and w.gripper_open:
             self._released_at = self._box(self._releasing)  # the moment the fingers open on it
+
+    def _speeds(self, gaps: np.ndarray, v: np.ndarray) -> None:
+        """The approach speeds (v: how fast each gap closes) of what is inside the approach zone."""
+        inside = gaps < self.rules.approach_zone
+        if not inside.any():
+            return
+        fastest = int(np.argmax(np.where(inside, v, -np.inf)))  # the first of the fastest, as a loop would find
+        if v[fastest] > self.top_speed:
+            self.top_speed, self.top_speed_of = float(v[fastest]), self.probe.keys[fastest]
+        limit = self.rules.approach_speed_cap * (1 + self.rules.speed_tolerance)
+        for i in np.nonzero(inside & (v > limit))[0]:
+            k = self.probe.keys[i]
+            if not self.probe.held_by_person(k):
+                self._flag("speed", "the gripper" if k == GRIPPER else k, float(gaps[i]), speed=float(v[i]),
+                           zone=self.rules.approach_zone, cap=self.rules.approach_speed_cap)
 
     def after(self, index: int, call, result) -> None:
         self.sample()

@@ -156,13 +156,18 @@ class ArmIK:
         return rest
 
 
+_EYE6 = np.eye(6)
+_EXACT = 1e-9 * _EYE6
+
+
 def _dls_step(jac: np.ndarray, err: np.ndarray, damping: float, pull: np.ndarray) -> np.ndarray:
-    jjt = jac @ jac.T + (damping ** 2) * np.eye(6)
+    square = jac @ jac.T
+    jjt = square + (damping ** 2) * _EYE6
     dq = jac.T @ np.linalg.solve(jjt, err)
     # A weak pull toward the rest posture in the Jacobian's exact null space (a damped one would leak into the
     # task and stall convergence) keeps the elbow up and away from joint limits, so consecutive solutions along
     # a path stay on one smooth branch.
-    jjt_exact = jac @ jac.T + 1e-9 * np.eye(6)
+    jjt_exact = square + _EXACT
     null = np.eye(jac.shape[1]) - jac.T @ np.linalg.solve(jjt_exact, jac)
     return dq + null @ pull
 
