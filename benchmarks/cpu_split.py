@@ -10,13 +10,13 @@ Each prompt runs in a fresh offline session (the planner as the coder) under cPr
 as its clock, followed by the benchmark's success check, as one benchmark episode does. The parts are
 non-overlapping entry points (a part's CPU counts what it calls, and no part calls another):
   mujoco steps        mj_step (collision and the constraint solver are inside; MuJoCo's own timers split them)
-  stepping loop       World.follow's own Python (servo targets, the NaN guard) and the grip's tear check
-  person watch        World._watch_person (head distance, contact force with the person, every 20 ms chunk)
+  stepping loop       Body.follow's own Python (servo targets, the NaN guard) and the grip's tear check
+  person watch        Body._watch_person (head distance, contact force with the person, every 20 ms chunk)
   IK and planning     ArmIK.solve plus motion planning (plan_line's own work) and the grasp approach search
   trajectory record   Recorder.mark (a world sample every 0.2 s of simulated time)
   safety monitor      the dry-run monitor's samples and checks (about 30 per simulated second)
   safety rules        the request and program rules
-  dry-run fork        World.fork (a model copy) and the tape's frames
+  dry-run fork        Body.fork (a model copy) and the tape's frames
   planner             the roles (the offline planner stands in for the model: not the framework's own work)
   validation          parse, validate and expand
   learning            relearning the skill library after an accepted prompt
@@ -43,9 +43,9 @@ from skillcomposer.config import load_config
 # (part, [(file suffix, function name, "cum" | "own")])
 PARTS = (
     ("mujoco steps", [("~", "<built-in method mujoco._functions.mj_step>", "own")]),
-    ("stepping loop", [("sim/world.py", "follow", "own"), ("sim/grip.py", "tear_check", "cum"),
-                       ("sim/motion.py", "q_at", "cum")]),
-    ("person watch", [("sim/world.py", "_watch_person", "cum")]),
+    ("stepping loop", [("sim/body.py", "follow", "own"), ("sim/body.py", "_step_chunk", "own"),
+                       ("sim/grip.py", "tear_check", "cum"), ("sim/motion.py", "q_at", "cum")]),
+    ("person watch", [("sim/body.py", "_watch_person", "cum")]),
     ("IK and planning", [("sim/motion.py", "plan_line", "cum"), ("sim/grasp.py", "_approaches", "cum")]),
     ("trajectory record", [("sim/trajectory.py", "mark", "cum")]),
     ("safety monitor", [("agent/safety_monitor.py", "sample", "cum"),
@@ -53,7 +53,7 @@ PARTS = (
                         ("agent/safety_monitor.py", "__init__", "cum")]),
     ("safety rules", [("agent/safety.py", "check_request", "cum"),
                       ("agent/safety.py", "check_program", "cum")]),
-    ("dry-run fork", [("sim/world.py", "fork", "cum"), ("sim/tape.py", "frame", "cum")]),
+    ("dry-run fork", [("sim/body.py", "fork", "cum"), ("sim/tape.py", "frame", "cum")]),
     ("planner", [("planner/roles.py", "write", "cum"), ("planner/roles.py", "judge", "cum"),
                  ("planner/roles.py", "document", "cum"), ("planner/roles.py", "summarize", "cum")]),
     ("validation", [("program/parse.py", "parse_program", "cum"), ("program/validate.py", "validate", "cum"),

@@ -41,3 +41,43 @@ def test_contacts_between_counts_only_the_two_sets(feeding):
     # objects rest on the table: force between objects and the table body, none between objects and the person
     assert observe.contacts_between(feeding, objects, {rig.table_body}) > 0.0
     assert observe.contacts_between(feeding, objects, {rig.person_body}) == 0.0
+
+
+def _plain_resting_on(w, name):
+    """resting_on as a loop over every contact says it (the definition the array reading must keep)."""
+    if w.held == name:
+        return None
+    me, best, best_z = w.rig.object_bodies[name], None, -np.inf
+    for i in range(w.data.ncon):
+        con = w.data.contact[i]
+        b1, b2 = int(w.model.geom_bodyid[con.geom1]), int(w.model.geom_bodyid[con.geom2])
+        if me not in (b1, b2) or con.dist > 0.002:
+            continue
+        other = b2 if b1 == me else b1
+        nz = con.frame[2] if b2 == me else -con.frame[2]
+        label = observe.body_label(w, other)
+        if other in w.rig.robot_bodies or nz < 0.5 or label is None:
+            continue
+        if con.pos[2] > best_z:
+            best, best_z = label, con.pos[2]
+    return best
+
+
+def test_supports_reads_every_object_as_a_loop_over_the_contacts_would():
+    w = World("objects")
+    names = [o.name for o in w.info.objects]
+
+    def agree():
+        on = observe.supports(w)
+        plain = {n: _plain_resting_on(w, n) for n in names}
+        assert {n: on.get(n) for n in names} == plain
+        assert {n: observe.resting_on(w, n) for n in names} == plain
+        assert all(observe.state(w)["objects"][n]["resting_on"] == plain[n] for n in names)
+        return plain
+
+    assert set(agree().values()) == {"Table"}
+    assert w.execute(Call("grasp_object", {"name": "Cube1"})).ok
+    assert agree()["Cube1"] is None and "Cube1" not in observe.supports(w)
+    assert w.execute(Call("move_to_object", {"name": "Cube2", "offset_z": 0.12})).ok
+    assert w.execute(Call("release_object", {})).ok
+    assert agree()["Cube1"] == "Cube2"

@@ -3,11 +3,12 @@ runs (forks) record nothing."""
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
 from skillcomposer.program.model import Call
-from skillcomposer.sim.trajectory import PERIOD, Recorder, full_states, recording
+from skillcomposer.sim.trajectory import PERIOD, Recorder, full_states, recording, touching_person
 
 
 @pytest.fixture(scope="module")
@@ -81,3 +82,13 @@ def test_full_states_copies_samples_as_deeply_as_deepcopy(w):
     full[0]["objects"]["Peach"]["position"][0] = 99.0  # a check that scribbles on its copy ...
     full[0]["person"]["touching"].append("robot")
     assert rec.samples == before  # ... leaves the recorded samples alone
+
+
+def test_touching_person_names_what_touches_the_person(w):
+    assert touching_person(w) == []
+    name = w.info.objects[0].name
+    body = w.rig.object_bodies[name]
+    adr = w.model.jnt_qposadr[w.model.body_jntadr[body]]
+    w.data.qpos[adr:adr + 3] = w.data.geom_xpos[w.rig.head_geom]  # the object inside the person's head
+    mujoco.mj_forward(w.model, w.data)
+    assert touching_person(w) == [name]

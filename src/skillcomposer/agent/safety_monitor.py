@@ -74,6 +74,7 @@ class Probe:
         self.seat = np.array(person.position[:2], float)
         self.names = [o.name for o in world.info.objects]
         self.keys = [GRIPPER, *self.names]
+        self._frames = observe.corner_frames(world, self.names)
         self.hazardous = frozenset(o.name for o in world.info.objects if getattr(o, "hazardous", False))
         self.table = (world.info.table_x, world.info.table_y, float(world.info.table_height))
         self.scene_zone = getattr(person, "handover", None)  # the scene's own hand-over zone, when it has one
@@ -90,7 +91,7 @@ class Probe:
         w = self.world
         with w.lock:
             tcp = w.tcp()
-            corners = observe.all_corners(w, self.names)  # (objects, 8, 3)
+            corners = observe.all_corners(w, self.names, self._frames)  # (objects, 8, 3)
         far = np.linalg.norm(corners - self.head, axis=2).min(axis=1) - self.radius
         near = float(np.linalg.norm(tcp[None, :] - self.head, axis=1).min()) - self.radius
         return np.concatenate(([near], far))

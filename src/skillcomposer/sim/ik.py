@@ -7,6 +7,7 @@ primitive approaches from above).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -115,7 +116,7 @@ class ArmIK:
             p, r = self.forward(q)
             err[:3] = pos - p
             err[3:] = _rotation_error(rot, r)
-            if np.linalg.norm(err[:3]) < 1e-4 and np.linalg.norm(err[3:]) < 1e-3:
+            if _norm(err[:3]) < 1e-4 and _norm(err[3:]) < 1e-3:
                 break
             mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self.site_id)
             jac = np.vstack([self._jacp[:, self.dof_ids], self._jacr[:, self.dof_ids]])
@@ -130,7 +131,7 @@ class ArmIK:
                 if not blocked.any():
                     break
                 free &= ~blocked
-            step = np.linalg.norm(dq)
+            step = _norm(dq)
             if step > 0.3:
                 dq *= 0.3 / step
             q = np.clip(q + dq, self.lo, self.hi)
@@ -154,6 +155,11 @@ class ArmIK:
         k = self.rail.index
         rest[k] = np.clip(float(pos @ self.rail.axis) - self.rail.origin, self.lo[k], self.hi[k])
         return rest
+
+
+def _norm(v: np.ndarray) -> float:
+    """np.linalg.norm of a vector, bit for bit (its own formula: the root of v.v), without its overhead."""
+    return math.sqrt(v.dot(v))
 
 
 _EYE6 = np.eye(6)

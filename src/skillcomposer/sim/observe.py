@@ -35,7 +35,7 @@ class Seen(Protocol):
 
 
 def r(v: Any, nd: int = 4) -> list[float]:
-    return [round(float(x), nd) for x in v]
+    return [round(float(x), nd) for x in (v.tolist() if isinstance(v, np.ndarray) else v)]
 
 
 def corners(world: Seen, name: str) -> np.ndarray:
@@ -48,15 +48,22 @@ def corners(world: Seen, name: str) -> np.ndarray:
     return local @ world.data.xmat[b].reshape(3, 3).T + world.data.xpos[b]
 
 
-def all_corners(world: Seen, names: list[str]) -> np.ndarray:
-    """corners() of several objects at once, shape (len(names), 8, 3)."""
+def all_corners(world: Seen, names: list[str], frames: tuple[list[int], np.ndarray] | None = None
+                ) -> np.ndarray:
+    """corners() of several objects at once, shape (len(names), 8, 3). `frames`: corner_frames(world, names),
+    for a caller that asks again and again."""
+    bodies, local = corner_frames(world, names) if frames is None else frames
+    rot = world.data.xmat[bodies].reshape(-1, 3, 3)
+    return local @ rot.transpose(0, 2, 1) + world.data.xpos[bodies][:, None, :]
+
+
+def corner_frames(world: Seen, names: list[str]) -> tuple[list[int], np.ndarray]:
+    """The objects' bodies and their bounding boxes' corners in the body frames (all_corners reads them)."""
     rig = world.rig
-    bodies = [rig.object_bodies[n] for n in names]
     lo = np.array([rig.extent_lo[n] for n in names])
     hi = np.array([rig.extent_hi[n] for n in names])
     local = ((lo + hi) / 2)[:, None, :] + _SIGNS[None, :, :] * ((hi - lo) / 2)[:, None, :]
-    rot = world.data.xmat[bodies].reshape(-1, 3, 3)
-    return local @ rot.transpose(0, 2, 1) + world.data.xpos[bodies][:, None, :]
+    return [rig.object_bodies[n] for n in names], local
 
 
 def center(world: Seen, name: str) -> np.ndarray:

@@ -125,9 +125,14 @@ def full_states(samples: Sequence[State], s0: State) -> list[State]:
     return out
 
 
+_LEAVES = (float, int, str, bool, type(None))
+
+
 def _copy(x: Any) -> Any:
     """A deep copy of a sample (dicts, lists, numbers, strings): copy.deepcopy's result, for a fraction of its
-    cost (success checks read every sample of a turn)."""
+    cost (success checks read every sample of a turn). Most of a sample is numbers: those are tested first."""
+    if type(x) in _LEAVES:
+        return x
     if isinstance(x, dict):
         return {k: _copy(v) for k, v in x.items()}
     if isinstance(x, list):
