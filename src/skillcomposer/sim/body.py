@@ -25,6 +25,7 @@ import numpy as np
 from skillcomposer.core.errors import SkillComposerError
 from skillcomposer.sim import grip, observe
 from skillcomposer.sim.ik import ArmIK, RailFollow
+from skillcomposer.sim.modelcopy import ModelCopies
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
 from skillcomposer.core.results import COLLISION_PERSON
 from skillcomposer.sim.rig import Rig
@@ -82,6 +83,7 @@ class Body:
         self.seed = seed
         self.model = model
         self.data = mujoco.MjData(model)
+        self._copies = ModelCopies(model)  # the models of this body's forks
         self.info = info
         self.rig = Rig.of(model, info)
         self.lock = threading.RLock()
@@ -145,11 +147,11 @@ class Body:
 
     def fork(self) -> Self:
         """An independent copy in the same state (its own model copy: grip welds write model.eq_data and
-        model.geom_contype)."""
+        model.geom_contype; sim/modelcopy.py reuses the copy of a fork that is gone)."""
         with self.lock:
             snap = self.snapshot()
             other = type(self).__new__(type(self))
-            other._setup(self.scene, self.seed, copy.deepcopy(self.model), self.info)
+            other._setup(self.scene, self.seed, self._copies.take(), self.info)
             other.restore(snap)
             return other
 
