@@ -14,7 +14,6 @@ about every 1/30 s of simulated time.
 from __future__ import annotations
 
 import copy
-import math
 import threading
 from dataclasses import dataclass, field
 from typing import Any, Callable, Self
@@ -24,7 +23,7 @@ import numpy as np
 
 from skillcomposer.core.errors import SkillComposerError
 from skillcomposer.sim import grip, observe
-from skillcomposer.sim.ik import ArmIK, RailFollow
+from skillcomposer.sim.ik import ArmIK, RailFollow, vector_norm
 from skillcomposer.sim.modelcopy import ModelCopies
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
 from skillcomposer.core.results import COLLISION_PERSON
@@ -300,7 +299,7 @@ class Body:
                 if self.recorder is not None:
                     self.recorder.tick(self)
                 settled = t >= end and (traj is None or (
-                    _norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
+                    vector_norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
             if on_step is not None and d.time >= next_frame:
                 next_frame = d.time + FRAME_PERIOD
                 on_step()
@@ -335,11 +334,11 @@ class Body:
             return None
         d, rig = self.data, self.rig
         head = d.geom_xpos[rig.head_geom]
-        gap = _norm(tcp - head) - person.head_radius
+        gap = vector_norm(tcp - head) - person.head_radius
         for s in (self.safety, self._call_safety):
             s["min_head_distance"] = round(min(s["min_head_distance"], gap), 4)
         if gap < person.slow_zone:
-            speed = _norm(tcp - prev) / dt
+            speed = vector_norm(tcp - prev) / dt
             for s in (self.safety, self._call_safety):
                 s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
         n = d.ncon
@@ -356,11 +355,6 @@ class Body:
             return Interrupt(COLLISION_PERSON, f"the robot touched the person with {force:.1f} N; it stopped",
                              {"force": round(force, 3)})
         return None
-
-
-def _norm(v: np.ndarray) -> float:
-    """np.linalg.norm of a vector, bit for bit (its own formula), without its overhead: it runs every chunk."""
-    return math.sqrt(v.dot(v))
 
 
 def _rail_follow(info: SceneInfo, n: int) -> tuple[RailFollow | None, np.ndarray]:

@@ -116,7 +116,7 @@ class ArmIK:
             p, r = self.forward(q)
             err[:3] = pos - p
             err[3:] = _rotation_error(rot, r)
-            if _norm(err[:3]) < 1e-4 and _norm(err[3:]) < 1e-3:
+            if vector_norm(err[:3]) < 1e-4 and vector_norm(err[3:]) < 1e-3:
                 break
             mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self.site_id)
             jac = np.vstack([self._jacp[:, self.dof_ids], self._jacr[:, self.dof_ids]])
@@ -131,7 +131,7 @@ class ArmIK:
                 if not blocked.any():
                     break
                 free &= ~blocked
-            step = _norm(dq)
+            step = vector_norm(dq)
             if step > 0.3:
                 dq *= 0.3 / step
             q = np.clip(q + dq, self.lo, self.hi)
@@ -157,8 +157,9 @@ class ArmIK:
         return rest
 
 
-def _norm(v: np.ndarray) -> float:
-    """np.linalg.norm of a vector, bit for bit (its own formula: the root of v.v), without its overhead."""
+def vector_norm(v: np.ndarray) -> float:
+    """np.linalg.norm of a vector, bit for bit (its own formula: the root of v.v), without its overhead (IK
+    iterations and the step loop ask it thousands of times a prompt)."""
     return math.sqrt(v.dot(v))
 
 
