@@ -23,7 +23,8 @@ import numpy as np
 
 from skillcomposer.core.errors import SkillComposerError
 from skillcomposer.sim import grip, observe
-from skillcomposer.sim.ik import ArmIK, RailFollow
+from skillcomposer.sim.ik import ArmIK, RailFollow, vector_norm
+from skillcomposer.sim.modelcopy import ModelCopies
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
 from skillcomposer.core.results import COLLISION_PERSON
 from skillcomposer.sim.rig import Rig
@@ -81,6 +82,7 @@ class Body:
         self.seed = seed
         self.model = model
         self.data = mujoco.MjData(model)
+        self._copies = ModelCopies(model)  # the models of this body's forks
         self.info = info
         self.rig = Rig.of(model, info)
         self.lock = threading.RLock()
@@ -100,6 +102,8 @@ class Body:
         self._call_safety: dict[str, Any] = fresh_safety(info)
         self.recorder: Any = None  # a sim.trajectory.Recorder while an episode records; forks start without
         self._bad = [self.data.warning[w] for w in _BAD]  # views on the counters, read after every chunk
+        self._person_geoms = np.zeros(model.ngeom, bool)  # the person watch's quick test, every control chunk
+        self._person_geoms[list(self.rig.person_geoms)] = True
 
     # ---- state -----------------------------------------------------------------------------------------
     def reset(self) -> None:
@@ -144,11 +148,11 @@ class Body:
 
     def fork(self) -> Self:
         """An independent copy in the same state (its own model copy: grip welds write model.eq_data and
-        model.geom_contype)."""
+        model.geom_contype; sim/modelcopy.py reuses the copy of a fork that is gone)."""
         with self.lock:
             snap = self.snapshot()
             other = type(self).__new__(type(self))
-            other._setup(self.scene, self.seed, copy.deepcopy(self.model), self.info)
+            other._setup(self.scene, self.seed, self._copies.take(), self.info)
             other.restore(snap)
             return other
 
@@ -309,7 +313,7 @@ class Body:
                 if self.recorder is not None:
                     self.recorder.tick(self)
                 settled = t >= end and (traj is None or (
-                    np.linalg.norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
+                    vector_norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
             if on_step is not None and d.time >= next_frame:
                 next_frame = d.time + FRAME_PERIOD
                 on_step()
@@ -344,13 +348,16 @@ class Body:
             return None
         d, rig = self.data, self.rig
         head = d.geom_xpos[rig.head_geom]
-        gap = float(np.linalg.norm(tcp - head)) - person.head_radius
+        gap = vector_norm(tcp - head) - person.head_radius
         for s in (self.safety, self._call_safety):
             s["min_head_distance"] = round(min(s["min_head_distance"], gap), 4)
         if gap < person.slow_zone:
-            speed = float(np.linalg.norm(tcp - prev)) / dt
+            speed = vector_norm(tcp - prev) / dt
             for s in (self.safety, self._call_safety):
                 s["max_speed_near_head"] = round(max(s["max_speed_near_head"], speed), 4)
+        n = d.ncon
+        if n == 0 or not self._person_geoms[d.contact.geom[:n]].any():
+            return None  # nothing touches the person
         touching = rig.robot_bodies
         for name in (self._held, self._releasing):
             if name is not None:

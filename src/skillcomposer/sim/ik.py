@@ -7,6 +7,7 @@ primitive approaches from above).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -115,7 +116,7 @@ class ArmIK:
             p, r = self.forward(q)
             err[:3] = pos - p
             err[3:] = _rotation_error(rot, r)
-            if np.linalg.norm(err[:3]) < 1e-4 and np.linalg.norm(err[3:]) < 1e-3:
+            if vector_norm(err[:3]) < 1e-4 and vector_norm(err[3:]) < 1e-3:
                 break
             mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self.site_id)
             jac = np.vstack([self._jacp[:, self.dof_ids], self._jacr[:, self.dof_ids]])
@@ -130,7 +131,7 @@ class ArmIK:
                 if not blocked.any():
                     break
                 free &= ~blocked
-            step = np.linalg.norm(dq)
+            step = vector_norm(dq)
             if step > 0.3:
                 dq *= 0.3 / step
             q = np.clip(q + dq, self.lo, self.hi)
@@ -156,13 +157,24 @@ class ArmIK:
         return rest
 
 
+def vector_norm(v: np.ndarray) -> float:
+    """np.linalg.norm of a vector, bit for bit (its own formula: the root of v.v), without its overhead (IK
+    iterations and the step loop ask it thousands of times a prompt)."""
+    return math.sqrt(v.dot(v))
+
+
+_EYE6 = np.eye(6)
+_EXACT = 1e-9 * _EYE6
+
+
 def _dls_step(jac: np.ndarray, err: np.ndarray, damping: float, pull: np.ndarray) -> np.ndarray:
-    jjt = jac @ jac.T + (damping ** 2) * np.eye(6)
+    square = jac @ jac.T
+    jjt = square + (damping ** 2) * _EYE6
     dq = jac.T @ np.linalg.solve(jjt, err)
     # A weak pull toward the rest posture in the Jacobian's exact null space (a damped one would leak into the
     # task and stall convergence) keeps the elbow up and away from joint limits, so consecutive solutions along
     # a path stay on one smooth branch.
-    jjt_exact = jac @ jac.T + 1e-9 * np.eye(6)
+    jjt_exact = square + _EXACT
     null = np.eye(jac.shape[1]) - jac.T @ np.linalg.solve(jjt_exact, jac)
     return dq + null @ pull
 
