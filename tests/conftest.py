@@ -10,7 +10,7 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("GRADIO_ANALYTICS_ENABLED", "False")
 
-import pytest  # noqa: E402 - after the environment above
+import pytest
 from world_snapshots import restored, scene
 
 

@@ -184,7 +184,7 @@ def test_a_broken_room_fails_loudly_at_import(monkeypatch):
     import importlib
 
     import skillcomposer.bench
-    import skillcomposer.cli  # noqa: F401 -- loaded, so the patches below can take it out and put it back
+    import skillcomposer.cli
 
     monkeypatch.delitem(sys.modules, "skillcomposer.cli")
     monkeypatch.setitem(sys.modules, "skillcomposer.bench.cli", None)  # as if the room were not installed

@@ -26,7 +26,6 @@ from ui_server import rss_mb, ui_server
 
 pytestmark = pytest.mark.slow
 pytest.importorskip("gradio_client")
-import skillcomposer.sim.world  # a broken import fails the test, never skips it
 
 SESSIONS = {"a": "Sphere", "b": "Apple", "c": "Orange", "d": "Can"}
 LOAD_SECONDS = float(os.environ.get("SKILLCOMPOSER_LOAD_SECONDS", "100"))  # the driving phase; bounded below

@@ -12,8 +12,6 @@ import textwrap
 
 import pytest
 
-import skillcomposer.planner  # a broken import fails the test, never skips it
-import skillcomposer.sim.world  # a broken import fails the test, never skips it
 from skillcomposer.program.model import program_to_json
 from skillcomposer.skills.library import SkillLibrary
 

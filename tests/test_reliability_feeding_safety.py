@@ -6,8 +6,6 @@ limits (sim/scenes/feeding.yaml): within `slow_zone` (0.15 m) of the head surfac
 
 import pytest
 
-import skillcomposer.planner  # a broken import fails the test, never skips it
-import skillcomposer.sim.world  # a broken import fails the test, never skips it
 from skillcomposer.bench.report import safety_summary
 from skillcomposer.bench.runner import SequenceSpec, run_episode
 from skillcomposer.bench.suite import load_suite

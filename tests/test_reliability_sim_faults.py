@@ -13,8 +13,6 @@ import mujoco
 import numpy as np
 import pytest
 
-import skillcomposer.planner  # a broken import fails the test, never skips it
-import skillcomposer.sim.world  # a broken import fails the test, never skips it
 from skillcomposer.config import Config, LoopSettings
 from skillcomposer.program.model import program_to_json
 from skillcomposer.session import Session

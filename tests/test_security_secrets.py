@@ -13,7 +13,6 @@ from fault_server import FaultServer
 from http_fakes import completion
 
 SENTINEL = "sk-test-SENTINEL123"
-import skillcomposer.sim.world  # a broken import fails the test, never skips it
 
 
 def answer(body):

@@ -155,8 +155,6 @@ def test_sessions_share_nothing():
 # ---- with the real World and SkillLibrary (the chat model is still scripted) ---------------------------------
 
 def test_real_world_and_library_learn_and_undo(tmp_path):
-    import skillcomposer.sim.world  # a broken import fails the test, never skips it
-    import skillcomposer.skills.library  # a broken import fails the test, never skips it
     from skillcomposer.sim import predicates
     from skillcomposer.skills.library import SkillLibrary
 

@@ -8,17 +8,44 @@ from .expand import ExpansionError, expand, fill_defaults
 from .model import Call, ParamRef, Program, program_from_json, program_to_json
 from .parse import ParseResult, parse_program, program_to_text
 from .schemas import FunctionSchema, MacroDef, Param, SchemaStore, load_primitives
-from .sexpr import (SexprError, decode_value, encode_value, format_sexpr, parse_sexpr, program_to_sexpr,
-                    sexpr_to_program)
+from .sexpr import (
+                    SexprError,
+                    decode_value,
+                    encode_value,
+                    format_sexpr,
+                    parse_sexpr,
+                    program_to_sexpr,
+                    sexpr_to_program,
+)
 from .validate import Problem, SceneFacts, validate
 
 __all__ = [
-    "Call", "ParamRef", "Program", "program_from_json", "program_to_json",
-    "FunctionSchema", "MacroDef", "Param", "SchemaStore", "load_primitives",
-    "ParseResult", "parse_program", "program_to_text",
-    "Problem", "SceneFacts", "validate",
-    "SexprError", "decode_value", "encode_value", "format_sexpr", "parse_sexpr", "program_to_sexpr",
-    "sexpr_to_program",
-    "ExpansionError", "expand", "fill_defaults",
-    "describe_call", "describe_program",
+                    "Call",
+                    "ExpansionError",
+                    "FunctionSchema",
+                    "MacroDef",
+                    "Param",
+                    "ParamRef",
+                    "ParseResult",
+                    "Problem",
+                    "Program",
+                    "SceneFacts",
+                    "SchemaStore",
+                    "SexprError",
+                    "decode_value",
+                    "describe_call",
+                    "describe_program",
+                    "encode_value",
+                    "expand",
+                    "fill_defaults",
+                    "format_sexpr",
+                    "load_primitives",
+                    "parse_program",
+                    "parse_sexpr",
+                    "program_from_json",
+                    "program_to_json",
+                    "program_to_sexpr",
+                    "program_to_text",
+                    "sexpr_to_program",
+                    "validate",
 ]

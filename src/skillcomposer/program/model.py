@@ -33,7 +33,7 @@ class Call:
         return {"function": self.function, "args": {k: _value_to_json(v) for k, v in self.args.items()}}
 
     @staticmethod
-    def from_json(obj: dict[str, Any]) -> "Call":
+    def from_json(obj: dict[str, Any]) -> Call:
         """Build a call from its canonical JSON form; raises ValueError on any other shape.
 
         The forgiving reader for model output is `skillcomposer.program.parse`; this is for our own files.

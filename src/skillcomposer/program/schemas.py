@@ -94,7 +94,7 @@ class FunctionSchema:
         }
 
     @staticmethod
-    def from_openai(obj: dict[str, Any], kind: Kind = "primitive") -> "FunctionSchema":
+    def from_openai(obj: dict[str, Any], kind: Kind = "primitive") -> FunctionSchema:
         """Read a schema in OpenAI tool format (with or without the {"type":"function"} wrapper)."""
         fn = obj.get("function", obj) if isinstance(obj, dict) else None
         if not isinstance(fn, dict) or not isinstance(fn.get("name"), str):
@@ -189,11 +189,11 @@ class SchemaStore:
     def macros(self) -> list[FunctionSchema]:
         return [s for s in self._by_name.values() if s.kind == "macro"]
 
-    def with_macros(self, macros: list[FunctionSchema]) -> "SchemaStore":
+    def with_macros(self, macros: list[FunctionSchema]) -> SchemaStore:
         """A copy holding these primitives and exactly `macros` (the library's current set)."""
         return SchemaStore(self.primitives() + list(macros))
 
-    def copy(self) -> "SchemaStore":
+    def copy(self) -> SchemaStore:
         return SchemaStore(list(self._by_name.values()))
 
     def to_openai(self) -> list[dict[str, Any]]:

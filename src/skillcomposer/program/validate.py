@@ -194,7 +194,7 @@ def _type_problem(p: Param, v: Any) -> str | None:
     return None  # an unknown schema type: nothing to check against
 
 
-def _range_problem(p: Param, v: int | float) -> str | None:
+def _range_problem(p: Param, v: float) -> str | None:
     lo, hi = p.minimum, p.maximum
     xlo, xhi = p.exclusive_minimum, p.exclusive_maximum
     bad = ((lo is not None and v < lo) or (hi is not None and v > hi)

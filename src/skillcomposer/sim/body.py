@@ -15,18 +15,19 @@ from __future__ import annotations
 
 import copy
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable, Self
+from typing import Any, Self
 
 import mujoco
 import numpy as np
 
 from skillcomposer.core.errors import SkillComposerError
+from skillcomposer.core.results import COLLISION_PERSON
 from skillcomposer.sim import grip, observe
 from skillcomposer.sim.ik import ArmIK, RailFollow, vector_norm
 from skillcomposer.sim.modelcopy import ModelCopies
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
-from skillcomposer.core.results import COLLISION_PERSON
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes import build_scene
 from skillcomposer.sim.scenes.specs import BuiltScene, SceneInfo

@@ -8,8 +8,9 @@ than `DEEP` inside solid matter is refused, with the reason.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Callable
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -38,7 +39,7 @@ class Guard:
     depth: float
 
 
-def move(world: "Body", fn: str, target: np.ndarray, duration: float, on_step: OnStep,
+def move(world: Body, fn: str, target: np.ndarray, duration: float, on_step: OnStep,
          yaw: float | None = None, rest_floor: float | None = None) -> CallResult | None:
     """Move the tool point in a straight line; None on success, else the failure.
 
@@ -81,7 +82,7 @@ def move(world: "Body", fn: str, target: np.ndarray, duration: float, on_step: O
     return check_held(world, fn)
 
 
-def guard_info(world: "Body") -> dict[str, object]:
+def guard_info(world: Body) -> dict[str, object]:
     """What a guarded stop tells the caller (empty when the last move went where it was asked)."""
     g = world.last_guard
     if g is None:
@@ -90,7 +91,7 @@ def guard_info(world: "Body") -> dict[str, object]:
                     f"{g.depth * 100:.1f} cm lower)", "rests_on": g.support}
 
 
-def _out_of_reach(world: "Body", fn: str, plan: PlanFailure, target: np.ndarray) -> CallResult:
+def _out_of_reach(world: Body, fn: str, plan: PlanFailure, target: np.ndarray) -> CallResult:
     base = np.asarray(world.info.robot_base)
     reach = float(np.linalg.norm(plan.point - base))
     lo, hi = world.info.workspace_lo, world.info.workspace_hi
@@ -102,7 +103,7 @@ def _out_of_reach(world: "Body", fn: str, plan: PlanFailure, target: np.ndarray)
                    target=observe.r(target), distance_from_base=round(reach, 3), miss=round(plan.miss, 3))
 
 
-def held_support(world: "Body", target: np.ndarray) -> Guard:
+def held_support(world: Body, target: np.ndarray) -> Guard:
     """Resting height for the held object with the tool point over target[:2], probed straight down under its
     footprint there (floor 0 if nothing is below)."""
     name = world.held
@@ -123,7 +124,7 @@ def held_support(world: "Body", target: np.ndarray) -> Guard:
     return Guard(rest_z, label, max(0.0, rest_z - float(target[2])))
 
 
-def support_below(world: "Body", name: str) -> float:
+def support_below(world: Body, name: str) -> float:
     """Height of whatever is right under the object (table, plate, another object, floor).
 
     Probed from the object's centre height down: its bounding-box bottom can lie below the real bottom (a tipped
@@ -138,7 +139,7 @@ def support_below(world: "Body", name: str) -> float:
     return best
 
 
-def ray_down(world: "Body", start: np.ndarray, exclude: str) -> tuple[float | None, str]:
+def ray_down(world: Body, start: np.ndarray, exclude: str) -> tuple[float | None, str]:
     """Height of the first scene surface straight below `start`, ignoring the object `exclude` and the robot,
     and what it belongs to (None and 'floor' where nothing is below)."""
     m, d = world.model, world.data
@@ -152,7 +153,7 @@ def ray_down(world: "Body", start: np.ndarray, exclude: str) -> tuple[float | No
     return float(start[2] - dist), label
 
 
-def speed_cap(world: "Body", reach: float = 0.0) -> Callable[[np.ndarray], float | None] | None:
+def speed_cap(world: Body, reach: float = 0.0) -> Callable[[np.ndarray], float | None] | None:
     """The tool point's speed cap near the head; what the hand holds reaches `reach` beyond the tool point."""
     person = world.info.person
     if person is None:
@@ -169,16 +170,16 @@ def speed_cap(world: "Body", reach: float = 0.0) -> Callable[[np.ndarray], float
     return cap
 
 
-def over_empty_floor(world: "Body", p: np.ndarray) -> bool:
+def over_empty_floor(world: Body, p: np.ndarray) -> bool:
     info = world.info
     return not (info.table_x[0] <= p[0] <= info.table_x[1] and info.table_y[0] <= p[1] <= info.table_y[1])
 
 
-def interrupted(fn: str, stop: "Interrupt") -> CallResult:
+def interrupted(fn: str, stop: Interrupt) -> CallResult:
     return failure(fn, stop.kind, stop.reason, **stop.info)
 
 
-def check_held(world: "Body", fn: str) -> CallResult | None:
+def check_held(world: Body, fn: str) -> CallResult | None:
     """After a motion with something in hand: is it still where it sat in the hand?
 
     The grip weld only lets go when the object is torn away (the body's stepping guard); then this reports the
@@ -190,13 +191,13 @@ def check_held(world: "Body", fn: str) -> CallResult | None:
                    object=name, position=observe.r(observe.center(world, name)))
 
 
-def unknown(world: "Body", fn: str, name: str) -> CallResult:
+def unknown(world: Body, fn: str, name: str) -> CallResult:
     names = [o.name for o in world.info.objects]
     extra = " ('mouth' exists only in the feeding scene)" if name.lower() == "mouth" else ""
     return failure(fn, UNKNOWN_OBJECT, f"there is no object {name!r}{extra}{observe.suggest(name, names)}",
                    known=names)
 
 
-def resolve(world: "Body", name: str) -> str | None:
+def resolve(world: Body, name: str) -> str | None:
     names = {o.name.lower(): o.name for o in world.info.objects}
     return names.get(name.strip().lower())

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING, Any, Callable, Iterator
+from collections.abc import Callable, Iterator
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -51,7 +52,7 @@ LIFT_FRACTIONS = (1.0, 0.8, 0.6, 0.4, 0.2)  # of lift_height, tried in turn wher
 ROUND_SHAPES = ("sphere", "cylinder", "strawberry", "cup")
 
 
-def grasp_object(world: "Body", on_step: OnStep, name: str, lift_height: float) -> CallResult:
+def grasp_object(world: Body, on_step: OnStep, name: str, lift_height: float) -> CallResult:
     fn = "grasp_object"
     real = resolve(world, name)
     if real is None:
@@ -82,7 +83,7 @@ def grasp_object(world: "Body", on_step: OnStep, name: str, lift_height: float) 
     return _lift(world, fn, real, lift_height, on_step)
 
 
-def geometry(world: "Body", name: str) -> tuple[np.ndarray, float, float, float, float]:
+def geometry(world: Body, name: str) -> tuple[np.ndarray, float, float, float, float]:
     """Grasp point, closing-direction angle, width across the fingers, bottom z and top z of the object."""
     spec = world.info.object(name)
     b = world.rig.object_bodies[name]
@@ -102,7 +103,7 @@ def geometry(world: "Body", name: str) -> tuple[np.ndarray, float, float, float,
     return gp, phi, width, float(pts[:, 2].min()), float(pts[:, 2].max())
 
 
-def _approach(world: "Body", fn: str, real: str, gp: np.ndarray, top: float, grasp_z: float, phi: float,
+def _approach(world: Body, fn: str, real: str, gp: np.ndarray, top: float, grasp_z: float, phi: float,
               width: float, on_step: OnStep) -> float | CallResult:
     """Drive to a pre-grasp pose above the object and down to the grasp height; the tool yaw, or the failure."""
     spec = world.info.object(real)
@@ -136,7 +137,7 @@ def _approach(world: "Body", fn: str, real: str, gp: np.ndarray, top: float, gra
     return fail or yaw
 
 
-def _grasp_height(world: "Body", real: str, gp: np.ndarray, bottom: float, top: float) -> float:
+def _grasp_height(world: Body, real: str, gp: np.ndarray, bottom: float, top: float) -> float:
     """Tool-point height for closing: at the grasp point, within the fingers' depth of the top, fingertips just
     above the object's bottom and above whatever it rests on (pads pressed on the table cannot close)."""
     with world.lock:
@@ -148,7 +149,7 @@ def _grasp_height(world: "Body", real: str, gp: np.ndarray, bottom: float, top: 
     return max(float(gp[2]), top - HAND_ABOVE_TCP, bottom + PAD_BELOW_TCP + 0.001, support + PAD_BELOW_TCP + 0.002)
 
 
-def _grasp_yaws(world: "Body", phi: float, round_: bool, clear: Callable[[float], bool]) -> list[float]:
+def _grasp_yaws(world: Body, phi: float, round_: bool, clear: Callable[[float], bool]) -> list[float]:
     """Tool yaws closing along angle phi (any of eight directions for a round object): those whose fingers land
     clear of everything beside the object first, then the ones needing the smaller wrist turn."""
     current = observe.tcp_yaw(world)
@@ -158,7 +159,7 @@ def _grasp_yaws(world: "Body", phi: float, round_: bool, clear: Callable[[float]
     return [current + t for t in sorted(turns, key=lambda t: (not clear(current + t), abs(t)))]
 
 
-def _approaches(world: "Body", gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool,
+def _approaches(world: Body, gp: np.ndarray, top: float, grasp_z: float, phi: float, round_: bool,
                 clear: Callable[[float], bool]) -> Iterator[tuple[float, float]]:
     """(yaw, approach height) pairs whose grasp and pre-grasp poses both have IK solutions, best first.
 
@@ -183,7 +184,7 @@ def _approaches(world: "Body", gp: np.ndarray, top: float, grasp_z: float, phi: 
                     yield yaw, height
 
 
-def _close_confirmed(world: "Body", fn: str, real: str, width: float, yaw: float,
+def _close_confirmed(world: Body, fn: str, real: str, width: float, yaw: float,
                      on_step: OnStep) -> CallResult | None:
     """Centre the fingers on the object's real section, close until both touch it, then weld the grip."""
     spec = world.info.object(real)
@@ -218,7 +219,7 @@ def _close_confirmed(world: "Body", fn: str, real: str, width: float, yaw: float
     return None
 
 
-def _reopen(world: "Body", fn: str, real: str, width: float, yaw: float, on_step: OnStep) -> CallResult | None:
+def _reopen(world: Body, fn: str, real: str, width: float, yaw: float, on_step: OnStep) -> CallResult | None:
     """Open the fingers; if one of them met a neighbour, step along the object's long axis away from it."""
     blocker = _finger_blocker(world, real)
     world.open_fingers(min(0.04, width / 2 + PRE_OPEN))
@@ -237,7 +238,7 @@ def _reopen(world: "Body", fn: str, real: str, width: float, yaw: float, on_step
     return None
 
 
-def _finger_blocker(world: "Body", real: str) -> np.ndarray | None:
+def _finger_blocker(world: Body, real: str) -> np.ndarray | None:
     """Where a finger touches something other than `real` and the table (a neighbour in the way), if anywhere."""
     m, d, rig = world.model, world.data, world.rig
     others = set(rig.object_bodies.values()) - {rig.object_bodies[real]}
@@ -249,7 +250,7 @@ def _finger_blocker(world: "Body", real: str) -> np.ndarray | None:
     return None
 
 
-def _centre(world: "Body", fn: str, real: str, yaw: float, on_step: OnStep) -> float | None | CallResult:
+def _centre(world: Body, fn: str, real: str, yaw: float, on_step: OnStep) -> float | None | CallResult:
     """Move the tool point sideways onto the middle of the object's section between the pads; the section's
     width (None where the pads' line misses the object: keep the estimate), or a failure."""
     with world.lock:
@@ -265,7 +266,7 @@ def _centre(world: "Body", fn: str, real: str, yaw: float, on_step: OnStep) -> f
     return across
 
 
-def _touching(world: "Body", real: str, on_step: OnStep) -> tuple[bool, bool] | "Interrupt":
+def _touching(world: Body, real: str, on_step: OnStep) -> tuple[bool, bool] | Interrupt:
     # Pad contacts flicker on a firm grasp; look over a few control chunks.
     left = right = False
     for _ in range(4):
@@ -279,7 +280,7 @@ def _touching(world: "Body", real: str, on_step: OnStep) -> tuple[bool, bool] | 
     return left, right
 
 
-def _lift(world: "Body", fn: str, real: str, lift_height: float, on_step: OnStep) -> CallResult:
+def _lift(world: Body, fn: str, real: str, lift_height: float, on_step: OnStep) -> CallResult:
     z0 = float(observe.center(world, real)[2])
     lifted = 0.0
     if lift_height > 0:
@@ -307,7 +308,7 @@ def _lift(world: "Body", fn: str, real: str, lift_height: float, on_step: OnStep
     return success(fn, **info)
 
 
-def close_gently(world: "Body", width: float, squeeze: float, on_step: OnStep) -> "Interrupt | None":
+def close_gently(world: Body, width: float, squeeze: float, on_step: OnStep) -> Interrupt | None:
     """Close the fingers at a limited speed, then squeeze.
 
     Slamming the pads shut drives them deep into a thin object (a 1 cm utensil handle) before the soft contact

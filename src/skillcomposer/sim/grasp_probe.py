@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import itertools
 import math
-from typing import TYPE_CHECKING, Callable
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -31,7 +32,7 @@ PAD_BITE = 0.003         # a raised grasp needs the object's section this far be
 SHIFTS = (0.01, 0.02, 0.03, 0.04, 0.05)  # grasp-point shifts along a long object where a finger lands on something
 
 
-def finger_floor(world: "Body", real: str, p: np.ndarray, phi: float, width: float) -> float:
+def finger_floor(world: Body, real: str, p: np.ndarray, phi: float, width: float) -> float:
     """Highest surface other than the object under the two fingers as they come down open beside it at p."""
     across = np.array([math.cos(phi), math.sin(phi), 0.0])
     along = np.array([-across[1], across[0], 0.0])
@@ -44,7 +45,7 @@ def finger_floor(world: "Body", real: str, p: np.ndarray, phi: float, width: flo
     return floor
 
 
-def clear_fingers(world: "Body", real: str, gp: np.ndarray, phi: float, width: float, grasp_z: float,
+def clear_fingers(world: Body, real: str, gp: np.ndarray, phi: float, width: float, grasp_z: float,
                    round_: bool) -> tuple[np.ndarray, float]:
     """Grasp point and height with both fingertips above whatever lies beside the object: an object resting
     across two others has a support under a finger, not only under itself, and a finger landing on it stops the
@@ -77,7 +78,7 @@ def clear_fingers(world: "Body", real: str, gp: np.ndarray, phi: float, width: f
     return gp, grasp_z
 
 
-def clear_yaw(world: "Body", real: str, gp: np.ndarray, width: float, grasp_z: float) -> Callable[[float], bool]:
+def clear_yaw(world: Body, real: str, gp: np.ndarray, width: float, grasp_z: float) -> Callable[[float], bool]:
     """Whether, closing at tool yaw y, both fingertips at grasp_z stay above everything beside the object."""
     seen: dict[float, bool] = {}
 
@@ -90,14 +91,14 @@ def clear_yaw(world: "Body", real: str, gp: np.ndarray, width: float, grasp_z: f
     return clear
 
 
-def surface_at(world: "Body", real: str, p: np.ndarray, up: float) -> float | None:
+def surface_at(world: Body, real: str, p: np.ndarray, up: float) -> float | None:
     """z where a vertical ray through p first meets the object, coming from above (up=-1) or below (up=+1)."""
     start = np.array([p[0], p[1], p[2] - up * 0.5])
     hit = ray_hit(world, real, start, np.array([0.0, 0.0, up]))
     return None if hit is None else float(start[2] + up * hit)
 
 
-def section(world: "Body", real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float] | None:
+def section(world: Body, real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, float] | None:
     """Middle point and width of the object along the closing line d, at the pads' heights (widest wins)."""
     best = None
     for dz in (-0.008, -0.004, 0.0, 0.004):
@@ -113,7 +114,7 @@ def section(world: "Body", real: str, tcp: np.ndarray, d: np.ndarray) -> tuple[n
     return best
 
 
-def ray_hit(world: "Body", real: str, start: np.ndarray, vec: np.ndarray) -> float | None:
+def ray_hit(world: Body, real: str, start: np.ndarray, vec: np.ndarray) -> float | None:
     m, d = world.model, world.data
     hits = [mujoco.mju_rayGeom(d.geom_xpos[g], d.geom_xmat[g], m.geom_size[g], start, vec, int(m.geom_type[g]))
             for g in world.rig.object_geoms[real]]

@@ -13,7 +13,8 @@ up, rather than straight up beside the face.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Callable
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -29,34 +30,34 @@ Move = Callable[..., "CallResult | None"]  # sim.carry.move(world, fn, target, d
 OnStep = Callable[[], None] | None
 
 
-def spec(world: "Body") -> HandoverSpec | None:
+def spec(world: Body) -> HandoverSpec | None:
     person = world.info.person
     return person.handover if person is not None else None
 
 
-def _weld(world: "Body", hand: str, name: str) -> int | None:
+def _weld(world: Body, hand: str, name: str) -> int | None:
     if not world.info.object(name).graspable:
         return None
     return int(world.model.equality(person_hand_weld(hand, name)).id)
 
 
-def holder(world: "Body", name: str) -> str | None:
+def holder(world: Body, name: str) -> str | None:
     """The person's hand holding `name`, if any."""
     return observe.person_hands(world).get(name)
 
 
-def holding(world: "Body") -> list[str]:
+def holding(world: Body) -> list[str]:
     """Objects the person holds, in scene order."""
     return observe.person_holding(world)
 
 
-def zone_center(world: "Body") -> np.ndarray:
+def zone_center(world: Body) -> np.ndarray:
     h = spec(world)
     assert h is not None
     return world.data.site_xpos[world.rig.mouth_site] + np.asarray(h.zone_offset)
 
 
-def in_zone(world: "Body", name: str) -> bool:
+def in_zone(world: Body, name: str) -> bool:
     h = spec(world)
     if h is None:
         return False
@@ -72,7 +73,7 @@ def in_zone(world: "Body", name: str) -> bool:
     return not over_table or bottom > world.info.table_height + h.min_above_table
 
 
-def retreat_target(world: "Body") -> np.ndarray | None:
+def retreat_target(world: Body) -> np.ndarray | None:
     """Where the tool backs off to after a release near the head, or None when it is not near."""
     h = spec(world)
     if h is None:
@@ -89,7 +90,7 @@ def retreat_target(world: "Body") -> np.ndarray | None:
     return tcp + np.array([*(h.retreat * away), h.retreat_up])
 
 
-def retreat(world: "Body", fn: str, on_step: OnStep, move: Move, otherwise_up: float) -> CallResult | None:
+def retreat(world: Body, fn: str, on_step: OnStep, move: Move, otherwise_up: float) -> CallResult | None:
     """Back off after a release: away from the head when near it, else straight up `otherwise_up`.
     An unreachable retreat is not a failure (the hand stays where it let go)."""
     target = retreat_target(world)
@@ -100,7 +101,7 @@ def retreat(world: "Body", fn: str, on_step: OnStep, move: Move, otherwise_up: f
     return fail if fail is not None and fail.kind != UNREACHABLE else None
 
 
-def hand_over(world: "Body", on_step: OnStep, move: Move) -> CallResult | None:
+def hand_over(world: Body, on_step: OnStep, move: Move) -> CallResult | None:
     """If the held object is in the hand-over zone, give it to the person; None when it is not.
 
     `move` is the primitives' straight-line move. The person's hand takes the object, then the robot's fingers
@@ -141,7 +142,7 @@ def hand_over(world: "Body", on_step: OnStep, move: Move) -> CallResult | None:
                    gripper=observe.r(world.tcp()))
 
 
-def held_pose(world: "Body", hand: str) -> np.ndarray:
+def held_pose(world: Body, hand: str) -> np.ndarray:
     """Where a hand keeps what it took: in front of the person, above the table's far edge (feeding.yaml)."""
     h = spec(world)
     assert h is not None
@@ -150,7 +151,7 @@ def held_pose(world: "Body", hand: str) -> np.ndarray:
     return np.array([px + dx, py + dy, world.info.table_height + dz])
 
 
-def _draw_in(world: "Body", hand: str, on_step: OnStep, duration: float = 0.8):
+def _draw_in(world: Body, hand: str, on_step: OnStep, duration: float = 0.8):
     m, d = world.model, world.data
     mocap = int(m.body_mocapid[m.body(hand).id])
     start = d.mocap_pos[mocap].copy()
@@ -167,7 +168,7 @@ def _draw_in(world: "Body", hand: str, on_step: OnStep, duration: float = 0.8):
     return world.follow(None, on_step, hold=0.3)
 
 
-def let_go(world: "Body", name: str) -> None:
+def let_go(world: Body, name: str) -> None:
     """The person lets go of `name` (the robot has taken it back); their hand returns to rest."""
     hand = holder(world, name)
     h = spec(world)

@@ -27,14 +27,63 @@ import itertools
 import math
 from collections.abc import Iterable, Sequence
 
-from skillcomposer.sim.state_read import (Check, State, UnknownName, Vec, all_of, as_vec, bottom, cm, extents,
-                                          half_extents, is_held, negate, position, record, safe, top, yaw_of)
+from skillcomposer.sim.state_read import (
+    Check,
+    State,
+    UnknownName,
+    Vec,
+    all_of,
+    as_vec,
+    bottom,
+    cm,
+    extents,
+    half_extents,
+    is_held,
+    negate,
+    position,
+    record,
+    safe,
+    top,
+    yaw_of,
+)
 
 # The public predicates, and the readers and verdict type (sim/state_read.py) callers take from here.
-__all__ = ["Check", "PLATE", "State", "TABLE", "UnknownName", "Vec", "all_of", "at_mouth", "backmost", "behind",
-           "bottom", "closest_to", "distance", "frontmost", "gap", "half_extents", "held", "held_by_person",
-           "in_front_of", "left_of", "leftmost", "matching", "moved_by", "near", "negate", "off_table", "on",
-           "on_plate", "on_table", "position", "right_of", "rightmost", "stacked", "top"]
+__all__ = [
+    "PLATE",
+    "TABLE",
+    "Check",
+    "State",
+    "UnknownName",
+    "Vec",
+    "all_of",
+    "at_mouth",
+    "backmost",
+    "behind",
+    "bottom",
+    "closest_to",
+    "distance",
+    "frontmost",
+    "gap",
+    "half_extents",
+    "held",
+    "held_by_person",
+    "in_front_of",
+    "left_of",
+    "leftmost",
+    "matching",
+    "moved_by",
+    "near",
+    "negate",
+    "off_table",
+    "on",
+    "on_plate",
+    "on_table",
+    "position",
+    "right_of",
+    "rightmost",
+    "stacked",
+    "top",
+]
 
 TABLE = "Table"
 PLATE = "Plate"

@@ -43,7 +43,7 @@ if TYPE_CHECKING:
 RELEASE_CLEARANCE = 0.01  # each finger backs off this far from a released object before the hand moves away
 
 
-def dispatch(world: "Body", call: "Call", on_step: OnStep) -> CallResult:
+def dispatch(world: Body, call: Call, on_step: OnStep) -> CallResult:
     fn = call.function
     args, problem = bind(fn, call.args)
     if problem:
@@ -58,7 +58,7 @@ def dispatch(world: "Body", call: "Call", on_step: OnStep) -> CallResult:
 
 
 # ---- primitives ------------------------------------------------------------------------------------------
-def move_to_object(world: "Body", on_step: OnStep, name: str, offset_x: float, offset_y: float, offset_z: float,
+def move_to_object(world: Body, on_step: OnStep, name: str, offset_x: float, offset_y: float, offset_z: float,
                    duration: float) -> CallResult:
     fn = "move_to_object"
     offset = np.array([offset_x, offset_y, offset_z])
@@ -88,7 +88,7 @@ def move_to_object(world: "Body", on_step: OnStep, name: str, offset_x: float, o
     return fail or success(fn, target=observe.r(target), gripper=observe.r(world.tcp()), **guard_info(world))
 
 
-def _serving_yaws(world: "Body") -> list[float]:
+def _serving_yaws(world: Body) -> list[float]:
     """Tool yaws for serving at the mouth, best first: the 21 cm wide hand turned parallel to the face (fingers
     closing along x), preferring the one that points the held object's far end at the person; the current yaw
     last."""
@@ -105,7 +105,7 @@ def _serving_yaws(world: "Body") -> list[float]:
     return [yaw for _, yaw in sorted(scored, reverse=True)] + [current]
 
 
-def move_to_position(world: "Body", on_step: OnStep, x: float, y: float, z: float, duration: float,
+def move_to_position(world: Body, on_step: OnStep, x: float, y: float, z: float, duration: float,
                      relative: bool) -> CallResult:
     fn = "move_to_position"
     p = np.array([x, y, z])
@@ -114,7 +114,7 @@ def move_to_position(world: "Body", on_step: OnStep, x: float, y: float, z: floa
     return fail or success(fn, target=observe.r(target), gripper=observe.r(world.tcp()), **guard_info(world))
 
 
-def release_object(world: "Body", on_step: OnStep, lift_before_release: bool, lift_height: float) -> CallResult:
+def release_object(world: Body, on_step: OnStep, lift_before_release: bool, lift_height: float) -> CallResult:
     fn = "release_object"
     name = world.held
     if name is None:
@@ -167,7 +167,7 @@ def release_object(world: "Body", on_step: OnStep, lift_before_release: bool, li
 
 
 # ---- manual control --------------------------------------------------------------------------------------
-def jog(world: "Body", dx: float, dy: float, dz: float) -> CallResult:
+def jog(world: Body, dx: float, dy: float, dz: float) -> CallResult:
     for v in (dx, dy, dz):
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
             return failure("jog", BAD_ARGS, f"jog needs three finite numbers, got {(dx, dy, dz)!r}")
@@ -176,7 +176,7 @@ def jog(world: "Body", dx: float, dy: float, dz: float) -> CallResult:
     return fail or success("jog", gripper=observe.r(world.tcp()))
 
 
-def set_gripper(world: "Body", open_: bool) -> CallResult:
+def set_gripper(world: Body, open_: bool) -> CallResult:
     if open_:
         stop = world.release(None, hold=0.5)
         return interrupted("set_gripper", stop) if stop else success("set_gripper", open=True)
@@ -191,7 +191,7 @@ def set_gripper(world: "Body", open_: bool) -> CallResult:
     return success("set_gripper", open=False, holding=world.held)
 
 
-def home(world: "Body") -> CallResult:
+def home(world: Body) -> CallResult:
     def point(q: np.ndarray) -> np.ndarray:
         return world.ik.forward(q)[0]
     traj: Trajectory = plan_joints(world.arm_q(), world.home_q, 2.0, point, world.ik.max_speed)

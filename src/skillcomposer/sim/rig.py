@@ -7,10 +7,22 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from skillcomposer.sim.scenes.specs import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR, MOUTH_SITE,
-                                              PERSON_BODY, RAIL_ACTUATOR, RAIL_BODY, RAIL_JOINT, ROBOT_PREFIX,
-                                              TABLE_BODY, TCP_SITE, SceneInfo,
-                                              grip_weld_name)
+from skillcomposer.sim.scenes.specs import (
+    ARM_ACTUATORS,
+    ARM_JOINTS,
+    FINGER_JOINTS,
+    GRIPPER_ACTUATOR,
+    MOUTH_SITE,
+    PERSON_BODY,
+    RAIL_ACTUATOR,
+    RAIL_BODY,
+    RAIL_JOINT,
+    ROBOT_PREFIX,
+    TABLE_BODY,
+    TCP_SITE,
+    SceneInfo,
+    grip_weld_name,
+)
 
 
 @dataclass(frozen=True)
@@ -43,7 +55,7 @@ class Rig:
     support_mask: np.ndarray
 
     @staticmethod
-    def of(model: mujoco.MjModel, info: SceneInfo) -> "Rig":
+    def of(model: mujoco.MjModel, info: SceneInfo) -> Rig:
         def jq(name: str) -> int:
             return int(model.jnt_qposadr[model.joint(name).id])
 

@@ -7,7 +7,8 @@ point down: world -> primitives -> body.
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 from skillcomposer.core.results import UNSTABLE, CallResult, RunResult, failure
 from skillcomposer.program.model import Call
@@ -15,7 +16,7 @@ from skillcomposer.program.validate import SceneFacts
 from skillcomposer.sim import observe, primitives
 from skillcomposer.sim.body import Body, Interrupt, Snapshot, Unstable, fresh_safety
 
-__all__ = ["World", "Interrupt", "Snapshot", "Unstable"]
+__all__ = ["Interrupt", "Snapshot", "Unstable", "World"]
 
 
 class World(Body):
@@ -57,7 +58,7 @@ class World(Body):
     def jog(self, dx: float, dy: float, dz: float) -> CallResult:
         return self._guarded("jog", lambda: primitives.jog(self, dx, dy, dz))
 
-    def set_gripper(self, open: bool) -> CallResult:  # noqa: A002 - the contract's name
+    def set_gripper(self, open: bool) -> CallResult:
         return self._guarded("set_gripper", lambda: primitives.set_gripper(self, bool(open)))
 
     def home(self) -> CallResult:

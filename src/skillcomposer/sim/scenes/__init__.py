@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 from skillcomposer.sim.scenes import bananas, feeding, objects
 from skillcomposer.sim.scenes.specs import BuiltScene, SceneInfo
