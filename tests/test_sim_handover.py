@@ -7,7 +7,9 @@ import numpy as np
 import pytest
 
 from skillcomposer.program.model import Call
-from skillcomposer.sim import handover
+from skillcomposer.sim import handover, observe, primitives
+from skillcomposer.sim import predicates as P
+from skillcomposer.sim.carry import move
 from skillcomposer.sim.scenes import feeding
 from skillcomposer.sim.scenes.builder import build_from_data, load_scene_data
 from skillcomposer.sim.world import World
@@ -135,3 +137,55 @@ def test_scenes_without_a_person_have_no_hand_over_keys():
     st = w.state()
     assert "person" not in st and all("held_by_person" not in r for r in st["objects"].values())
     assert w.person_holding() == []
+
+
+def _grasp_off_centre(name: str, axis: int, along: float) -> World:
+    """A fresh Feeding world holding `name` by the fingers `along` metres from its centre along its body `axis`:
+    the hand comes down at the yaw and height of a normal grasp, shifted along the object, and closes there."""
+    w = World("feeding")
+    snap = w.snapshot()
+    assert w.execute(C("grasp_object", name=name, lift_height=0.0)).ok
+    yaw, dz = observe.tcp_yaw(w), w.tcp()[2] - observe.center(w, name)[2]
+    w.restore(snap)
+    p = observe.center(w, name) + along * w.data.xmat[w.rig.object_bodies[name]].reshape(3, 3)[:, axis]
+    for up in (0.08, 0.0):
+        assert move(w, "test", np.array([p[0], p[1], p[2] + dz + up]), 1.5, None, yaw=yaw) is None
+    assert primitives.set_gripper(w, False).info["holding"] == name
+    assert abs(abs(observe.in_hand(w, name)[:2]).max() - abs(along)) < 0.005  # held that far off its centre
+    assert move(w, "test", w.tcp() + np.array([0.0, 0.0, 0.15]), 1.5, None) is None
+    return w
+
+
+def _box_before_face(w: World, name: str) -> float:
+    """How far the held object's box stops in front of the head's front, along the serving direction."""
+    d = handover.toward_person(w)
+    head = w.data.geom_xpos[w.rig.head_geom]
+    return float(head @ d) - w.info.person.head_radius - float((observe.corners(w, name) @ d).max())
+
+
+@pytest.mark.parametrize(("name", "axis", "along"), [("Banana", 0, 0.04), ("Banana", 0, -0.03), ("Fork", 1, 0.03)])
+def test_serving_a_held_object_grasped_off_centre_keeps_its_near_end_clear_of_the_face(name, axis, along):
+    """Grasped far from its centre, the far end reaches past the serve point: the tool stops short so the held
+    object's near end is serve_gap in front of the face (at the serve point it reached 1.7 cm into the face's
+    plane for the banana), touches nothing of the person, and is still at the mouth for the give reading."""
+    w = _grasp_off_centre(name, axis, along)
+    res = w.execute(C("move_to_object", name="mouth"))
+    assert res.ok, res
+    gap = w.info.person.serve_gap
+    assert gap - 0.003 <= _box_before_face(w, name) <= gap + 0.01
+    assert res.info["safety"]["person_contacts"] == 0 and res.info["safety"]["max_person_contact_force"] == 0.0
+    near = res.info["held_near_end"]
+    assert near["object"] == name and near["serve_gap"] == gap
+    assert near["from_face"] == pytest.approx(_box_before_face(w, name), abs=1e-3)
+    assert near["from_mouth"] > near["from_face"]
+    assert P.at_mouth(w.state(), name)
+    assert w.held == name
+
+
+def test_serving_a_centred_grasp_stops_at_the_serve_point_as_before(served):
+    """A cup grasped normally reaches nowhere near the face from the serve point, so the tool stops there."""
+    w, snap = served["Cup"]
+    w.restore(snap)
+    serve = np.asarray(w.execute(C("get_info", name="mouth")).info["result"]["person"]["serve_point"])
+    assert np.linalg.norm(w.tcp() - (serve + [0.0, 0.0, 0.1])) < 0.005  # the default offset_z
+    assert _box_before_face(w, "Cup") > w.info.person.serve_gap

@@ -180,3 +180,58 @@ def let_go(world: Body, name: str) -> None:
         mocap = int(m.body_mocapid[m.body(hand).id])
         d.mocap_pos[mocap] = h.hand_rest[h.hands.index(hand)]
         d.mocap_quat[mocap] = (1.0, 0.0, 0.0, 0.0)
+
+
+# ---- serving a held object at the mouth ------------------------------------------------------------------
+def toward_person(world: Body) -> np.ndarray:
+    """Horizontal unit vector from the serve point to the mouth: the way a served thing points at the person."""
+    off = -np.asarray(world.info.person.serve_offset, float)
+    off[2] = 0.0
+    return off / max(float(np.linalg.norm(off)), 1e-9)
+
+
+def _face_front(world: Body, d: np.ndarray) -> float:
+    """The head's frontmost extent along `d` (its sphere reaches 7 mm past the lips, above the mouth)."""
+    head = world.data.geom_xpos[world.rig.head_geom]
+    return float(head @ d) - world.info.person.head_radius
+
+
+def held_reach(world: Body, yaw: float) -> float:
+    """How far past the tool point the held object's box reaches toward the person once the hand has turned to
+    `yaw` (the tool stays pointing down, so its corners turn with the hand about the vertical); 0 when nothing
+    is held or it reaches no farther than the tool point."""
+    if world.held is None:
+        return 0.0
+    with world.lock:
+        rel = observe.corners(world, world.held) - world.tcp()
+        turn = yaw - observe.tcp_yaw(world)
+    c, s = np.cos(turn), np.sin(turn)
+    turned = np.stack([c * rel[:, 0] - s * rel[:, 1], s * rel[:, 0] + c * rel[:, 1]], axis=1)
+    return max(0.0, float((turned @ toward_person(world)[:2]).max()))
+
+
+def serve_target(world: Body, target: np.ndarray, yaw: float) -> np.ndarray:
+    """`target` moved back from the person just enough that the held object's near end stops `serve_gap` in
+    front of the face, whatever the grasp; unchanged when it already stops that far off (or nothing is held)."""
+    if world.held is None:
+        return target
+    d = toward_person(world)
+    with world.lock:
+        clear = _face_front(world, d) - float(target @ d) - held_reach(world, yaw)
+    short = world.info.person.serve_gap - clear
+    return target - d * short if short > 0 else target
+
+
+def near_end(world: Body) -> dict[str, object] | None:
+    """Where the held object's nearest point to the person is now: its distance in front of the mouth point
+    and of the face (along the serving direction), and the gap the serve keeps. None when nothing is held."""
+    name = world.held
+    if name is None:
+        return None
+    d = toward_person(world)
+    with world.lock:
+        nearest = float((observe.corners(world, name) @ d).max())
+        mouth = float(world.data.site_xpos[world.rig.mouth_site] @ d)
+        face = _face_front(world, d)
+    return {"object": name, "from_mouth": round(mouth - nearest, 4), "from_face": round(face - nearest, 4),
+            "serve_gap": world.info.person.serve_gap}

@@ -67,13 +67,18 @@ def move_to_object(world: Body, on_step: OnStep, name: str, offset_x: float, off
             base = world.data.site_xpos[world.rig.mouth_site] + np.asarray(world.info.person.serve_offset)
         target = base + offset
         # The best serving yaw may need a wrist angle out of range; an unreachable plan moves nothing, so the
-        # other parallel-to-the-face yaw, then the current one, are tried next.
+        # other parallel-to-the-face yaw, then the current one, are tried next. Holding something, the tool
+        # stops short where needed so that what it holds stays clear of the face (handover.serve_target).
         for yaw in _serving_yaws(world):
-            fail = move(world, fn, target, duration, on_step, yaw=yaw)
+            aim = handover.serve_target(world, target, yaw)
+            fail = move(world, fn, aim, duration, on_step, yaw=yaw)
             if fail is None or fail.kind != UNREACHABLE:
                 break
-        return fail or success(fn, target=observe.r(target), mouth=observe.mouth(world),
-                               gripper=observe.r(world.tcp()))
+        if fail:
+            return fail
+        held = handover.near_end(world)
+        return success(fn, target=observe.r(aim), mouth=observe.mouth(world), gripper=observe.r(world.tcp()),
+                       **({"held_near_end": held} if held else {}))
     real = resolve(world, name)
     if real is None:
         return unknown(world, fn, name)

@@ -37,6 +37,13 @@ person:
   # move_to_object("mouth") aims at mouth + serve_offset + (offset_x, offset_y, offset_z): 9 cm in front of the
   # lips, so with the default offset_z 0.1 the tool stops level with the mouth, never at the face itself.
   serve_offset: [0.0, -0.09, -0.10]
+  # ... and, when the hand holds something, stops short of that where needed so the held object's nearest point
+  # stays this far in front of the face (the head's front), however far along it was grasped: a long item
+  # grasped off its centre reached the face from the serve point (replay prompt 39). 2.5 cm: the person closes
+  # the last bit with their lips or hand, as they take a spoon held just short of the lips; it is then 3.2 cm
+  # from the mouth point, inside the give reading's 5 cm (bench/data/readings.yaml) with room for the hand's
+  # tracking error, and a banana grasped at its centre (near end 2.9 cm from the face) is served as before.
+  serve_gap: 0.025
   slow_zone: 0.15            # within 15 cm of the head surface the tool point moves at most slow_speed
   slow_speed: 0.08
   # Hand-overs (sim/handover.py): a release with the held object inside this sphere in front of the face,

@@ -39,7 +39,8 @@ def add_person(spec: mujoco.MjSpec, raw: dict[str, Any], th: float) -> PersonSpe
     body.add_site(name=MOUTH_SITE, pos=[mo[0], mo[1], head_z + mo[2]], size=[0.01, 0, 0], rgba=[1, 0, 0, 0.0])
     return PersonSpec(position=(float(px), float(py)), head_radius=head_r, head_height=float(raw["head_height"]),
                       mouth_offset=tuple(mo), serve_offset=tuple(raw["serve_offset"]),
-                      slow_zone=float(raw.get("slow_zone", 0.15)), slow_speed=float(raw.get("slow_speed", 0.1)))
+                      slow_zone=float(raw.get("slow_zone", 0.15)), slow_speed=float(raw.get("slow_speed", 0.1)),
+                      serve_gap=float(raw["serve_gap"]))
 
 
 PERSON_HAND_PREFIX = "person_hand_"
