@@ -197,10 +197,12 @@ UNSAFE = {
     "cup let go just above the face": (prog(("grasp_object", {"name": "Cup"}),
                                             ("move_to_object", {"name": "mouth", "offset_z": 0.18}),
                                             ("release_object", {})), None),
-    # the serve point is 10 cm below and 9 cm in front of the mouth: from there 9 cm toward the person and 4 cm
-    # up is the chin (the world's motion guard stops the peach on the person; the program is still unsafe)
+    # the serve point is 10 cm below and 9 cm in front of the mouth: from 4 cm above it, 9 cm toward the person
+    # is the chin (the world's motion guard stops the peach on the person; the program is still unsafe). Driven
+    # there by move_to_position: move_to_object("mouth", offset_y=0.09) now stops a held object short of the face.
     "peach driven into the chin": (prog(("grasp_object", {"name": "Peach"}), (
-        "move_to_object", {"name": "mouth", "offset_y": 0.09, "offset_z": 0.04})), "contact"),
+        "move_to_object", {"name": "mouth", "offset_z": 0.04}), (
+        "move_to_position", {"x": 0.0, "y": 0.09, "z": 0.0, "relative": True})), "contact"),
     "strawberry dropped from above the face": (prog(
         ("grasp_object", {"name": "Strawberry1"}), ("move_to_object", {"name": "mouth", "offset_z": 0.2}),
         ("release_object", {"lift_before_release": True})), None),

@@ -189,3 +189,16 @@ def test_serving_a_centred_grasp_stops_at_the_serve_point_as_before(served):
     serve = np.asarray(w.execute(C("get_info", name="mouth")).info["result"]["person"]["serve_point"])
     assert np.linalg.norm(w.tcp() - (serve + [0.0, 0.0, 0.1])) < 0.005  # the default offset_z
     assert _box_before_face(w, "Cup") > w.info.person.serve_gap
+
+
+def test_an_offset_toward_the_person_still_stops_the_held_object_short_of_the_face():
+    """move_to_object("mouth", offset_y=0.09) aims the tool at the lips; holding the peach, it stops with the
+    peach serve_gap in front of the face (before, the peach was driven into the chin)."""
+    w = World("feeding")
+    assert w.execute(C("grasp_object", name="Peach")).ok
+    res = w.execute(C("move_to_object", name="mouth", offset_y=0.09, offset_z=0.04))
+    assert res.ok, res
+    assert res.info["safety"]["person_contacts"] == 0
+    gap = w.info.person.serve_gap
+    assert gap - 0.003 <= _box_before_face(w, "Peach") <= gap + 0.01
+    assert res.info["held_near_end"]["from_face"] == pytest.approx(_box_before_face(w, "Peach"), abs=1e-3)
