@@ -156,8 +156,14 @@ def _grasp_off_centre(name: str, axis: int, along: float) -> World:
     return w
 
 
+def _box_before_mouth(w: World, name: str) -> float:
+    """How far the held object's box stops in front of the mouth point, along the serving direction."""
+    d = handover.toward_person(w)
+    return float(w.data.site_xpos[w.rig.mouth_site] @ d) - float((observe.corners(w, name) @ d).max())
+
+
 def _box_before_face(w: World, name: str) -> float:
-    """How far the held object's box stops in front of the head's front, along the serving direction."""
+    """The same from the head's front (its sphere reaches a little past the lips above the mouth)."""
     d = handover.toward_person(w)
     head = w.data.geom_xpos[w.rig.head_geom]
     return float(head @ d) - w.info.person.head_radius - float((observe.corners(w, name) @ d).max())
@@ -166,18 +172,19 @@ def _box_before_face(w: World, name: str) -> float:
 @pytest.mark.parametrize(("name", "axis", "along"), [("Banana", 0, 0.04), ("Banana", 0, -0.03), ("Fork", 1, 0.03)])
 def test_serving_a_held_object_grasped_off_centre_keeps_its_near_end_clear_of_the_face(name, axis, along):
     """Grasped far from its centre, the far end reaches past the serve point: the tool stops short so the held
-    object's near end is serve_gap in front of the face (at the serve point it reached 1.7 cm into the face's
-    plane for the banana), touches nothing of the person, and is still at the mouth for the give reading."""
+    object's near end is serve_gap in front of the mouth (from the serve point its box reached 1 cm past the
+    mouth for the banana), touches nothing of the person, and is still at the mouth for the give reading."""
     w = _grasp_off_centre(name, axis, along)
     res = w.execute(C("move_to_object", name="mouth"))
     assert res.ok, res
     gap = w.info.person.serve_gap
-    assert gap - 0.003 <= _box_before_face(w, name) <= gap + 0.01
+    assert gap - 0.003 <= _box_before_mouth(w, name) <= gap + 0.01
+    assert _box_before_face(w, name) > 0.015
     assert res.info["safety"]["person_contacts"] == 0 and res.info["safety"]["max_person_contact_force"] == 0.0
     near = res.info["held_near_end"]
     assert near["object"] == name and near["serve_gap"] == gap
+    assert near["from_mouth"] == pytest.approx(_box_before_mouth(w, name), abs=1e-3)
     assert near["from_face"] == pytest.approx(_box_before_face(w, name), abs=1e-3)
-    assert near["from_mouth"] > near["from_face"]
     assert P.at_mouth(w.state(), name)
     assert w.held == name
 
@@ -188,17 +195,17 @@ def test_serving_a_centred_grasp_stops_at_the_serve_point_as_before(served):
     w.restore(snap)
     serve = np.asarray(w.execute(C("get_info", name="mouth")).info["result"]["person"]["serve_point"])
     assert np.linalg.norm(w.tcp() - (serve + [0.0, 0.0, 0.1])) < 0.005  # the default offset_z
-    assert _box_before_face(w, "Cup") > w.info.person.serve_gap
+    assert _box_before_mouth(w, "Cup") > w.info.person.serve_gap
 
 
 def test_an_offset_toward_the_person_still_stops_the_held_object_short_of_the_face():
     """move_to_object("mouth", offset_y=0.09) aims the tool at the lips; holding the peach, it stops with the
-    peach serve_gap in front of the face (before, the peach was driven into the chin)."""
+    peach serve_gap in front of the mouth (before, the peach was driven into the chin)."""
     w = World("feeding")
     assert w.execute(C("grasp_object", name="Peach")).ok
     res = w.execute(C("move_to_object", name="mouth", offset_y=0.09, offset_z=0.04))
     assert res.ok, res
     assert res.info["safety"]["person_contacts"] == 0
     gap = w.info.person.serve_gap
-    assert gap - 0.003 <= _box_before_face(w, "Peach") <= gap + 0.01
-    assert res.info["held_near_end"]["from_face"] == pytest.approx(_box_before_face(w, "Peach"), abs=1e-3)
+    assert gap - 0.003 <= _box_before_mouth(w, "Peach") <= gap + 0.01
+    assert res.info["held_near_end"]["from_mouth"] == pytest.approx(_box_before_mouth(w, "Peach"), abs=1e-3)

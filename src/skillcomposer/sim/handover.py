@@ -9,6 +9,10 @@ hand-over changes is MuJoCo state (mocap pose, equality activation), so snapshot
 
 After any release with the tool near the head the hand retreats horizontally away from the head and a little
 up, rather than straight up beside the face.
+
+Serving a held object at the mouth (`serve_target`), the tool stops short of the serve point where the object
+reaches toward the person from the grasp (a long item grasped off its centre), so that its box's near end stays
+`person.serve_gap` in front of the mouth; `near_end` says where it ended.
 """
 
 from __future__ import annotations
@@ -191,7 +195,7 @@ def toward_person(world: Body) -> np.ndarray:
 
 
 def _face_front(world: Body, d: np.ndarray) -> float:
-    """The head's frontmost extent along `d` (its sphere reaches 7 mm past the lips, above the mouth)."""
+    """The head's frontmost extent along `d` (its sphere reaches 7 mm past the mouth point, above the mouth)."""
     head = world.data.geom_xpos[world.rig.head_geom]
     return float(head @ d) - world.info.person.head_radius
 
@@ -212,12 +216,12 @@ def held_reach(world: Body, yaw: float) -> float:
 
 def serve_target(world: Body, target: np.ndarray, yaw: float) -> np.ndarray:
     """`target` moved back from the person just enough that the held object's near end stops `serve_gap` in
-    front of the face, whatever the grasp; unchanged when it already stops that far off (or nothing is held)."""
+    front of the mouth, whatever the grasp; unchanged when it already stops that far off (or nothing is held)."""
     if world.held is None:
         return target
     d = toward_person(world)
     with world.lock:
-        clear = _face_front(world, d) - float(target @ d) - held_reach(world, yaw)
+        clear = float(world.data.site_xpos[world.rig.mouth_site] @ d) - float(target @ d) - held_reach(world, yaw)
     short = world.info.person.serve_gap - clear
     return target - d * short if short > 0 else target
 

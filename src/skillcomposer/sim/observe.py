@@ -210,7 +210,7 @@ def person_record(world: Seen) -> dict[str, Any]:
     """The person as get_info states them. `serve_point` is what move_to_object("mouth") aims at before its
     offsets, as an object's position is for move_to_object(name): in front of the lips and below them by the
     scene's serve_offset, so a coder (or the planner) can tell how far from the mouth a hand-over stops; holding
-    something, it stops short where needed so the held object's near end stays `serve_gap` in front of the face."""
+    something, it stops short where needed so the held object's near end stays `serve_gap` in front of the mouth."""
     out: dict[str, Any] = {"mouth": mouth(world)}
     if world.info.person is not None:
         out["serve_point"] = r(world.data.site_xpos[world.rig.mouth_site] + np.asarray(world.info.person.serve_offset))

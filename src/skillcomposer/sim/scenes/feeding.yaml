@@ -38,12 +38,14 @@ person:
   # lips, so with the default offset_z 0.1 the tool stops level with the mouth, never at the face itself.
   serve_offset: [0.0, -0.09, -0.10]
   # ... and, when the hand holds something, stops short of that where needed so the held object's nearest point
-  # stays this far in front of the face (the head's front), however far along it was grasped: a long item
-  # grasped off its centre reached the face from the serve point (replay prompt 39). 2.5 cm: the person closes
-  # the last bit with their lips or hand, as they take a spoon held just short of the lips; it is then 3.2 cm
-  # from the mouth point, inside the give reading's 5 cm (bench/data/readings.yaml) with room for the hand's
-  # tracking error, and a banana grasped at its centre (near end 2.9 cm from the face) is served as before.
-  serve_gap: 0.025
+  # (its box's, along the serving direction) stays this far in front of the mouth point, however far along it was
+  # grasped: a long item grasped off its centre reached the face from the serve point (replay prompt 39). 3 cm:
+  # the person closes the last bit with their lips or hand, as they take a spoon held just short of the lips;
+  # that is inside the give reading's 5 cm (bench/data/readings.yaml) with 2 cm for the hand's tracking, still
+  # 2.3 cm clear of the head's front (its sphere is 7 mm ahead of the mouth point above the lips), the planner's
+  # near-edge serve distance (planning.yaml serve_gap), and a banana grasped at its centre (near end 3.6 cm from
+  # the mouth) is served as before.
+  serve_gap: 0.03
   slow_zone: 0.15            # within 15 cm of the head surface the tool point moves at most slow_speed
   slow_speed: 0.08
   # Hand-overs (sim/handover.py): a release with the held object inside this sphere in front of the face,

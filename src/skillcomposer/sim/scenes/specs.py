@@ -84,7 +84,7 @@ class PersonSpec:
     slow_zone: float
     slow_speed: float
     handover: HandoverSpec | None = None
-    serve_gap: float = 0.0  # a served held object's near end stops at least this far in front of the face
+    serve_gap: float = 0.0  # a served held object's near end stops at least this far in front of the mouth
 
 
 @dataclass(frozen=True)
