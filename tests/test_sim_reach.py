@@ -112,7 +112,9 @@ def test_object_dropped_in_a_drop_zone_lands_on_the_floor(scene, obj):
     rail_before = world.arm_q()[-1]
     assert rail_before * np.sign(target[0]) > 0.2  # the carriage drove toward that table end
     snap = world.snapshot()
-    released = world.execute(Call("release_object", {}))
+    # Dropped, as asked: a gentle set-down cannot lower it 75 cm to the floor and keeps it in the hand, saying so
+    # (tests/test_sim_primitives.py), so putting a thing on the floor is a release with a drop.
+    released = world.execute(Call("release_object", {"lift_before_release": True, "lift_height": 0.0}))
     assert released.ok, released.reason
     world.follow(None, None, hold=1.5)
     z = world.state()["objects"][obj]["position"][2]

@@ -83,7 +83,7 @@ def scene_text(info: dict[str, Any], *, sizes: bool = True, reach: bool = True) 
                                                   for i, a in enumerate("xyz")))
     zones = [z for z in info.get("drop_zones") or [] if z.get("lo") is not None and z.get("hi") is not None]
     if zones:  # one line for all of them: every token here is paid on every call
-        lines.append("Release over a floor zone to put a thing on the floor: " + "; ".join(
+        lines.append("Drop (lift_before_release=true) over a floor zone to put a thing on the floor: " + "; ".join(
             f"x {_num(z['lo'][0])}..{_num(z['hi'][0])} y {_num(z['lo'][1])}..{_num(z['hi'][1])}" for z in zones))
     p = info.get("person") or {}
     if p.get("mouth") is not None:
