@@ -13,6 +13,13 @@ class CannotPlan(SkillComposerError):
     """A request the planner understood but cannot (or will not) carry out; the message says why."""
 
 
+def join_words(parts: list[str]) -> str:
+    """"a", "a and b", "a, b and c": how the planner's refusals and summaries list things."""
+    if len(parts) <= 1:
+        return "".join(parts)
+    return ", ".join(parts[:-1]) + " and " + parts[-1]
+
+
 def taken_by(scene: Scene, o: Obj, x: float, y: float) -> Obj | None:
     """The object certainly standing where `o` would go: centres closer than the two objects' thinnest half-sizes
     (box footprints of diagonal or curved things are mostly air, so a footprint overlap alone is no proof)."""

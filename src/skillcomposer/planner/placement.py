@@ -11,7 +11,7 @@ import math
 from collections.abc import Callable
 
 from .frames import Dest
-from .guards import CannotPlan, round_in_middle
+from .guards import CannotPlan, join_words, round_in_middle
 from .scene import Obj, Scene, Vec
 
 Spot = tuple[float, float]
@@ -42,6 +42,10 @@ def gap(sc: Scene, a: str, b: str) -> float:
     return gap_at(sc, o, o.position[0], o.position[1], b)
 
 
+# the axis (0: x, 1: y) and the sign along it that each side of a landmark lies on
+_SIDES = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}
+
+
 def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot, limit: float) -> Spot | None:
     """A free spot on `rel`'s side of L, beside it: past L's footprint that way, the two footprints at most
     `limit` apart (planning.yaml's beside_gap; next_to_gap for "next to"), and L-to-spot no more than
@@ -50,7 +54,7 @@ def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot, limi
     free (the caller says so)."""
     lx, ly = L.position[0], L.position[1]
     (hxl, hyl), (hxo, hyo) = L.half_extents, o.half_extents
-    axis, sign = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}[rel]
+    axis, sign = _SIDES[rel]
     reach = (hxl + hxo, hyl + hyo)[axis]
     band = max((hyl, hxl)[axis], 0.06)
     slope = math.tan(math.radians(p["beside_angle"]))
@@ -65,7 +69,7 @@ def side_spot(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, offset: Spot, limi
 
 def crowding(sc: Scene, o: Obj, L: Obj, rel: str, limit: float) -> list[str]:
     """What stands on `rel`'s side of L within `limit` of it: the objects a spot there would have to avoid."""
-    axis, sign = {"left_of": (0, -1), "right_of": (0, 1), "in_front_of": (1, -1), "behind": (1, 1)}[rel]
+    axis, sign = _SIDES[rel]
     names = []
     for b in sc.objects.values():
         if b.name in (o.name, L.name) or b.held or b.resting_on == L.name:
@@ -301,13 +305,9 @@ def _beside(sc: Scene, p: Params, o: Obj, L: Obj, rel: str, dest: Dest, notes: l
         if spot is None:
             there = crowding(sc, o, L, rel, p["beside_gap"] + 2 * max(o.half_extents))
             raise CannotPlan(f"There is no free room {rel.replace('_', ' ')} {L.name}"
-                             + (f": {_names(there)} stand{'s' if len(there) == 1 else ''} there." if there
+                             + (f": {join_words(there)} stand{'s' if len(there) == 1 else ''} there." if there
                                 else " on the table."))
         return spot, L, f"{rel.replace('_', ' ')} {L.name}"
     if rel == "from":
         raise CannotPlan(f"'{dest.text}': where should it go?")
     raise CannotPlan(f"I don't know how to put something '{dest.text}'.")
-
-
-def _names(names: list[str]) -> str:
-    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]

@@ -18,6 +18,7 @@ from ..core.roles import CoderReply, CoderRequest, DocRequest, EvalRequest, Macr
 from ..program.model import Call, ParamRef, program_to_json
 from ..program.naming import derive_description, derive_name
 from .core import Interpretation, OfflinePlanner
+from .guards import join_words
 from .lexicon import words
 from .plan import load_params
 
@@ -130,16 +131,16 @@ class OfflineSummarizer:
         failed = outcome.get("failed_index")
         astray = self._astray(interp, outcome) if outcome.get("ok") else []
         if astray:
-            text = f"The program ran, but not as planned: {_join(astray)}."
+            text = f"The program ran, but not as planned: {join_words(astray)}."
         elif outcome.get("ok"):
-            done = _join(steps) if steps else f"ran {len(program)} call{'s' if len(program) != 1 else ''}"
+            done = join_words(steps) if steps else f"ran {len(program)} call{'s' if len(program) != 1 else ''}"
             text = f"Done: {done}."
         else:
             reason = outcome.get("reason") or "it failed"
             fn = outcome.get("function") or "a call"
             if isinstance(failed, int) and steps:
                 k = next((j for j, e in enumerate(ends) if failed < e), len(steps) - 1)
-                before = _join(steps[:k])
+                before = join_words(steps[:k])
                 text = (f"Done: {before}. " if before else "") + f"Failed to {steps[k]}: {fn}: {reason}."
             else:
                 text = f"Failed at {fn}: {reason}."
@@ -164,10 +165,6 @@ class OfflineSummarizer:
         return out
 
 
-def _join(parts: list[str]) -> str:
-    if len(parts) <= 1:
-        return "".join(parts)
-    return ", ".join(parts[:-1]) + " and " + parts[-1]
 
 
 # -- documenter ----------------------------------------------------------------------------------------------
