@@ -103,16 +103,9 @@ def gripper_opening(world: Seen) -> float:
 
 
 def body_label(world: Seen, body: int) -> str | None:
-    rig = world.rig
-    if body in rig.body_object:
-        return rig.body_object[body]
-    if body == rig.table_body:
-        return "Table"
-    if body == 0:
-        return "floor"
-    if rig.person_body is not None and body == rig.person_body:
-        return "Person"
-    return None
+    """What a body is called as something an object rests on or touches (an object, "Table", "floor", "Person");
+    None for the robot and anything unnamed (Rig.support_labels, the table supports() reads)."""
+    return world.rig.support_labels[body]
 
 
 def resting_on(world: Seen, name: str) -> str | None:

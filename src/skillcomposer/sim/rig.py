@@ -75,7 +75,8 @@ class Rig:
             lo[n], hi[n] = _body_frame_extent(model, gs)
         welds = {o.name: model.equality(grip_weld_name(o.name)).id for o in info.objects if o.graspable}
         person = model.body(PERSON_BODY).id if info.person is not None else None
-        support = {**{b: n for n, b in objects.items()}, model.body(TABLE_BODY).id: "Table", 0: "floor"}
+        body_object = {b: n for n, b in objects.items()}
+        support = {**body_object, model.body(TABLE_BODY).id: "Table", 0: "floor"}
         if person is not None:
             support[person] = "Person"
         labels = tuple(None if b in robot else support.get(b) for b in range(model.nbody))
@@ -87,7 +88,7 @@ class Rig:
             tcp_site=model.site(TCP_SITE).id, hand_body=model.body(ROBOT_PREFIX + "hand").id,
             finger_bodies=(model.body(ROBOT_PREFIX + "left_finger").id, model.body(ROBOT_PREFIX + "right_finger").id),
             robot_bodies=robot, object_bodies=objects, object_geoms=geoms,
-            body_object={b: n for n, b in objects.items()}, extent_lo=lo, extent_hi=hi, grip_eq=welds,
+            body_object=body_object, extent_lo=lo, extent_hi=hi, grip_eq=welds,
             table_body=model.body(TABLE_BODY).id, floor_geom=model.geom("floor").id, person_body=person,
             person_geoms=pgeoms, head_geom=model.geom("person_head").id if person is not None else None,
             mouth_site=model.site(MOUTH_SITE).id if person is not None else None,
