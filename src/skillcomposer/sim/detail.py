@@ -98,7 +98,7 @@ class DetailLadder:
     def _move(self, step: int) -> str:
         """step +1: one level down, -1: one up. A step down within the hold after a step up means that step up
         was wrong (on a shared machine the load changes by the second): the next step up waits twice as long,
-        up to max_hold_s, because every switch rebuilds a GL context and costs frames. A level stepped up to
+        up to max_hold_s, because every switch uploads the meshes again and costs frames. A level stepped up to
         that lasts a whole hold brings the wait back to hold_s."""
         now = self._clock()
         if self._went_up and now - self._since >= self._hold:

@@ -280,15 +280,14 @@ def _labels(rules: Rules, sources: list[str] | None, originals: list[list[Call] 
 
 def _warm(run: _Run, start: tuple[tuple[str, str, int], ...]) -> None:
     """The corpus rewritten with `start` (judged like any candidate), as if the search had chosen them."""
-    for name, body, arity in start:
-        cand = stitch_backend.Candidate(len(run.chosen), name, arity, body, 0, 0, 0)
+    cands = [stitch_backend.Candidate(i, n, a, b, 0, 0, 0) for i, (n, b, a) in enumerate(start)]
+    for cand in cands:
         macro, reason = run.ctx.judge(cand, run.inlined, run.chosen)
         if macro is None:
             raise LearnError(f"a starting abstraction does not hold ({reason})")
         run.chosen.append(macro)
-        run.inlined[name] = (arity, _inline(parse_term(body), run.inlined, [arity]))
-    if start and run.texts:
-        cands = [stitch_backend.Candidate(i, n, a, b, 0, 0, 0) for i, (n, b, a) in enumerate(start)]
+        run.inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), run.inlined, [cand.arity]))
+    if cands and run.texts:
         run.texts = stitch_backend.rewrite_all(run.texts, cands).programs
 
 

@@ -2,7 +2,8 @@
 
 Three phases, and no lock is held across the slow ones: read a snapshot (corpus, macro rows, the last full run's
 memo); learn (a replay of the memo's macros while the corpus has grown little, else a Stitch search, from the
-memo's first macros while the corpus has not doubled since the last search from scratch), name the macros (the documenter, only for bodies never seen before) and verify them by expansion; then commit in one
+memo's first macros while the corpus has not doubled since the last search from scratch), name the macros (the
+documenter, only for bodies never seen before) and verify them by expansion; then commit in one
 transaction, which first checks that what the result was built on still holds (the same deleted and pinned
 bodies, the same last full run). If not, the result is dropped (`StaleRelearn`) and a caller in the foreground
 starts again from the new state. So two relearns (a prompt's and a background one) never mix their macro sets, and
