@@ -175,3 +175,47 @@ def test_close_frees_the_tab():
     s = app.start_camera("k")
     app.close("k")
     assert s.closed and len(app.registry) == 0
+
+
+# ---- replies that ran nothing: a question back or a refusal is not "something went wrong", and what to try names
+# this scene's objects
+
+
+def _reply_for(res, objects=None):
+    app, _, made = make_app()
+    app.user("k")
+    session = made[-1]
+    if objects is not None:
+        session.world.cubes = {name: [0.0, 0.3, 0.8] for name in objects}
+    return app.turn_reply(res, session)["content"]
+
+
+def test_a_planner_question_with_a_trailer_is_headed_as_a_question():
+    from skillcomposer.session import TurnResult
+
+    text = ("Which banana do you mean: Banana2 or Banana1? (I understood: put the banana on the plate.) "
+            "Nothing was run.")
+    reply = _reply_for(TurnResult("put the banana on the plate", False, 1, refusal=text, summary=text))
+    assert "A question first:" in reply and "answer the question" in reply
+    assert "Something went wrong" not in reply
+
+
+def test_a_refusal_suggests_this_scenes_objects_and_the_undo_button():
+    from skillcomposer.session import TurnResult
+
+    text = "I don't understand 'undo' in 'undo that'. Nothing was run."
+    reply = _reply_for(TurnResult("undo that", False, 1, refusal=text, summary=text),
+                       objects=["Plate", "Strawberry1", "Knife"])
+    assert "Not done." in reply and "Something went wrong" not in reply
+    assert "pick up the Plate" in reply and "Strawberry1" in reply and "Cube1" not in reply
+    assert "Undo last program" in reply
+
+
+def test_a_question_to_the_robot_is_told_the_objects_instead():
+    from skillcomposer.session import TurnResult
+
+    text = "I couldn't find what to do in 'what is on the table' (no action word I know). Nothing was run."
+    reply = _reply_for(TurnResult("what is on the table?", False, 1, refusal=text, summary=text),
+                       objects=["Apple", "Can"])
+    assert "does not answer questions" in reply and "The objects here: Apple, Can." in reply
+    assert "A question first:" not in reply  # the refusal itself asks nothing back

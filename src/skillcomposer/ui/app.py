@@ -20,7 +20,7 @@ from ..config import Config, ConfigError, apply_variant, validate_config
 from ..core.world import WorldLike
 from ..session import Session
 from ..skills.library import SkillLibrary
-from . import chat, library_panel
+from . import advice, chat, library_panel
 from .pacing import Pacer
 from .sessions import Busy, SessionRegistry, UserSession
 from .stream import StreamLinks
@@ -188,16 +188,16 @@ class App:
         skills = {s.name for s in session.store.macros()} | set(res.skills_used)
         learned = [m for m in (self.macro(n) for n in res.learned) if m is not None]
         error = tip = None
+        title = advice.WENT_WRONG
+        names = advice.object_names(session.world)
         if res.refusal:
-            asked = res.refusal.rstrip().endswith("?")
-            error, tip = (f"No program was written: {res.refusal}",
-                          "answer the question in your next message" if asked else
-                          "rephrase the request naming the objects (e.g. Cube1), or split it into smaller steps")
+            title, error, tip = advice.refusal_reply(res.prompt, res.refusal, names)
         elif res.error:
-            error, tip = res.error, what_to_try(res)
+            error, tip = res.error, advice.failure_tip(res, names)
         summary = res.summary if res.summary and res.summary not in (res.error, res.refusal) else None
         msg = chat.reply_message(summary=summary, program=res.program, skills=skills, expanded=res.expanded,
-                                 learned=learned, error=error, what_to_try=tip, executed=res.executed)
+                                 learned=learned, error=error, what_to_try=tip, executed=res.executed,
+                                 error_title=title)
         if res.notes:
             msg["content"] += "".join(f'<div class="sc-note">{escape(n)}</div>' for n in res.notes)
         return msg
@@ -312,16 +312,6 @@ class App:
         how = ("Running on the offline planner (no LLM)." if cfg.llm.backend == "offline"
                else f"Programs now come from {cfg.llm.label}.")
         return status_html(f"Settings applied. {how} The undo history starts over."), backend_banner(cfg)
-
-
-def what_to_try(res: Any) -> str:
-    if res.llm_error:
-        return "check the LLM settings (address, model, key), or switch to the offline planner in Settings"
-    if res.executed:
-        return "press “Undo last program” to put the scene back, then ask for something smaller or more precise"
-    if res.attempts > 1:
-        return "nothing was executed; name the objects as the scene does (e.g. Cube1) or split the request into steps"
-    return "nothing was executed; rephrase the request"
 
 
 def _said(what: str, res: Any) -> str:

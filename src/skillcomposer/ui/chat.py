@@ -93,18 +93,19 @@ def learned_html(macros: Iterable[FunctionSchema]) -> str:
     return "".join(parts)
 
 
-def error_html(what: str, what_to_try: str | None) -> str:
+def error_html(what: str, what_to_try: str | None, title: str = "Something went wrong.") -> str:
+    """A reply that ran nothing or failed; `title` heads it (a question back is not something gone wrong)."""
     tip = f'<div class="sc-try">What to try: {escape(what_to_try)}</div>' if what_to_try else ""
-    return f'<div class="sc-error"><b>Something went wrong.</b> {escape(what)}{tip}</div>'
+    return f'<div class="sc-error"><b>{escape(title)}</b> {escape(what)}{tip}</div>'
 
 
 def reply_message(*, summary: str | None, program: list[Call] | None, skills: set[str],
                   expanded: list[Call] | None = None, learned: Iterable[FunctionSchema] = (),
                   error: str | None = None, what_to_try: str | None = None,
-                  executed: bool = True) -> dict[str, Any]:
+                  executed: bool = True, error_title: str = "Something went wrong.") -> dict[str, Any]:
     parts = []
     if error:
-        parts.append(error_html(error, what_to_try))
+        parts.append(error_html(error, what_to_try, error_title))
     if summary:
         parts.append(f'<div class="sc-summary">{escape(summary)}</div>')
     if program:
