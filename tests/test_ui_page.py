@@ -39,3 +39,14 @@ def test_analytics_are_off():
     import os
 
     assert os.environ.get("GRADIO_ANALYTICS_ENABLED") == "False"
+
+
+def test_the_try_row_follows_the_tabs_scene():
+    lib = FakeLibrary()
+    app = App(Config(scene="feeding"), lib, make_session=lambda c, w: FakeSession(c, lib, world=w),
+              make_streamer=FakeStreamer)
+    built = page.build(app)
+    rows = [b for b in built.blocks.values() if isinstance(b, gr.Dataset) and b.elem_id == "sc-try"]
+    assert len(rows) == 1
+    offered = " ".join(str(s) for s in rows[0].samples)
+    assert "cube" not in offered.lower() and "strawberry" in offered.lower(), offered

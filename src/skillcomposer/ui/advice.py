@@ -7,17 +7,32 @@ or reset, since the chat only takes requests for the arm.
 
 from __future__ import annotations
 
+import functools
 import re
+from importlib import resources
 from typing import Any
+
+import yaml
 
 WENT_WRONG = "Something went wrong."
 NOT_DONE = "Not done."
 ASKED = "A question first:"
-MAX_NAMES = 12  # a longer list buries the suggestion
+MAX_NAMES = 16  # a longer list buries the suggestion (Feeding has 14 objects)
 
 # A sentence that ends in a question mark: "Which banana do you mean: Banana2 or Banana1? (I understood ...)".
 # A quoted '...?' inside a refusal is the user's own text, not a question back.
 _QUESTION_END = re.compile(r"\?(\s|$)")
+
+
+@functools.cache
+def _examples() -> dict[str, tuple[str, ...]]:
+    text = resources.files("skillcomposer.ui").joinpath("examples.yaml").read_text(encoding="utf-8")
+    return {scene: tuple(items) for scene, items in yaml.safe_load(text).items()}
+
+
+def examples(scene: str) -> list[str]:
+    """The requests the page offers to try in `scene` (ui/examples.yaml; none for a scene it does not list)."""
+    return list(_examples().get(scene, ()))
 
 
 def is_question(text: str | None) -> bool:
@@ -40,7 +55,8 @@ def refusal_reply(prompt: str, refusal: str, names: list[str]) -> tuple[str, str
 
 
 def rephrase_tip(prompt: str, names: list[str]) -> str:
-    listed = ", ".join(names[:MAX_NAMES]) + (", …" if len(names) > MAX_NAMES else "")
+    more = len(names) - MAX_NAMES
+    listed = ", ".join(names[:MAX_NAMES]) + (f" and {more} more" if more > 0 else "")
     example = f"e.g. “pick up the {names[0]}”" if names else "e.g. “pick up the apple”"
     if prompt.rstrip().endswith("?"):
         here = f" The objects here: {listed}." if names else ""

@@ -20,7 +20,7 @@ import gradio as gr
 
 from ..config import BACKENDS, SCENES, VARIANTS, Config
 from ..skills.library import SkillLibrary
-from . import library_panel, stream
+from . import advice, library_panel, stream
 from .app import DEFAULT_STEP, DEFAULT_VIEW, STEP_CHOICES, App, LibraryView, backend_banner, status_html
 from .camera_route import add_camera_route
 from .sessions import TooManySessions
@@ -30,7 +30,6 @@ log = logging.getLogger(__name__)
 ORBIT_DEG = 15.0
 ZOOM = 1.25
 VIEWS = ("front", "user", "top", "side")
-EXAMPLES = ("Stack all the cubes", "Put the red cube on the blue cube", "Move the sphere 20 cm to the right")
 JOGS = (("x −", (-1, 0, 0)), ("x +", (1, 0, 0)), ("y − (toward me)", (0, -1, 0)), ("y + (away)", (0, 1, 0)),
         ("z −", (0, 0, -1)), ("z +", (0, 0, 1)))
 QUICK = {"concurrency_limit": None, "show_progress": "hidden"}
@@ -102,7 +101,7 @@ def build(app: App) -> gr.Blocks:
                 _camera_controls(ui)
                 _manual_controls(ui, app.config)
             with gr.Column(scale=4, min_width=420):
-                _chat_box(ui)
+                _chat_box(ui, app.config.scene)
                 with gr.Tabs():
                     with gr.Tab("Skill library", elem_id="sc-tab-library"):
                         _library_panel(ui)
@@ -155,15 +154,31 @@ def _manual_controls(ui: SimpleNamespace, cfg: Config) -> None:
         ui.manual_status = gr.HTML("", elem_id="sc-manual-status")
 
 
-def _chat_box(ui: SimpleNamespace) -> None:
+def _chat_box(ui: SimpleNamespace, scene: str) -> None:
     ui.chatbot = gr.Chatbot(value=[], height=470, elem_id="sc-chat", show_label=False, render_markdown=False,
                             feedback_options=None, buttons=["copy"],
-                            placeholder="Tell the robot what to do, e.g. <b>Stack all the cubes</b>.")
+                            placeholder="Tell the robot what to do in plain words; the “Try” row below has "
+                                        "requests for this scene.")
     with gr.Row():
-        ui.prompt = gr.Textbox(placeholder="e.g. Stack all the cubes", show_label=False, scale=5,
-                               elem_id="sc-prompt", max_lines=4)
+        ui.prompt = gr.Textbox(placeholder=_hint(scene), show_label=False, scale=5, elem_id="sc-prompt",
+                               max_lines=4)
         ui.send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
-    gr.Examples([[e] for e in EXAMPLES], inputs=[ui.prompt], label="Try")
+    # A Dataset, not gr.Examples: its samples follow the tab's scene (Feeding has no cubes to stack).
+    ui.examples = gr.Dataset(components=[ui.prompt], samples=_samples(scene), label="Try", elem_id="sc-try")
+
+
+def _samples(scene: str) -> list[list[str]]:
+    return [[e] for e in advice.examples(scene)]
+
+
+def _hint(scene: str) -> str:
+    first = advice.examples(scene)[:1]
+    return f"e.g. {first[0]}" if first else "Tell the robot what to do"
+
+
+def _scene_examples(scene: str) -> tuple[Any, Any]:
+    """Updates for the Try row and the prompt's hint once a tab shows `scene`."""
+    return gr.Dataset(samples=_samples(scene)), gr.update(placeholder=_hint(scene))
 
 
 def _library_panel(ui: SimpleNamespace) -> None:
@@ -222,6 +237,7 @@ def _wire_chat(app: App, ui: SimpleNamespace) -> None:
     for trigger in (ui.prompt.submit, ui.send.click):
         trigger(on_submit, [ui.prompt, ui.pick], [ui.chatbot, ui.prompt, ui.library, ui.pick, ui.manual_status],
                 **QUICK)
+    ui.examples.click(lambda sample: sample[0] if sample else "", [ui.examples], [ui.prompt], **QUICK)
 
 
 def _wire_manual(app: App, ui: SimpleNamespace) -> None:
@@ -232,9 +248,13 @@ def _wire_manual(app: App, ui: SimpleNamespace) -> None:
     ui.close_b.click(keyed(lambda k: app.grip(k, False)), None, status, **QUICK)
     ui.home_b.click(keyed(app.home), None, status, **QUICK)
     ui.undo_b.click(keyed(app.undo), None, status, **QUICK)
-    ui.reset_b.click(keyed(app.reset, 1), [ui.scene], [ui.manual_status, ui.chatbot], **QUICK)
-    # choosing a scene opens it
-    ui.scene.input(keyed(app.reset, 1), [ui.scene], [ui.manual_status, ui.chatbot], **QUICK)
+    def reset(key: str, scene: str | None):
+        status_, history = app.reset(key, scene)
+        return (status_, history, *_scene_examples(app.user(key).session.scene))
+
+    outputs = [ui.manual_status, ui.chatbot, ui.examples, ui.prompt]
+    ui.reset_b.click(keyed(reset, 1), [ui.scene], outputs, **QUICK)
+    ui.scene.input(keyed(reset, 1), [ui.scene], outputs, **QUICK)  # choosing a scene opens it
 
 
 def _wire_library(app: App, ui: SimpleNamespace) -> None:
@@ -280,11 +300,12 @@ def _wire_load(demo: gr.Blocks, app: App, ui: SimpleNamespace) -> None:
             user = app.user(key)
         except TooManySessions as e:
             return ([{"role": "assistant", "content": status_html(str(e), ok=False)}], gr.update(),
-                    gr.update(), gr.update(), gr.update())
+                    gr.update(), gr.update(), gr.update(), gr.update(), gr.update())
         return (app.chat_of(key), *_library_updates(app.library_view()), backend_banner(user.session.config),
-                gr.update(value=user.session.scene))
+                gr.update(value=user.session.scene), *_scene_examples(user.session.scene))
 
-    demo.load(on_load, None, [ui.chatbot, ui.library, ui.pick, ui.banner, ui.scene], **QUICK)
+    demo.load(on_load, None, [ui.chatbot, ui.library, ui.pick, ui.banner, ui.scene, ui.examples, ui.prompt],
+              **QUICK)
     demo.unload(keyed(app.close))
 
 
