@@ -147,6 +147,9 @@ def test_sandwich_layers(planner):
     ("Move the gripper down by 60 cm", "into the table"),
     ("Stack the green cube", "nothing to stack it on"),
     ("Move the apple", "Where should I move Apple?"),
+    ("Pick up the table", "names nothing I can pick up: 'the table' is not one of the objects"),
+    ("Stack everything", "Sphere, Apple and Orange are round, and nothing stays on top of a ball"),
+    ("Stack the apple on the sphere", "nothing stays on top of a ball"),
 ])
 def test_refusals_name_the_problem(planner, text, words):
     r = planner.interpret(text, scene("objects" if "peach" not in text else "feeding"))
@@ -286,3 +289,18 @@ def test_a_shift_on_the_table_is_a_shift(planner):
     program, _ = plan(planner, "move the green cube left on the table")
     move = next(c for c in program if c.function == "move_to_position")
     assert move.args.get("relative") and move.args["x"] < 0 and move.args["y"] == 0
+
+
+def test_picking_up_a_place_never_sets_the_held_object_down_there(planner):
+    """"Pick up the table" while holding the orange was read as "put it on the table" and let the orange go."""
+    info = scene("objects")
+    info["gripper"]["holding"] = "Orange"
+    next(o for o in info["objects"] if o["name"] == "Orange")["held"] = True
+    r = planner.interpret("pick up the table", info, history_object="Orange")
+    assert r.program is None and "names nothing I can pick up" in r.refusal
+
+
+def test_a_request_that_names_no_object_asks_for_one_not_for_it(planner):
+    r = planner.interpret("feed me", scene("feeding"))
+    assert r.program is None and r.question is not None
+    assert "Which object should I feed?" in r.question and "'it'" not in r.question

@@ -79,9 +79,12 @@ class PlanContext:
     # -- phrases ---------------------------------------------------------------------------------------------
     def objs(self, c: Clause, default_it: bool = True) -> list[Obj]:
         if not c.objects:
-            if default_it:
+            if not default_it:
+                return []
+            try:
                 return self.ref.resolve(NP(text="it", head=("pron", "singular")), self.ctx)
-            return []
+            except Question:  # the user wrote no "it": ask for the object the request leaves out
+                raise Question(f"Which object should I {c.verb_word}? '{c.text}' names none.") from None
         out: list[Obj] = []
         for np in c.objects:
             for o in self.ref.resolve(np, self.ctx):

@@ -55,6 +55,11 @@ def _feed(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
 
 
 def _pick(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
+    if not (c.objects or c.gripper) and dest is not None and dest.rel is None and not dest.landmarks \
+            and dest.place not in (None, "gripper"):
+        # "pick up the table", "lift the person": the place is what was to be picked up, not where the held
+        # object should go (read as a destination, the implicit "it" would carry the last object there)
+        raise CannotPlan(f"'{c.text}' names nothing I can pick up: '{dest.text}' is not one of the objects.")
     if is_user(dest):
         return put.handover_all(pc, c)
     if dest is not None and dest.place != "gripper":

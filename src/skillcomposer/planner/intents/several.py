@@ -29,6 +29,13 @@ def stack(pc: PlanContext, c: Clause, dest: Dest | None) -> None:
         base, objs = objs[0], objs[1:]
         pc.notes.append(f"I stacked largest at the bottom: {base.name}, then "
                         f"{', '.join(o.name for o in objs)}.")
+    # Only the top of a stack may be round: as for "put X on Y" (placement._on), nothing stays on top of a ball.
+    round_ = [o.name for o in [base, *objs] if pc.shape_hint(o) == "sphere"]
+    if len(round_) > 1 or (round_ and round_[0] == base.name):
+        under = round_ if len(round_) > 1 else [base.name]
+        listed = under[0] if len(under) == 1 else f"{', '.join(under[:-1])} and {under[-1]}"
+        raise CannotPlan(f"I can't stack these: {listed} {'are' if len(under) > 1 else 'is'} "
+                         "round, and nothing stays on top of a ball; a stack can have one round thing, on top.")
     for o in objs:
         if (pc.shape_hint(o)) == "sphere":
             pc.notes.append(f"{o.name} is round and may roll off the stack.")
