@@ -203,3 +203,19 @@ def test_api_key_is_never_printed(tmp_path):
     p = sc("run", "--llm", "openai", "--base-url", "not-a-url", "x", home=tmp_path,
            env_extra={"SKILLCOMPOSER_API_KEY": "sk-super-secret-999"})
     assert p.returncode == 2 and "sk-super-secret" not in p.stderr + p.stdout
+
+
+def test_skills_take_db_after_the_action_as_the_readme_writes_it(tmp_path):
+    """README: `skillcomposer skills list|show NAME|export FILE|... --db skills.db`; argparse used to stop at
+    "unrecognized arguments: --db" unless --db came before the action."""
+    corpus = tmp_path / "c.jsonl"
+    calls = [{"function": "grasp_object", "args": {"name": "Cube3"}},
+             {"function": "move_to_object", "args": {"name": "Cube1"}}, {"function": "release_object", "args": {}}]
+    corpus.write_text("".join(json.dumps({"prompt": f"p{i}", "program": calls}) + "\n" for i in range(3)))
+    db = str(tmp_path / "skills.db")
+    p = sc("skills", "learn", "--corpus", str(corpus), "--no-progress", "--db", db)
+    assert p.returncode == 0, p.stderr
+    after, before = sc("skills", "list", "--db", db), sc("skills", "--db", db, "list")
+    assert after.returncode == 0 and after.stdout == before.stdout and "3 programs in the corpus" in after.stdout
+    exported = tmp_path / "out.json"
+    assert sc("skills", "export", str(exported), "--db", db).returncode == 0 and exported.is_file()

@@ -80,6 +80,9 @@ def _build(p: argparse.ArgumentParser) -> None:
     for sp, fn in ((lst, _list), (show, _show), (exp, _export), (imp, _import), (dele, _delete), (learn, _learn),
                    (table, _table)):
         sp.set_defaults(func=fn)
+        # `skills list --db F` as well as `skills --db F list` (the README and `run --db` put it last); SUPPRESS
+        # keeps an action without it from overwriting the one given before the action
+        sp.add_argument("--db", default=argparse.SUPPRESS, metavar="PATH", help="the skill library's SQLite file")
     p.set_defaults(func=_no_action)
 
 
