@@ -15,10 +15,13 @@ export MALLOC_ARENA_MAX ?= 2
 system:
 	@if command -v apt-get >/dev/null 2>&1 && [ "$$(id -u)" = 0 ]; then \
 	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
-	    libegl1 libegl-mesa0 libgl1 libgles2 libosmesa6 chromium >/dev/null; \
-	else echo "skipping apt-get (not root or no apt): need libegl1 libegl-mesa0 libosmesa6 chromium"; fi
+	    python3-venv libegl1 libegl-mesa0 libgl1 libgles2 libosmesa6 chromium >/dev/null; \
+	else echo "skipping apt-get (not root or no apt): need python3-venv libegl1 libegl-mesa0 libosmesa6 chromium"; fi
 
+# Debian's python3 has no ensurepip without python3-venv: say so instead of venv's own half-made .venv.
 $(PY):
+	@python3 -c "import sys, ensurepip; sys.exit(sys.version_info < (3, 11))" 2>/dev/null || { \
+	  echo "need Python 3.11+ with venv (Debian/Ubuntu: apt-get install python3-venv)"; exit 1; }
 	python3 -m venv $(VENV)
 	$(PIP) install -q --upgrade pip
 
