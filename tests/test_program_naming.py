@@ -55,3 +55,14 @@ def test_names_are_unique_snake_case_and_bounded():
 def test_unknown_primitives_are_named_after_themselves():
     assert derive_name([Call("wave", {}), Call("beep", {})]) == "wave_then_beep"
     assert derive_description([Call("wave", {})]) == "Call wave."
+
+
+def test_name_problem_says_which_rule_a_name_breaks():
+    from skillcomposer.program.naming import name_problem
+
+    assert name_problem("stack_cubes") is None
+    assert "100 characters long; at most 64" in name_problem("a" * 100)
+    assert "'ü'" in name_problem("stück") and "' '" in name_problem("stack them")
+    assert "lower-case" in name_problem("StackThem")
+    assert "start with a letter" in name_problem("_x") and "start with a letter" in name_problem("2x")
+    assert name_problem("") == "the name is empty" and name_problem(None) == "the name is empty"

@@ -219,3 +219,13 @@ def test_a_question_to_the_robot_is_told_the_objects_instead():
                        objects=["Apple", "Can"])
     assert "does not answer questions" in reply and "The objects here: Apple, Can." in reply
     assert "A question first:" not in reply  # the refusal itself asks nothing back
+
+
+def test_a_rename_says_which_rule_the_new_name_breaks():
+    app, lib, _ = make_app()
+    lib.add(fake_macro())
+    with pytest.raises(ValueError, match="at most 64"):
+        app.rename("stack_on", "a" * 100)
+    with pytest.raises(ValueError, match="lower-case"):
+        app.rename("stack_on", "StackOn")
+    assert [m.name for m in lib.macros()] == ["stack_on"]

@@ -86,9 +86,27 @@ def snake(text: str) -> str:
     return name[:MAX_NAME].rstrip("_")
 
 
+MAX_IDENTIFIER = 64  # the longest skill name a library, an export file or a rename takes
+
+
 def is_snake_identifier(name: Any) -> bool:
-    return (isinstance(name, str) and 0 < len(name) <= 64 and name.isidentifier() and name.isascii()
-            and name == name.lower() and not name.startswith("_"))
+    return name_problem(name) is None
+
+
+def name_problem(name: Any) -> str | None:
+    """Why `name` cannot name a skill (lower-case snake_case, ASCII, at most 64 characters), or None."""
+    if not isinstance(name, str) or not name:
+        return "the name is empty"
+    if len(name) > MAX_IDENTIFIER:
+        return f"it is {len(name)} characters long; at most {MAX_IDENTIFIER}"
+    bad = sorted({ch for ch in name if not (ch.isascii() and (ch.isalnum() or ch == "_"))})
+    if bad:
+        return f"it has {' '.join(repr(ch) for ch in bad)}: use lower-case letters, digits and _ (e.g. stack_cubes)"
+    if name[0].isdigit() or name.startswith("_"):
+        return "it must start with a letter"
+    if name != name.lower():
+        return "use lower-case letters (e.g. stack_cubes, not StackCubes)"
+    return None
 
 
 # --- reading the body as steps -------------------------------------------------------------------------------

@@ -18,6 +18,7 @@ from typing import Any
 
 from ..config import Config, ConfigError, apply_variant, validate_config
 from ..core.world import WorldLike
+from ..program.naming import name_problem
 from ..session import Session
 from ..skills.library import SkillLibrary
 from . import advice, chat, library_panel
@@ -263,8 +264,8 @@ class App:
         old, new = (old or "").strip(), (new or "").strip()
         if not old:
             raise ValueError("choose a skill to rename first")
-        if not new.isidentifier():
-            raise ValueError(f"{new!r} is not a usable name: use letters, digits and _ (e.g. stack_cubes)")
+        if (problem := name_problem(new)) is not None:
+            raise ValueError(f"{new[:80]!r} is not a usable name: {problem}")
         if old == new:
             raise ValueError(f"the skill is already called {new}")
         self.library.rename(old, new)
