@@ -140,3 +140,32 @@ def test_a_request_refused_in_every_mode_does_not_turn_structured_output_off():
         state["too_long"] = False
         r = m.chat(MSGS, json_schema=SCHEMA)
     assert r.mode == "json_schema"  # the refusal was about the request, not the server's structured output
+
+
+def _no_models(srv_cls, handler):
+    """A FakeOpenAIServer whose GET /models answers 404 (a base URL without /v1 on most servers)."""
+    class NoListing(srv_cls):
+        def __init__(self, h):
+            super().__init__(h)
+            get = self.httpd.RequestHandlerClass.do_GET
+
+            def do_get(req):
+                if req.path.rstrip("/").endswith("/models"):
+                    return req._send(404, {"error": {"message": "not found"}})
+                return get(req)
+            self.httpd.RequestHandlerClass.do_GET = do_get
+    return NoListing(handler)
+
+
+def test_a_404_names_the_base_url_when_the_model_name_cannot_be_at_fault():
+    # no --model and no model list: the message said "has no model None"
+    with _no_models(FakeOpenAIServer, lambda b: (404, {"error": {"message": "not found"}})) as srv, \
+            pytest.raises(LLMError) as ei:
+        model(srv.url).chat(MSGS)
+    assert "None" not in str(ei.value) and f"no model list at {srv.url}/models" in str(ei.value)
+    assert "ends in /v1" in str(ei.value) and ei.value.kind == "missing"
+    # a model the server lists itself, then 404 on chat: the path is wrong, not the name
+    with FakeOpenAIServer(lambda b: (404, {"error": {"message": "not found"}})) as srv, \
+            pytest.raises(LLMError) as ei:
+        model(srv.url).chat(MSGS)
+    assert "lists model 'fake-model' but has no" in str(ei.value) and "--base-url" in str(ei.value)

@@ -117,7 +117,7 @@ class OpenAIChatModel:
         return kw
 
     def _first_model(self) -> str:
-        page = self._call(lambda: self._client.models.list(), "text")
+        page = self._call(lambda: self._client.models.list(), "listing")
         data = list(getattr(page, "data", None) or [])
         if not data:
             raise LLMError(f"LLM endpoint {self.endpoint} lists no models: pass --model", endpoint=self.endpoint,
@@ -141,16 +141,14 @@ class OpenAIChatModel:
                 f"LLM endpoint {url} refused the API key (HTTP 401): set SKILLCOMPOSER_API_KEY or OPENAI_API_KEY, "
                 f"{_FIX}", endpoint=url, kind="auth") from None
         except openai.NotFoundError:
-            raise LLMError(
-                f"LLM endpoint {url} has no model {self._model!r} (HTTP 404): pass --model with a name from "
-                f"{url}/models, {_FIX}", endpoint=url, kind="missing") from None
+            raise LLMError(self._not_found(mode), endpoint=url, kind="missing") from None
         except (openai.BadRequestError, openai.UnprocessableEntityError) as e:
             raise _Rejected(
                 f"LLM endpoint {url} rejected the request (HTTP {e.status_code}: {_short(e)}): check --model and "
                 f"the server's options, {_FIX}") from None
         except openai.APIStatusError as e:
             # Some servers (llama-cpp-python) answer an unsupported request shape with a 500 naming the field.
-            if mode != "text" and _MODE_FIELD[mode] in str(getattr(e, "message", "") or e):
+            if mode in _MODE_FIELD and _MODE_FIELD[mode] in str(getattr(e, "message", "") or e):
                 raise _Rejected(f"HTTP {e.status_code}: {_short(e)}") from None
             raise LLMError(
                 f"LLM endpoint {url} answered HTTP {e.status_code} ({_short(e)}) after {s.max_retries} retries: "
@@ -161,6 +159,21 @@ class OpenAIChatModel:
         except ValueError as e:  # a body that is not JSON (json.JSONDecodeError) escapes the SDK as is
             raise LLMError(f"LLM endpoint {url} sent a reply that is not valid JSON ({_short(e, 80)}): check the "
                            f"server {_FIX}", endpoint=url, kind="bad_reply") from None
+
+
+    def _not_found(self, mode: str) -> str:
+        """HTTP 404: from the model listing or for a listed model the base URL is wrong (a server's OpenAI API
+        is usually under /v1); only for a model the user named can the name be what is wrong."""
+        url = self.endpoint
+        check_url = "check --base-url (an OpenAI-compatible server's usually ends in /v1)"
+        if mode == "listing":
+            return (f"LLM endpoint {url} has no model list at {url}/models (HTTP 404): {check_url}, or pass --model, "
+                    f"{_FIX}")
+        if self.settings.model is None:
+            return (f"LLM endpoint {url} lists model {self._model!r} but has no {url}/chat/completions (HTTP 404): "
+                    f"{check_url}, {_FIX}")
+        return (f"LLM endpoint {url} has no model {self._model!r} (HTTP 404): pass --model with a name from "
+                f"{url}/models, or {check_url}, {_FIX}")
 
 
 _MODE_FIELD = {"json_schema": "response_format", "json_object": "response_format", "tools": "tools"}
