@@ -229,3 +229,12 @@ def test_a_rename_says_which_rule_the_new_name_breaks():
     with pytest.raises(ValueError, match="lower-case"):
         app.rename("stack_on", "StackOn")
     assert [m.name for m in lib.macros()] == ["stack_on"]
+
+
+def test_settings_without_an_endpoint_say_what_to_fill_in_on_the_page():
+    app, _, _ = make_app()
+    s = app.user("k").session
+    status, banner = app.apply_settings("k", "openai", "gpt-4o", "", "", "full", True)
+    assert banner is None and app.user("k").session is s
+    assert "Base URL" in status and "API key" in status
+    assert "SKILLCOMPOSER_" not in status and "--llm" not in status  # neither can be typed into the page

@@ -297,6 +297,9 @@ class App:
                       base_url=(base_url or "").strip() or None,
                       api_key=typed_key or (base.llm.api_key if backend == base.llm.backend else None))
         try:
+            if backend == "openai" and not (llm.base_url or llm.api_key):  # validate_config's fix names env vars
+                raise ConfigError("the openai backend needs a Base URL (e.g. http://127.0.0.1:8080/v1 for a local "
+                                  "server) or an API key: fill one in, or choose offline")
             cfg = replace(base, llm=llm, loop=replace(apply_variant(base.loop, variant), dry_run=bool(dry_run)))
             validate_config(cfg)
             with user.action():
