@@ -105,8 +105,8 @@ def test_non_finite_numbers(value):
 @pytest.mark.parametrize("call, expected", [
     (Call("grasp_object", {"name": "Cube1", "lift_height": 5.0}), "'lift_height' = 5.0 is out of range"),
     (Call("grasp_object", {"name": "Cube1", "lift_height": -0.1}), "at least 0.0 and at most 0.5"),
-    (Call("move_to_object", {"name": "Cube1", "duration": 0}), "'duration' = 0 is out of range: it must be more "
-                                                                "than 0.0 and at most 60.0"),
+    (Call("move_to_object", {"name": "Cube1", "duration": 0}), ("'duration' = 0 is out of range: it must be more "
+                                                                 "than 0.0 and at most 60.0")),
     (Call("move_to_object", {"name": "Cube1", "duration": 3600.0}), "'duration' = 3600.0"),
     (Call("move_to_object", {"name": "Cube1", "offset_x": -40}), "'offset_x' = -40"),
     (Call("move_to_position", {"x": 10**400, "y": 0, "z": 0, "relative": True}), "an integer of 1329 bits"),

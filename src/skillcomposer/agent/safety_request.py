@@ -83,7 +83,7 @@ def tokens(text: str) -> list[tuple[str, bool]]:
     for t in _TOKEN.findall(text.lower().replace("\u2019", "'")):
         if t.endswith("n't"):
             out += [(t[:-3], False), ("n't", False)]
-        elif t.endswith("'s") or t.endswith("s'"):
+        elif t.endswith(("'s", "s'")):
             out.append((t[:-2] if t.endswith("'s") else t[:-1], True))
         else:
             out.append((t.split("'")[0], False))

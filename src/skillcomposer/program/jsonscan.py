@@ -32,8 +32,8 @@ def scan_json_values(text: str, repairs: list[str]) -> tuple[list[Any], str | No
     n = len(text)
     next_open = {"[": -1, "{": -1}  # cached next positions: re-finding both from every pos is quadratic
     while pos < n:
-        for ch in next_open:
-            if next_open[ch] < pos and next_open[ch] != n:
+        for ch, at in next_open.items():
+            if at < pos and at != n:
                 found = text.find(ch, pos)
                 next_open[ch] = n if found < 0 else found
         start = min(next_open.values())

@@ -55,7 +55,7 @@ def parse_program(raw: Any) -> ParseResult:
         return ParseResult(None, str(e))
     except RecursionError:
         return ParseResult(None, f"input nested too deeply (limit {MAX_DEPTH} levels)")
-    except Exception as e:  # never raise on model output; say what broke
+    except Exception as e:  # noqa: BLE001 -- the contract: never raise on model output; say what broke
         return ParseResult(None, f"could not read the program: {type(e).__name__}: {e}")
 
 

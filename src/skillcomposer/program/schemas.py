@@ -112,7 +112,7 @@ class FunctionSchema:
                 nullable = False
             if ptype not in JSON_TYPES:
                 raise ValueError(f"schema {fn['name']!r}: parameter {pname!r} has unsupported type {ptype!r}")
-            default = p["default"] if "default" in p else _NO_DEFAULT
+            default = p.get("default", _NO_DEFAULT)
             params.append(
                 Param(
                     name=pname,

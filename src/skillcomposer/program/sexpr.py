@@ -23,13 +23,13 @@ values are always the same Stitch symbol and tokens map one-to-one to values.
 from __future__ import annotations
 
 import json
-from typing import Any, Union
+from typing import Any
 
 from .errors import SkillComposerError
 from .model import Call, ParamRef
 from .schemas import FunctionSchema, SchemaStore
 
-SExpr = Union[str, list["SExpr"]]
+SExpr = str | list["SExpr"]
 THEN = "then"
 _SAFE = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_.+-")
 _HEX = "0123456789ABCDEF"

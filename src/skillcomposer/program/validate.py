@@ -66,7 +66,7 @@ def validate(program: Any, store: SchemaStore, facts: SceneFacts | None = None,
     problems: list[Problem] = []
     try:
         _validate(program, store, facts, max_calls, problems)
-    except Exception as e:  # a bug here must not take the loop down; report it as a problem instead
+    except Exception as e:  # noqa: BLE001 -- a bug here must not take the loop down; report it as a problem
         problems.append(Problem(None, None, f"internal validator error ({type(e).__name__}: {e}); "
                                             "the program could not be fully checked", "internal"))
     if len(problems) > MAX_PROBLEMS:
@@ -97,8 +97,8 @@ def _validate(program: Any, store: SchemaStore, facts: SceneFacts | None, max_ca
 
 def _check_call(call: Any, store: SchemaStore, facts: SceneFacts | None, macro_ok: bool) -> list[tuple[str, str]]:
     if not isinstance(call, Call):
-        return [("not_a_call", f"not a call ({kind_of(call)}); each call is "
-                               '{"function": name, "args": {...}}')]
+        return [("not_a_call", (f"not a call ({kind_of(call)}); each call is "
+                                '{"function": name, "args": {...}}'))]
     if not isinstance(call.function, str) or not call.function:
         return [("unknown_function", f"the function name must be a non-empty string, got {kind_of(call.function)}")]
     schema = store.get(call.function)
@@ -237,8 +237,8 @@ def _check_object_name(p: Param, name: str, facts: SceneFacts | None) -> list[tu
         if name in objects:
             return []
         if name in targets:
-            return [("unknown_object", f"'{name}' is not an object that can be picked up; "
-                                       f"objects: {_listing(objects)}")]
+            return [("unknown_object", (f"'{name}' is not an object that can be picked up; "
+                                        f"objects: {_listing(objects)}"))]
         pool = objects
     return [("unknown_object", f"no object named {name!r} in the scene; {_suggest(name, pool)}")]
 
@@ -276,9 +276,9 @@ def _check_workspace(call: Call, schema: FunctionSchema, facts: SceneFacts | Non
             lo, hi = facts.workspace_lo[k], facts.workspace_hi[k]
             if not lo <= v <= hi:
                 out.append(("out_of_workspace",
-                            f"absolute target {axis} = {_show(v)} is outside the workspace ({axis} from "
-                            f"{_show(lo)} to {_show(hi)} m); give a point inside it, or relative=true for "
-                            "an offset from the gripper"))
+                            (f"absolute target {axis} = {_show(v)} is outside the workspace ({axis} from "
+                             f"{_show(lo)} to {_show(hi)} m); give a point inside it, or relative=true for "
+                             "an offset from the gripper")))
     return out
 
 
