@@ -114,3 +114,13 @@ def test_evaluator_policy_lenient_for_users_strict_for_the_benchmark(tmp_path):
     assert config_from_args(parser.parse_args(["--evaluator", "strict"]), env={}).loop.evaluator_policy == "strict"
     assert _flags(parser.parse_args([]))["evaluator_policy"] == "strict"  # the paper's loop in the ablation
     assert _flags(parser.parse_args(["--evaluator", "lenient"]))["evaluator_policy"] == "lenient"
+
+
+def test_a_db_path_that_cannot_be_a_library_file_is_a_config_error(tmp_path):
+    # SQLite said only "unable to open database file", and only once the world was built
+    with pytest.raises(ConfigError, match=f"the folder {tmp_path / 'no' / 'such'} does not exist"):
+        cfg({"db": str(tmp_path / "no" / "such" / "lib.db")})
+    with pytest.raises(ConfigError, match="is a folder: give a file"):
+        cfg({"db": str(tmp_path)})
+    cfg({"db": str(tmp_path / "lib.db")})  # a new file in a folder that exists is fine
+    assert not (tmp_path / "lib.db").exists()  # checking it creates nothing

@@ -244,6 +244,22 @@ def validate_config(cfg: Config) -> None:
     if cfg.scene not in SCENES:
         raise ConfigError(f"unknown scene {cfg.scene!r}: use one of {', '.join(SCENES)}")
     _check_int(cfg.seed, "seed", lo=0)
+    _check_db(cfg.db_path)
+
+
+def _check_db(db_path: Any) -> None:
+    """The library file must be a file in a folder that exists (SQLite only says "unable to open database file",
+    and only once the world is built)."""
+    if db_path is None:
+        return
+    if not isinstance(db_path, str | os.PathLike) or not str(db_path):
+        raise ConfigError(f"db must be a file path, got {db_path!r}")
+    path = Path(db_path).expanduser()
+    if path.is_dir():
+        raise ConfigError(f"--db {db_path} is a folder: give a file, e.g. {path / 'skills.db'}")
+    if not path.parent.is_dir():
+        raise ConfigError(f"--db {db_path}: the folder {path.parent} does not exist; create it or choose another "
+                          "file")
 
 
 def _build(cls, values: dict[str, Any], section: str):
