@@ -40,3 +40,24 @@ def test_top_level_cli_has_the_ui_command():
 
     a = build_parser().parse_args(["ui", "--port", "7999"])
     assert a.func is cli.cmd_ui and a.port == 7999
+
+
+def test_a_port_in_use_is_a_usage_error_naming_the_flag():
+    import socket
+
+    from skillcomposer.core.errors import UsageError
+
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        with pytest.raises(UsageError, match=f"port {port} on 127.0.0.1 is in use.*--port"):
+            cli.cmd_ui(parse("--port", str(port), "--llm", "offline"))
+    cli.check_port_free("127.0.0.1", port)  # free again once it is closed
+
+
+def test_an_unknown_host_is_a_usage_error():
+    from skillcomposer.core.errors import UsageError
+
+    with pytest.raises(UsageError, match="--host no-such-host.invalid"):
+        cli.check_port_free("no-such-host.invalid", 7860)

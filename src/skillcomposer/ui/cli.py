@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import errno
 import os
+import socket
 import sys
 from collections.abc import Callable
 
@@ -63,6 +65,7 @@ def cmd_ui(args: argparse.Namespace) -> int:
         raise UsageError("--camera-fps must be between 1 and 60")
     auth = parse_auth(args.auth if args.auth is not None else os.environ.get(AUTH_ENV))
     config = config_from_args(args)
+    check_port_free(args.host, args.port)
     select_gl_backend()  # before anything imports mujoco (a study's checks do): EGL if it works here, else OSMesa
     serve_study = _load_study(args, config) if args.study else None
     from .app import CAMERA_FPS, streamer_factory
@@ -83,6 +86,24 @@ def cmd_ui(args: argparse.Namespace) -> int:
     launch(config, host=args.host, port=args.port, max_sessions=args.max_sessions, speed=args.speed,
            make_streamer=camera, auth=auth)
     return 0
+
+
+def check_port_free(host: str, port: int) -> None:
+    """A port another server listens on is a usage error before the page is built (Gradio's own message names
+    its environment variable and launch() parameter, and came after "SkillComposer on http://...")."""
+    try:
+        family, kind, proto, _, addr = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)[0]
+    except socket.gaierror as e:
+        raise UsageError(f"--host {host}: not an address of this machine ({e.strerror})") from None
+    with socket.socket(family, kind, proto) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as uvicorn does: a closing socket is no obstacle
+        try:
+            s.bind(addr)
+        except OSError as e:
+            if e.errno == errno.EADDRINUSE:
+                raise UsageError(f"port {port} on {host} is in use (another `skillcomposer ui`?): pass --port "
+                                 "with a free one, e.g. --port " + str(port + 1 if port < 65535 else 7860)) from None
+            raise UsageError(f"cannot serve on {host}:{port} ({e.strerror}): pass another --host or --port") from None
 
 
 def _load_study(args: argparse.Namespace, config: Config) -> Callable[..., None]:
