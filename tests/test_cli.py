@@ -219,3 +219,10 @@ def test_skills_take_db_after_the_action_as_the_readme_writes_it(tmp_path):
     assert after.returncode == 0 and after.stdout == before.stdout and "3 programs in the corpus" in after.stdout
     exported = tmp_path / "out.json"
     assert sc("skills", "export", str(exported), "--db", db).returncode == 0 and exported.is_file()
+
+
+def test_a_trace_file_that_cannot_be_written_stops_before_any_prompt(tmp_path):
+    # it used to run the first prompt, then stop the rest with "FileNotFoundError" (exit 1)
+    p = sc("run", "--trace", str(tmp_path / "no" / "t.jsonl"), "Grab the apple", home=tmp_path)
+    assert p.returncode == 2 and p.stdout == ""
+    assert f"--trace {tmp_path / 'no' / 't.jsonl'}: the folder {tmp_path / 'no'} does not exist" in p.stderr

@@ -15,6 +15,7 @@ import json
 import os
 import sys
 import traceback
+from pathlib import Path
 from typing import Any
 
 from .bench import cli as bench_cli
@@ -79,6 +80,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from .session import Session
 
     config = config_from_args(args)
+    if args.trace:
+        _check_trace(args.trace)
     ui = _Progress(enabled=not args.json)
     if config.llm.backend == "offline":
         ui.note("using the offline planner (no LLM configured; use --llm openai --base-url URL or --llm local "
@@ -122,6 +125,17 @@ def _emit(args, ui: _Progress, line: dict[str, Any], res) -> None:
         sys.stdout.flush()
     else:
         ui.result(line, res)
+
+
+def _check_trace(path: str) -> None:
+    """Before anything runs: a trace file that cannot be written would otherwise stop the prompts after the first."""
+    p = Path(path).expanduser()
+    if p.is_dir():
+        raise UsageError(f"--trace {path} is a folder: give a file, e.g. {p / 'trace.jsonl'}")
+    if not p.parent.is_dir():
+        raise UsageError(f"--trace {path}: the folder {p.parent} does not exist")
+    if not os.access(p if p.exists() else p.parent, os.W_OK):
+        raise UsageError(f"--trace {path}: cannot write there")
 
 
 def _append_trace(path: str, res) -> None:
