@@ -26,6 +26,9 @@ class FakeStreamer:
     def reset_camera(self):
         pass
 
+    def set_camera(self, camera, home=False):  # a tab that moves to another scene takes that scene's view
+        pass
+
     def close(self):
         pass
 

@@ -1,4 +1,4 @@
-"""ui/advice.py: the Try row's requests per scene, and how a reply that ran nothing is headed."""
+"""ui/advice.py: the Try row's requests and the starting view per scene, and how a reply that ran nothing is headed."""
 
 import pytest
 
@@ -25,3 +25,11 @@ def test_questions_back_are_told_from_quoted_question_marks():
     assert advice.is_question("Should I move Peach first?")
     assert not advice.is_question("I don't understand 'why?' in 'why?'. Nothing was run.")
     assert not advice.is_question("I can't pour (it cannot tilt what it holds). Nothing was run.")
+
+
+def test_every_scene_starts_in_a_preset_view_the_page_offers():
+    from skillcomposer.sim.render_camera import PRESET_NAMES
+
+    for scene in SCENES:
+        assert advice.view_for(scene) in PRESET_NAMES, scene
+    assert advice.view_for("feeding") == "side" and advice.view_for(None) == "front"

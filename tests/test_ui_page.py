@@ -50,3 +50,5 @@ def test_the_try_row_follows_the_tabs_scene():
     assert len(rows) == 1
     offered = " ".join(str(s) for s in rows[0].samples)
     assert "cube" not in offered.lower() and "strawberry" in offered.lower(), offered
+    view = next(b for b in built.blocks.values() if getattr(b, "elem_id", None) == "sc-view")
+    assert view.value == "side"  # from the front the arm hides the person

@@ -44,7 +44,10 @@ def test_streamer_follows_a_new_world():
     s = u.ensure_streamer()
     assert u.ensure_streamer() is s
     u.session.world = FakeWorld("feeding")
-    assert u.ensure_streamer() is s and s.world.scene == "feeding" and ("reset",) in s.ops
+    # another scene starts in its own preset view (ui/scenes.yaml: from the front the arm hides the person)
+    assert u.ensure_streamer() is s and s.world.scene == "feeding" and s.ops[-1] == ("set", "side")
+    u.session.world = FakeWorld("feeding")  # the same scene again: back to where that scene's camera started
+    assert u.ensure_streamer() is s and s.ops[-1] == ("reset",)
 
 
 def test_one_action_at_a_time():

@@ -1,4 +1,5 @@
-"""What a reply that ran nothing, or failed, is headed with and what it suggests trying next.
+"""What the page suggests: per scene, the requests to try and the camera view to start in (ui/scenes.yaml);
+per reply that ran nothing, or failed, its heading and what to try next.
 
 A coder that asks a question or declines has not failed, so its reply is not headed "Something went wrong"; the
 suggestion names this scene's own objects (a new user in Feeding has no Cube1 to name) and the buttons that undo
@@ -24,15 +25,23 @@ MAX_NAMES = 16  # a longer list buries the suggestion (Feeding has 14 objects)
 _QUESTION_END = re.compile(r"\?(\s|$)")
 
 
+DEFAULT_VIEW = "front"
+
+
 @functools.cache
-def _examples() -> dict[str, tuple[str, ...]]:
-    text = resources.files("skillcomposer.ui").joinpath("examples.yaml").read_text(encoding="utf-8")
-    return {scene: tuple(items) for scene, items in yaml.safe_load(text).items()}
+def _scenes() -> dict[str, dict[str, Any]]:
+    text = resources.files("skillcomposer.ui").joinpath("scenes.yaml").read_text(encoding="utf-8")
+    return yaml.safe_load(text)
 
 
 def examples(scene: str) -> list[str]:
-    """The requests the page offers to try in `scene` (ui/examples.yaml; none for a scene it does not list)."""
-    return list(_examples().get(scene, ()))
+    """The requests the page offers to try in `scene` (ui/scenes.yaml; none for a scene it does not list)."""
+    return list(_scenes().get(scene, {}).get("examples", ()))
+
+
+def view_for(scene: str | None) -> str:
+    """The camera preset a tab starts in for `scene` (ui/scenes.yaml), "front" where it names none."""
+    return str(_scenes().get(scene or "", {}).get("view", DEFAULT_VIEW))
 
 
 def is_question(text: str | None) -> bool:

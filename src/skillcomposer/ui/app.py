@@ -34,7 +34,7 @@ DEFAULT_STEP = "5 cm"
 # The camera's frame grid: above the 30 fps a moving arm should be watched at, with room for a frame now and then
 # drawn late on a busy machine; the world changes 50 times a second while the arm moves (sim/tape.py).
 CAMERA_FPS = 40.0
-DEFAULT_VIEW = "front"
+DEFAULT_VIEW = advice.DEFAULT_VIEW
 
 
 def backend_banner(config: Config) -> str:
@@ -66,7 +66,7 @@ def streamer_factory(detail: str = "auto", fps: float = CAMERA_FPS) -> Callable[
     """Makes each tab's FrameStreamer. detail "auto" draws the Panda's full meshes until that cannot keep up with
     `fps` on this machine, then steps down (reduced, coarse meshes, collision shapes) and back up when it can."""
     def make(world: Any) -> Any:
-        return FrameStreamer(world, DEFAULT_VIEW, fps=fps, detail=detail)
+        return FrameStreamer(world, advice.view_for(getattr(world, "scene", None)), fps=fps, detail=detail)
     return make
 
 

@@ -21,7 +21,7 @@ import gradio as gr
 from ..config import BACKENDS, SCENES, VARIANTS, Config
 from ..skills.library import SkillLibrary
 from . import advice, library_panel, stream
-from .app import DEFAULT_STEP, DEFAULT_VIEW, STEP_CHOICES, App, LibraryView, backend_banner, status_html
+from .app import DEFAULT_STEP, STEP_CHOICES, App, LibraryView, backend_banner, status_html
 from .camera_route import add_camera_route
 from .sessions import TooManySessions
 
@@ -98,7 +98,7 @@ def build(app: App) -> gr.Blocks:
             ui.banner = gr.HTML(backend_banner(app.config), elem_id="sc-banner")
         with gr.Row(equal_height=False):
             with gr.Column(scale=5, min_width=660):
-                _camera_controls(ui)
+                _camera_controls(ui, app.config.scene)
                 _manual_controls(ui, app.config)
             with gr.Column(scale=4, min_width=420):
                 _chat_box(ui, app.config.scene)
@@ -119,7 +119,7 @@ def build(app: App) -> gr.Blocks:
 # ---- the page's parts: each puts its components on `ui` for the wiring below
 
 
-def _camera_controls(ui: SimpleNamespace) -> None:
+def _camera_controls(ui: SimpleNamespace, scene: str) -> None:
     ui.camera = gr.HTML(stream.PLACEHOLDER, html_template=stream.TEMPLATE, js_on_load=stream.camera_js(),
                         elem_id="sc-camera", padding=False)
     with gr.Row(elem_classes="sc-camctl"):
@@ -132,7 +132,8 @@ def _camera_controls(ui: SimpleNamespace) -> None:
             (gr.Button("− zoom out", size="sm"), ("zoom", 1.0 / ZOOM)),
         ]
     with gr.Row(elem_classes="sc-camctl"):
-        ui.view = gr.Radio(list(VIEWS), value=DEFAULT_VIEW, label="Preset view", scale=3, elem_id="sc-view")
+        ui.view = gr.Radio(list(VIEWS), value=advice.view_for(scene), label="Preset view", scale=3,
+                           elem_id="sc-view")
         view_reset = gr.Button("Reset view", size="sm", scale=1, elem_id="sc-view-reset")
         ui.cam_buttons.append((view_reset, ("reset",)))
 
@@ -176,9 +177,10 @@ def _hint(scene: str) -> str:
     return f"e.g. {first[0]}" if first else "Tell the robot what to do"
 
 
-def _scene_examples(scene: str) -> tuple[Any, Any]:
-    """Updates for the Try row and the prompt's hint once a tab shows `scene`."""
-    return gr.Dataset(samples=_samples(scene)), gr.update(placeholder=_hint(scene))
+def _scene_examples(scene: str) -> tuple[Any, Any, Any]:
+    """Updates for the Try row, the prompt's hint and the preset view once a tab shows `scene`."""
+    return gr.Dataset(samples=_samples(scene)), gr.update(placeholder=_hint(scene)), gr.update(
+        value=advice.view_for(scene))
 
 
 def _library_panel(ui: SimpleNamespace) -> None:
@@ -252,7 +254,7 @@ def _wire_manual(app: App, ui: SimpleNamespace) -> None:
         status_, history = app.reset(key, scene)
         return (status_, history, *_scene_examples(app.user(key).session.scene))
 
-    outputs = [ui.manual_status, ui.chatbot, ui.examples, ui.prompt]
+    outputs = [ui.manual_status, ui.chatbot, ui.examples, ui.prompt, ui.view]
     ui.reset_b.click(keyed(reset, 1), [ui.scene], outputs, **QUICK)
     ui.scene.input(keyed(reset, 1), [ui.scene], outputs, **QUICK)  # choosing a scene opens it
 
@@ -300,12 +302,12 @@ def _wire_load(demo: gr.Blocks, app: App, ui: SimpleNamespace) -> None:
             user = app.user(key)
         except TooManySessions as e:
             return ([{"role": "assistant", "content": status_html(str(e), ok=False)}], gr.update(),
-                    gr.update(), gr.update(), gr.update(), gr.update(), gr.update())
+                    gr.update(), gr.update(), gr.update(), gr.update(), gr.update(), gr.update())
         return (app.chat_of(key), *_library_updates(app.library_view()), backend_banner(user.session.config),
                 gr.update(value=user.session.scene), *_scene_examples(user.session.scene))
 
-    demo.load(on_load, None, [ui.chatbot, ui.library, ui.pick, ui.banner, ui.scene, ui.examples, ui.prompt],
-              **QUICK)
+    demo.load(on_load, None, [ui.chatbot, ui.library, ui.pick, ui.banner, ui.scene, ui.examples, ui.prompt,
+                              ui.view], **QUICK)
     demo.unload(keyed(app.close))
 
 

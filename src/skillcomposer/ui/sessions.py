@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..core.errors import SkillComposerError
+from .advice import view_for
 
 log = logging.getLogger(__name__)
 
@@ -54,7 +55,11 @@ class UserSession:
                 self.streamer = self.make_streamer(world)
             elif self._streamer_world is not world:
                 self.streamer.set_world(world)
-                self.streamer.reset_camera()
+                if self._streamer_world is not None and getattr(self._streamer_world, "scene", None) != getattr(
+                        world, "scene", None):  # another scene starts in its own view (ui/scenes.yaml)
+                    self.streamer.set_camera(view_for(getattr(world, "scene", None)), home=True)
+                else:
+                    self.streamer.reset_camera()
             self._streamer_world = world
             return self.streamer
 
