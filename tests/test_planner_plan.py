@@ -304,3 +304,14 @@ def test_a_request_that_names_no_object_asks_for_one_not_for_it(planner):
     r = planner.interpret("feed me", scene("feeding"))
     assert r.program is None and r.question is not None
     assert "Which object should I feed?" in r.question and "'it'" not in r.question
+
+
+@pytest.mark.parametrize("text, pool", [
+    ("Give me something red", {"Cube1", "Crackers", "Apple"}),
+    ("Hand me anything yellow", {"Banana1", "Banana2"}),
+])
+def test_adjectives_after_something_belong_to_it(planner, text, pool):
+    """"something red" is one red object; "red" read as a second phrase handed over two things, the first any."""
+    program, _ = plan(planner, text)
+    grasped = [c.args["name"] for c in program if c.function == "grasp_object"]
+    assert len(grasped) == 1 and grasped[0] in pool, grasped

@@ -89,6 +89,7 @@ def parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
         return part
     np = NP()
     i = _words(toks, i, c, np)
+    i = _postposed(toks, start, i, np)
     i = _comparative_landmark(toks, i, c, np)
     i = _rank_after(toks, i, np)
     i = _post_supers(toks, i, c, np)
@@ -99,6 +100,28 @@ def parse_np(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int]:
     if np.det == "universal":
         np.plural = True
     return np, i
+
+
+# English puts the adjectives of these after them ("something red"); read apart, "red" was a second object
+_POSTPOSED_HEADS = frozenset({"something", "anything", "everything"})
+
+
+def _postposed(toks: list[Tok], start: int, i: int, np: NP) -> int:
+    """"something red", "anything small": colour, size and shape words right after an indefinite pronoun."""
+    if not (start < i <= len(toks) and toks[i - 1].text in _POSTPOSED_HEADS and np.head == ("generic", None)):
+        return i
+    while i < len(toks):
+        t = toks[i]
+        if t.has("color"):
+            np.colors.append(t.value("color"))
+        elif t.has("size"):
+            np.sizes.append(t.value("size"))
+        elif t.has("shape") and not t.has("noun"):
+            np.shapes.append(t.value("shape"))
+        else:
+            break
+        i += 1
+    return i
 
 
 def _partitive(toks: list[Tok], i: int, c: Clause) -> tuple[NP, int] | None:
