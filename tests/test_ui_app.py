@@ -238,3 +238,58 @@ def test_settings_without_an_endpoint_say_what_to_fill_in_on_the_page():
     assert banner is None and app.user("k").session is s
     assert "Base URL" in status and "API key" in status
     assert "SKILLCOMPOSER_" not in status and "--llm" not in status  # neither can be typed into the page
+
+
+# ---- export and import from the page, with the real SQLite library
+
+
+def _real_library_with_a_skill():
+    from skillcomposer.program.model import Call
+    from skillcomposer.skills.library import SkillLibrary
+
+    lib = SkillLibrary(None)
+    for a, b in (("Cube3", "Cube1"), ("Apple", "Cube2"), ("Orange", "Cube1")):
+        lib.add_accepted(f"put {a} on {b}", [Call("grasp_object", {"name": a}), Call("move_to_object", {"name": b}),
+                                             Call("release_object", {})], "objects")
+    lib.relearn()
+    assert lib.macros()
+    return lib
+
+
+def _app_on(lib):
+    return App(Config(), lib, make_session=lambda c, w: FakeSession(c, lib, world=w), make_streamer=FakeStreamer)
+
+
+def test_skills_export_from_the_page_and_import_into_another_library():
+    from skillcomposer.skills.library import SkillLibrary
+
+    source = _real_library_with_a_skill()
+    path, msg = _app_on(source).export_skills()
+    assert "Exported 1 skill" in msg and path.endswith("skills.json")
+    target = SkillLibrary(None)
+    with pytest.raises(ValueError, match="no skills to export yet"):
+        _app_on(target).export_skills()
+    msg = _app_on(target).import_skills(path)
+    assert "Imported 1 skill from skills.json" in msg
+    assert [m.name for m in target.macros()] == [m.name for m in source.macros()]
+
+
+@pytest.mark.parametrize("content, words", [
+    (b"\x89PNG\r\n\x1a\n\x00garbage", "not JSON"),
+    (b'{"format": "something-else", "macros": []}', ""),
+    (b'[1, 2, 3]', ""),
+])
+def test_a_malformed_import_changes_nothing_and_names_the_file_not_the_upload_path(tmp_path, content, words):
+    lib = _real_library_with_a_skill()
+    before = [(m.name, m.description) for m in lib.macros()]
+    upload = tmp_path / "gradio-upload-3f2a" / "my skills.json"
+    upload.parent.mkdir()
+    upload.write_bytes(content)
+    with pytest.raises(ValueError) as e:
+        _app_on(lib).import_skills(str(upload))
+    text = str(e.value)
+    assert text.startswith("nothing imported:") and words in text
+    assert str(upload.parent) not in text
+    assert [(m.name, m.description) for m in lib.macros()] == before
+    with pytest.raises(ValueError, match="choose an exported skills file"):
+        _app_on(lib).import_skills(None)

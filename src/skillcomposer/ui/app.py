@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import logging
 import queue
+import tempfile
 import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, replace
 from html import escape
+from pathlib import Path
 from typing import Any
 
 from ..config import Config, ConfigError, apply_variant, validate_config
@@ -284,6 +286,27 @@ class App:
             raise ValueError("choose a skill to delete first")
         self.library.delete(name)
         return f"Deleted {name}. Programs already run are unaffected; new programs cannot call it."
+
+    def export_skills(self) -> tuple[str, str]:
+        """Write the library to a JSON file for the page to offer as a download: (path, message)."""
+        if not self.library.macros():
+            raise ValueError("no skills to export yet: they are learned from programs you run")
+        folder = Path(tempfile.mkdtemp(prefix="skillcomposer-export-"))
+        path = folder / "skills.json"
+        n = self.library.export(path)
+        return str(path), f"Exported {n} skill{'s' if n != 1 else ''} to skills.json: download it below."
+
+    def import_skills(self, path: str | None) -> str:
+        """Add the skills of an uploaded export file; a bad file changes nothing and says why (by its own name,
+        not the server's upload path)."""
+        if not path:
+            raise ValueError("choose an exported skills file (.json) to import")
+        name = Path(path).name
+        try:
+            names = self.library.import_(path)
+        except ValueError as e:  # LibraryError: foreign, damaged or clashing; the library is unchanged
+            raise ValueError(f"nothing imported: {str(e).replace(str(path), name)}") from None
+        return f"Imported {len(names)} skill{'s' if len(names) != 1 else ''} from {name}: {', '.join(names) or 'none'}."
 
     # ---- settings
 

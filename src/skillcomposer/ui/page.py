@@ -195,6 +195,10 @@ def _library_panel(ui: SimpleNamespace) -> None:
     with gr.Row():
         ui.desc_b = gr.Button("Save description", size="sm", elem_id="sc-save-desc")
         ui.delete_b = gr.Button("Delete skill", size="sm", variant="stop", elem_id="sc-delete")
+    with gr.Row():
+        ui.export_b = gr.Button("Export skills", size="sm", elem_id="sc-export")
+        ui.import_b = gr.UploadButton("Import skills…", file_types=[".json"], size="sm", elem_id="sc-import")
+    ui.export_file = gr.File(label="Exported skills", visible=False, interactive=False, elem_id="sc-export-file")
     ui.lib_status = gr.HTML("", elem_id="sc-lib-status")
 
 
@@ -284,6 +288,17 @@ def _wire_library(app: App, ui: SimpleNamespace) -> None:
         return (m.description if m else ""), (name or "")
 
     ui.pick.change(on_pick, [ui.pick], [ui.desc, ui.new_name], **QUICK)
+
+    def on_export():
+        try:
+            path, msg = app.export_skills()
+        except (ValueError, OSError) as e:
+            return gr.update(visible=False), status_html(f"could not export: {e}", ok=False)
+        return gr.update(value=path, visible=True), status_html(msg)
+
+    ui.export_b.click(on_export, None, [ui.export_file, ui.lib_status], **QUICK)
+    upload = lib_action(lambda keep, f: app.import_skills(getattr(f, "name", f)))
+    ui.import_b.upload(upload, [ui.pick, ui.import_b], outputs, **QUICK)
 
 
 def _wire_settings(app: App, ui: SimpleNamespace) -> None:
