@@ -226,3 +226,28 @@ def test_a_trace_file_that_cannot_be_written_stops_before_any_prompt(tmp_path):
     p = sc("run", "--trace", str(tmp_path / "no" / "t.jsonl"), "Grab the apple", home=tmp_path)
     assert p.returncode == 2 and p.stdout == ""
     assert f"--trace {tmp_path / 'no' / 't.jsonl'}: the folder {tmp_path / 'no'} does not exist" in p.stderr
+
+
+@pytest.mark.parametrize("junk", [
+    completion("Sure! I'd be happy to help. First I will grasp the apple, then lift it."),  # prose
+    completion(json.dumps({"program": "grasp_object(Apple)"})),  # the program as a string
+    completion('{"program": [{"function": "grasp_object", "args": {"name": "Ap'),  # cut off
+    {"id": "c1", "object": "chat.completion", "created": 0, "model": "m",
+     "choices": [{"index": 0, "message": {"role": "assistant", "content": None}, "finish_reason": "length"}]},
+])
+def test_an_endpoint_answering_junk_runs_nothing_and_stores_nothing(tmp_path, junk):
+    """A real HTTP server whose chat completions are well-formed but say no program: every try is read, found
+    wanting and sent back; the world does not move and the library's corpus stays empty."""
+    needs_world()
+    db = tmp_path / "lib.db"
+    with FakeOpenAIServer(lambda body: (200, junk)) as srv:
+        p = sc("run", "--llm", "openai", "--base-url", srv.url, "--model", "m", "--json", "--max-attempts", "2",
+               "--db", str(db), "Grab the apple", home=tmp_path)
+        asked = len(srv.requests)
+    assert p.returncode == 1, p.stderr
+    (line,) = json_lines(p)
+    assert line["accepted"] is False and line["expanded"] is None and asked >= 1
+    assert line["error"] and "\n" not in line["error"]
+    assert line["world"] == _world_initial()
+    listed = sc("skills", "list", "--db", str(db))
+    assert listed.returncode == 0 and "0 programs in the corpus" in listed.stdout
