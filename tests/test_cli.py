@@ -251,3 +251,16 @@ def test_an_endpoint_answering_junk_runs_nothing_and_stores_nothing(tmp_path, ju
     assert line["world"] == _world_initial()
     listed = sc("skills", "list", "--db", str(db))
     assert listed.returncode == 0 and "0 programs in the corpus" in listed.stdout
+
+
+def test_a_model_stopped_by_the_token_cap_is_told_to_raise_max_tokens(tmp_path):
+    """Small local models run into --max-tokens while repeating calls; "rephrase the request" cannot help."""
+    needs_world()
+    cut = completion('{"program": [{"function": "grasp_object", "args": {"name": "Apple"}}, {"function": "gra')
+    cut["choices"][0]["finish_reason"] = "length"
+    with FakeOpenAIServer(lambda body: (200, cut)) as srv:
+        p = sc("run", "--llm", "openai", "--base-url", srv.url, "--model", "m", "--json", "--max-attempts", "2",
+               "Grab the apple", home=tmp_path)
+    (line,) = json_lines(p)
+    assert p.returncode == 1 and line["expanded"] is None
+    assert "token limit: raise --max-tokens" in line["error"], line["error"]

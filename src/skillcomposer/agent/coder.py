@@ -64,4 +64,5 @@ class LLMCoder:
             if not obj.get("program") and isinstance(q, str) and q.strip():
                 refusal = q.strip()
         return CoderReply(text=reply.text, tool_calls=reply.tool_calls, refusal=refusal, usage=reply.usage,
-                          llm_seconds=reply.seconds, messages=msgs, mode=reply.mode)
+                          llm_seconds=reply.seconds, messages=msgs, mode=reply.mode,
+                          cut_off=getattr(reply, "cut_off", False))

@@ -223,8 +223,10 @@ class GenerateTestLoop:
         tr.key = key
         ask.progress.record(key, Seen(tr.attempt, None))
         if parsed.program is None:
-            tr.parse_error = parsed.error
-            tr.feedback = f"your answer could not be read as a program: {parsed.error}"
+            # a model stopped by the token cap is not helped by rephrasing: its user must raise the cap
+            cap = " (the model stopped at its token limit: raise --max-tokens)" if getattr(reply, "cut_off", False) else ""
+            tr.parse_error = parsed.error + cap
+            tr.feedback = f"your answer could not be read as a program: {parsed.error}{cap}"
             return None
         program = parsed.program
         tr.program = program_to_json(program)

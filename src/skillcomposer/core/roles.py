@@ -56,6 +56,7 @@ class CoderReply:
     llm_seconds: float = 0.0
     messages: list[dict[str, Any]] = field(default_factory=list)  # what was sent, for the trace
     mode: str | None = None  # how the model's answer was constrained (json_schema, json_object, tools, text)
+    cut_off: bool = False  # the model stopped at its completion token cap, so the text may be unfinished
 
 
 @dataclass

@@ -17,6 +17,7 @@ class ChatReply:
     usage: Usage = field(default_factory=Usage)
     seconds: float = 0.0  # wall time waiting for the model
     mode: str = "text"  # json_schema | json_object | tools | grammar (in-process llama.cpp) | text
+    cut_off: bool = False  # the model stopped at the completion token cap (finish_reason "length")
 
 
 class LLMError(SkillComposerError, RuntimeError):

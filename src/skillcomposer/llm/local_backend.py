@@ -85,5 +85,5 @@ class LocalChatModel:
         text = (choice.get("content") or "").strip()
         return ChatReply(text=text, tool_calls=None,
                          usage=Usage(u.get("prompt_tokens", 0), u.get("completion_tokens", 0)),
-                         seconds=seconds, mode=mode)
+                         seconds=seconds, mode=mode, cut_off=out["choices"][0].get("finish_reason") == "length")
 

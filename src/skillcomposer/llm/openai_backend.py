@@ -75,6 +75,7 @@ class OpenAIChatModel:
                     for tc in msg.tool_calls
                     if getattr(tc, "function", None) is not None
                 ]
+            cut_off = getattr(resp.choices[0], "finish_reason", None) == "length"
             u = getattr(resp, "usage", None)
             usage = Usage(int(getattr(u, "prompt_tokens", 0) or 0), int(getattr(u, "completion_tokens", 0) or 0))
             if not isinstance(text, str):
@@ -82,7 +83,8 @@ class OpenAIChatModel:
         except (AttributeError, IndexError, KeyError, TypeError, ValueError):
             raise LLMError(f"LLM endpoint {self.endpoint} sent a reply that is not a chat completion: check the "
                            f"server {_FIX}", endpoint=self.endpoint, kind="bad_reply") from None
-        return ChatReply(text=text, tool_calls=calls or None, usage=usage, seconds=seconds, mode=mode)
+        return ChatReply(text=text, tool_calls=calls or None, usage=usage, seconds=seconds, mode=mode,
+                         cut_off=cut_off)
 
     # ---- internals ---------------------------------------------------------------------------------------
 
