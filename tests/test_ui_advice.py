@@ -33,3 +33,13 @@ def test_every_scene_starts_in_a_preset_view_the_page_offers():
     for scene in SCENES:
         assert advice.view_for(scene) in PRESET_NAMES, scene
     assert advice.view_for("feeding") == "side" and advice.view_for(None) == "front"
+
+
+def test_the_suggested_example_is_something_the_arm_can_pick_up():
+    class InfoWorld:  # a get_info() in the ARCHITECTURE.md shape, surface first
+        def get_info(self):
+            return {"objects": [{"name": "Plate", "graspable": False}, {"name": "Peach", "graspable": True}]}
+
+    names = advice.object_names(InfoWorld())
+    assert names == ["Peach", "Plate"]
+    assert "pick up the Peach" in advice.rephrase_tip("do it", names)

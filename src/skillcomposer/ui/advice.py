@@ -19,13 +19,11 @@ WENT_WRONG = "Something went wrong."
 NOT_DONE = "Not done."
 ASKED = "A question first:"
 MAX_NAMES = 16  # a longer list buries the suggestion (Feeding has 14 objects)
+DEFAULT_VIEW = "front"
 
 # A sentence that ends in a question mark: "Which banana do you mean: Banana2 or Banana1? (I understood ...)".
 # A quoted '...?' inside a refusal is the user's own text, not a question back.
 _QUESTION_END = re.compile(r"\?(\s|$)")
-
-
-DEFAULT_VIEW = "front"
 
 
 @functools.cache
@@ -49,8 +47,14 @@ def is_question(text: str | None) -> bool:
 
 
 def object_names(world: Any) -> list[str]:
-    """The scene's object names in the world's own order (empty when the world cannot say)."""
+    """The scene's object names, those the arm can pick up first (the example names the first), else in the
+    world's own order; empty when the world cannot say."""
     try:
+        info = world.get_info() if hasattr(world, "get_info") else None
+        if info is not None:
+            objs = info.get("objects", [])
+            return [o["name"] for o in objs if o.get("graspable", True)] + [
+                o["name"] for o in objs if not o.get("graspable", True)]
         return list(world.state().get("objects", {}))
     except Exception:  # noqa: BLE001 -- advice must never turn a reply into a crash
         return []
