@@ -192,11 +192,11 @@ class App:
         learned = [m for m in (self.macro(n) for n in res.learned) if m is not None]
         error = tip = None
         title = advice.WENT_WRONG
-        names = advice.object_names(session.world)
         if res.refusal:
+            names = advice.object_names(session.world)
             title, error, tip = advice.refusal_reply(res.prompt, res.refusal, names)
         elif res.error:
-            error, tip = res.error, advice.failure_tip(res, names)
+            error, tip = res.error, advice.failure_tip(res, advice.object_names(session.world))
         summary = res.summary if res.summary and res.summary not in (res.error, res.refusal) else None
         msg = chat.reply_message(summary=summary, program=res.program, skills=skills, expanded=res.expanded,
                                  learned=learned, error=error, what_to_try=tip, executed=res.executed,
