@@ -315,3 +315,11 @@ def test_adjectives_after_something_belong_to_it(planner, text, pool):
     program, _ = plan(planner, text)
     grasped = [c.args["name"] for c in program if c.function == "grasp_object"]
     assert len(grasped) == 1 and grasped[0] in pool, grasped
+
+
+@pytest.mark.parametrize("text", ["Wipe his face with the napkin", "Hold the spoon in front of his face",
+                                  "Give their cup to the person"])
+def test_a_possessive_reads_like_the(planner, text):
+    """"his face" was "I don't understand the word 'his'" unless the lexicon listed the phrase ("his mouth")."""
+    program, _ = plan(planner, text, env="feeding")
+    assert program

@@ -117,7 +117,7 @@ stopwords: [please, robot, can, you, could, would, kindly, now, just, also, too,
   straight, directly, exactly, about, around, approximately, roughly, some, up, from there, there, here, do]
 
 determiners:
-  definite: [the, this, that, these, those]
+  definite: [the, this, that, these, those, his, their, my, your]  # a possessive picks one thing as "the" does
   indefinite: [a, an, any, some, one]
   universal: [all, every, each, both, all of the, all the, every single]
 
