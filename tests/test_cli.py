@@ -264,3 +264,17 @@ def test_a_model_stopped_by_the_token_cap_is_told_to_raise_max_tokens(tmp_path):
     (line,) = json_lines(p)
     assert p.returncode == 1 and line["expanded"] is None
     assert "token limit: raise --max-tokens" in line["error"], line["error"]
+
+
+def test_run_in_a_scene_file_of_ones_own(tmp_path):
+    from test_sim_scene_file import own_scene
+
+    path = own_scene(tmp_path, rename={"Cube1": "RedBlock"})
+    p = sc("run", "--scene", str(path), "--json", "Put the apple on the red block", home=tmp_path)
+    assert p.returncode == 0, p.stderr
+    (line,) = json_lines(p)
+    assert line["world"]["objects"]["Apple"]["resting_on"] == "RedBlock"
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("- not\n- a scene\n")
+    p = sc("run", "--scene", str(broken), "Grab the apple", home=tmp_path)
+    assert p.returncode == 2 and p.stdout == "" and f"scene file {broken}: not a scene" in p.stderr

@@ -124,3 +124,13 @@ def test_a_db_path_that_cannot_be_a_library_file_is_a_config_error(tmp_path):
         cfg({"db": str(tmp_path)})
     cfg({"db": str(tmp_path / "lib.db")})  # a new file in a folder that exists is fine
     assert not (tmp_path / "lib.db").exists()  # checking it creates nothing
+
+
+def test_a_scene_is_a_built_in_name_or_a_scene_file_that_exists(tmp_path):
+    with pytest.raises(ConfigError, match=f"scene file {tmp_path / 'none.yaml'} does not exist"):
+        cfg({"scene": str(tmp_path / "none.yaml")})
+    with pytest.raises(ConfigError, match="or a scene file FILE.yaml"):
+        cfg({"scene": "kitchen"})
+    own = tmp_path / "mine.yaml"
+    own.write_text("scene: mine\n")
+    assert cfg({"scene": str(own)}).scene == str(own)  # its contents are checked when it is built

@@ -52,3 +52,14 @@ def test_the_try_row_follows_the_tabs_scene():
     assert "cube" not in offered.lower() and "strawberry" in offered.lower(), offered
     view = next(b for b in built.blocks.values() if getattr(b, "elem_id", None) == "sc-view")
     assert view.value == "side"  # from the front the arm hides the person
+
+
+def test_a_scene_file_is_offered_beside_the_built_in_scenes():
+    lib = FakeLibrary()
+    app = App(Config(scene="/somewhere/my_table.yaml"), lib, make_session=lambda c, w: FakeSession(c, lib, world=w),
+              make_streamer=FakeStreamer)
+    built = page.build(app)
+    dropdown = next(b for b in built.blocks.values() if getattr(b, "elem_id", None) == "sc-scene")
+    names = [c[0] if isinstance(c, tuple) else c for c in dropdown.choices]
+    assert names[:3] == ["objects", "feeding", "bananas"] and "/somewhere/my_table.yaml" in names
+    assert dropdown.value == "/somewhere/my_table.yaml"

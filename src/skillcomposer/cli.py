@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from .bench import cli as bench_cli
-from .config import SCENES, VARIANTS, ConfigError, add_llm_arguments, config_from_args
+from .config import SCENES, VARIANTS, ConfigError, add_llm_arguments, config_from_args, scene_arg
 from .core.errors import UsageError
 from .llm.base import LLMError
 from .skills import cli as skills_cli
@@ -33,7 +33,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND")
     run = sub.add_parser("run", help="run prompts in one session and print the results",
                          description="Run the prompts in order in one session (one world, one library).")
-    run.add_argument("--scene", choices=SCENES, default=None, help="scene (default objects)")
+    run.add_argument("--scene", type=scene_arg, default=None, metavar="{" + ",".join(SCENES) + "} or FILE.yaml",
+                     help="scene (default objects), or a scene file of your own in the format of "
+                          "src/skillcomposer/sim/scenes/objects.yaml")
     run.add_argument("--variant", choices=tuple(VARIANTS), default=None,
                      help="ablation system: coder, coder+eval, coder+stitch or full (default)")
     run.add_argument("--db", default=None, help="skill library SQLite file (persists between runs)")

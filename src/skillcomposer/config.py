@@ -19,6 +19,7 @@ from .core.errors import SkillComposerError
 
 BACKENDS = ("offline", "openai", "local")
 SCENES = ("objects", "feeding", "bananas")
+SCENE_FILE_SUFFIXES = (".yaml", ".yml")  # a scene of one's own, in the format of sim/scenes/objects.yaml
 # The paper's four ablation systems: (evaluator on, learning on).
 VARIANTS: dict[str, tuple[bool, bool]] = {
     "coder": (False, False),
@@ -241,10 +242,33 @@ def validate_config(cfg: Config) -> None:
         raise ConfigError(f"--evaluator {loop.evaluator_policy!r}: use one of {', '.join(EVALUATOR_POLICIES)}")
     if loop.learn_mode not in LEARN_MODES:
         raise ConfigError(f"loop.learn_mode {loop.learn_mode!r}: use one of {', '.join(LEARN_MODES)}")
-    if cfg.scene not in SCENES:
-        raise ConfigError(f"unknown scene {cfg.scene!r}: use one of {', '.join(SCENES)}")
+    check_scene(cfg.scene)
     _check_int(cfg.seed, "seed", lo=0)
     _check_db(cfg.db_path)
+
+
+def is_scene_file(scene: Any) -> bool:
+    return isinstance(scene, str) and scene.lower().endswith(SCENE_FILE_SUFFIXES)
+
+
+def check_scene(scene: Any) -> None:
+    """A built-in scene's name, or a scene file that exists (its contents are checked when it is built)."""
+    if scene in SCENES:
+        return
+    if is_scene_file(scene):
+        if not Path(scene).expanduser().is_file():
+            raise ConfigError(f"scene file {scene} does not exist")
+        return
+    raise ConfigError(f"unknown scene {scene!r}: use one of {', '.join(SCENES)}, or a scene file FILE.yaml "
+                      "(the format of src/skillcomposer/sim/scenes/objects.yaml)")
+
+
+def scene_arg(value: str) -> str:
+    """argparse type for --scene: a built-in name or a FILE.yaml (whose existence config checks)."""
+    if value in SCENES or is_scene_file(value):
+        return value
+    raise argparse.ArgumentTypeError(f"invalid choice: {value!r} (choose from {', '.join(map(repr, SCENES))}, "
+                                     "or a scene file FILE.yaml)")
 
 
 def _check_db(db_path: Any) -> None:

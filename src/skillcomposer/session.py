@@ -12,7 +12,7 @@ from .agent.events import LoopEvent, OnEvent, no_events
 from .agent.factory import make_roles
 from .agent.loop import AttemptTrace, Checks, GenerateTestLoop, LoopOutcome, describe_failure
 from .agent.summarizer import plain_summary
-from .config import SCENES, Config, ConfigError
+from .config import Config, ConfigError, check_scene
 from .core.results import RunResult
 from .core.roles import Roles, Turn, Usage
 from .core.world import WorldLike
@@ -223,8 +223,7 @@ class Session:
         """A fresh scene (the current one unless `scene` is given); the conversation and undo stack start over.
         The library is kept: skills outlive scenes."""
         if scene is not None and scene != self.scene:
-            if scene not in SCENES:
-                raise ConfigError(f"unknown scene {scene!r}: use one of {', '.join(SCENES)}")
+            check_scene(scene)
             self.world = self._world_factory(scene, self.config.seed)
             self.scene = scene
         else:

@@ -9,7 +9,7 @@ import socket
 import sys
 from collections.abc import Callable
 
-from ..config import SCENES, VARIANTS, Config, add_llm_arguments, config_from_args
+from ..config import SCENES, VARIANTS, Config, add_llm_arguments, config_from_args, scene_arg
 from ..core.errors import UsageError
 from ..sim.render import select_gl_backend
 
@@ -31,7 +31,8 @@ def register(subparsers, study_loader: StudyLoader | None = None) -> None:
     p.add_argument("--auth", default=None, metavar="USER:PASS",
                    help=f"ask for this user name and password before serving the page (default: ${AUTH_ENV}); "
                    "use it whenever --host exposes the page to the network")
-    p.add_argument("--scene", choices=SCENES, default=None, help="scene a new tab starts in (default objects)")
+    p.add_argument("--scene", type=scene_arg, default=None, metavar="{" + ",".join(SCENES) + "} or FILE.yaml",
+                   help="scene a new tab starts in (default objects), or a scene file of your own")
     p.add_argument("--variant", choices=tuple(VARIANTS), default=None, help="ablation system (default full)")
     p.add_argument("--db", default=None, help="skill library SQLite file (default: in memory, lost on exit)")
     p.add_argument("--seed", type=int, default=None, help="scene seed (default 0)")

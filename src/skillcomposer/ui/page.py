@@ -149,7 +149,8 @@ def _manual_controls(ui: SimpleNamespace, cfg: Config) -> None:
             ui.close_b = gr.Button("Close gripper", size="sm", elem_id="sc-close")
             ui.home_b = gr.Button("Home", size="sm", elem_id="sc-home")
         with gr.Row():
-            ui.scene = gr.Dropdown(list(SCENES), value=cfg.scene, label="Scene", scale=2, elem_id="sc-scene")
+            scenes = list(SCENES) + ([cfg.scene] if cfg.scene not in SCENES else [])  # a --scene FILE.yaml
+            ui.scene = gr.Dropdown(scenes, value=cfg.scene, label="Scene", scale=2, elem_id="sc-scene")
             ui.reset_b = gr.Button("Reset scene", size="sm", scale=1, elem_id="sc-reset")
             ui.undo_b = gr.Button("Undo last program", size="sm", scale=1, elem_id="sc-undo")
         ui.manual_status = gr.HTML("", elem_id="sc-manual-status")
