@@ -166,7 +166,8 @@ def _chat_box(ui: SimpleNamespace, scene: str) -> None:
                                max_lines=4)
         ui.send = gr.Button("Send", variant="primary", scale=1, elem_id="sc-send")
     # A Dataset, not gr.Examples: its samples follow the tab's scene (Feeding has no cubes to stack).
-    ui.examples = gr.Dataset(components=[ui.prompt], samples=_samples(scene), label="Try", elem_id="sc-try")
+    ui.examples = gr.Dataset(components=[ui.prompt], samples=_samples(scene), label="Try", elem_id="sc-try",
+                             visible=bool(_samples(scene)))  # a scene file of one's own comes with none
 
 
 def _samples(scene: str) -> list[list[str]]:
@@ -180,8 +181,9 @@ def _hint(scene: str) -> str:
 
 def _scene_examples(scene: str) -> tuple[Any, Any, Any]:
     """Updates for the Try row, the prompt's hint and the preset view once a tab shows `scene`."""
-    return gr.Dataset(samples=_samples(scene)), gr.update(placeholder=_hint(scene)), gr.update(
-        value=advice.view_for(scene))
+    samples = _samples(scene)
+    return (gr.Dataset(samples=samples, visible=bool(samples)), gr.update(placeholder=_hint(scene)),
+            gr.update(value=advice.view_for(scene)))
 
 
 def _library_panel(ui: SimpleNamespace) -> None:
