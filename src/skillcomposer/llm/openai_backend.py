@@ -162,7 +162,6 @@ class OpenAIChatModel:
             raise LLMError(f"LLM endpoint {url} sent a reply that is not valid JSON ({_short(e, 80)}): check the "
                            f"server {_FIX}", endpoint=url, kind="bad_reply") from None
 
-
     def _not_found(self, mode: str) -> str:
         """HTTP 404: from the model listing or for a listed model the base URL is wrong (a server's OpenAI API
         is usually under /v1); only for a model the user named can the name be what is wrong."""
