@@ -278,3 +278,12 @@ def test_run_in_a_scene_file_of_ones_own(tmp_path):
     broken.write_text("- not\n- a scene\n")
     p = sc("run", "--scene", str(broken), "Grab the apple", home=tmp_path)
     assert p.returncode == 2 and p.stdout == "" and f"scene file {broken}: not a scene" in p.stderr
+
+
+def test_a_question_back_is_shown_as_a_question(tmp_path):
+    p = sc("run", "--scene", "objects", "Grab the banana", "Grab the torch", home=tmp_path)
+    out = p.stdout.splitlines()
+    assert p.returncode == 1
+    assert out[0].startswith("? Grab the banana") and "Which banana do you mean" in out[1]
+    assert any(x.startswith("✗ Grab the torch") for x in out)
+    assert "the coder did not write a program" not in p.stdout

@@ -25,6 +25,7 @@ from .llm.base import LLMError
 from .skills import cli as skills_cli
 from .study import cli as study_cli
 from .ui import cli as ui_cli
+from .ui.advice import is_question
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -179,7 +180,9 @@ class _Progress:
 
     def result(self, line: dict[str, Any], res) -> None:
         out = self.out
-        mark = "[green]✓[/green]" if line["accepted"] else "[red]✗[/red]"
+        refusal = getattr(res, "refusal", None)  # a question back or a refusal: no program, not a failure
+        asked = is_question(refusal)
+        mark = "[green]✓[/green]" if line["accepted"] else "[yellow]?[/yellow]" if asked else "[red]✗[/red]"
         out.print(f"{mark} [bold]{_esc(line['prompt'])}[/bold]  ({line['attempts']} attempt"
                   f"{'s' if line['attempts'] != 1 else ''})")
         used = set(line.get("skills_used") or [])
@@ -188,10 +191,13 @@ class _Progress:
             tag = " [magenta]\\[skill][/magenta]" if c["function"] in used else ""
             out.print(f"   {i + 1}. {_esc(c['function'])}({_esc(args)}){tag}")
         summary, error = line.get("summary") or "", line.get("error") or ""
-        if summary and summary not in error:  # a refusal or give-up is already the error's text
-            out.print(f"   {_esc(summary)}")
-        if error:
-            out.print(f"   [red]{_esc(error)}[/red]")
+        if refusal:  # the coder's own words; "the coder did not write a program: ..." says it twice
+            out.print(f"   {_esc(refusal)}" if asked else f"   [red]{_esc(refusal)}[/red]")
+        else:
+            if summary and summary not in error:  # a give-up is already the error's text
+                out.print(f"   {_esc(summary)}")
+            if error:
+                out.print(f"   [red]{_esc(error)}[/red]")
         for note in line.get("notes") or []:
             out.print(f"   [yellow]{_esc(note)}[/yellow]")
         for name in line.get("learned") or []:
