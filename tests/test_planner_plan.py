@@ -323,3 +323,12 @@ def test_a_possessive_reads_like_the(planner, text):
     """"his face" was "I don't understand the word 'his'" unless the lexicon listed the phrase ("his mouth")."""
     program, _ = plan(planner, text, env="feeding")
     assert program
+
+
+def test_the_middle_one_is_between_the_others_along_left_right(planner):
+    """"the middle cube" was read as the table's centre, a second destination ("give me the middle banana"
+    asked whether 'me' or 'middle' was meant)."""
+    program, _ = plan(planner, "Move the middle cube 10 cm to the left")
+    assert program[0].function == "grasp_object" and program[0].args["name"] == "Cube3"  # x: Cube1 < Cube3 < Cube2
+    r = planner.interpret("Give me the middle banana", scene("objects"))  # two bananas: no middle one
+    assert r.program is None and r.question is not None and "Banana1" in r.question and "Banana2" in r.question

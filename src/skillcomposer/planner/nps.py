@@ -40,7 +40,17 @@ def np_start(toks: list[Tok], i: int) -> bool:
 
 def np_continues(toks: list[Tok], i: int) -> bool:
     return i < len(toks) and (any(toks[i].has(k) for k in NP_START) or toks[i].has("unknown")
-                              or starts_np_with_dir(toks, i))
+                              or starts_np_with_dir(toks, i) or starts_np_with_middle(toks, i))
+
+
+def starts_np_with_middle(toks: list[Tok], i: int) -> bool:
+    """"the middle banana": the place word for the table's centre between a determiner and a noun is a position
+    adjective (read as a place it was a second destination: "give me the middle banana")."""
+    t = toks[i]
+    if not (t.has("place") and t.value("place") == "table_center" and " " not in t.text):
+        return False
+    nxt = toks[i + 1] if i + 1 < len(toks) else None
+    return i > 0 and toks[i - 1].has("det") and nxt is not None and any(nxt.has(k) for k in HEADS)
 
 
 def starts_np_with_dir(toks: list[Tok], i: int) -> bool:
@@ -186,6 +196,8 @@ def _modifier(toks: list[Tok], i: int, c: Clause, np: NP, negate: list[bool]) ->
         return i + 1, not nxt_np  # "the red one" missing: "the red" -> any red object
     elif starts_np_with_dir(toks, i):
         np.supers.append(["leftmost" if t.value("dir") == "left" else "rightmost", None])
+    elif starts_np_with_middle(toks, i):
+        np.supers.append(["middle", None])
     elif t.has("category") and nxt_np and not t.has("noun") and not (t.has("dish") or toks[i + 1].has("rel")):
         (np.neg_categories if negate[0] else np.categories).append(t.value("category"))
         negate[0] = False

@@ -36,6 +36,12 @@ class Context:
     history_object: str | None = None  # the last object an earlier turn's program touched
 
 
+def _median_x(objs: list[Obj]) -> float:
+    xs = sorted(o.position[0] for o in objs)
+    n = len(xs)
+    return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
+
+
 def _dist2(a: tuple[float, ...], b: tuple[float, ...]) -> float:
     return math.hypot(a[0] - b[0], a[1] - b[1])
 
@@ -186,6 +192,8 @@ class Resolver:
             return sorted(found, key=lambda o: -o.top)
         if key == "lowest":
             return sorted(found, key=lambda o: o.top)
+        if key == "middle":  # along the user's left-right: the one with as many on either side
+            return sorted(found, key=lambda o: abs(o.position[0] - _median_x(found)))
         return found
 
     def _tied(self, ranked: list[Obj], key: str, landmark: Obj | None, n: int) -> list[Obj]:
@@ -199,6 +207,10 @@ class Resolver:
         elif key in ("closest", "farthest"):
             ref = landmark.position if landmark is not None else self.scene.user_point(self.operator_distance)
             measure = lambda o: _dist2(o.position, ref)
+            close = lambda a, b: abs(a - b) <= 0.01
+        elif key == "middle":  # an even number has two middle ones, equally far from the median
+            mid = _median_x(ranked)
+            measure = lambda o: abs(o.position[0] - mid)
             close = lambda a, b: abs(a - b) <= 0.01
         else:
             return []
