@@ -3,11 +3,16 @@ reading of the world says."""
 
 from __future__ import annotations
 
+import copy
+
+import mujoco
 import numpy as np
 import pytest
 
 from skillcomposer.program.model import Call
 from skillcomposer.sim import observe
+from skillcomposer.sim.scenes import feeding as feeding_scene
+from skillcomposer.sim.scenes.builder import build_from_data, load_scene_data
 from skillcomposer.sim.world import World
 
 
@@ -34,7 +39,12 @@ def test_resting_on_reads_the_support_below_and_nothing_for_a_held_object():
     assert observe.resting_on(w, "Cube1") == "Cube2"
 
 
-def test_contacts_between_counts_only_the_two_sets(feeding):
+def test_contacts_between_counts_only_the_two_sets():
+    # Sleeping objects press on nothing (MuJoCo computes no force for them; the person watch reads only the
+    # awake robot and what it holds): the forces between objects and the table are read with sleeping off.
+    data = load_scene_data(feeding_scene.DATA)
+    data["physics"] = {"sleep": False}
+    feeding = World.of_scene(build_from_data(data))
     rig = feeding.rig
     objects = set(rig.object_bodies.values())
     assert observe.contacts_between(feeding, rig.robot_bodies, {rig.person_body}) == 0.0
@@ -55,13 +65,25 @@ def test_get_info_states_the_serve_point_move_to_mouth_aims_at():
     assert "person" not in World("objects").get_info()
 
 
+def _every_contact(w):
+    """The world's contacts as the collision stage finds them with sleeping off: a sleeping object still rests
+    on what it fell asleep on, though MuJoCo skips its contacts while it sleeps."""
+    model = copy.deepcopy(w.model)
+    model.opt.enableflags &= ~int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    data = mujoco.MjData(model)
+    mujoco.mj_copyData(data, model, w.data)
+    mujoco.mj_collision(model, data)
+    return data
+
+
 def _plain_resting_on(w, name):
     """resting_on as a loop over every contact says it (the definition the array reading must keep)."""
     if w.held == name:
         return None
     me, best, best_z = w.rig.object_bodies[name], None, -np.inf
-    for i in range(w.data.ncon):
-        con = w.data.contact[i]
+    data = _every_contact(w)
+    for i in range(data.ncon):
+        con = data.contact[i]
         b1, b2 = int(w.model.geom_bodyid[con.geom1]), int(w.model.geom_bodyid[con.geom2])
         if me not in (b1, b2) or con.dist > 0.002:
             continue

@@ -29,6 +29,7 @@ FEED = [C("grasp_object", name="Cup"), C("move_to_object", name="mouth"), C("rel
 def same_world(a: World, b: World) -> None:
     sa, sb = a.snapshot(), b.snapshot()
     assert np.array_equal(sa.state, sb.state), np.abs(sa.state - sb.state).max()
+    assert sa.sleep.same(sb.sleep)
     assert (sa.held, sa.gripper_open) == (sb.held, sb.gripper_open)
     assert all(np.array_equal(sa.grip_relpose[k], sb.grip_relpose[k]) for k in sa.grip_relpose)
     assert sa.safety == sb.safety

@@ -24,7 +24,7 @@ import numpy as np
 
 from skillcomposer.core.errors import SkillComposerError
 from skillcomposer.core.results import COLLISION_PERSON
-from skillcomposer.sim import grip, observe
+from skillcomposer.sim import grip, observe, sleep
 from skillcomposer.sim.ik import ArmIK, RailFollow, vector_norm
 from skillcomposer.sim.modelcopy import ModelCopies
 from skillcomposer.sim.motion import MAX_JOINT_SPEED, Trajectory
@@ -36,7 +36,7 @@ CHUNK_STEPS = 5          # control updates every 5 physics steps (20 ms at the 4
 FRAME_PERIOD = 1 / 30    # on_step cadence in simulated seconds
 SETTLE_MAX = 0.6         # extra seconds a motion may take to converge on its end point
 OPEN = 0.04              # each finger's opening when fully open (8 cm between the pads)
-_STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
+_STATE_SPEC = sleep.STATE_SPEC  # the state vector; sleep.restore puts it back with the sleep state
 # MuJoCo resets the data itself when these fire (auto-reset); the warning counters are how we notice.
 _BAD = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADQACC)
 
@@ -55,6 +55,7 @@ class Snapshot:
     safety: dict[str, Any]
     contact_types: np.ndarray  # model.geom_contype: which object's hand contacts are off (not in MuJoCo's state)
     squeeze: float | None
+    sleep: sleep.SleepState  # which bodies sleep (not in MuJoCo's state either; sim/sleep.py)
 
 
 @dataclass
@@ -83,6 +84,8 @@ class Body:
         self.seed = seed
         self.model = model
         self.data = mujoco.MjData(model)
+        self._all_awake = sleep.read(self.data)  # a fresh data's: every tree awake
+        self.contacts = sleep.Contacts()  # sleeping bodies' contacts too, for what rests on what
         self._copies = ModelCopies(model)  # the models of this body's forks
         self.info = info
         self.rig = Rig.of(model, info)
@@ -134,15 +137,15 @@ class Body:
             mujoco.mj_getState(self.model, self.data, state, _STATE_SPEC)
             relpose = {n: self.model.eq_data[i].copy() for n, i in self.rig.grip_eq.items()}
             return Snapshot(state, self._held, self._held_offset.copy(), self._open, relpose,
-                            copy.deepcopy(self.safety), self.model.geom_contype.copy(), self._squeeze)
+                            copy.deepcopy(self.safety), self.model.geom_contype.copy(), self._squeeze,
+                            sleep.read(self.data))
 
     def restore(self, snap: Snapshot) -> None:
         with self.lock:
             for n, i in self.rig.grip_eq.items():
                 self.model.eq_data[i] = snap.grip_relpose[n]
             self.model.geom_contype[:] = snap.contact_types
-            mujoco.mj_setState(self.model, self.data, snap.state, _STATE_SPEC)
-            mujoco.mj_forward(self.model, self.data)
+            sleep.restore(self.model, self.data, snap.state, snap.sleep, self._all_awake)
             self._held, self._held_offset, self._open = snap.held, snap.held_offset.copy(), snap.gripper_open
             self._squeeze, self._releasing = snap.squeeze, None
             self.safety = copy.deepcopy(snap.safety)
@@ -230,7 +233,7 @@ class Body:
         name = self._held
         with self.lock:
             if name is not None:
-                grip.end_weld(self.data, self.rig, name)
+                grip.end_weld(self.model, self.data, self.rig, name)
                 grip.hand_contacts_off(self.model, self.rig, name)
                 self._held, self._held_offset, self._releasing = None, np.zeros(3), name
             self._open, self._squeeze = True, None

@@ -22,6 +22,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from skillcomposer.sim import sleep
 from skillcomposer.sim.rig import Rig
 from skillcomposer.sim.scenes.specs import CONTACT_HELD, CONTACT_WORLD
 
@@ -49,17 +50,19 @@ def hand_contacts_off(model: mujoco.MjModel, rig: Rig, name: str) -> None:
 
 def unweld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> None:
     """End the weld and switch the object's hand contacts on again."""
-    end_weld(data, rig, name)
+    end_weld(model, data, rig, name)
     if name in rig.grip_eq:
         _set_type(model, rig, name, CONTACT_HELD, CONTACT_WORLD)
 
 
-def end_weld(data: mujoco.MjData, rig: Rig, name: str) -> None:
+def end_weld(model: mujoco.MjModel, data: mujoco.MjData, rig: Rig, name: str) -> None:
     """End the weld only: a release keeps the hand contacts off while the fingers open, so that pads resting a
-    millimetre inside the object do not kick it as their contacts come back."""
+    millimetre inside the object do not kick it as their contacts come back. The object may sleep again only
+    once it has come to rest on its own (sim/sleep.py restart)."""
     eq = rig.grip_eq.get(name)
-    if eq is not None:
+    if eq is not None and data.eq_active[eq]:
         data.eq_active[eq] = 0
+        sleep.restart(model, data, rig.object_bodies[name])
 
 
 def without_hand_contacts(model: mujoco.MjModel, rig: Rig) -> list[str]:

@@ -10,6 +10,7 @@ import mujoco
 import numpy as np
 
 from skillcomposer.sim.rig import Rig
+from skillcomposer.sim.sleep import Contacts
 from skillcomposer.sim.scenes.person import person_hand_weld
 from skillcomposer.sim.scenes.specs import SceneInfo
 
@@ -26,6 +27,7 @@ class Seen(Protocol):
     data: mujoco.MjData
     rig: Rig
     info: SceneInfo
+    contacts: Contacts  # data.contact with sleeping bodies' contacts included (sim/sleep.py)
 
     @property
     def held(self) -> str | None: ...
@@ -127,8 +129,10 @@ def supports(world: Seen) -> dict[str, str]:
 def _supports(world: Seen, only: int | None) -> dict[str, str]:
     # A support touches the object (within 2 mm) from below (the contact normal, which points from geom1 to
     # geom2, pushes the object up) and has a label; the robot is no support. Among an object's supports the
-    # highest contact wins, the first in contact order on a tie.
-    model, data, rig = world.model, world.data, world.rig
+    # highest contact wins, the first in contact order on a tie. A sleeping object still rests where it fell
+    # asleep, but MuJoCo skips its contacts: they are read with every body counted awake.
+    model, rig = world.model, world.rig
+    data = world.contacts.of(model, world.data)
     n = data.ncon
     if n == 0:
         return {}

@@ -6,7 +6,8 @@ in the real world only repeats the work. A `Tape` forks the world and keeps, whi
   - `frames`: what a camera needs to draw (time, positions, mocap) after every 20 ms control chunk (STREAM_FPS
     of simulated time), and once after every call;
   - the trajectory samples a `Recorder` on the real world would have taken (a branch of it rides on the fork);
-  - `final`: the fork's exact end state (a World Snapshot: physics state, grasp welds, what is held, safety log),
+  - `final`: the fork's exact end state (a World Snapshot: physics state, which bodies sleep, grasp welds, what is
+    held, safety log),
     and the run's per-call results.
 `adopt(world, tape, on_step)` then plays the frames into the real world (calling `on_step` after each, so the UI's
 pacer shows them at real speed and its streamer draws them), restores the exact final state, hands the samples
@@ -92,9 +93,9 @@ def tape_for(world) -> Tape | None:
 
 
 def starts_at(world, snap) -> bool:
-    """Whether `world` is exactly in the snapshot's state (physics, welds, what is held)."""
+    """Whether `world` is exactly in the snapshot's state (physics, sleeping bodies, welds, what is held)."""
     now = world.snapshot()
-    return (np.array_equal(now.state, snap.state) and now.held == snap.held
+    return (np.array_equal(now.state, snap.state) and now.sleep.same(snap.sleep) and now.held == snap.held
             and now.gripper_open == snap.gripper_open and np.array_equal(now.held_offset, snap.held_offset)
             and now.grip_relpose.keys() == snap.grip_relpose.keys()
             and all(np.array_equal(now.grip_relpose[k], v) for k, v in snap.grip_relpose.items()))

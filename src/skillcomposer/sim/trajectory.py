@@ -82,8 +82,11 @@ def sample(world: World) -> State:
 
 def touching_person(world: World) -> list[str]:
     """Names of the objects (and "robot") in contact with the person's body at this instant."""
-    model, data, rig = world.model, world.data, world.rig
-    if rig.person_body is None or data.ncon == 0:
+    model, rig = world.model, world.rig
+    if rig.person_body is None:
+        return []
+    data = world.contacts.of(model, world.data)  # an object asleep against the person touches them too
+    if data.ncon == 0:
         return []
     bodies = model.geom_bodyid[data.contact.geom[: data.ncon]]
     first = bodies[:, 0] == rig.person_body

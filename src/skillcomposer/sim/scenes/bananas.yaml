@@ -4,6 +4,12 @@
 scene: bananas
 scale: 0.6
 origin_unity: [-1.19, -0.43]
+# Physics settings (sim/scenes/specs.py PhysicsSpec). Sleeping (sim/sleep.py): an object left at rest, its
+# velocities under sleep_tolerance (m/s) for 10 steps, stops being simulated and loses its contacts with the table
+# until something awake touches it; most objects rest most of the time, and an idle one cost contacts and solver
+# rows every 4 ms step (73 % of a prompt's own CPU was mj_step; docs/results/speed.md). Snapshots, forks and the
+# dry run's tape carry the sleep state, and what rests on what is read with sleeping bodies' contacts included.
+physics: {sleep: true, sleep_tolerance: 0.001}
 table: {height: 0.75, x_range: [-0.5, 0.45], y_range: [-0.24, 0.30]}
 # The Panda on a rail along the far edge, facing the user, as in the Objects scene (see objects.yaml: a fixed
 # base at the table's left end reaches neither the right end nor the floor past it).

@@ -32,6 +32,7 @@ from skillcomposer.sim.scenes.specs import (
     TABLE_BODY,
     BuiltScene,
     ObjectSpec,
+    PhysicsSpec,
     RailSpec,
     Region,
     SceneInfo,
@@ -76,7 +77,8 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
     th = float(table["height"])
     spec = mujoco.MjSpec()
     spec.modelname = data["scene"]
-    _options(spec)
+    physics = _physics(data.get("physics") or {})
+    _options(spec, physics)
     _world(spec, data, th)
     base, rail = _robot(spec, data["robot"], th)
     objects = tuple(_object_spec(o) for o in data["objects"])
@@ -108,11 +110,22 @@ def build_from_data(data: dict[str, Any], seed: int = 0) -> BuiltScene:
         objects=objects, workspace_lo=ws_lo, workspace_hi=ws_hi, robot_base=base,
         home_q=home_q, person=person, scale=scale, initial_positions=initial, rail=rail,
         layout_area=layout, drop_zones=drops,
-        hand_contacts_off_while_held=bool(data.get("grip", {}).get("hand_contacts_off_while_held", False)))
+        hand_contacts_off_while_held=bool(data.get("grip", {}).get("hand_contacts_off_while_held", False)),
+        physics=physics)
     return BuiltScene(spec, model, info)
 
 
-def _options(spec: mujoco.MjSpec) -> None:
+def _physics(raw: dict[str, Any]) -> PhysicsSpec:
+    unknown = sorted(set(raw) - {"sleep", "sleep_tolerance"})
+    if unknown:
+        raise ValueError(f"scene data physics: unknown settings {unknown}; known: sleep, sleep_tolerance")
+    tolerance = float(raw.get("sleep_tolerance", PhysicsSpec.sleep_tolerance))
+    if not tolerance > 0:
+        raise ValueError(f"scene data physics: sleep_tolerance must be positive, got {tolerance}")
+    return PhysicsSpec(sleep=bool(raw.get("sleep", False)), sleep_tolerance=tolerance)
+
+
+def _options(spec: mujoco.MjSpec, physics: PhysicsSpec) -> None:
     # 4 ms steps with implicitfast integration are stable for these grasps and keep a pick-and-place well
     # above 15x real time (see benchmarks/sim_speed.py).
     spec.option.timestep = 0.004
@@ -120,6 +133,9 @@ def _options(spec: mujoco.MjSpec) -> None:
     # Elliptic cones with a raised impedance ratio make friction grasps stick instead of creeping.
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.impratio = 10
+    if physics.sleep:
+        spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_SLEEP
+        spec.option.sleep_tolerance = physics.sleep_tolerance
     spec.visual.global_.offwidth = 1280
     spec.visual.global_.offheight = 960
     spec.visual.headlight.ambient = [0.3, 0.3, 0.3]

@@ -110,6 +110,16 @@ class RailSpec:
 
 
 @dataclass(frozen=True)
+class PhysicsSpec:
+    """Scene data `physics:`. `sleep`: MuJoCo's sleeping islands (sim/sleep.py); a body whose velocities stay under
+    `sleep_tolerance` (m/s, MuJoCo's default 0.001) for 10 steps stops being simulated until something awake
+    touches it. Off where the scene data does not ask for it, as in MuJoCo."""
+
+    sleep: bool = False
+    sleep_tolerance: float = 0.001
+
+
+@dataclass(frozen=True)
 class SceneInfo:
     """Everything about a built scene that is not in the MjModel itself."""
 
@@ -133,6 +143,7 @@ class SceneInfo:
     # are off while its weld holds (sim/grip.py). Off by default: it moves a held object by the fraction of a
     # millimetre the pads' squeeze pushed it off its welded pose, and that changed an outcome (docs/results/speed.md).
     hand_contacts_off_while_held: bool = False
+    physics: PhysicsSpec = PhysicsSpec()
 
     def object(self, name: str) -> ObjectSpec:
         for o in self.objects:
