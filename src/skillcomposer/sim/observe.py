@@ -10,9 +10,9 @@ import mujoco
 import numpy as np
 
 from skillcomposer.sim.rig import Rig
-from skillcomposer.sim.sleep import Contacts
 from skillcomposer.sim.scenes.person import person_hand_weld
 from skillcomposer.sim.scenes.specs import SceneInfo
+from skillcomposer.sim.sleep import Contacts
 
 FRAME = "x: user's right, y: away from user, z: up; metres"
 _SIGNS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
