@@ -222,8 +222,8 @@ class Body:
             self.data.ctrl[self.rig.gripper_act] = self._squeeze
         self._squeeze = None
 
-    def release(self, on_step: Callable[[], None] | None, hold: float, opening_per_finger: float = OPEN,
-                until: Callable[[], bool] | None = None) -> Interrupt | None:
+    def release(self, on_step: Callable[[], None] | None, hold: float,
+                opening_per_finger: float = OPEN) -> Interrupt | None:
         """Let go of what the fingers hold, open them and wait `hold` seconds. Nothing is held from the moment the
         weld ends (as the seed's release detaches the object). Its contacts with the hand stay off until the
         fingers have opened: pads resting a millimetre inside it, opening one a little before the other, spun it
@@ -239,7 +239,7 @@ class Body:
             self._open, self._squeeze = True, None
             self.data.ctrl[self.rig.gripper_act] = min(OPEN, opening_per_finger)
         try:
-            return self.follow(None, on_step, hold=hold, until=until)
+            return self.follow(None, on_step, hold=hold)
         finally:
             with self.lock:
                 if self._releasing is not None:
@@ -290,9 +290,8 @@ class Body:
         return self.data.qpos[self.rig.arm_qpos].copy()
 
     def follow(self, traj: Trajectory | None, on_step: Callable[[], None] | None, hold: float = 0.0,
-               settle: bool = True, until: Callable[[], bool] | None = None) -> Interrupt | None:
-        """Track a joint trajectory (or just hold the current targets for `hold` seconds, or until `until()`
-        says after a control chunk that the state has settled: sim/settle.py)."""
+               settle: bool = True) -> Interrupt | None:
+        """Track a joint trajectory (or just hold the current targets for `hold` seconds)."""
         m, d, rig = self.model, self.data, self.rig
         dt_chunk = CHUNK_STEPS * m.opt.timestep
         t = 0.0
@@ -317,9 +316,8 @@ class Body:
                     return stop
                 if self.recorder is not None:
                     self.recorder.tick(self)
-                settled = (t >= end and (traj is None or (
+                settled = t >= end and (traj is None or (
                     vector_norm(tcp - traj.points[-1]) < 0.002 and np.abs(d.qvel[rig.arm_dof]).max() < 0.05))
-                    or (until is not None and until()))
             if on_step is not None and d.time >= next_frame:
                 next_frame = d.time + FRAME_PERIOD
                 on_step()

@@ -28,7 +28,6 @@ from skillcomposer.core.results import (
     success,
 )
 from skillcomposer.sim import handover, observe
-from skillcomposer.sim.settle import Settled
 from skillcomposer.sim.carry import OnStep, interrupted, move, resolve, support_below, unknown
 from skillcomposer.sim.grasp_probe import (
     MAX_OPENING,
@@ -325,4 +324,4 @@ def close_gently(world: Body, width: float, squeeze: float, on_step: OnStep) -> 
         if stop is not None:
             return stop
     world.close_fingers(target)
-    return world.follow(None, on_step, hold=0.4, until=Settled(world))  # squeezed in as far as it goes
+    return world.follow(None, on_step, hold=0.4)

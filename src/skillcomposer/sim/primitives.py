@@ -34,7 +34,6 @@ from skillcomposer.sim.carry import (
 )
 from skillcomposer.sim.grasp import close_gently, grasp_object
 from skillcomposer.sim.motion import Trajectory, plan_joints
-from skillcomposer.sim.settle import Settled
 
 if TYPE_CHECKING:
     from skillcomposer.program.model import Call
@@ -156,14 +155,14 @@ def release_object(world: Body, on_step: OnStep, lift_before_release: bool, lift
     # the plate (replay prompt 31). Fully open once the hand has backed off.
     with world.lock:
         wide = observe.gripper_opening(world) / 2 + RELEASE_CLEARANCE
-    stop = world.release(on_step, hold=0.5, opening_per_finger=wide, until=Settled(world, name, opening=True))
+    stop = world.release(on_step, hold=0.5, opening_per_finger=wide)
     if stop is not None:
         return interrupted(fn, stop)
     fail = handover.retreat(world, fn, on_step, move, otherwise_up=0.08)  # away from the person if near
     world.open_fingers()
     if fail:
         return fail
-    stop = world.follow(None, on_step, hold=0.3, until=Settled(world, name, opening=True))
+    stop = world.follow(None, on_step, hold=0.3)
     if stop is not None:
         return interrupted(fn, stop)
     with world.lock:

@@ -23,7 +23,6 @@ import numpy as np
 _ARRAYS = ("tree_asleep", "tree_awake", "body_awake", "body_awake_ind", "parent_awake_ind", "dof_awake_ind")
 _COUNTS = ("ntree_awake", "nbody_awake", "nparent_awake", "nv_awake")
 STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION
-SLEEP_FLAG = int(mujoco.mjtEnableBit.mjENBL_SLEEP)
 
 
 @dataclass(frozen=True)
