@@ -49,11 +49,6 @@ def write(data: mujoco.MjData, s: SleepState) -> None:
         setattr(data, name, value)
 
 
-def awake(model: mujoco.MjModel) -> SleepState:
-    """Every tree awake (what a fresh MjData holds)."""
-    return read(mujoco.MjData(model))
-
-
 def restore(model: mujoco.MjModel, data: mujoco.MjData, state: np.ndarray, sleep: SleepState,
             all_awake: SleepState) -> None:
     """Put the physics state and the sleep state back into `data` (any data of this model: the world's own or a
@@ -96,7 +91,3 @@ def restart(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> None:
     tree = model.body_treeid[body]
     if data.tree_asleep[tree] < 0:
         data.tree_asleep[tree] = -(1 + mujoco.mjMINAWAKE)
-
-
-def body_asleep(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> bool:
-    return data.ntree_awake < model.ntree and data.tree_asleep[model.body_treeid[body]] >= 0
