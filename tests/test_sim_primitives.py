@@ -236,15 +236,20 @@ def test_utensil_grasp_closes_both_fingers_before_the_grip_holds(feeding):
     assert feeding.info.object("Knife").grasp_assist is None
     eq = feeding.rig.grip_eq["Knife"]
     seen = []
+    weld = feeding.grip
 
-    def watch():  # the grip weld must not be on before both fingers touch the knife
-        if feeding.data.eq_active[eq]:
-            seen.append(all(observe.finger_contacts(feeding, "Knife")))
+    def gripping(name):  # read as the weld comes on: once it holds, the hand contacts may be off (sim/grip.py)
+        seen.append((name, all(observe.finger_contacts(feeding, name))))
+        weld(name)
 
-    res = feeding.execute(C("grasp_object", name="Knife", lift_height=0.1), on_step=watch)
+    feeding.grip = gripping
+    try:
+        res = feeding.execute(C("grasp_object", name="Knife", lift_height=0.1))
+    finally:
+        del feeding.grip
     assert res.ok, res
     assert "assist" not in res.info
-    assert seen and seen[0], "the grip weld came on before both fingers touched"
+    assert seen == [("Knife", True)], "the grip weld came on before both fingers touched"
     assert feeding.data.eq_active[eq] and feeding.data.eq_active.sum() == 1
     assert feeding.execute(C("release_object")).ok
     assert not feeding.data.eq_active.any()
