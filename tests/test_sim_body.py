@@ -32,16 +32,17 @@ def consistent(w: World) -> None:
     assert w.state()["gripper"]["holding"] == w.held
 
 
-def cut_world(module) -> World:
-    """The scene with a held object's hand contacts switched off while its weld holds (the scene option)."""
+def cut_world(module, cut: bool = True) -> World:
+    """The scene with a held object's hand contacts switched off while its weld holds (the scene option, on in the
+    built-in scenes), or with `cut=False` kept on (the pads press on a held object as well)."""
     data = load_scene_data(module.DATA)
-    data["grip"] = {"hand_contacts_off_while_held": True}
+    data["grip"] = {"hand_contacts_off_while_held": cut}
     return World.of_scene(build_from_data(data))
 
 
-@pytest.fixture(scope="module", params=["default", "cut"])
+@pytest.fixture(scope="module", params=["pads", "cut"])
 def objects(request):
-    return World("objects") if request.param == "default" else cut_world(objects_scene)
+    return cut_world(objects_scene, cut=request.param == "cut")
 
 
 @pytest.fixture(scope="module")
@@ -162,7 +163,7 @@ def test_a_weld_the_body_did_not_make_is_reported(world):
 
 def test_without_the_option_a_held_object_keeps_its_pad_contacts(objects):
     if objects.info.hand_contacts_off_while_held:
-        pytest.skip("the option is on in this scene")
+        pytest.skip("the option is on in this parametrisation")
     snap = objects.snapshot()
     try:
         assert objects.execute(C("grasp_object", name="Cube3", lift_height=0.0)).ok
@@ -181,9 +182,9 @@ def test_a_contact_filter_the_body_did_not_set_is_reported(world):
         world.model.geom_contype[world.rig.object_geoms["Cube1"][0]] = 1
 
 
-@pytest.mark.parametrize("option", ["default", "cut"])
+@pytest.mark.parametrize("option", ["pads", "cut"])
 def test_hand_over_and_taking_it_back(option):
-    w = World("feeding") if option == "default" else cut_world(feeding_scene)
+    w = cut_world(feeding_scene, cut=option == "cut")
     for call in (C("grasp_object", name="Cup"), C("move_to_object", name="mouth")):
         assert w.execute(call).ok
         consistent(w)

@@ -15,6 +15,11 @@ origin_unity: [-1.19, -0.43]
 # rows every 4 ms step (73 % of a prompt's own CPU was mj_step; docs/results/speed.md). Snapshots, forks and the
 # dry run's tape carry the sleep state, and what rests on what is read with sleeping bodies' contacts included.
 physics: {sleep: true, sleep_tolerance: 0.001}
+# A held object's contacts with the hand and fingers are off while its grip weld holds (sim/grip.py): the weld
+# is the grip model (it holds the object rigidly where both fingers closed on it); the pads pressing on as well
+# only fought the weld (a held banana wandered 2.7 mm and 2 degrees during a carry, enough to tip a box it
+# passed) and made a carry about three times dearer to simulate. Grasps are still detected with every contact on.
+grip: {hand_contacts_off_while_held: true}
 table: {height: 0.75, x_range: [-0.45, 0.45], y_range: [-0.3, 0.22]}
 # The care recipient sits on the far side, so the Panda works from the near side, facing them, on a rail along
 # the near edge (a slide joint the IK drives as an eighth arm joint). A fixed base reaches top-down only a ring

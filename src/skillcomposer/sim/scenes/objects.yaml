@@ -14,6 +14,11 @@ origin_unity: [-1.19, -0.43]
 # rows every 4 ms step (73 % of a prompt's own CPU was mj_step; docs/results/speed.md). Snapshots, forks and the
 # dry run's tape carry the sleep state, and what rests on what is read with sleeping bodies' contacts included.
 physics: {sleep: true, sleep_tolerance: 0.001}
+# A held object's contacts with the hand and fingers are off while its grip weld holds (sim/grip.py): the weld
+# is the grip model (it holds the object rigidly where both fingers closed on it); the pads pressing on as well
+# only fought the weld (a held banana wandered 2.7 mm and 2 degrees during a carry, enough to tip a box it
+# passed) and made a carry about three times dearer to simulate. Grasps are still detected with every contact on.
+grip: {hand_contacts_off_while_held: true}
 table: {height: 0.75, x_range: [-0.6, 0.6], y_range: [-0.24, 0.30]}
 # The Panda stands on the far side (+y), facing the user (its base x axis points to -y), as the seed's Kinova
 # did. Its base rides a rail just behind the table's far edge (a slide joint the IK drives as an eighth arm

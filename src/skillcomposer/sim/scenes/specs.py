@@ -140,8 +140,8 @@ class SceneInfo:
     layout_area: Region | None = None
     drop_zones: tuple[Region, ...] = ()
     # Scene data `grip: {hand_contacts_off_while_held: true}`: a held object's contacts with the hand and fingers
-    # are off while its weld holds (sim/grip.py). Off by default: it moves a held object by the fraction of a
-    # millimetre the pads' squeeze pushed it off its welded pose, and that changed an outcome (docs/results/speed.md).
+    # are off while its weld holds (sim/grip.py). The built-in scenes turn it on; a scene file without it keeps the
+    # pads pressing on a held object as well (docs/results/speed.md measured both).
     hand_contacts_off_while_held: bool = False
     physics: PhysicsSpec = PhysicsSpec()
 
