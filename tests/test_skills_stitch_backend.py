@@ -42,6 +42,18 @@ def test_rewrite_with_a_lower_ranked_candidate_uses_stitchs_own_body():
     assert out.final_cost <= out.original_cost
 
 
+def test_a_corpus_with_repeated_programs_is_rewritten_as_stitch_rewrites_it_whole():
+    import stitch_core
+
+    corpus = [PROGS[0], PROGS[1], PROGS[0], PROGS[2], PROGS[0], PROGS[1]]
+    step = sb.candidates(corpus, max_arity=3, k=10, previous_abstractions=0)
+    for cand in step.candidates:
+        out = sb.rewrite(corpus, cand)
+        whole = stitch_core.rewrite(corpus, [stitch_core.Abstraction(cand.name, cand.body, cand.arity)])
+        assert out.programs == list(whole.rewritten)
+        assert (out.original_cost, out.final_cost) == (whole.json["original_cost"], whole.json["final_cost"])
+
+
 def test_candidates_leave_stdout_usable(capfd):
     sb.candidates(PROGS, max_arity=2, k=3, previous_abstractions=0)
     print("after")

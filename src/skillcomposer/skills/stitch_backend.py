@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import stitch_core
 
 from ..core.errors import SkillComposerError
+from .terms import stitch_cost
 
 # The process has one fd 1; two threads swapping it at once would lose or mix each other's candidate lists.
 _FD1_LOCK = threading.Lock()
@@ -108,16 +109,24 @@ def rewrite(programs: list[str], candidate: Candidate) -> Rewrite:
 
 
 def rewrite_all(programs: list[str], abstractions: list[Candidate]) -> Rewrite:
-    """Rewrite `programs` with several abstractions in order (a later body may call an earlier one)."""
+    """Rewrite `programs` with several abstractions in order (a later body may call an earlier one).
+
+    Stitch rewrites each program on its own, so each distinct program is rewritten once (a corpus of accepted
+    programs repeats many: the seed's both, 204 programs, 147 distinct); the costs are the whole corpus's."""
+    distinct = list(dict.fromkeys(programs))
     objs = [stitch_core.Abstraction(a.name, a.body, a.arity) for a in abstractions]
     try:
-        result = stitch_core.rewrite(programs, objs)
+        result = stitch_core.rewrite(distinct, objs)
     except (KeyboardInterrupt, SystemExit):
         raise
     except BaseException as exc:  # noqa: BLE001 - as above: panics are BaseExceptions
         names = ", ".join(a.name for a in abstractions)
         raise StitchError(f"stitch rewrite with {names} failed: {_short(exc)}") from None
-    return Rewrite(list(result.rewritten), int(result.json["original_cost"]), int(result.json["final_cost"]))
+    if len(distinct) == len(programs):
+        return Rewrite(list(result.rewritten), int(result.json["original_cost"]), int(result.json["final_cost"]))
+    by_text = dict(zip(distinct, result.rewritten))
+    out = [by_text[p] for p in programs]
+    return Rewrite(out, sum(stitch_cost(p) for p in programs), sum(stitch_cost(p) for p in out))
 
 
 def _parse_line(line: str) -> Candidate | None:
