@@ -52,7 +52,9 @@ coder+eval:  # eval_objects, eval_feeding
   6:
     - {runs: [1, 3, 4, 5], verdict: seed, stopped: true, why: "carries the crackers 0.5-0.6 m along +Z, from Z -0.335 to Z 0.165-0.265, past the table's far edge in the seed's own layout: the seed's Kinova stands at Z 0.084 with its base 5.4 cm below the table top (get_info_objects.json), so it stands beyond that edge, not on the table; ours is at the same place (y 0.30, Z 0.07), and the crackers fall behind the table here as they would there (or, where the release is a gentle one, cannot be lowered to the floor there and stay in the hand)"}
     - {runs: [2], verdict: seed, stopped: true, why: "carries the crackers 0.8 m to the right, from the layout's right end (X -0.611, the right-most object) away from the table's other side, and off the table"}
-  11: [{runs: [4], verdict: seed, why: "moves the rightmost banana (Banana1) 10 cm right and the leftmost 5 cm left: the two are swapped"}]
+  11:
+    - {runs: [4], verdict: seed, why: "moves the rightmost banana (Banana1) 10 cm right and the leftmost 5 cm left: the two are swapped"}
+    - {runs: [1, 2, 3, 5], verdict: body, why: "moves each banana as asked, but lets Banana1 go 36 cm above the table (grasped with lift_height 0.3, released with a lift): the curved banana lands and rolls about 4 cm back, so it ends 1 cm from where it was instead of 5 (dropped from that height after a fresh grasp it lands 4 cm off with the held object's hand contacts on or off alike)"}
   8: [{runs: all, verdict: seed, why: "moves the fruit 15 cm along +Z, away from the user (the user's camera is at Z = -1.5 in the seed's scene as well), not closer"}]
   10: [{runs: all, verdict: check, why: "the program sets the orange at the seed's table centre (X -1.19, Z -0.43), which is our origin; the check measures from our table's centre, which lies off the origin wherever our table is not centred on it (at 820be65 it was 12 cm farther from the user, the table reaching back under the robot's base)"}]
   17:
