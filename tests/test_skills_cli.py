@@ -105,3 +105,48 @@ def test_a_file_that_is_not_a_library_is_refused_cleanly(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "not a usable skill library" in err and "Traceback" not in err
     assert bad.read_text() == "hello"
+
+
+def test_programs_the_schemas_refuse_are_reported_and_never_stored(corpus_file, tmp_path, capsys):
+    bad = [{"prompt": "fly", "program": [{"function": "fly", "args": {}}]},
+           {"prompt": "odd", "program": [{"function": "grasp_object", "args": {"name": "Cube1", "bogus": 1}}]}]
+    with corpus_file.open("a") as fh:
+        fh.write("".join(json.dumps(x) + "\n" for x in bad))
+    db = str(tmp_path / "lib.db")
+    assert main(["--db", db, "learn", "--corpus", str(corpus_file), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["corpus"]["read"] == 4 and out["corpus"]["programs_after"] == 4
+    unreadable = " ".join(out["corpus"]["unreadable"])
+    assert "fly" in unreadable and "bogus" in unreadable
+    from skillcomposer.skills.store import LibraryStore
+
+    with LibraryStore(db) as store:
+        kept = store.corpus()
+    assert len(kept) == 4 and {c.function for e in kept for c in e.program} <= {"move_to_object", "grasp_object",
+                                                                                 "release_object"}
+    assert all("bogus" not in c.args for e in kept for c in e.program)
+
+
+def test_a_corpus_with_nothing_usable_is_an_error_and_stores_nothing(tmp_path, capsys):
+    binary = tmp_path / "corpus.jsonl"
+    binary.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe\x00garbage")
+    db = tmp_path / "lib.db"
+    assert main(["--db", str(db), "learn", "--corpus", str(binary)]) == 2
+    err = capsys.readouterr().err
+    assert "nothing to learn from" in err and "not UTF-8 text" in err and "Traceback" not in err
+    prose = tmp_path / "notes.jsonl"
+    prose.write_text("just some words\n{\"program\": [{\"function\": \"fly\", \"args\": {}}]}\n")
+    assert main(["--db", str(db), "learn", "--corpus", str(prose)]) == 2
+    assert "nothing to learn from" in capsys.readouterr().err
+    assert not db.exists()  # refused before the library file is opened
+
+
+def test_an_imported_macro_without_a_schema_says_what_is_missing(tmp_path, capsys):
+    from skillcomposer.skills.exchange import EXPORT_FORMAT, SCHEMA_VERSION
+
+    f = tmp_path / "skills.json"
+    body = [{"function": "grasp_object", "args": {"name": "Cube1"}}]
+    f.write_text(json.dumps({"format": EXPORT_FORMAT, "version": SCHEMA_VERSION, "macros": [{"body": body}]}))
+    assert main(["--db", str(tmp_path / "x.db"), "import", str(f)]) == 1
+    err = capsys.readouterr().err
+    assert "macro 1" in err and '"schema" object' in err and "'schema'" not in err

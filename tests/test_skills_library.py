@@ -78,8 +78,10 @@ def test_rename_and_describe_persist_across_relearn_and_reopen(tmp_path):
             lib.rename("carry_thing", lib.macros()[1].name)
         with pytest.raises(LibraryError, match="primitive"):
             lib.rename("carry_thing", "grasp_object")
-        with pytest.raises(LibraryError, match="not a usable name"):
+        with pytest.raises(LibraryError, match="not a usable name: it has ' '"):
             lib.rename("carry_thing", "Carry Thing")
+        with pytest.raises(LibraryError, match="not a usable name: it is 70 characters long"):
+            lib.rename("carry_thing", "a" * 70)
         with pytest.raises(LibraryError, match="no skill"):
             lib.rename("nope", "x")
     with SkillLibrary(db) as lib:

@@ -14,7 +14,8 @@ from typing import Any
 
 from ..program.model import ParamRef
 from ..program.schemas import FunctionSchema, SchemaStore, load_primitives
-from .corpus import read_many
+from ..program.validate import validate
+from .corpus import Corpus, Entry, read_many
 from .learner import MODES, LearnError
 from .library import LibraryError, SkillLibrary
 
@@ -211,12 +212,17 @@ def _learn(args: argparse.Namespace) -> int:
         print(f"error: no such corpus file: {', '.join(missing)}", file=sys.stderr)
         return 2
     corpus = read_many(args.corpus)
+    entries, unreadable = _checked(corpus, prims)
+    if not entries:
+        print(f"error: nothing to learn from: no usable program in {', '.join(args.corpus)}"
+              + "".join(f"\n  {p}" for p in unreadable[:5]), file=sys.stderr)
+        return 2
     lib = _open(args, need_file=False, primitives=prims)
     if lib is None:
         return 2
     with lib:
         before = lib.corpus_size()
-        for e in corpus.entries:
+        for e in entries:
             lib.add_accepted(e.prompt, e.program, None)
         try:
             report = _run_learning(lib, prims, args)
@@ -230,7 +236,7 @@ def _learn(args: argparse.Namespace) -> int:
         summary = {
             "mode": result.mode,
             "corpus": {"programs_before": before, "programs_after": lib.corpus_size(),
-                       "read": len(corpus.entries), "unreadable": corpus.problems, "skipped": len(result.skipped),
+                       "read": len(entries), "unreadable": unreadable, "skipped": len(result.skipped),
                        "calls_before": result.calls_before, "calls_after": result.calls_after,
                        "cost_before": result.cost_before, "cost_after": result.cost_after},
             "ratio": round(result.ratio, 4),
@@ -245,6 +251,19 @@ def _learn(args: argparse.Namespace) -> int:
         return 0
     _print_learn(summary, learned, uses)
     return 0
+
+
+def _checked(corpus: Corpus, prims: SchemaStore) -> tuple[list[Entry], list[str]]:
+    """The corpus's programs that the primitives' schemas accept, and a line for each one they do not: the library
+    keeps what it is given for good, so a call to an unknown function or with an unknown argument stays out."""
+    entries, problems = [], list(corpus.problems)
+    for e in corpus.entries:
+        found = validate(e.program, prims)
+        if found:
+            problems.append(f"{e.source}: {found[0]}")
+        else:
+            entries.append(e)
+    return entries, problems
 
 
 def _table(args: argparse.Namespace) -> int:

@@ -36,9 +36,11 @@ class Corpus:
 def read_corpus(path: str | Path) -> Corpus:
     """A `.csv` file is read as a seed run; anything else as JSON lines."""
     p = Path(path)
-    if p.suffix.lower() == ".csv":
-        return read_seed_csv(p)
-    return read_jsonl(p)
+    try:
+        return read_seed_csv(p) if p.suffix.lower() == ".csv" else read_jsonl(p)
+    except UnicodeDecodeError as exc:
+        return Corpus([], [f"{path}: not UTF-8 text (byte {exc.start}): a corpus is JSON lines or a seed run's "
+                           ".csv"])
 
 
 def read_jsonl(path: str | Path) -> Corpus:

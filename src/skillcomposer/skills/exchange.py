@@ -72,6 +72,9 @@ def parse_export(data: Any, primitives: SchemaStore) -> list[FunctionSchema]:
         where = f"macro {i + 1}"
         if not isinstance(item, dict) or not isinstance(item.get("body"), list):
             raise LibraryError(f"{where}: expected an object with \"schema\" and a \"body\" list")
+        if not isinstance(item.get("schema"), dict):
+            raise LibraryError(f"{where}: expected a \"schema\" object (the function's name, description and "
+                               "parameters) beside its \"body\"")
         try:
             schema = schema_from_json(item)
         except (ValueError, KeyError, TypeError, AttributeError) as exc:
