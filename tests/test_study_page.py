@@ -83,3 +83,20 @@ def test_page_builds(sapp):
     assert {"sc-study-pid", "sc-study-start", "sc-study-done", "sc-study-giveup", "sc-study-submit", "sc-chat",
             "sc-camera", "sc-q-sus1", "sc-q-sus10", "sc-q-easy", "sc-view"} <= ids
     assert "sc-banner" not in ids and "sc-tab-settings" not in ids  # nothing names the backend
+
+
+def test_each_task_step_sets_the_view_radio_to_its_scenes_start_view(sapp):
+    from types import SimpleNamespace
+
+    from skillcomposer.study.page import _step_view
+    from skillcomposer.ui.advice import view_for
+
+    ui = SimpleNamespace(radios=[object()] * 11)
+    run = sapp.begin("tab1", "P1")
+    views = []
+    for _ in range(2):  # the practice task (bananas), then the first condition's first task (feeding)
+        out = _step_view(sapp, ui, "tab1")
+        views.append((run.step.task.scene, out[8]["value"]))
+        sapp.finish("tab1", "done")
+    assert views == [("bananas", view_for("bananas")), ("feeding", "side")]
+    assert len(out) == 8 + 1 + len(ui.radios) + 1

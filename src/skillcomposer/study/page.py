@@ -24,6 +24,7 @@ from ..config import Config
 from ..session import Session
 from ..skills.library import SkillLibrary
 from ..ui import stream
+from ..ui.advice import view_for
 from ..ui.app import DEFAULT_VIEW, App, status_html
 from ..ui.page import QUICK, VIEWS, camera_stream_for, keyed, serve, session_key
 from ..ui.sessions import Busy, TooManySessions
@@ -185,15 +186,16 @@ def _step_view(sapp: StudyApp, ui: SimpleNamespace, key: str, note: str = "", ok
     out: list[Any] = [gr.update(visible=kind == "welcome"), gr.update(visible=kind == "task"),
                       gr.update(visible=kind == "questionnaire"), gr.update(visible=kind == "end")]
     if kind == "task":
+        # A task starts with the camera in its scene's home view (the streamer's), so the radio says that view.
         out += [f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}</div>',
                 f'<div class="sc-instruction"><b>Your task:</b> {escape(run.step.task.instruction)}</div>',
-                sapp.app.chat_of(key), gr.update()]
+                sapp.app.chat_of(key), gr.update(), gr.update(value=view_for(run.step.task.scene))]
     elif kind == "questionnaire":
         title = (f'<div class="sc-h">{escape(run.condition_label())} · {escape(run.progress())}: '
                  'questions about the system you just used</div>')
-        out += [gr.update(), gr.update(), gr.update(), title]
+        out += [gr.update(), gr.update(), gr.update(), title, gr.update()]
     else:
-        out += [gr.update()] * 4
+        out += [gr.update()] * 5
     out += [gr.update(value=None) if kind == "questionnaire" else gr.update() for _ in ui.radios]
     return [*out, status_html(note, ok) if note else ""]
 
@@ -201,7 +203,7 @@ def _step_view(sapp: StudyApp, ui: SimpleNamespace, key: str, note: str = "", ok
 def _wire_steps(sapp: StudyApp, ui: SimpleNamespace) -> None:
     """Start, Done, Give up and Submit: each moves the tab's run on a step and redraws the whole view."""
     outputs = [ui.id_col, ui.task_col, ui.q_col, ui.end_col, ui.header, ui.instruction, ui.chatbot, ui.q_header,
-               *ui.radios, ui.status]
+               ui.view_pick, *ui.radios, ui.status]
 
     def guarded(fn):
         def handler(*args: Any):
