@@ -100,3 +100,11 @@ def test_each_task_step_sets_the_view_radio_to_its_scenes_start_view(sapp):
         sapp.finish("tab1", "done")
     assert views == [("bananas", view_for("bananas")), ("feeding", "side")]
     assert len(out) == 8 + 1 + len(ui.radios) + 1
+
+
+def test_a_participant_never_waits_for_a_full_search(tmp_path):
+    from skillcomposer.study.page import _library_maker, _memory_library
+
+    for lib in (_memory_library(), _library_maker(tmp_path)("P1", "A")):
+        with lib:
+            assert lib.background  # full searches run off the prompt's path, as on the main page

@@ -50,7 +50,7 @@ def _recording_session(config: Config, library: Any, run: ParticipantRun):
 
 
 def _memory_library():
-    return SkillLibrary(None)
+    return SkillLibrary(None, background=True)  # as on the main page: a prompt never waits for a full search
 
 
 def _library_maker(out_dir: Path):
@@ -59,7 +59,7 @@ def _library_maker(out_dir: Path):
     def make(participant: str, condition: str):
         folder = out_dir / "libraries"
         folder.mkdir(parents=True, exist_ok=True)
-        return SkillLibrary(folder / f"{participant}--{condition}.db")
+        return SkillLibrary(folder / f"{participant}--{condition}.db", background=True)
     return make
 
 
