@@ -92,7 +92,11 @@ def test_retry_that_cannot_widen_gaps_falls_back_to_the_plain_plan():
 
 def test_the_summary_says_when_a_released_thing_did_not_stay_where_it_was_set_down():
     """The run reports no failure, but the step result puts the object elsewhere: no "Done". The planner is
-    shown the scene without the Sphere, so it sets the Can down where the Sphere really stands (in the World)."""
+    shown the scene without the Sphere, so it sets the Can down where the Sphere really stands (in the World): the
+    summary must agree with where the release's step result puts the Can, and with that result moved 10 cm (the
+    Can knocked away) it must say so."""
+    import math
+
     from skillcomposer.planner.core import OfflinePlanner
     from skillcomposer.planner.roles import OfflineSummarizer, PlanMemory
     from skillcomposer.sim.world import World
@@ -107,9 +111,18 @@ def test_the_summary_says_when_a_released_thing_did_not_stay_where_it_was_set_do
     assert run.ok
     memory = PlanMemory()
     memory.remember(text, interp)
-    outcome = {"ok": run.ok, "failed_index": run.failed_index, "infos": [r.info for r in run.results]}
-    summary = OfflineSummarizer(memory).summarize(text, interp.program, outcome)
-    assert summary.startswith("The program ran, but not as planned: Can ended"), summary
+    summarizer = OfflineSummarizer(memory)
+    infos = [r.info for r in run.results]
+    sd = interp.set_downs[-1]
+    ended = infos[sd.call]["position"]
+    off = math.hypot(ended[0] - sd.at[0], ended[1] - sd.at[1])
+    summary = summarizer.summarize(text, interp.program, {"ok": True, "failed_index": None, "infos": infos})
+    assert summary.startswith("The program ran, but not as planned") == (off > summarizer.tolerance), summary
+    knocked = [dict(x) for x in infos]
+    knocked[sd.call]["position"] = [sd.at[0], sd.at[1] + 0.10, ended[2]]
+    summary = summarizer.summarize(text, interp.program, {"ok": True, "failed_index": None, "infos": knocked})
+    assert summary.startswith("The program ran, but not as planned: Can ended 10 cm from where I set it down"), \
+        summary
     # where it stays, the summary says done
     world = World("objects")
     interp = OfflinePlanner().interpret("put the apple on the can", world.get_info())
