@@ -19,7 +19,15 @@ from pathlib import Path
 from typing import Any
 
 from .bench import cli as bench_cli
-from .config import SCENES, VARIANTS, ConfigError, add_llm_arguments, config_from_args, scene_arg
+from .config import (
+    SCENES,
+    VARIANTS,
+    ConfigError,
+    add_llm_arguments,
+    config_from_args,
+    file_path_problem,
+    scene_arg,
+)
 from .core.errors import UsageError
 from .llm.base import LLMError
 from .skills import cli as skills_cli
@@ -132,11 +140,10 @@ def _emit(args, ui: _Progress, line: dict[str, Any], res) -> None:
 
 def _check_trace(path: str) -> None:
     """Before anything runs: a trace file that cannot be written would otherwise stop the prompts after the first."""
+    problem = file_path_problem(path, "--trace", "trace.jsonl")
+    if problem is not None:
+        raise UsageError(problem)
     p = Path(path).expanduser()
-    if p.is_dir():
-        raise UsageError(f"--trace {path} is a folder: give a file, e.g. {p / 'trace.jsonl'}")
-    if not p.parent.is_dir():
-        raise UsageError(f"--trace {path}: the folder {p.parent} does not exist")
     if not os.access(p if p.exists() else p.parent, os.W_OK):
         raise UsageError(f"--trace {path}: cannot write there")
 

@@ -278,12 +278,19 @@ def _check_db(db_path: Any) -> None:
         return
     if not isinstance(db_path, str | os.PathLike) or not str(db_path):
         raise ConfigError(f"db must be a file path, got {db_path!r}")
-    path = Path(db_path).expanduser()
-    if path.is_dir():
-        raise ConfigError(f"--db {db_path} is a folder: give a file, e.g. {path / 'skills.db'}")
-    if not path.parent.is_dir():
-        raise ConfigError(f"--db {db_path}: the folder {path.parent} does not exist; create it or choose another "
-                          "file")
+    problem = file_path_problem(db_path, "--db", "skills.db")
+    if problem is not None:
+        raise ConfigError(problem)
+
+
+def file_path_problem(path: str | os.PathLike, flag: str, example: str) -> str | None:
+    """Why `path`, given with `flag`, cannot be a file to write: a folder, or in a folder that does not exist."""
+    p = Path(path).expanduser()
+    if p.is_dir():
+        return f"{flag} {path} is a folder: give a file, e.g. {p / example}"
+    if not p.parent.is_dir():
+        return f"{flag} {path}: the folder {p.parent} does not exist; create it or choose another file"
+    return None
 
 
 def _build(cls, values: dict[str, Any], section: str):

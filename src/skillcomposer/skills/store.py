@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any, Self
 
 from ..program.model import Call, program_from_json, program_to_json
-from ..program.naming import is_snake_identifier, name_problem
+from ..program.naming import name_problem
 from ..program.schemas import FunctionSchema, SchemaStore
 from ..program.sexpr import SexprError, program_to_sexpr
 from .exchange import (
@@ -207,8 +207,7 @@ class LibraryStore:
 
     def rename(self, old: str, new: str) -> None:
         new = (new or "").strip()
-        if not is_snake_identifier(new):
-            why = name_problem(new) or "use lower-case letters, digits and _ (e.g. stack_cubes)"
+        if (why := name_problem(new)) is not None:
             raise LibraryError(f"{clean_text(repr(new), 80)} is not a usable name: {why}")
         if new in self.primitives:
             raise LibraryError(f"{new!r} is a primitive's name")
