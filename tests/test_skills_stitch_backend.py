@@ -71,3 +71,48 @@ def test_bad_input_raises_stitch_error_with_the_reason():
 
 def test_empty_corpus_has_no_candidates():
     assert sb.candidates([], max_arity=2, k=3, previous_abstractions=0).candidates == []
+
+
+MIXED = PROGS + [
+    "(then (move_to_object s:Apple n:0.2) (then (grasp_object s:Apple) (then (move_to_object s:Plate n:0.05) "
+    "(then (release_object b:false) END))))",
+    "(then (move_to_object s:Peach n:0.2) (then (grasp_object s:Peach) (then (move_to_object s:Plate n:0.05) "
+    "(then (release_object b:false) END))))",
+    "(then (get_info null) (then (move_to_object s:Cube2 n:0.1) (then (grasp_object s:Cube2) "
+    "(then (move_to_object s:Cube1 n:0.05) (then (release_object b:true) END)))))",
+]
+
+
+def test_depth_first_numbering_is_the_order_stitchs_default_search_meets_the_variables():
+    # as the least-cost hole order numbers it, and as the default (depth-first) order does
+    assert sb.depth_first_numbering("(then (grasp_object #1 #0) (then #2 (then (release_object #3 n:0.1) #4)))") \
+        == "(then (grasp_object #4 #3) (then #2 (then (release_object #1 n:0.1) #0)))"
+    # a variable used twice keeps one number, given at its first visit (from the right)
+    assert sb.depth_first_numbering("(then (f #0 #1) (then (g #2 #0) #3))") == "(then (f #1 #3) (then (g #2 #1) #0))"
+    assert sb.depth_first_numbering("(then (f #1) #0)") == "(then (f #1) #0)"
+    assert sb.depth_first_numbering("(then (f s:A) END)") == "(then (f s:A) END)"
+
+
+def test_the_least_cost_hole_order_finds_the_best_the_default_search_finds():
+    # The best is exact in any order (branch and bound); the later ranks are Stitch's heuristic list, the same on
+    # the seed's corpora (40 each, measured) but not on every corpus: on this one each order has a few the other
+    # lacks, all below the shared first ranks.
+    default = {k: v for k, v in sb.DEFAULT_FLAGS.items() if k != "hole_choice"}
+    assert sb.DEFAULT_FLAGS["hole_choice"] == "min-cost"
+    for arity in (2, 3, 4):
+        ours = sb.candidates(MIXED, max_arity=arity, k=30, previous_abstractions=0)
+        theirs = sb.candidates(MIXED, max_arity=arity, k=30, previous_abstractions=0, flags=default)
+        assert len(ours.candidates) > 5
+        assert ours.candidates[0].body == theirs.candidates[0].body
+        assert [c.utility for c in ours.candidates[:4]] == [c.utility for c in theirs.candidates[:4]]
+        assert {c.body for c in ours.candidates[:4]} == {c.body for c in theirs.candidates[:4]}
+
+
+def test_every_renumbered_body_rewrites_and_stitchs_best_rewrite_matches_its_own():
+    step = sb.candidates(MIXED, max_arity=4, k=30, previous_abstractions=2)
+    for cand in step.candidates:
+        out = sb.rewrite(MIXED, cand)  # stitch's rewrite asserts it re-finds exactly this body
+        assert out.final_cost <= out.original_cost
+    best = step.candidates[0]
+    assert best.arity >= 2
+    assert step.best_rewritten == sb.rewrite(MIXED, best).programs

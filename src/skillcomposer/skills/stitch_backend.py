@@ -11,6 +11,15 @@ into an anonymous temporary file for the duration of one `compress` call (under 
 the whole process), restore it, and read back only lines of exactly that shape. Everything else Stitch prints is
 discarded. The bodies are Stitch's own text, so they can be handed straight back to `rewrite` (which panics on
 bodies whose variables are not numbered in Stitch's discovery order).
+
+Why the search chooses holes by least cost, and renumbers. Which hole of a partial abstraction Stitch fills next
+changes only the order of its branch-and-bound search, not what it finds: with `hole_choice="min-cost"` a step
+returns the same ranked utilities and the same bodies up to the numbering of their variables as Stitch's default
+(depth-first), measured on the seed's three corpora at arity 7 and 8 (40 candidates each), in 40-60% of the CPU
+time (the first step of a search from scratch on both corpora 2.1 -> 1.3 s). `rewrite` re-finds a body with the
+default order and asserts it got the same text, so every body is renumbered into depth-first order
+(`depth_first_numbering`) before anyone sees it, and the arguments of the calls in Stitch's own rewrite of the
+corpus with its best body are reordered to match.
 """
 
 from __future__ import annotations
@@ -19,18 +28,21 @@ import os
 import sys
 import tempfile
 import threading
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import stitch_core
 
 from ..core.errors import SkillComposerError
-from .terms import stitch_cost
+from .terms import Term, format_term, is_var, parse_term, stitch_cost, var_index
 
 # The process has one fd 1; two threads swapping it at once would lose or mix each other's candidate lists.
 _FD1_LOCK = threading.Lock()
 
-# Removes most higher-order junk (abstractions over partial applications) and made one measured run 75x faster.
-DEFAULT_FLAGS: dict[str, bool | int | str] = {"no_curried_metavars": True, "no_curried_bodies": True}
+# The two no_curried flags remove most higher-order junk (abstractions over partial applications) and made one
+# measured run 75x faster; hole_choice: see the module's docstring. Stitch's per-program weights are not offered:
+# with min-cost holes and weights its utility bound check panicked on a seed corpus.
+DEFAULT_FLAGS: dict[str, bool | int | str] = {"no_curried_metavars": True, "no_curried_bodies": True,
+                                              "hole_choice": "min-cost"}
 
 
 class StitchError(SkillComposerError, RuntimeError):
@@ -70,12 +82,10 @@ def candidates(
     max_arity: int,
     k: int,
     previous_abstractions: int,
-    weights: list[float] | None = None,
     flags: dict[str, bool | int | str] | None = None,
 ) -> Step:
-    """Run one Stitch step over `programs` and return its top `k` candidates, best first.
-
-    `weights` (one per program) make a program count that many times in Stitch's utility."""
+    """Run one Stitch step over `programs` and return its top `k` candidates, best first, each body numbered as
+    `rewrite` needs it."""
     if not programs:
         return Step([], None, 0)
     kwargs = dict(DEFAULT_FLAGS if flags is None else flags)
@@ -86,8 +96,7 @@ def candidates(
         try:
             os.dup2(sink.fileno(), 1)
             try:
-                result = stitch_core.compress(programs, iterations=1, max_arity=max_arity, silent=False,
-                                              weights=weights, **kwargs)
+                result = stitch_core.compress(programs, iterations=1, max_arity=max_arity, silent=False, **kwargs)
             finally:
                 os.dup2(saved, 1)
         except (KeyboardInterrupt, SystemExit):
@@ -98,9 +107,63 @@ def candidates(
             os.close(saved)
         sink.seek(0)
         text = sink.read().decode("utf-8", errors="replace")
-    found = [c for c in (_parse_line(line) for line in text.splitlines()) if c is not None]
+    found = [c for c in (_parse_line(line) for line in text.splitlines()) if c is not None][:k]
+    orders = [_depth_first_order(c.body) for c in found]
+    renumbered = [replace(c, body=_renumbered(c.body, o)) for c, o in zip(found, orders)]
     best = result.rewritten if result.abstractions else None
-    return Step(found[:k], best, int(result.json.get("original_cost", 0)))
+    if best is not None and found and orders[0]:
+        # Stitch's calls of its best pass the arguments in the search's numbering: put them in the new one
+        name, order = found[0].name, orders[0]
+        best = [format_term(_args_moved(parse_term(p), name, order)) if name in p else p for p in best]
+    return Step(renumbered, best, int(result.json.get("original_cost", 0)))
+
+
+def depth_first_numbering(body: str) -> str:
+    """`body` with its variables numbered as Stitch's depth-first search numbers them, which `rewrite` needs."""
+    return _renumbered(body, _depth_first_order(body))
+
+
+def _depth_first_order(body: str) -> list[int]:
+    """Where each variable of `body` goes (old index -> new), or [] when it is numbered so already.
+
+    Stitch's depth-first search keeps its holes on a stack and expands the last one first, so it meets the
+    variables of an application's arguments last to first: a variable's number is the order of its first visit in
+    a preorder walk that takes arguments right to left (the function after them)."""
+    if "#" not in body:
+        return []
+    seen: list[int] = []
+    stack = [parse_term(body)]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, list):
+            stack.extend(node)  # popped last to first: the arguments right to left, the head last
+        elif is_var(node) and var_index(node) not in seen:
+            seen.append(var_index(node))
+    order = [0] * (max(seen) + 1)
+    for new, old in enumerate(seen):
+        order[old] = new
+    return [] if order == list(range(len(order))) else order
+
+
+def _renumbered(body: str, order: list[int]) -> str:
+    def walk(node: Term) -> Term:
+        if isinstance(node, list):
+            return [walk(n) for n in node]
+        return f"#{order[var_index(node)]}" if is_var(node) else node
+    return format_term(walk(parse_term(body))) if order else body
+
+
+def _args_moved(node: Term, name: str, order: list[int]) -> Term:
+    """Every call `(name a0 a1 ...)` in `node` with argument i moved to position order[i]."""
+    if not isinstance(node, list):
+        return node
+    node = [_args_moved(n, name, order) for n in node]
+    if node[0] != name or len(node) != len(order) + 1:
+        return node
+    args = [None] * len(order)
+    for old, arg in enumerate(node[1:]):
+        args[order[old]] = arg
+    return [name, *args]
 
 
 def rewrite(programs: list[str], candidate: Candidate) -> Rewrite:
