@@ -169,3 +169,29 @@ def test_a_search_from_given_first_macros_keeps_them_and_searches_only_the_rest(
     # a given body that is no valid macro (a variable in a sequence position) is refused, not used
     with pytest.raises(LearnError, match="does not hold"):
         learn(CORPUS, STORE, "sequence", start=(("fn_0", "(then #0 (then #1 END))", 2),))
+
+
+def test_a_beam_starts_from_the_first_macro_whose_whole_run_compresses_most():
+    from pathlib import Path
+
+    from skillcomposer.program.schemas import load_primitives
+    from skillcomposer.skills.corpus import read_many
+    from skillcomposer.skills.heldout import runs_of
+    from skillcomposer.skills.learner import learn_with_settings
+
+    reference = Path(__file__).resolve().parents[2] / "shared" / "reference"
+    if not reference.is_dir():
+        pytest.skip(f"the seed's reference data is not at {reference} (../shared next to the checkout)")
+    prims = SchemaStore(load_primitives(str(reference / "primitive_schemas.json")))
+    runs = [runs_of(sorted((reference / "runs" / f).glob("eval_*.csv"))) for f in ("none_feeding", "eval_feeding")]
+    train = read_many([f for r in runs for k in (1, 2, 3) for f in r[k]]).programs
+    greedy = learn_with_settings(train, prims, "sequence", max_arity=7, beam=1)
+    beamed = learn_with_settings(train, prims, "sequence", max_arity=7, beam=3)
+    # on this corpus Stitch's best valid first candidate is not the best start (measured: 2.47x against 2.52x)
+    assert beamed.macros[0].stitch_body != greedy.macros[0].stitch_body and beamed.cost_after < greedy.cost_after
+    assert verify(beamed) == [] and len(beamed.macros) == 10
+    # the beam's run from its first macro is what a greedy run given that macro finds
+    first = beamed.macros[0]
+    again = learn_with_settings(train, prims, "sequence", max_arity=7, beam=1,
+                                start=((first.stitch_name, first.stitch_body, first.arity),))
+    assert [m.stitch_body for m in again.macros] == [m.stitch_body for m in beamed.macros]

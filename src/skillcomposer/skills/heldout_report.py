@@ -26,17 +26,24 @@ from .report import ENVS
 _CHOSEN = settings_for("sequence").rules
 
 SPLITS = (((1, 2, 3), (4, 5)), ((4, 5), (1, 2, 3)))
+_LAST = {"max_arity": 7, "beam": 1}  # the sequence mode's settings before the beam (docs/results/skills.md)
 ALTERNATIVES: dict[str, dict[str, Any]] = {
-    "Stitch's choice, arity 5": {"max_arity": 5, "rules": Rules()},
-    "Stitch's choice, arity 7": {"max_arity": 7, "rules": Rules()},
-    "arity 7, no-parameter macros serve >= 2 requests": {"max_arity": 7, "rules": Rules(min_sources=2)},
-    "arity 7, constants that vary become parameters (10%)": {"max_arity": 7, "rules": Rules(generalize=0.1)},
-    "arity 7, both, 3-candidate look-ahead": {"max_arity": 7, "lookahead": 3,
+    "Stitch's choice, arity 5": {"max_arity": 5, "beam": 1, "rules": Rules()},
+    "Stitch's choice, arity 7": {"max_arity": 7, "beam": 1, "rules": Rules()},
+    "arity 7, no-parameter macros serve >= 2 requests": {"max_arity": 7, "beam": 1, "rules": Rules(min_sources=2)},
+    "arity 7, constants that vary become parameters (10%)": {"max_arity": 7, "beam": 1,
+                                                             "rules": Rules(generalize=0.1)},
+    "arity 7, both, 3-candidate look-ahead": {"max_arity": 7, "beam": 1, "lookahead": 3,
                                               "rules": Rules(generalize=0.1, min_sources=2)},
-    "as chosen, requests told apart by prompt text": {"rules": replace(_CHOSEN, distinct="prompt")},
-    "as chosen, arity 8": {"max_arity": 8},
-    "as chosen, 2-candidate look-ahead": {"lookahead": 2},
-    "as chosen, programs encoded as written (queries kept, integers as integers)": {"encoding": Encoding(TERMINATOR)},
+    "arity 7 as chosen before (no beam)": dict(_LAST),
+    "arity 7 as chosen before, requests told apart by prompt text": {**_LAST,
+                                                                     "rules": replace(_CHOSEN, distinct="prompt")},
+    "arity 7 as chosen before, 2-candidate look-ahead": {**_LAST, "lookahead": 2},
+    "arity 7 as chosen before, programs encoded as written (queries kept, integers as integers)":
+        {**_LAST, "encoding": Encoding(TERMINATOR)},
+    "as chosen, without the beam (arity 8)": {"beam": 1},
+    "as chosen, arity 7 (beam of 3)": {"max_arity": 7},
+    "as chosen, beam of 5": {"beam": 5},
 }
 
 

@@ -23,13 +23,9 @@ in `learning.yaml` (`learn_with_settings`); they were chosen on held-out figures
 
 from __future__ import annotations
 
-import functools
 import time
-from dataclasses import dataclass, field
-from importlib import resources
-from typing import Any, Literal
-
-import yaml
+from dataclasses import dataclass, field, replace
+from typing import Any
 
 from ..core.errors import SkillComposerError
 from ..program.model import Call
@@ -48,76 +44,20 @@ from .encoding import (
 from .generalize import callers, generalize
 from .judge import Judge, LearnedMacro, ParamTrace, _inline, _judge, body_key  # noqa: F401 - re-exported
 from .search import Search, look_ahead, rewrite_with
+from .settings import (  # noqa: F401 - re-exported: callers import these from here
+    DISTINCT,
+    MODES,
+    PAPER_RULES,
+    Mode,
+    Rules,
+    Settings,
+    encoding_for,
+    settings_for,
+)
 from .terms import TERMINATOR, Term, parse_term
 
-Mode = Literal["paper", "sequence"]
-MODES: tuple[str, ...] = ("paper", "sequence")
 EXTRA_VALID = 4  # valid candidates fetched beyond the look-ahead width, for the generality rules to refuse
 MAX_VALID = 256
-DISTINCT = ("prompt", "objects")
-
-
-@dataclass(frozen=True)
-class Rules:
-    """How strongly the learner prefers general macros (all off: Stitch's own choice, as the paper had it).
-
-    generalize: a constant that varies across the call sites becomes a variable when the corpus cost grows by at
-      most this fraction (None: never).
-    min_sources: a macro without parameters must be used by programs of at least this many different requests.
-    distinct: what makes two requests different. "prompt": their texts (programs when none are given);
-      "objects": the objects their programs touch (every string argument), so that two wordings of one request
-      ("Stack all the cubes", "... again") are one request, and one wording in two scenes is two.
-    complete_vectors: when some components of a call's vector (x/y/z, offset_x/offset_y/offset_z: parameters
-      whose names differ only in a final axis letter) are parameters, the constant ones become optional
-      parameters defaulting to that constant. Stitch's abstraction and so every figure stay as they are; the
-      macro offered to coders and the planner accepts any point, not only the plane its examples happened to lie in.
-    """
-
-    generalize: float | None = None
-    min_sources: int = 1
-    complete_vectors: bool = False
-    distinct: str = "prompt"
-
-
-PAPER_RULES = Rules()
-
-
-@dataclass(frozen=True)
-class Settings:
-    """The learner's knobs for one mode, from `learning.yaml`."""
-
-    max_arity: int
-    lookahead: int
-    rules: Rules
-    refresh: float = 0.0  # replay the last full run's macros while the corpus grew by at most this fraction
-    queries: frozenset[str] = frozenset()
-    canonical_numbers: bool = False
-    keep: float = 0.0  # past `refresh`: keep this fraction of the last run's first macros, search the rest
-    research: float = 0.0  # ... until the corpus grew by this fraction since the last search from scratch
-
-
-@functools.cache  # read once per process: every relearn after every prompt asks for it, Settings is frozen
-def settings_for(mode: str) -> Settings:
-    if mode not in MODES:
-        raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
-    raw = yaml.safe_load(resources.files("skillcomposer.skills").joinpath("learning.yaml").read_text("utf-8"))
-    m = raw[mode]
-    distinct = str(m.get("distinct", "prompt"))
-    if distinct not in DISTINCT:
-        raise ValueError(f"learning.yaml: {mode}.distinct is {distinct!r}; use one of {', '.join(DISTINCT)}")
-    rules = Rules(None if m["generalize"] is None else float(m["generalize"]), int(m["min_sources"]),
-                  bool(m.get("complete_vectors", False)), distinct)
-    return Settings(int(m["max_arity"]), int(m["lookahead"]), rules, float(m.get("refresh", 0.0)),
-                    frozenset(m.get("queries") or ()), bool(m.get("canonical_numbers", False)),
-                    float(m.get("keep", 0.0)), float(m.get("research", 0.0)))
-
-
-def encoding_for(mode: str, terminator: str | bool | None = None) -> Encoding:
-    """What Stitch is given in `mode` (`terminator` None: the mode's own; True: the terminator symbol)."""
-    s = settings_for(mode)
-    if terminator is None:
-        terminator = mode == "sequence"
-    return Encoding(TERMINATOR if terminator is True else (terminator or None), s.queries, s.canonical_numbers)
 
 
 def learn_with_settings(corpus: list[list[Call]], store: SchemaStore, mode: Mode = "sequence",
@@ -125,7 +65,7 @@ def learn_with_settings(corpus: list[list[Call]], store: SchemaStore, mode: Mode
     """`learn` with the mode's settings from `learning.yaml` (keyword arguments override them)."""
     s = settings_for(mode)
     opts: dict[str, Any] = {"max_arity": s.max_arity, "lookahead": s.lookahead, "rules": s.rules,
-                            "encoding": encoding_for(mode)}
+                            "encoding": encoding_for(mode), "beam": s.beam}
     opts.update(kw)
     return learn(corpus, store, mode, max_macros, **opts)
 
@@ -209,6 +149,7 @@ def learn(
     sources: list[str] | None = None,
     encoding: Encoding | None = None,
     start: tuple[tuple[str, str, int], ...] = (),
+    beam: int = 1,
 ) -> LearnResult:
     """Learn up to `max_macros` valid macros from `corpus` (primitive programs) over the primitives in `store`.
 
@@ -219,6 +160,8 @@ def learn(
     Each step asks Stitch for at least `candidates` ranked candidates (more when the previous step chose a deep
     rank); when none of them is valid the list is widened (x4) up to `max_candidates`: under the paper's filter
     the first valid candidate was measured at rank 218-485.
+    `beam` > 1 (a search from scratch only, not with `start`): the first macro is the one of the first `beam`
+    candidates the rules take whose greedy run to the end leaves the smallest corpus (Stitch's order on ties).
     """
     if mode not in MODES:
         raise ValueError(f"unknown validity mode {mode!r}; use one of {', '.join(MODES)}")
@@ -231,14 +174,10 @@ def learn(
                _labels(rules, sources, enc.originals), max_arity, lookahead,
                rules == PAPER_RULES and lookahead <= 1)
     _warm(run, start[:max_macros])
-    for it in range(len(run.chosen), iterations):
-        if len(run.chosen) >= max_macros or not run.texts:
-            break
-        more = _step(run, it, max_macros)
-        if on_step is not None:
-            on_step(run.steps[-1])
-        if not more:
-            break  # no valid candidate that Stitch would use: nothing more to gain
+    if beam > 1 and not run.chosen and max_macros > 1 and iterations > 0 and run.texts:
+        run = _beam(run, beam, iterations, max_macros, on_step)
+    else:
+        _loop(run, iterations, max_macros, on_step)
     result = _result(run, enc, encoding, mode, store)
     result.seconds = time.perf_counter() - started
     return result
@@ -291,6 +230,41 @@ def _warm(run: _Run, start: tuple[tuple[str, str, int], ...]) -> None:
         run.texts = stitch_backend.rewrite_all(run.texts, cands).programs
 
 
+def _loop(run: _Run, iterations: int, max_macros: int, on_step: Any) -> None:
+    for it in range(len(run.chosen), iterations):
+        if len(run.chosen) >= max_macros or not run.texts:
+            break
+        more = _step(run, it, max_macros)
+        if on_step is not None:
+            on_step(run.steps[-1])
+        if not more:
+            break  # no valid candidate that Stitch would use: nothing more to gain
+
+
+def _beam(run: _Run, width: int, iterations: int, max_macros: int, on_step: Any) -> _Run:
+    """The greedy run from each of the first `width` valid first macros; the one leaving the smallest corpus.
+
+    A greedy step takes the candidate that saves most now, and the first macro decides what the later nine can
+    still find; judged on the whole run, a later candidate was the better start on the seed's feeding runs 1-3
+    and whole feeding corpus and on the benchmark corpus, Stitch's first elsewhere (docs/results/skills.md)."""
+    ready, step, rejected = _ready(run, width)
+    if len(ready) < 2:
+        _loop(run, iterations, max_macros, on_step)
+        return run
+    best: tuple[int, _Run] | None = None
+    for pick in ready:
+        branch = replace(run, chosen=[], inlined={}, steps=[],
+                         search=Search(run.search.max_arity, run.search.candidates, run.search.max_candidates))
+        branch.search.last_rank = run.search.last_rank
+        branch.steps.append(StepLog(0, len(step.candidates), pick[0].rank, rejected))
+        _take(branch, pick)
+        _loop(branch, iterations, max_macros, on_step)
+        cost = corpus_cost(branch.texts)
+        if best is None or cost < best[0]:
+            best = (cost, branch)
+    return best[1] if best else run
+
+
 def _step(run: _Run, it: int, max_macros: int) -> bool:
     """One step of the outer loop; False when there was nothing valid left to choose."""
     ready, step, rejected = _ready(run)
@@ -302,15 +276,21 @@ def _step(run: _Run, it: int, max_macros: int) -> bool:
     run.steps.append(StepLog(it, len(step.candidates), pick[0].rank if pick else None, rejected))
     if pick is None:
         return False
-    cand, macro, run.texts = pick
-    run.chosen.append(macro)
-    run.inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), run.inlined, [cand.arity]))
+    _take(run, pick)
     return True
 
 
-def _ready(run: _Run):
-    """The first valid candidates the rules take (up to the look-ahead width), Stitch's step, and the refusals."""
-    want, fill = max(1, run.lookahead) + EXTRA_VALID, False
+def _take(run: _Run, pick) -> None:
+    cand, macro, run.texts = pick
+    run.chosen.append(macro)
+    run.inlined[cand.name] = (cand.arity, _inline(parse_term(cand.body), run.inlined, [cand.arity]))
+
+
+def _ready(run: _Run, width: int | None = None):
+    """The first valid candidates the rules take (up to `width`, default the look-ahead width), Stitch's step, and
+    the refusals."""
+    width = width or max(1, run.lookahead)
+    want, fill = width + EXTRA_VALID, False
     while True:
         step, valid, rejected = run.search.valid(run.texts, run.ctx, run.chosen, run.inlined, want, fill)
         if run.stitch_only:
@@ -322,7 +302,7 @@ def _ready(run: _Run):
                 rejected[got] = rejected.get(got, 0) + 1
                 continue
             ready.append(got)
-            if len(ready) >= max(1, run.lookahead):
+            if len(ready) >= width:
                 break
         # every valid candidate seen was refused by the rules: look further down Stitch's list
         if ready or run.stitch_only or (fill and len(valid) < want) or want >= MAX_VALID:

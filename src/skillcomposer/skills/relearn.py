@@ -157,6 +157,7 @@ def _name(store: LibraryStore, snap: Snapshot, result: LearnResult, prims: Schem
     known, reserved, pinned = {}, set(), []
     for key, name, schema_text, status, pin in snap.rows:
         if status == "deleted":
+            reserved.add(name)  # a new body under a deleted skill's name would look like the deletion undone
             continue
         s = schema_from_json(json.loads(schema_text))
         known[key] = Known(s.name, s.description, {p.name: p.description for p in s.params})
