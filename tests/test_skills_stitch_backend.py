@@ -73,14 +73,11 @@ def test_empty_corpus_has_no_candidates():
     assert sb.candidates([], max_arity=2, k=3, previous_abstractions=0).candidates == []
 
 
-MIXED = PROGS + [
-    "(then (move_to_object s:Apple n:0.2) (then (grasp_object s:Apple) (then (move_to_object s:Plate n:0.05) "
-    "(then (release_object b:false) END))))",
-    "(then (move_to_object s:Peach n:0.2) (then (grasp_object s:Peach) (then (move_to_object s:Plate n:0.05) "
-    "(then (release_object b:false) END))))",
-    "(then (get_info null) (then (move_to_object s:Cube2 n:0.1) (then (grasp_object s:Cube2) "
-    "(then (move_to_object s:Cube1 n:0.05) (then (release_object b:true) END)))))",
-]
+_PLACE = "(then (move_to_object s:{0} n:0.2) (then (grasp_object s:{0}) (then (move_to_object s:Plate n:0.05) " \
+    "(then (release_object b:false) END))))"
+_STACK = "(then (get_info null) (then (move_to_object s:Cube2 n:0.1) (then (grasp_object s:Cube2) " \
+    "(then (move_to_object s:Cube1 n:0.05) (then (release_object b:true) END)))))"
+MIXED = PROGS + [_PLACE.format("Apple"), _PLACE.format("Peach"), _STACK]
 
 
 def test_depth_first_numbering_is_the_order_stitchs_default_search_meets_the_variables():
