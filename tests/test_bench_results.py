@@ -1,6 +1,6 @@
 """The committed benchmark results match the code: every docs/results/<name>/ folder cites (in its README.md,
 "from commit `HASH`") a commit at or after the last commit that changed the code they measure -- the simulator,
-the planner, the agent loop, or the success checks. Regenerate with `python scripts/regenerate_results.py`
+the planner, the agent loop, the skill learner (the Stitch variants' macros), or the success checks. Regenerate with `python scripts/regenerate_results.py`
 (the README's "The benchmark" section)."""
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "docs" / "results"
 # What a benchmark figure depends on: change any of these and the committed results are stale.
-MEASURED = ("src/skillcomposer/sim", "src/skillcomposer/planner", "src/skillcomposer/agent",
+MEASURED = ("src/skillcomposer/sim", "src/skillcomposer/planner", "src/skillcomposer/agent", "src/skillcomposer/skills",
             "src/skillcomposer/bench/checks.py", "src/skillcomposer/bench/objects.py",
             "src/skillcomposer/bench/feeding.py", "src/skillcomposer/bench/tasks.py",
             "src/skillcomposer/bench/data")  # the prompts and the verb readings

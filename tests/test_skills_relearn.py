@@ -122,3 +122,21 @@ def test_a_due_search_keeps_the_last_runs_first_macros_until_the_corpus_doubled(
     assert scratch.result.ratio == ref.relearn().result.ratio  # the same as a fresh library's search
     lib.close()
     ref.close()
+
+
+def test_a_new_body_is_not_given_the_name_of_a_deleted_skill():
+    lib = fill(SkillLibrary(None), programs(12))
+    first = lib.relearn()
+    prims = SchemaStore().with_macros([])
+    snap = R.snapshot(lib)
+    learned = R._learn(snap, prims, "sequence", 10, None, False, True)
+    top = learned.result.macros[0]
+    row = next(r for r in snap.rows if r[0] == top.key)
+    assert row[1] == first.names[0]
+    # the library as if the user had deleted another body that went by this name: the learned body is new to it
+    rows = [r for r in snap.rows if r[0] != top.key] + [("an-older-body", row[1], row[2], "deleted", 0)]
+    schemas, _ = R._name(lib, R.Snapshot(snap.entries, rows, snap.memo_text), learned.result, prims, None,
+                         "sequence", 0.0)
+    names = [s.name for s in schemas]
+    assert row[1] not in names and len(set(names)) == len(names)
+    assert names[0].startswith(row[1])  # the same words, told apart (the namer's suffix)
