@@ -22,6 +22,9 @@ class Search:
     def valid(self, texts: list[str], ctx: Judge, chosen: list[LearnedMacro],
               inlined: dict[str, tuple[int, Term]], want: int, fill: bool = False):
         k = max(self.candidates, self.last_rank + 8)
+        hit = self._cache.get((hash(tuple(texts)), len(chosen)))
+        if hit is not None and hit[0] < k:
+            k = hit[0]  # this corpus's list is searched already: read it first, widen only if it has too few
         while True:
             step = self._step(texts, k, len(chosen))
             rejected: dict[str, int] = {}
