@@ -195,3 +195,19 @@ def test_a_beam_starts_from_the_first_macro_whose_whole_run_compresses_most():
     again = learn_with_settings(train, prims, "sequence", max_arity=7, beam=1,
                                 start=((first.stitch_name, first.stitch_body, first.arity),))
     assert [m.stitch_body for m in again.macros] == [m.stitch_body for m in beamed.macros]
+
+
+def test_a_progress_callback_is_told_which_of_the_beams_runs_a_step_belongs_to():
+    from skillcomposer.skills.learner import learn_with_settings
+
+    seen = []
+    beamed = learn_with_settings(CORPUS * 3, STORE, "sequence", beam=3, on_step=seen.append)
+    starts = [s.start for s in seen]
+    assert all(s is not None for s in starts) and len({s[1] for s in starts}) == 1
+    width = starts[0][1]
+    assert width >= 2 and [s[0] for s in starts] == sorted(s[0] for s in starts)  # run by run, in order
+    assert {s[0] for s in starts} == set(range(1, width + 1))
+    assert all(s.start is None for s in beamed.steps)  # the result's own log is the kept run's, unmarked
+    plain = []
+    learn_with_settings(CORPUS * 3, STORE, "sequence", beam=1, on_step=plain.append)
+    assert plain and all(s.start is None for s in plain)

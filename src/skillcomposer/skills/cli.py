@@ -323,7 +323,9 @@ def _run_learning(lib: SkillLibrary, prims: SchemaStore, args: argparse.Namespac
 
         def on_step(step: Any) -> None:
             found = "no valid candidate" if step.chosen_rank is None else f"chose rank {step.chosen_rank}"
-            progress.update(task, description=f"step {step.iteration + 1}: {step.candidates} candidates, {found}")
+            run = f"start {step.start[0]} of {step.start[1]}, " if step.start else ""
+            progress.update(task, description=f"{run}step {step.iteration + 1}: {step.candidates} candidates, "
+                                              f"{found}")
 
         return lib.relearn(prims, None, args.mode, max_macros=args.max_macros, on_step=on_step)
 

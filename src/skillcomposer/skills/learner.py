@@ -80,6 +80,7 @@ class StepLog:
     candidates: int
     chosen_rank: int | None
     rejected: dict[str, int]
+    start: tuple[int, int] | None = None  # in a beam: (which first macro, of how many) this step's run began with
 
 
 @dataclass
@@ -252,13 +253,18 @@ def _beam(run: _Run, width: int, iterations: int, max_macros: int, on_step: Any)
         _loop(run, iterations, max_macros, on_step)
         return run
     best: tuple[int, _Run] | None = None
-    for pick in ready:
+    for i, pick in enumerate(ready):
         branch = replace(run, chosen=[], inlined={}, steps=[],
                          search=Search(run.search.max_arity, run.search.candidates, run.search.max_candidates))
         branch.search.last_rank = run.search.last_rank
         branch.steps.append(StepLog(0, len(step.candidates), pick[0].rank, rejected))
         _take(branch, pick)
-        _loop(branch, iterations, max_macros, on_step)
+        tell = None
+        if on_step is not None:  # a progress display says which of the runs a step belongs to
+            def tell(s: StepLog, start: tuple[int, int] = (i + 1, len(ready))) -> None:
+                on_step(replace(s, start=start))
+            tell(branch.steps[0])
+        _loop(branch, iterations, max_macros, tell)
         cost = corpus_cost(branch.texts)
         if best is None or cost < best[0]:
             best = (cost, branch)
