@@ -16,7 +16,7 @@ import copy
 import time
 
 from skillcomposer.sim.reach import reached_fraction, regions
-from skillcomposer.sim.scenes import feeding, objects, bananas
+from skillcomposer.sim.scenes import bananas, feeding, objects
 from skillcomposer.sim.scenes.builder import Region, build_from_data, load_scene_data
 from skillcomposer.sim.world import World
 

@@ -45,13 +45,13 @@ def test_main_table_has_the_seed_layout_and_marks_the_best():
     lines = md.splitlines()
     assert lines[0] == ("| Prompt Category | Example Prompt | System | Success Rate | Program Length | "
                         "Macro Usage (%) | Runtime (s) |")
-    om = [ln for ln in lines if "Object Manipulation" in ln][0]
+    om = next(ln for ln in lines if "Object Manipulation" in ln)
     assert "*Grab a yellow fruit*" in om and "| Coder | 0.80 ± 0.45 |" in om
     full = lines[lines.index(om) + 1]
     assert "| SkillComposer | **1.00 ± 0.00** |" in full and "10.00 ± 22.36" in full
     assert "| -- |" in om  # no macro usage for a system without learning
     assert "**1.000 ± 0.000**" in om  # the fastest
-    hri = lines.index([ln for ln in lines if ln.startswith("| Human-Robot Interaction")][0])
+    hri = lines.index(next(ln for ln in lines if ln.startswith("| Human-Robot Interaction")))
     assert "| Coder | n/a |" in lines[hri]  # no coder episodes in Feeding
     assert "| SkillComposer | 0.50 ± 0.00 | 4.00 ± 0.00 | 50.00 ± 0.00 |" in lines[hri + 1]  # alone: no bold
 

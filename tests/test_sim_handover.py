@@ -79,7 +79,7 @@ def test_release_elsewhere_is_ordinary_physics():
 def test_release_over_the_persons_lap_is_taken_not_lowered_onto_them():
     w = World("feeding")
     assert w.execute(C("grasp_object", name="Peach")).ok
-    px, py = w.info.person.position
+    px, _py = w.info.person.position
     res = w.execute(C("move_to_position", x=px, y=w.info.table_y[1] + 0.06, z=w.info.table_height + 0.08))
     assert res.ok, res
     res = w.execute(C("release_object"))

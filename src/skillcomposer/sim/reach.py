@@ -32,7 +32,7 @@ def grid(region: Region, step: float, z_levels: int = 3) -> list[np.ndarray]:
 
 
 def _span(lo: float, hi: float, step: float) -> np.ndarray:
-    n = max(1, int(math.ceil((hi - lo) / step)))
+    n = max(1, math.ceil((hi - lo) / step))
     return np.linspace(lo, hi, n + 1)
 
 

@@ -39,8 +39,8 @@ def read_corpus(path: str | Path) -> Corpus:
     try:
         return read_seed_csv(p) if p.suffix.lower() == ".csv" else read_jsonl(p)
     except UnicodeDecodeError as exc:
-        return Corpus([], [f"{path}: not UTF-8 text (byte {exc.start}): a corpus is JSON lines or a seed run's "
-                           ".csv"])
+        why = f"{path}: not UTF-8 text (byte {exc.start}): a corpus is JSON lines or a seed run's .csv"
+        return Corpus([], [why])
 
 
 def read_jsonl(path: str | Path) -> Corpus:
