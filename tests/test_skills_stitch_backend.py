@@ -113,3 +113,12 @@ def test_every_renumbered_body_rewrites_and_stitchs_best_rewrite_matches_its_own
     best = step.candidates[0]
     assert best.arity >= 2
     assert step.best_rewritten == sb.rewrite(MIXED, best).programs
+
+
+def test_renumbering_leaves_what_is_not_stitchs_numbering_alone():
+    assert sb.depth_first_numbering("(then (f s:#x) END)") == "(then (f s:#x) END)"  # a '#' in a name only
+    # moving the arguments of the best's calls: every call of it, nested ones too; another shape gives None
+    order = [1, 0]  # old #0 is new #1
+    assert sb._args_moved(sb.parse_term("(then (fn_3 a b) (fn_3 c d))"), "fn_3", order) == \
+        sb.parse_term("(then (fn_3 b a) (fn_3 d c))")
+    assert sb._args_moved(sb.parse_term("(then (fn_3 a) END)"), "fn_3", order) is None

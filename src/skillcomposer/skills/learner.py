@@ -247,7 +247,7 @@ def _beam(run: _Run, width: int, iterations: int, max_macros: int, on_step: Any)
 
     A greedy step takes the candidate that saves most now, and the first macro decides what the later nine can
     still find; judged on the whole run, a later candidate was the better start on the seed's feeding runs 1-3
-    and whole feeding corpus and on the benchmark corpus, Stitch's first elsewhere (docs/results/skills.md)."""
+    (2.52x against 2.47x) and the benchmark's seeds 1-3 (docs/results/skills.md, "Choosing the rules")."""
     ready, step, rejected = _ready(run, width)
     if len(ready) < 2:
         _loop(run, iterations, max_macros, on_step)

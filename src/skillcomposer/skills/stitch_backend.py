@@ -114,7 +114,9 @@ def candidates(
     if best is not None and found and orders[0]:
         # Stitch's calls of its best pass the arguments in the search's numbering: put them in the new one
         name, order = found[0].name, orders[0]
-        best = [format_term(_args_moved(parse_term(p), name, order)) if name in p else p for p in best]
+        moved = [_args_moved(parse_term(p), name, order) if name in p else p for p in best]
+        # a call of another shape than the body's (never seen): the caller rewrites with the renumbered body
+        best = None if any(m is None for m in moved) else [m if isinstance(m, str) else format_term(m) for m in moved]
     return Step(renumbered, best, int(result.json.get("original_cost", 0)))
 
 
@@ -139,7 +141,9 @@ def _depth_first_order(body: str) -> list[int]:
             stack.extend(node)  # popped last to first: the arguments right to left, the head last
         elif is_var(node) and var_index(node) not in seen:
             seen.append(var_index(node))
-    order = [0] * (max(seen) + 1)
+    if not seen or sorted(seen) != list(range(len(seen))):
+        return []  # no variables (a '#' inside a name), or not Stitch's #0..#n-1: left as Stitch wrote it
+    order = [0] * len(seen)
     for new, old in enumerate(seen):
         order[old] = new
     return [] if order == list(range(len(order))) else order
@@ -153,14 +157,20 @@ def _renumbered(body: str, order: list[int]) -> str:
     return format_term(walk(parse_term(body))) if order else body
 
 
-def _args_moved(node: Term, name: str, order: list[int]) -> Term:
-    """Every call `(name a0 a1 ...)` in `node` with argument i moved to position order[i]."""
+def _args_moved(node: Term, name: str, order: list[int]) -> Term | None:
+    """Every call `(name a0 a1 ...)` in `node` with argument i moved to position order[i]; None if `name` is
+    called with another number of arguments."""
     if not isinstance(node, list):
         return node
-    node = [_args_moved(n, name, order) for n in node]
-    if node[0] != name or len(node) != len(order) + 1:
+    parts = [_args_moved(n, name, order) for n in node]
+    if any(p is None for p in parts):
+        return None
+    node = parts
+    if node[0] != name:
         return node
-    args = [None] * len(order)
+    if len(node) != len(order) + 1:
+        return None
+    args: list[Term | None] = [None] * len(order)
     for old, arg in enumerate(node[1:]):
         args[order[old]] = arg
     return [name, *args]
