@@ -44,6 +44,8 @@ def test_params_trace_to_primitive_arguments_with_types_defaults_and_description
     assert p["name"].description == STORE.get("move_to_object").param("name").description
     assert not p["lift_height"].required and p["lift_height"].default == 0.15  # inherited default: optional
     assert s.macro.source["slots"]["name"] == [[0, "name"], [1, "name"]]
+    # required first (a signature then reads as a call can be written), each group in the body's order
+    assert [x.name for x in s.params] == ["name", "name_2", "lift_height"]
 
 
 def test_documenter_answer_is_used_and_gets_examples_and_taken_names():

@@ -73,7 +73,10 @@ def draft_schema(macro: LearnedMacro, store: SchemaStore, name: str, description
         "uses": macro.uses,
         "slots": {t.name: [[ci, p] for ci, p in t.slots] for t in macro.params},
     }
-    return FunctionSchema(name, description, tuple(params), "macro", MacroDef(tuple(macro.body), source))
+    # required parameters first, each group in the body's order: a signature shown to a coder or a user then
+    # reads as a call can be written ("f(name, name_2, offset_z=0.1)", not "f(name, offset_z=0.1, name_2)")
+    ordered = [p for p in params if p.required] + [p for p in params if not p.required]
+    return FunctionSchema(name, description, tuple(ordered), "macro", MacroDef(tuple(macro.body), source))
 
 
 def examples_for(macro: LearnedMacro, prompts: list[str], programs: list[list[Call] | None]) -> list[DocExample]:
