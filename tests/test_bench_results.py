@@ -1,7 +1,7 @@
 """The committed benchmark results match the code: every docs/results/<name>/ folder cites (in its README.md,
 "from commit `HASH`") a commit at or after the last commit that changed the code they measure -- the simulator,
-the planner, the agent loop, the skill learner (the Stitch variants' macros), or the success checks. Regenerate with `python scripts/regenerate_results.py`
-(the README's "The benchmark" section)."""
+the planner, the agent loop, the skill learner (the Stitch variants' macros), or the success checks. Regenerate
+with `python scripts/regenerate_results.py` (the README's "The benchmark" section)."""
 
 from __future__ import annotations
 
@@ -15,8 +15,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "docs" / "results"
 # What a benchmark figure depends on: change any of these and the committed results are stale.
-MEASURED = ("src/skillcomposer/sim", "src/skillcomposer/planner", "src/skillcomposer/agent", "src/skillcomposer/skills",
-            "src/skillcomposer/bench/checks.py", "src/skillcomposer/bench/objects.py",
+MEASURED = ("src/skillcomposer/sim", "src/skillcomposer/planner", "src/skillcomposer/agent",
+            "src/skillcomposer/skills", "src/skillcomposer/bench/checks.py", "src/skillcomposer/bench/objects.py",
             "src/skillcomposer/bench/feeding.py", "src/skillcomposer/bench/tasks.py",
             "src/skillcomposer/bench/data")  # the prompts and the verb readings
 CITED = re.compile(r"from commit `([0-9a-f]{7,40})`")
