@@ -193,7 +193,8 @@ class Resolver:
         if key == "lowest":
             return sorted(found, key=lambda o: o.top)
         if key == "middle":  # along the user's left-right: the one with as many on either side
-            return sorted(found, key=lambda o: abs(o.position[0] - _median_x(found)))
+            mid = _median_x(found)
+            return sorted(found, key=lambda o: abs(o.position[0] - mid))
         return found
 
     def _tied(self, ranked: list[Obj], key: str, landmark: Obj | None, n: int) -> list[Obj]:
