@@ -14,6 +14,7 @@ from typing import Any
 
 from ..program.model import Call, ParamRef
 from ..program.schemas import FunctionSchema
+from .advice import WENT_WRONG
 
 STAGE_ICONS = {
     "writing": "✎", "evaluating": "⚖", "validating": "✓", "dry_run": "⟲", "executing": "▶",
@@ -93,7 +94,7 @@ def learned_html(macros: Iterable[FunctionSchema]) -> str:
     return "".join(parts)
 
 
-def error_html(what: str, what_to_try: str | None, title: str = "Something went wrong.") -> str:
+def error_html(what: str, what_to_try: str | None, title: str = WENT_WRONG) -> str:
     """A reply that ran nothing or failed; `title` heads it (a question back is not something gone wrong)."""
     tip = f'<div class="sc-try">What to try: {escape(what_to_try)}</div>' if what_to_try else ""
     return f'<div class="sc-error"><b>{escape(title)}</b> {escape(what)}{tip}</div>'
@@ -102,7 +103,7 @@ def error_html(what: str, what_to_try: str | None, title: str = "Something went 
 def reply_message(*, summary: str | None, program: list[Call] | None, skills: set[str],
                   expanded: list[Call] | None = None, learned: Iterable[FunctionSchema] = (),
                   error: str | None = None, what_to_try: str | None = None,
-                  executed: bool = True, error_title: str = "Something went wrong.") -> dict[str, Any]:
+                  executed: bool = True, error_title: str = WENT_WRONG) -> dict[str, Any]:
     parts = []
     if error:
         parts.append(error_html(error, what_to_try, error_title))
