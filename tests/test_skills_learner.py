@@ -211,3 +211,35 @@ def test_a_progress_callback_is_told_which_of_the_beams_runs_a_step_belongs_to()
     plain = []
     learn_with_settings(CORPUS * 3, STORE, "sequence", beam=1, on_step=plain.append)
     assert plain and all(s.start is None for s in plain)
+
+
+def _without_grammar(monkeypatch):
+    # the fake: every Stitch step run as before the grammar (it is dropped on its way to Stitch)
+    from skillcomposer.skills import search
+
+    real = search.stitch_backend.candidates
+    monkeypatch.setattr(search.stitch_backend, "candidates",
+                        lambda texts, **kw: real(texts, **{k: v for k, v in kw.items() if k != "grammar"}))
+
+
+@pytest.mark.parametrize("scene", ["objects", None])
+def test_the_grammar_changes_how_fast_stitch_searches_not_what_is_learned(monkeypatch, scene):
+    from pathlib import Path
+
+    from skillcomposer.program.schemas import load_primitives
+    from skillcomposer.skills.corpus import read_many
+    from skillcomposer.skills.learner import learn_with_settings
+    from skillcomposer.skills.report import corpus_files
+
+    corpus, prims = CORPUS * 3, STORE
+    if scene is not None:  # the seed's corpus of one scene: its programs repeat calls, which the grammar prunes
+        reference = Path(__file__).resolve().parents[2] / "shared" / "reference"
+        if not reference.is_dir():
+            pytest.skip(f"the seed's reference data is not at {reference} (../shared next to the checkout)")
+        prims = SchemaStore(load_primitives(str(reference / "primitive_schemas.json")))
+        corpus = read_many(corpus_files(reference, scene)).programs
+    ours = learn_with_settings(corpus, prims, "sequence")
+    _without_grammar(monkeypatch)
+    plain = learn_with_settings(corpus, prims, "sequence")
+    assert [m.stitch_body for m in ours.macros] == [m.stitch_body for m in plain.macros]
+    assert ours.cost_after == plain.cost_after and len(ours.macros) >= 2

@@ -52,3 +52,52 @@ def test_a_list_with_too_few_valid_candidates_is_widened(monkeypatch):
     step, _, _ = search.valid(texts, judge, [], {}, 50, fill=True)  # more valid ones than the first list holds
     assert asked[0] == 8  # the first list: 8 beyond the rank the last step chose (0)
     assert len(asked) > 1 and asked == sorted(asked) and len(step.candidates) > 8
+
+
+def _repeating():
+    # programs that repeat a few calls: without a grammar Stitch's best bodies stand variables for whole calls
+    moves = [Call("move_to_position", {"x": 0.1 * i, "y": 0.2, "z": 0.3}) for i in range(3)]
+    corpus = []
+    for k, objs in enumerate([("Cube1", "Cube2", "Cube3"), ("Apple", "Peach", "Cube1"), ("Cube2", "Apple", "Bowl")]):
+        prog = []
+        for j, o in enumerate(objs):
+            prog += [Call("grasp_object", {"name": o}), moves[(j + k) % 3], Call("release_object", {})]
+        corpus.append(prog)
+    return list(encode_corpus(corpus * 2, STORE, encoding_for("sequence")).texts)
+
+
+def _no_grammar(monkeypatch):
+    real = S.stitch_backend.candidates
+
+    def plain(texts, **kw):
+        kw.pop("grammar", None)
+        return real(texts, **kw)
+
+    monkeypatch.setattr(S.stitch_backend, "candidates", plain)
+
+
+def test_with_the_grammar_no_body_stands_a_variable_for_a_call_and_the_valid_ones_are_the_same(monkeypatch):
+    texts, judge = _repeating(), Judge.over(STORE, "sequence", "END", frozenset(), True)
+    ours = S.Search(6, 40, 40, "END").valid(texts, judge, [], {}, 40, fill=True)
+    # the fake: the same search with the grammar dropped on its way to Stitch
+    _no_grammar(monkeypatch)
+    plain = S.Search(6, 40, 40, "END").valid(texts, judge, [], {}, 40, fill=True)
+    assert plain[2].get("calls something other than a primitive", 0) > 0  # the corpus shows the difference
+    assert "calls something other than a primitive" not in ours[2]
+    assert len(ours[1]) >= 5
+    # every body the judge takes, in the same order and with the same utility, on the ranks both lists hold
+    shared = min(len(ours[1]), len(plain[1]))
+    assert [(c.body, c.utility) for c, _ in ours[1][:shared]] == [(c.body, c.utility) for c, _ in plain[1][:shared]]
+
+
+def test_a_grammar_stitch_refuses_gives_the_search_without_one():
+    from dataclasses import replace
+
+    texts, judge = _repeating(), Judge.over(STORE, "sequence", "END", frozenset(), True)
+    lacking = replace(judge, prim_arity={k: v for k, v in judge.prim_arity.items() if k != "release_object"})
+    with __import__("pytest").raises(S.stitch_backend.StitchError, match="No transition"):
+        S.stitch_backend.candidates(texts, max_arity=4, k=8, previous_abstractions=0,
+                                    grammar=S.stitch_backend.sequence_grammar(lacking.prim_arity, {}))
+    step, _, _ = S.Search(4, 8, 8, "END").valid(texts, lacking, [], {}, 1)
+    plain = S.stitch_backend.candidates(texts, max_arity=4, k=8, previous_abstractions=0)
+    assert [c.body for c in step.candidates] == [c.body for c in plain.candidates]

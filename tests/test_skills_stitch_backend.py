@@ -122,3 +122,26 @@ def test_renumbering_leaves_what_is_not_stitchs_numbering_alone():
     assert sb._args_moved(sb.parse_term("(then (fn_3 a b) (fn_3 c d))"), "fn_3", order) == \
         sb.parse_term("(then (fn_3 b a) (fn_3 d c))")
     assert sb._args_moved(sb.parse_term("(then (fn_3 a) END)"), "fn_3", order) is None
+
+
+def test_the_sequence_grammar_lets_variables_stand_for_values_and_the_rest_of_a_chain_only():
+    grammar = sb.sequence_grammar(["grasp_object", "release_object"], {"fn_0": (3, 2), "fn_1": (2, None),
+                                                                       "fn_2": (0, None)})
+    assert grammar == {
+        "S": {"then": ["C", "S"], "fn_0": ["A", "A", "S"], "fn_1": ["A", "A"]},  # a nullary one is a leaf
+        "C": {"grasp_object": ["A"], "release_object": ["A"]},
+        "A": {},
+    }
+
+
+def test_a_grammar_file_is_not_given_where_its_path_would_be_split(monkeypatch, tmp_path):
+    import tempfile
+
+    spaced = tmp_path / "a b"
+    spaced.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(spaced))
+    with sb._grammar_file({"S": {}}) as path:
+        assert path is None  # the binding splits Stitch's options at spaces
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    with sb._grammar_file({"S": {}}) as path:
+        assert path is not None and path.startswith(str(tmp_path))

@@ -171,7 +171,8 @@ def learn(
     encoding = _encoding(mode, terminator, encoding)
     enc = encode_corpus(corpus, store, encoding)
     run = _Run(list(enc.texts), Judge.over(store, mode, encoding.terminator, exclude, rules.complete_vectors),
-               Search(max_arity, candidates, max_candidates), rules, enc.where,
+               Search(max_arity, candidates, max_candidates, encoding.terminator if mode == "sequence" else None),
+               rules, enc.where,
                _labels(rules, sources, enc.originals), max_arity, lookahead,
                rules == PAPER_RULES and lookahead <= 1)
     _warm(run, start[:max_macros])
@@ -255,7 +256,8 @@ def _beam(run: _Run, width: int, iterations: int, max_macros: int, on_step: Any)
     best: tuple[int, _Run] | None = None
     for i, pick in enumerate(ready):
         branch = replace(run, chosen=[], inlined={}, steps=[],
-                         search=Search(run.search.max_arity, run.search.candidates, run.search.max_candidates))
+                         search=Search(run.search.max_arity, run.search.candidates, run.search.max_candidates,
+                                       run.search.terminator))
         branch.search.last_rank = run.search.last_rank
         branch.steps.append(StepLog(0, len(step.candidates), pick[0].rank, rejected))
         _take(branch, pick)

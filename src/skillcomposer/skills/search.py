@@ -2,7 +2,9 @@
 
 A wider candidate list makes Stitch's search slower, and consecutive steps pick at similar ranks, so each step
 starts near the rank the previous one chose and widens (x4) only when none (or, when filling, too few) of the
-candidates is valid. Lists are cached per corpus, so the look-ahead and a refill do not search twice.
+candidates is valid. Lists are cached per corpus, so the look-ahead and a refill do not search twice. With a
+terminator (sequence mode) each step is given the corpus's grammar (stitch_backend.sequence_grammar), which keeps
+Stitch from searching bodies the judge would refuse.
 """
 
 from __future__ import annotations
@@ -14,8 +16,9 @@ from .terms import Term, parse_term
 
 
 class Search:
-    def __init__(self, max_arity: int, candidates: int, max_candidates: int):
+    def __init__(self, max_arity: int, candidates: int, max_candidates: int, terminator: str | None = None):
         self.max_arity, self.candidates, self.max_candidates = max_arity, candidates, max_candidates
+        self.terminator = terminator
         self.last_rank = 0
         self._cache: dict[tuple[int, int], tuple[int, stitch_backend.Step]] = {}
 
@@ -26,7 +29,7 @@ class Search:
         if hit is not None and hit[0] < k:
             k = hit[0]  # this corpus's list is searched already: read it first, widen only if it has too few
         while True:
-            step = self._step(texts, k, len(chosen))
+            step = self._step(texts, k, chosen, ctx)
             rejected: dict[str, int] = {}
             valid: list[tuple[stitch_backend.Candidate, LearnedMacro]] = []
             for cand in step.candidates:
@@ -45,12 +48,24 @@ class Search:
             self.last_rank = valid[0][0].rank
         return step, valid, rejected
 
-    def _step(self, texts: list[str], k: int, previous: int) -> stitch_backend.Step:
+    def _step(self, texts: list[str], k: int, chosen: list[LearnedMacro], ctx: Judge) -> stitch_backend.Step:
+        previous = len(chosen)
         key = (hash(tuple(texts)), previous)
         hit = self._cache.get(key)
         if hit is not None and hit[0] >= k:
             return hit[1]
-        step = stitch_backend.candidates(texts, max_arity=self.max_arity, k=k, previous_abstractions=previous)
+        grammar = None
+        if self.terminator:
+            grammar = stitch_backend.sequence_grammar(
+                ctx.prim_arity, {m.stitch_name: (m.arity, m.continuation) for m in chosen})
+        try:
+            step = stitch_backend.candidates(texts, max_arity=self.max_arity, k=k, previous_abstractions=previous,
+                                             grammar=grammar)
+        except stitch_backend.StitchError:
+            if grammar is None:
+                raise
+            # Stitch refused the grammar (a symbol it lacks, a node in two roles): the same valid candidates, slower
+            step = stitch_backend.candidates(texts, max_arity=self.max_arity, k=k, previous_abstractions=previous)
         self._cache[key] = (k, step)
         return step
 

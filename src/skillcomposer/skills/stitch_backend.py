@@ -20,20 +20,31 @@ time (the first step of a search from scratch on both corpora 2.1 -> 1.3 s). `re
 default order and asserts it got the same text, so every body is renumbered into depth-first order
 (`depth_first_numbering`) before anyone sees it, and the arguments of the calls in Stitch's own rewrite of the
 corpus with its best body are reordered to match.
+
+Why a sequence-mode step is given a grammar. Our judge takes only bodies whose variables stand for argument values
+or for the rest of the program, but Stitch on its own also abstracts whole calls (`(then #1 (then #2 ...))`), and
+on programs that repeat a few calls many times such patterns match in so many places that they were nearly all of
+a step's work: the first step on the seed's objects corpus at arity 8 spent 3.0 s, 0.07 s without them, with the
+same ranked utilities for every candidate the judge can take. Stitch's typed DFA (its `tdfa_*` options; the JSON
+maps a state and a head symbol to the states of the arguments) marks every node as a chain position (S), a call
+(C) or an argument (A), and only A and S may become variables, only S the root of a body (`sequence_grammar`).
 """
 
 from __future__ import annotations
 
+import json
 import os
 import sys
 import tempfile
 import threading
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, replace
 
 import stitch_core
 
 from ..core.errors import SkillComposerError
-from .terms import Term, format_term, is_var, parse_term, stitch_cost, var_index
+from .terms import THEN, Term, format_term, is_var, parse_term, stitch_cost, var_index
 
 # The process has one fd 1; two threads swapping it at once would lose or mix each other's candidate lists.
 _FD1_LOCK = threading.Lock()
@@ -83,14 +94,19 @@ def candidates(
     k: int,
     previous_abstractions: int,
     flags: dict[str, bool | int | str] | None = None,
+    grammar: dict[str, dict[str, list[str]]] | None = None,
 ) -> Step:
     """Run one Stitch step over `programs` and return its top `k` candidates, best first, each body numbered as
-    `rewrite` needs it."""
+    `rewrite` needs it. With `grammar` (`sequence_grammar`) variables and roots are only where it allows them; a
+    corpus with a symbol the grammar lacks makes Stitch fail (StitchError)."""
     if not programs:
         return Step([], None, 0)
     kwargs = dict(DEFAULT_FLAGS if flags is None else flags)
     kwargs.update(inv_candidates=int(k), previous_abstractions=int(previous_abstractions))
-    with _FD1_LOCK, tempfile.TemporaryFile(mode="w+b") as sink:
+    with _FD1_LOCK, tempfile.TemporaryFile(mode="w+b") as sink, _grammar_file(grammar) as path:
+        if path is not None:
+            kwargs.update(tdfa_json_path=path, tdfa_root="S", valid_metavars='["A","S"]', valid_roots='["S"]',
+                          tdfa_non_eta_long_states="{}")
         sys.stdout.flush()
         saved = os.dup(1)
         try:
@@ -118,6 +134,32 @@ def candidates(
         # a call of another shape than the body's (never seen): the caller rewrites with the renumbered body
         best = None if any(m is None for m in moved) else [m if isinstance(m, str) else format_term(m) for m in moved]
     return Step(renumbered, best, int(result.json.get("original_cost", 0)))
+
+
+def sequence_grammar(primitives: Iterable[str], abstractions: dict[str, tuple[int, int | None]]
+                     ) -> dict[str, dict[str, list[str]]]:
+    """Stitch's typed DFA for a sequence-mode corpus over `primitives` in which `abstractions` (Stitch name ->
+    arity, the variable that continues the chain or None) are called (see the module's docstring).
+
+    A chain position (S) holds `(then CALL REST)`, the terminator or a call of an abstraction, whose continuation
+    is a chain position and whose other arguments are values (A): the judge takes no other bodies."""
+    chains = {name: ["S" if i == cont else "A" for i in range(arity)]
+              for name, (arity, cont) in abstractions.items() if arity > 0}
+    # a call's one state serves all its arguments: Stitch repeats a shorter list
+    return {"S": {THEN: ["C", "S"], **chains}, "C": {name: ["A"] for name in primitives}, "A": {}}
+
+
+@contextmanager
+def _grammar_file(grammar: dict[str, dict[str, list[str]]] | None) -> Iterator[str | None]:
+    """Stitch reads its DFA from a file: a temporary one for the length of one step."""
+    if grammar is None:
+        yield None
+        return
+    with tempfile.NamedTemporaryFile("w", suffix=".json", encoding="utf-8") as f:
+        json.dump(grammar, f)
+        f.flush()
+        # the binding passes options to Stitch as one command line split at spaces: a path with one cannot be read
+        yield None if any(c.isspace() for c in f.name) else f.name
 
 
 def depth_first_numbering(body: str) -> str:
