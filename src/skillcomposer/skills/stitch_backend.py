@@ -226,22 +226,31 @@ def rewrite(programs: list[str], candidate: Candidate) -> Rewrite:
 def rewrite_all(programs: list[str], abstractions: list[Candidate]) -> Rewrite:
     """Rewrite `programs` with several abstractions in order (a later body may call an earlier one).
 
-    Stitch rewrites each program on its own, so each distinct program is rewritten once (a corpus of accepted
-    programs repeats many: the seed's both, 204 programs, 147 distinct); the costs are the whole corpus's."""
+    Stitch rewrites each program on its own, so only the programs a body can match are handed to it, each distinct
+    one once (a corpus of accepted programs repeats many: the seed's both, 204 programs, 147 distinct; and a body
+    matches only where all its symbols are); the costs are the whole corpus's."""
     distinct = list(dict.fromkeys(programs))
+    needs = [_symbols(a.body) for a in abstractions]
+    touched = [p for p in distinct if any(all(sym in p for sym in need) for need in needs)]
     objs = [stitch_core.Abstraction(a.name, a.body, a.arity) for a in abstractions]
     try:
-        result = stitch_core.rewrite(distinct, objs)
+        result = stitch_core.rewrite(touched, objs) if touched else None
     except (KeyboardInterrupt, SystemExit):
         raise
     except BaseException as exc:  # noqa: BLE001 - as above: panics are BaseExceptions
         names = ", ".join(a.name for a in abstractions)
         raise StitchError(f"stitch rewrite with {names} failed: {_short(exc)}") from None
-    if len(distinct) == len(programs):
+    if result is not None and len(touched) == len(programs):
         return Rewrite(list(result.rewritten), int(result.json["original_cost"]), int(result.json["final_cost"]))
-    by_text = dict(zip(distinct, result.rewritten))
-    out = [by_text[p] for p in programs]
+    by_text = dict(zip(touched, result.rewritten)) if result is not None else {}
+    out = [by_text.get(p, p) for p in programs]
     return Rewrite(out, sum(stitch_cost(p) for p in programs), sum(stitch_cost(p) for p in out))
+
+
+def _symbols(body: str) -> set[str]:
+    """The symbols a match of `body` must hold (its variables aside); a program without one of them as text is not
+    matched (a symbol may also be found inside a longer one: then the program is only rewritten needlessly)."""
+    return {t for t in body.replace("(", " ").replace(")", " ").split() if not is_var(t)}
 
 
 def _parse_line(line: str) -> Candidate | None:
