@@ -145,3 +145,29 @@ def test_a_grammar_file_is_not_given_where_its_path_would_be_split(monkeypatch, 
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     with sb._grammar_file({"S": {}}) as path:
         assert path is not None and path.startswith(str(tmp_path))
+
+
+def test_a_rewrite_hands_stitch_only_the_programs_a_body_can_match(monkeypatch):
+    import stitch_core
+
+    corpus = MIXED + [PROGS[0]]
+    step = sb.candidates(corpus, max_arity=3, k=10, previous_abstractions=0)
+    handed = []
+    real = stitch_core.rewrite
+
+    def recording(programs, abstractions, **kw):
+        handed.append(list(programs))
+        return real(programs, abstractions, **kw)
+
+    monkeypatch.setattr(stitch_core, "rewrite", recording)
+    skipped_some = False
+    for cand in step.candidates:
+        handed.clear()
+        out = sb.rewrite(corpus, cand)
+        whole = real(corpus, [stitch_core.Abstraction(cand.name, cand.body, cand.arity)])
+        assert out.programs == list(whole.rewritten)
+        assert (out.original_cost, out.final_cost) == (whole.json["original_cost"], whole.json["final_cost"])
+        given = handed[0] if handed else []
+        skipped_some |= len(given) < len(set(corpus))
+        assert all(p in corpus for p in given) and len(set(given)) == len(given)
+    assert skipped_some  # some body's symbols are missing from some program: those were not handed over
