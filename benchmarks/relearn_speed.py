@@ -104,6 +104,11 @@ def _filled(path: Path, entries: list[tuple[str, list[Call]]], store: SchemaStor
     return lib
 
 
+def _relearned(lib: SkillLibrary, mode: str) -> SkillLibrary:
+    lib.relearn(mode=mode)
+    return lib
+
+
 def _thread_cpu(fn) -> tuple[float, object]:
     c = time.thread_time()
     value = fn()
@@ -118,8 +123,13 @@ def measure(name: str, entries: list[tuple[str, list[Call]]], store: SchemaStore
     extra = entries[len(entries) // 2]  # one more accepted program, as after a prompt
     start = entries[:max(2, int(len(entries) / 1.15))]  # the corpus then grows by 15%: a full run is due
     with tempfile.TemporaryDirectory() as tmp:
-        lib = _filled(Path(tmp) / "lib.db", entries, store)
-        t_relearn, cpu_relearn, _ = best_of(lambda: lib.relearn(mode=args.mode), args.repeat)
+        # a fresh library for each repeat: on the same one a second relearn would be a replay, not a search
+        libs = [_filled(Path(tmp) / f"lib{i}.db", entries, store) for i in range(max(1, args.repeat))]
+        fresh = iter(libs)
+        t_relearn, cpu_relearn, lib = best_of(lambda: _relearned(next(fresh), args.mode), args.repeat)
+        for other in libs:
+            if other is not lib:
+                other.close()
         lib.add_accepted(*extra, "objects")
         cpu_next, nxt = _thread_cpu(lambda: lib.relearn(mode=args.mode))
         lib.close()
