@@ -44,6 +44,8 @@ ALTERNATIVES: dict[str, dict[str, Any]] = {
     "as chosen, without the beam (arity 8)": {"beam": 1},
     "as chosen, arity 7 (beam of 3)": {"max_arity": 7},
     "as chosen, beam of 5": {"beam": 5},
+    "as chosen, arity 10": {"max_arity": 10},
+    "as chosen, arity 12": {"max_arity": 12},
 }
 
 

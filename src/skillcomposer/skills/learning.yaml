@@ -5,9 +5,9 @@
 #   leaving the smallest corpus is kept) compress the seed's runs 1-3 to 2.51x / 2.52x / 2.06x (objects / feeding
 #   / both; 2.48x / 2.47x / 2.06x at arity 7 without a beam) and their held-out runs 4-5 as well or better
 #   (1.97x / 2.16x / 1.93x against 1.97x / 2.14x / 1.86x); arity 8 alone gains on objects, the beam on feeding.
-#   A search from scratch costs 2-3x the CPU of arity 7 without a beam (4.8-4.9 s against 1.5-2.8 s on the
-#   seed's corpora: arity 8 doubles Stitch's first step, the beam runs three greedy searches after it); warm
-#   starts do not use the beam. Arity 7 compresses more than 5; a macro without parameters must
+#   The beam runs three greedy searches after the first step (a search from scratch on the seed's corpora
+#   0.6 / 0.6 / 1.5 s, docs/results/skills.md "Relearn speed"); warm starts do not use it. Arities 10 and 12
+#   gain on objects and lose on the benchmark's held-out seeds (3.08x -> 2.85x). Arity 7 compresses more than 5; a macro without parameters must
 #   serve programs of two different requests (min_sources), which on new requests (the benchmark split by prompt)
 #   does as well or better and keeps replays of one program out of the library; generalising constants
 #   (generalize) changed nothing measurable.
