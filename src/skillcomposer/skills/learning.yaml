@@ -7,10 +7,10 @@
 #   (1.97x / 2.16x / 1.93x against 1.97x / 2.14x / 1.86x); arity 8 alone gains on objects, the beam on feeding.
 #   The beam runs three greedy searches after the first step (a search from scratch on the seed's corpora
 #   0.6 / 0.6 / 1.5 s, docs/results/skills.md "Relearn speed"); warm starts do not use it. Arities 10 and 12
-#   gain on objects and lose on the benchmark's held-out seeds (3.08x -> 2.85x). Arity 7 compresses more than 5; a macro without parameters must
-#   serve programs of two different requests (min_sources), which on new requests (the benchmark split by prompt)
-#   does as well or better and keeps replays of one program out of the library; generalising constants
-#   (generalize) changed nothing measurable.
+#   gain on objects and lose on the benchmark's held-out seeds (3.08x -> 2.85x). Arity 7 compresses more than
+#   5; a macro without parameters must serve programs of two different requests (min_sources), which on new
+#   requests (the benchmark split by prompt) does as well or better and keeps replays of one program out of the
+#   library; generalising constants (generalize) changed nothing measurable.
 # refresh: after a full run, relearning replays its macros on the grown corpus (skills/incremental.py) until the
 #   corpus has grown by this fraction since; 0 searches every time (the paper's system).
 # keep, research: past `refresh`, the first `keep` (a fraction) of the last run's macros are kept as its first
