@@ -1,5 +1,7 @@
 """The candidate search (skills/search.py): a corpus's Stitch list is searched once and widened only when needed."""
 
+import pytest
+
 from skillcomposer.program.model import Call
 from skillcomposer.program.schemas import SchemaStore
 from skillcomposer.skills import search as S
@@ -95,7 +97,7 @@ def test_a_grammar_stitch_refuses_gives_the_search_without_one():
 
     texts, judge = _repeating(), Judge.over(STORE, "sequence", "END", frozenset(), True)
     lacking = replace(judge, prim_arity={k: v for k, v in judge.prim_arity.items() if k != "release_object"})
-    with __import__("pytest").raises(S.stitch_backend.StitchError, match="No transition"):
+    with pytest.raises(S.stitch_backend.StitchError, match="No transition"):
         S.stitch_backend.candidates(texts, max_arity=4, k=8, previous_abstractions=0,
                                     grammar=S.stitch_backend.sequence_grammar(lacking.prim_arity, {}))
     step, _, _ = S.Search(4, 8, 8, "END").valid(texts, lacking, [], {}, 1)
