@@ -243,3 +243,45 @@ def test_the_grammar_changes_how_fast_stitch_searches_not_what_is_learned(monkey
     plain = learn_with_settings(corpus, prims, "sequence")
     assert [m.stitch_body for m in ours.macros] == [m.stitch_body for m in plain.macros]
     assert ours.cost_after == plain.cost_after and len(ours.macros) >= 2
+
+
+def test_the_grammar_holds_for_primitives_of_any_shape_without_falling_back(monkeypatch):
+    import random
+
+    from skillcomposer.skills import search
+    from skillcomposer.skills.learner import learn_with_settings
+
+    # a user's own primitives: nullary ones (a bare symbol in a call's place), defaults, a string with a space
+    prims = SchemaStore([
+        FunctionSchema("open_gripper", "", ()), FunctionSchema("close_gripper", "", ()),
+        FunctionSchema("goto", "", (Param("x", "number", required=True), Param("y", "number", required=True),
+                                    Param("speed", "number", default=1.0))),
+        FunctionSchema("say", "", (Param("text", "string", required=True),))])
+    rng = random.Random(1)
+    corpus = []
+    for _ in range(60):
+        prog = []
+        for _ in range(rng.choice([1, 2, 3])):
+            x, y = rng.choice([0.1, 0.2, 0.3]), rng.choice([0.0, 0.5])
+            prog += [Call("open_gripper", {}), Call("goto", {"x": x, "y": y}), Call("close_gripper", {}),
+                     Call("goto", {"x": y, "y": x, "speed": 2.0})]
+            if rng.random() < 0.3:
+                prog.append(Call("say", {"text": rng.choice(["done", "ok now"])}))
+        corpus.append(prog)
+    refused = []
+    real = search.stitch_backend.candidates
+
+    def watched(texts, **kw):
+        try:
+            return real(texts, **kw)
+        except search.stitch_backend.StitchError as exc:
+            refused.append(str(exc))
+            raise
+
+    monkeypatch.setattr(search.stitch_backend, "candidates", watched)
+    ours = learn_with_settings(corpus, prims, "sequence")
+    assert refused == [] and len(ours.macros) >= 5 and verify(ours) == []
+    assert any(m.continuation is not None for m in ours.macros)
+    _without_grammar(monkeypatch)
+    plain = learn_with_settings(corpus, prims, "sequence")
+    assert [m.stitch_body for m in ours.macros] == [m.stitch_body for m in plain.macros]
