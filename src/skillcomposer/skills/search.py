@@ -25,11 +25,12 @@ class Search:
     def valid(self, texts: list[str], ctx: Judge, chosen: list[LearnedMacro],
               inlined: dict[str, tuple[int, Term]], want: int, fill: bool = False):
         k = max(self.candidates, self.last_rank + 8)
-        hit = self._cache.get((hash(tuple(texts)), len(chosen)))
+        key = (hash(tuple(texts)), len(chosen))
+        hit = self._cache.get(key)
         if hit is not None and hit[0] < k:
             k = hit[0]  # this corpus's list is searched already: read it first, widen only if it has too few
         while True:
-            step = self._step(texts, k, chosen, ctx)
+            step = self._step(key, texts, k, chosen, ctx)
             rejected: dict[str, int] = {}
             valid: list[tuple[stitch_backend.Candidate, LearnedMacro]] = []
             for cand in step.candidates:
@@ -48,9 +49,10 @@ class Search:
             self.last_rank = valid[0][0].rank
         return step, valid, rejected
 
-    def _step(self, texts: list[str], k: int, chosen: list[LearnedMacro], ctx: Judge) -> stitch_backend.Step:
+    def _step(self, key: tuple[int, int], texts: list[str], k: int, chosen: list[LearnedMacro], ctx: Judge
+              ) -> stitch_backend.Step:
+        """Stitch's list of at least `k` for `texts` after `chosen` (`key`: their cache key), searched once."""
         previous = len(chosen)
-        key = (hash(tuple(texts)), previous)
         hit = self._cache.get(key)
         if hit is not None and hit[0] >= k:
             return hit[1]
